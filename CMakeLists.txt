@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.22)
+# C is required: find_package(PCL) fails on Debian 12 with CXX alone (VTK's MPI::MPI_C).
+project(unveil VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(UNVEIL_BUILD_TESTS "Build the unit tests" ON)
+option(UNVEIL_BUILD_BENCHMARKS "Build the Google benchmarks" ON)
+
+# Every library the system is fixed to is found here, at configure time, so a
+# missing Debian package fails now with its name rather than later in the build.
+function(unveil_require found what package)
+  if(NOT ${found})
+    message(FATAL_ERROR "unveil: ${what} not found; install the Debian package "
+                        "'${package}' (scripts/setup.sh installs everything).")
+  endif()
+endfunction()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+unveil_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+find_package(VISP QUIET COMPONENTS core visual_features vs robot)
+unveil_require(VISP_FOUND "ViSP (core visual_features vs robot)" libvisp-dev)
+find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+unveil_require(OpenCV_FOUND "OpenCV" libopencv-dev)
+find_package(PCL 1.13 QUIET COMPONENTS common io filters kdtree)
+unveil_require(PCL_FOUND "PCL 1.13" libpcl-dev)
+find_package(Bullet QUIET)
+unveil_require(BULLET_FOUND "Bullet" libbullet-dev)
+find_package(PkgConfig QUIET)
+unveil_require(PKG_CONFIG_FOUND "pkg-config" pkg-config)
+# Debian's LCM 1.3.1 ships no CMake package: pkg-config and lcm-gen instead.
+pkg_check_modules(LCM QUIET IMPORTED_TARGET lcm)
+unveil_require(LCM_FOUND "LCM (lcm.pc)" "liblcm-dev libglib2.0-dev")
+find_program(LCM_GEN lcm-gen)
+unveil_require(LCM_GEN "lcm-gen" liblcm-bin)
+find_package(CLI11 QUIET CONFIG)
+unveil_require(CLI11_FOUND "CLI11" libcli11-dev)
+find_package(yaml-cpp QUIET)
+unveil_require(yaml-cpp_FOUND "yaml-cpp" libyaml-cpp-dev)
+find_package(Threads REQUIRED)
+message(STATUS "unveil: ViSP ${VISP_VERSION}, OpenCV ${OpenCV_VERSION}, PCL ${PCL_VERSION}, "
+               "Bullet, LCM ${LCM_VERSION}, Eigen ${Eigen3_VERSION}")
+
+# Bullet's imported headers as a target, so consumers only link it.
+add_library(unveil_bullet INTERFACE)
+target_include_directories(unveil_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(unveil_bullet INTERFACE ${BULLET_LIBRARIES})
+
+add_library(unveil_warnings INTERFACE)
+target_compile_options(unveil_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_subdirectory(lib)      # libunveil: the product (controller, perception, LCM translators)
+add_subdirectory(sim)      # libunveil_sim: simulators and the paper's study
+add_subdirectory(app)      # thin executables -> build/bin/
+add_subdirectory(scripts)  # plotting script, copied next to the executables
+
+if(UNVEIL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

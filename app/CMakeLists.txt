@@ -1,0 +1,2 @@
+add_executable(unveil-study unveil_study.cc)
+target_link_libraries(unveil-study PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)

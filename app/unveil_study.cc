@@ -1,0 +1,173 @@
+/// unveil-study: the paper's 100-scene simulation study.
+///
+///   unveil-study --protocol paper --scenes 100 --seed 1 --out DIR
+///
+/// Writes DIR/summary.json, DIR/scenes.csv and the histograms DIR/*.png (by
+/// plot_study.py, next to this executable).
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <regex>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "lib/common/check.h"
+#include "sim/study.h"
+
+namespace {
+
+using unveil::StudyConfig;
+
+struct Flags {
+  std::string protocol{"paper"};
+  std::string out;
+  std::optional<int> scenes, points, threads;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
+  std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
+  std::optional<std::string> fov;
+  bool no_plots{false};
+  bool quiet{false};
+};
+
+unveil::FieldOfView ParseFov(const std::string& text) {
+  unveil::FieldOfView fov;
+  if (text == "none") return fov;
+  static const std::regex kPattern(R"(^\s*([0-9]*\.?[0-9]+)\s*[xX]\s*([0-9]*\.?[0-9]+)\s*$)");
+  std::smatch match;
+  UNVEIL_THROW_UNLESS(std::regex_match(text, match, kPattern),
+                      "--fov must be HxV in degrees (e.g. 70x43) or 'none', got '" << text << "'");
+  fov.limited = true;
+  fov.horizontal_deg = std::stod(match[1]);
+  fov.vertical_deg = std::stod(match[2]);
+  return fov;
+}
+
+StudyConfig MakeConfig(const Flags& flags) {
+  StudyConfig config = StudyConfig::ForProtocol(flags.protocol);
+  if (flags.scenes) config.scenes = *flags.scenes;
+  if (flags.seed) config.seed = *flags.seed;
+  if (flags.points) config.points = *flags.points;
+  if (flags.threads) config.threads = *flags.threads;
+  if (flags.obstacle_radius) config.obstacle_radius = *flags.obstacle_radius;
+  if (flags.fov) config.fov = ParseFov(*flags.fov);
+  if (flags.dt) config.dt = *flags.dt;
+  if (flags.t_max) config.t_max = *flags.t_max;
+  if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
+  if (flags.settle_hold) config.settle_hold = *flags.settle_hold;
+  if (flags.max_linear_speed) config.task.max_linear_speed = *flags.max_linear_speed;
+  if (flags.max_angular_speed) config.task.max_angular_speed = *flags.max_angular_speed;
+  if (flags.filter_pole) config.task.filter_pole = *flags.filter_pole;
+  config.task.control_period = config.dt;
+  config.Validate();
+  return config;
+}
+
+void ShowProgress(int done, int total, std::chrono::steady_clock::time_point start) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (isatty(STDERR_FILENO)) {
+    const int width = 30;
+    const int filled = width * done / total;
+    std::fprintf(stderr, "\r[%s%s] %d/%d scenes, %.1f s", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), done, total, elapsed);
+    if (done == total) std::fprintf(stderr, "\n");
+  } else if (done == total || (done * 10 / total) != ((done - 1) * 10 / total)) {
+    std::fprintf(stderr, "%d/%d scenes, %.1f s\n", done, total, elapsed);
+  }
+}
+
+int Run(const Flags& flags, const std::string& exe_dir) {
+  const StudyConfig config = MakeConfig(flags);
+  std::filesystem::create_directories(flags.out);
+
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = unveil::RunStudy(config, [&](int done, int total) {
+    if (!flags.quiet) ShowProgress(done, total, start);
+  });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const unveil::StudySummary s = unveil::Summarize(results, wall);
+  const std::string dir = flags.out + "/";
+  unveil::WriteScenesCsv(dir + "scenes.csv", results);
+  unveil::WriteSummaryJson(dir + "summary.json", config, s);
+
+  std::printf("unveil-study: protocol %s, %d scenes (seeds %llu..%llu), obstacle radius %g m, fov %s\n",
+              config.protocol.c_str(), s.scenes, static_cast<unsigned long long>(config.seed),
+              static_cast<unsigned long long>(config.seed + config.scenes - 1),
+              config.obstacle_radius, config.fov.ToString().c_str());
+  std::printf("  success rate          %6.1f %%\n", 100.0 * s.success_rate);
+  std::printf("  initial visible mean  %6.1f %%\n", 100.0 * s.initial_visible_mean);
+  std::printf("  final visible mean    %6.1f %%\n", 100.0 * s.final_visible_mean);
+  std::printf("  duration mean/median/max  %.2f / %.2f / %.2f s (unsettled: %d of %d, counted at t_max = %g s)\n",
+              s.duration_mean_s, s.duration_median_s, s.duration_max_s, s.unsettled, s.scenes,
+              config.t_max);
+  std::printf("  smallest r_hat        %s m (%d scenes with r_hat <= 0)\n",
+              std::isfinite(s.min_r_hat) ? std::to_string(s.min_r_hat).c_str() : "none",
+              s.scenes_r_hat_nonpositive);
+  std::printf("  wall time             %.1f s\n", s.wall_time_s);
+  std::printf("  wrote %ssummary.json, %sscenes.csv\n", dir.c_str(), dir.c_str());
+
+  if (flags.no_plots) return 0;
+  const std::string command = "python3 '" + exe_dir + "/plot_study.py' '" + flags.out + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "unveil-study: error: the histograms were not written (%s failed); "
+                 "the CSV and JSON are complete\n", command.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  CLI::App app{"unveil-study: the paper's simulation study of the unveiling controller"};
+  app.add_option("--protocol", flags.protocol,
+                 "paper: the literal protocol (occluders of radius d_c, no FOV); "
+                 "calibrated: occluders and FOV giving the paper's ~48 % initial visibility");
+  app.add_option("--out", flags.out, "output folder")->required();
+  app.add_option("--scenes", flags.scenes, "number of scenes (default 100)");
+  app.add_option("--seed", flags.seed, "seed of the first scene; scene i uses seed + i (default 1)");
+  app.add_option("--points", flags.points, "OOI samples N (default 100)");
+  app.add_option("--obstacle-radius", flags.obstacle_radius, "radius of the occluding spheres (m)");
+  app.add_option("--fov", flags.fov, "field of view HxV in degrees, or none");
+  app.add_option("--dt", flags.dt, "control and integration period (s, default 0.002)");
+  app.add_option("--t-max", flags.t_max, "time limit per scene (s, default 10)");
+  app.add_option("--settle-threshold", flags.settle_threshold,
+                 "settled when the twist norm stays below this (default 1e-3)");
+  app.add_option("--settle-hold", flags.settle_hold, "... for this long (s, default 0.5)");
+  app.add_option("--max-linear-speed", flags.max_linear_speed, "twist limit (m/s)");
+  app.add_option("--max-angular-speed", flags.max_angular_speed, "twist limit (rad/s)");
+  app.add_option("--filter-pole", flags.filter_pole, "low-pass pole (1/s, < 0)");
+  app.add_option("--threads", flags.threads, "worker threads (default: one per core)");
+  app.add_flag("--no-plots", flags.no_plots, "do not write the PNG histograms");
+  app.add_flag("--quiet", flags.quiet, "no progress display");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "unveil-study: error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    const std::string exe_dir =
+        std::filesystem::canonical("/proc/self/exe").parent_path().string();
+    return Run(flags, exe_dir);
+  } catch (const unveil::InputError& e) {
+    std::fprintf(stderr, "unveil-study: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "unveil-study: error: %s\n", e.what());
+    return 1;
+  }
+}

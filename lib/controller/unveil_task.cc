@@ -1,0 +1,170 @@
+#include "lib/controller/unveil_task.h"
+
+#include <cmath>
+#include <limits>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+
+UnveilTaskParams UnveilTaskParams::PaperSimulation() {
+  UnveilTaskParams p;
+  p.occlusion.d_c = 0.1;
+  p.occlusion.d_0 = 0.3;
+  p.occlusion.k = 0.04;
+  p.reaching.k_p = 5.0;
+  p.reaching.k_o = 200.0;
+  p.reaching.roi_radius = 3.262;
+  p.filter_pole = -10.0;
+  return p;
+}
+
+UnveilTaskParams UnveilTaskParams::PaperExperiment() {
+  UnveilTaskParams p;
+  p.occlusion.d_c = 1e-3;
+  p.occlusion.d_0 = 0.01;
+  p.occlusion.k = 0.05;
+  p.reaching.k_p = 5.0;
+  p.reaching.k_o = 5.0;
+  p.reaching.roi_radius = 0.5;
+  p.filter_pole = -2.5;
+  p.control_period = 0.002;
+  return p;
+}
+
+void UnveilTaskParams::Validate() const {
+  auto positive = [](const char* name, double value) {
+    UNVEIL_THROW_UNLESS(std::isfinite(value) && value > 0.0,
+                        name << " must be a finite number > 0, got " << value);
+  };
+  positive("d_c", occlusion.d_c);
+  positive("d_0", occlusion.d_0);
+  positive("k", occlusion.k);
+  positive("k_p", reaching.k_p);
+  positive("k_o", reaching.k_o);
+  positive("roi_radius", reaching.roi_radius);
+  positive("max_linear_speed", max_linear_speed);
+  positive("max_angular_speed", max_angular_speed);
+  positive("control_period", control_period);
+  positive("input_timeout", input_timeout);
+  positive("pivot_epsilon", occlusion.pivot_epsilon);
+  UNVEIL_THROW_UNLESS(occlusion.r_hat_floor_ratio > 0.0 && occlusion.r_hat_floor_ratio < 1.0,
+                      "r_hat_floor_ratio must be in (0, 1), got " << occlusion.r_hat_floor_ratio);
+  UNVEIL_THROW_UNLESS(filter_pole < 0.0,
+                      "filter_pole must be < 0 (or -inf for no filter), got " << filter_pole);
+}
+
+std::string ToString(TaskStatus status) {
+  switch (status) {
+    case TaskStatus::kOk: return "ok";
+    case TaskStatus::kNoRoi: return "no_roi";
+    case TaskStatus::kInvalidRoi: return "invalid_roi";
+    case TaskStatus::kNoCloud: return "no_cloud";
+  }
+  return "unknown";
+}
+
+Twist SaturateTwist(const Twist& twist, double max_linear, double max_angular,
+                    double* scale) {
+  const double v = twist.head<3>().norm();
+  const double w = twist.tail<3>().norm();
+  double s = 1.0;
+  if (v > max_linear) s = max_linear / v;
+  if (w > max_angular) s = std::min(s, max_angular / w);
+  if (scale != nullptr) *scale = s;
+  return s * twist;
+}
+
+UnveilTask::UnveilTask(const UnveilTaskParams& params) : params_(params) {
+  params_.Validate();
+  // Exact discretisation of ẏ = a(y − u) over one period with u held;
+  // exp(−∞) = 0 gives alpha = 1, the pass-through.
+  filter_alpha_ = 1.0 - std::exp(params_.filter_pole * params_.control_period);
+  reset();
+}
+
+void UnveilTask::reset() {
+  have_roi_ = have_cloud_ = roi_valid_ = false;
+  roi_age_ = cloud_age_ = 0.0;
+  p_r_C_.setZero();
+  v_c1_.setZero();
+  v_c2_.setZero();
+  u_c_.setZero();
+  filtered_.setZero();
+  output_.setZero();
+  diagnostics_ = UnveilDiagnostics();
+}
+
+void UnveilTask::setRoiCenter(const Eigen::Vector3d& p_r_C) {
+  have_roi_ = true;
+  roi_age_ = 0.0;
+  roi_valid_ = p_r_C.allFinite();
+  if (roi_valid_) p_r_C_ = p_r_C;
+}
+
+void UnveilTask::setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) {
+  const OcclusionFieldResult field =
+      ComputeOcclusionField(params_.occlusion, p_ooi_C, p_obstacle_C);
+  v_c2_ = field.v_c2;
+  have_cloud_ = true;
+  cloud_age_ = 0.0;
+  diagnostics_.n = field.n;
+  diagnostics_.m = field.m;
+  diagnostics_.skipped_ooi = field.skipped_ooi;
+  diagnostics_.skipped_obstacle = field.skipped_obstacle;
+  diagnostics_.active_pairs = field.active_pairs;
+  diagnostics_.inside_pairs = field.inside_pairs;
+  diagnostics_.min_r_hat = field.min_r_hat;
+  diagnostics_.omega_norm = field.omega_norm;
+}
+
+void UnveilTask::CommandZero(TaskStatus why) {
+  diagnostics_.status = why;
+  v_c1_.setZero();
+  u_c_.setZero();
+  filtered_.setZero();
+  output_.setZero();
+  diagnostics_.saturation_scale = 1.0;
+}
+
+vpColVector UnveilTask::computeControlLaw() {
+  // Ages are sums of control periods: allow for their rounding.
+  const double timeout = params_.input_timeout + 1e-9;
+  if (!have_roi_ || roi_age_ > timeout) {
+    CommandZero(TaskStatus::kNoRoi);
+  } else if (!roi_valid_) {
+    CommandZero(TaskStatus::kInvalidRoi);
+  } else if (!have_cloud_ || cloud_age_ > timeout) {
+    CommandZero(TaskStatus::kNoCloud);
+  } else {
+    const RegionReachingResult reaching =
+        ComputeRegionReaching(params_.reaching, p_r_C_);
+    diagnostics_.status = TaskStatus::kOk;
+    diagnostics_.theta = reaching.theta;
+    diagnostics_.f = reaching.f;
+    v_c1_ = reaching.v_c1;
+    u_c_ = v_c1_ + v_c2_;  // eq. (superimposition)
+    if (!u_c_.allFinite()) {
+      // Cannot happen for finite inputs (every division is guarded); kept so
+      // that no NaN can ever leave the task.
+      CommandZero(TaskStatus::kInvalidRoi);
+    } else {
+      const Twist limited = Saturate(u_c_, &diagnostics_.saturation_scale);
+      filtered_ += filter_alpha_ * (limited - filtered_);
+      output_ = Saturate(filtered_, nullptr);
+    }
+  }
+  diagnostics_.cloud_age = cloud_age_;
+  roi_age_ += params_.control_period;
+  cloud_age_ += params_.control_period;
+
+  vpColVector V_C(6);
+  for (int i = 0; i < 6; ++i) V_C[i] = output_[i];
+  return V_C;
+}
+
+Twist UnveilTask::Saturate(const Twist& twist, double* scale) const {
+  return SaturateTwist(twist, params_.max_linear_speed, params_.max_angular_speed, scale);
+}
+
+}  // namespace unveil

@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// The unveiling controller as a servo task, in the style of ViSP's vpServo:
+/// configure it once, feed it each cycle, call computeControlLaw().
+///
+///   UnveilTask task(UnveilTaskParams::PaperSimulation());
+///   // each cloud (e.g. 15 Hz):   task.setPoints(p_ooi_C, p_obstacle_C);
+///   // each control cycle (e.g. 500 Hz):
+///   task.setRoiCenter(p_r_C);
+///   vpColVector V_C = task.computeControlLaw();  // [v; ω] in the camera frame
+///
+/// Per cycle: u_c = v_c1 + v_c2 (eq. (superimposition)), where v_c1 is
+/// recomputed every cycle and v_c2 is recomputed on each setPoints() and held
+/// between clouds (sample-and-hold, as in the paper's experiment). u_c is
+/// saturated, then low-pass filtered, and the filter output is saturated
+/// again (a no-op in exact arithmetic: the filter output is a convex
+/// combination of saturated twists).
+///
+/// Safety rules: the output is always finite and within the limits. When the
+/// ROI centre is non-finite, or either input is older than input_timeout (or
+/// was never given), the task commands exactly zero, reports why in status(),
+/// and resets its filter so that motion restarts smoothly.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <visp3/core/vpColVector.h>
+
+#include "lib/controller/occlusion_field.h"
+#include "lib/controller/region_reaching.h"
+#include "lib/controller/types.h"
+
+namespace unveil {
+
+/// Everything the task is configured with. Validate() names a bad field.
+struct UnveilTaskParams {
+  RegionReachingParams reaching;  ///< k_p, k_o, r
+  OcclusionFieldParams occlusion; ///< d_c, d_0, k and the degenerate-case rules
+  double max_linear_speed{1.0};   ///< ‖v‖ limit (m/s)
+  double max_angular_speed{3.0};  ///< ‖ω‖ limit (rad/s)
+  /// Pole a < 0 (1/s) of the first-order low-pass filter ẏ = a·(y − u),
+  /// discretised exactly for a held input: y += (1 − e^{a·T})·(u − y).
+  /// −∞ means no filter (y = u).
+  double filter_pole{-10.0};
+  double control_period{0.002};  ///< time one computeControlLaw() advances (s)
+  double input_timeout{0.25};    ///< older inputs are stale (s)
+
+  /// The paper's simulation study: d_c = 0.1, d_0 = 0.3, k = 0.04, k_p = 5,
+  /// k_o = 200, r = 3.262, pole −10.
+  static UnveilTaskParams PaperSimulation();
+  /// The paper's UR5e experiment: d_c = 1e-3, d_0 = 0.01, k = 0.05,
+  /// k_p = k_o = 5, r = 0.5, pole −2.5, 2 ms cycle.
+  static UnveilTaskParams PaperExperiment();
+
+  /// Throws InputError naming the first invalid field and its value.
+  void Validate() const;
+};
+
+/// Why the last computeControlLaw() commanded what it did.
+enum class TaskStatus {
+  kOk,             ///< normal operation
+  kNoRoi,          ///< no ROI centre given yet, or it is stale
+  kInvalidRoi,     ///< the last ROI centre was NaN or infinite
+  kNoCloud,        ///< no classified cloud given yet, or it is stale
+};
+std::string ToString(TaskStatus status);
+
+/// What a monitor wants to see each cycle.
+struct UnveilDiagnostics {
+  TaskStatus status{TaskStatus::kNoRoi};
+  double theta{0.0};   ///< θ (rad)
+  double f{0.0};       ///< f(p_r) (m²)
+  int n{0};            ///< OOI points used by the held v_c2
+  int m{0};            ///< obstacle points used by the held v_c2
+  int skipped_ooi{0};
+  int skipped_obstacle{0};
+  int active_pairs{0};
+  int inside_pairs{0};
+  double min_r_hat{0.0};  ///< +∞ when no ray passes an obstacle
+  std::vector<double> omega_norm;  ///< each pivot's ‖ω_i‖
+  double saturation_scale{1.0};    ///< factor applied to u_c (1 = not saturated)
+  double cloud_age{0.0};           ///< age of the held v_c2 (s)
+};
+
+class UnveilTask {
+ public:
+  explicit UnveilTask(const UnveilTaskParams& params);
+
+  const UnveilTaskParams& params() const { return params_; }
+
+  /// Sets the ROI centre p_r in the camera frame; call every control cycle.
+  void setRoiCenter(const Eigen::Vector3d& p_r_C);
+  /// Sets the current classified cloud (camera frame, one point per column)
+  /// and recomputes v_c2, which is then held until the next call.
+  void setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C);
+
+  /// Advances one control period and returns the camera-frame twist [v; ω].
+  vpColVector computeControlLaw();
+
+  /// The same twist as an Eigen vector (the last computeControlLaw()).
+  const Twist& twist() const { return output_; }
+  const Twist& v_c1() const { return v_c1_; }
+  const Twist& v_c2() const { return v_c2_; }
+  /// u_c = v_c1 + v_c2 before saturation and filtering.
+  const Twist& u_c() const { return u_c_; }
+  const UnveilDiagnostics& diagnostics() const { return diagnostics_; }
+  TaskStatus status() const { return diagnostics_.status; }
+
+  /// Forgets every input and the filter state.
+  void reset();
+
+ private:
+  Twist Saturate(const Twist& twist, double* scale) const;
+  void CommandZero(TaskStatus why);
+
+  UnveilTaskParams params_;
+  double filter_alpha_{1.0};  // 1 − exp(a·T)
+
+  Eigen::Vector3d p_r_C_{Eigen::Vector3d::Zero()};
+  bool roi_valid_{false};
+  double roi_age_{0.0};
+  bool have_roi_{false};
+  bool have_cloud_{false};
+  double cloud_age_{0.0};
+
+  Twist v_c1_{Twist::Zero()};
+  Twist v_c2_{Twist::Zero()};
+  Twist u_c_{Twist::Zero()};
+  Twist filtered_{Twist::Zero()};
+  Twist output_{Twist::Zero()};
+  UnveilDiagnostics diagnostics_;
+};
+
+/// Scales `twist` by one factor s ∈ (0, 1] so that ‖v‖ ≤ max_linear and
+/// ‖ω‖ ≤ max_angular, keeping its direction; returns s through `scale`.
+Twist SaturateTwist(const Twist& twist, double max_linear, double max_angular,
+                    double* scale = nullptr);
+
+}  // namespace unveil

@@ -1,0 +1,7 @@
+add_library(unveil_sim
+  se3.cc
+  scene_world.cc
+  paper_scenes.cc
+  study.cc
+)
+target_link_libraries(unveil_sim PUBLIC unveil unveil_bullet Threads::Threads PRIVATE unveil_warnings)

@@ -1,0 +1,97 @@
+#include "sim/scene_world.h"
+
+#include <cmath>
+#include <vector>
+
+#include <btBulletCollisionCommon.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+btVector3 ToBt(const Eigen::Vector3d& p) {
+  return btVector3(static_cast<btScalar>(p.x()), static_cast<btScalar>(p.y()),
+                   static_cast<btScalar>(p.z()));
+}
+Eigen::Vector3d FromBt(const btVector3& p) { return {p.x(), p.y(), p.z()}; }
+
+}  // namespace
+
+struct SceneWorld::Impl {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world{&dispatcher, &broadphase, &configuration};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;
+  // Analytic copies for the "starts inside" rule (Bullet's convex ray test
+  // ignores a body that contains the ray's start).
+  struct Sphere {
+    Eigen::Vector3d center;
+    double radius;
+  };
+  std::vector<Sphere> spheres;
+
+  ~Impl() {
+    for (auto& object : objects) world.removeCollisionObject(object.get());
+  }
+};
+
+SceneWorld::SceneWorld() : impl_(std::make_unique<Impl>()) {}
+SceneWorld::~SceneWorld() = default;
+
+int SceneWorld::AddSphere(const Eigen::Vector3d& center_W, double radius) {
+  UNVEIL_THROW_UNLESS(std::isfinite(radius) && radius > 0.0,
+                      "sphere radius must be > 0, got " << radius);
+  UNVEIL_THROW_UNLESS(center_W.allFinite(), "sphere centre must be finite, got "
+                                                << center_W.transpose());
+  auto shape = std::make_unique<btSphereShape>(static_cast<btScalar>(radius));
+  auto object = std::make_unique<btCollisionObject>();
+  btTransform pose;
+  pose.setIdentity();
+  pose.setOrigin(ToBt(center_W));
+  object->setWorldTransform(pose);
+  object->setCollisionShape(shape.get());
+  const int index = static_cast<int>(impl_->objects.size());
+  object->setUserIndex(index);
+  impl_->world.addCollisionObject(object.get());
+  impl_->shapes.push_back(std::move(shape));
+  impl_->objects.push_back(std::move(object));
+  impl_->spheres.push_back({center_W, radius});
+  return index;
+}
+
+int SceneWorld::num_bodies() const { return static_cast<int>(impl_->objects.size()); }
+
+std::optional<RayHit> SceneWorld::CastRay(const Eigen::Vector3d& from_W,
+                                          const Eigen::Vector3d& to_W) const {
+  for (int i = 0; i < static_cast<int>(impl_->spheres.size()); ++i) {
+    const auto& s = impl_->spheres[i];
+    if ((from_W - s.center).squaredNorm() < s.radius * s.radius) {
+      RayHit hit;
+      hit.point_W = from_W;
+      hit.normal_W = (from_W - s.center).normalized();
+      hit.body = i;
+      return hit;
+    }
+  }
+  const btVector3 from = ToBt(from_W);
+  const btVector3 to = ToBt(to_W);
+  btCollisionWorld::ClosestRayResultCallback callback(from, to);
+  impl_->world.rayTest(from, to, callback);
+  if (!callback.hasHit()) return std::nullopt;
+  RayHit hit;
+  hit.fraction = callback.m_closestHitFraction;
+  hit.point_W = FromBt(callback.m_hitPointWorld);
+  hit.normal_W = FromBt(callback.m_hitNormalWorld);
+  hit.body = callback.m_collisionObject->getUserIndex();
+  return hit;
+}
+
+bool SceneWorld::IsSegmentBlocked(const Eigen::Vector3d& from_W,
+                                  const Eigen::Vector3d& to_W) const {
+  return CastRay(from_W, to_W).has_value();
+}
+
+}  // namespace unveil

@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// A Bullet collision world holding a scene's solid primitives, queried by
+/// ray casts: the occlusion test of the paper's study, and (later) the
+/// depth-camera renderer. Not thread-safe: Debian's Bullet 3.24 is built
+/// without BT_THREADSAFE, so each thread owns its own SceneWorld.
+
+#include <memory>
+#include <optional>
+
+#include <Eigen/Core>
+
+namespace unveil {
+
+/// The first surface a ray meets.
+struct RayHit {
+  double fraction{0.0};  ///< along the segment, in [0, 1]
+  Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d normal_W{Eigen::Vector3d::Zero()};
+  int body{-1};  ///< index returned by the Add*() call
+};
+
+class SceneWorld {
+ public:
+  SceneWorld();
+  ~SceneWorld();
+  SceneWorld(const SceneWorld&) = delete;
+  SceneWorld& operator=(const SceneWorld&) = delete;
+
+  /// Adds a solid sphere; returns its body index. Throws InputError unless
+  /// radius > 0 and the centre is finite.
+  int AddSphere(const Eigen::Vector3d& center_W, double radius);
+
+  int num_bodies() const;
+
+  /// The first hit on the segment from → to, if any. A segment that starts
+  /// inside a body hits it at fraction 0 (the camera is inside a solid).
+  std::optional<RayHit> CastRay(const Eigen::Vector3d& from_W,
+                                const Eigen::Vector3d& to_W) const;
+
+  /// True when a body lies between `from_W` and `to_W`, or contains `from_W`.
+  bool IsSegmentBlocked(const Eigen::Vector3d& from_W,
+                        const Eigen::Vector3d& to_W) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace unveil

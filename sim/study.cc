@@ -1,0 +1,316 @@
+#include "sim/study.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "lib/common/check.h"
+#include "sim/se3.h"
+
+namespace unveil {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+std::string JsonNumber(double value) {
+  if (!std::isfinite(value)) return "null";  // JSON has no infinity
+  std::ostringstream out;
+  out << std::setprecision(10) << value;
+  return out.str();
+}
+
+std::ofstream OpenForWriting(const std::string& path) {
+  std::ofstream out(path);
+  UNVEIL_THROW_UNLESS(out.good(), path << ": cannot open for writing");
+  out << std::setprecision(10);
+  return out;
+}
+
+}  // namespace
+
+bool FieldOfView::Contains(const Eigen::Vector3d& p_C) const {
+  if (!(p_C.z() > 0.0)) return false;
+  if (!limited) return true;
+  return std::abs(p_C.x()) <= std::tan(0.5 * horizontal_deg * kDegToRad) * p_C.z() &&
+         std::abs(p_C.y()) <= std::tan(0.5 * vertical_deg * kDegToRad) * p_C.z();
+}
+
+std::string FieldOfView::ToString() const {
+  if (!limited) return "none";
+  std::ostringstream out;
+  out << horizontal_deg << "x" << vertical_deg;
+  return out.str();
+}
+
+StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
+  StudyConfig config;
+  config.protocol = protocol;
+  if (protocol == "paper") {
+    // Read literally: the occluders are the controller's d_c spheres and the
+    // camera sees everything in front of it.
+    config.obstacle_radius = config.task.occlusion.d_c;
+    config.fov.limited = false;
+  } else if (protocol == "calibrated") {
+    // Chosen so that the mean initial visibility over seeds 1..100 is close to
+    // the paper's 48.09 % (README, "Reproducing the paper's study"): a
+    // RealSense-like field of view and larger occluders. The controller keeps
+    // the paper's parameters.
+    config.obstacle_radius = 0.3;
+    config.fov.limited = true;
+    config.fov.horizontal_deg = 70.0;
+    config.fov.vertical_deg = 43.0;
+  } else {
+    UNVEIL_THROW_UNLESS(false, "--protocol must be 'paper' or 'calibrated', got '"
+                                   << protocol << "'");
+  }
+  return config;
+}
+
+void StudyConfig::Validate() const {
+  UNVEIL_THROW_UNLESS(scenes >= 1, "--scenes must be >= 1, got " << scenes);
+  UNVEIL_THROW_UNLESS(points >= 2, "--points must be >= 2, got " << points);
+  UNVEIL_THROW_UNLESS(std::isfinite(obstacle_radius) && obstacle_radius > 0.0,
+                      "--obstacle-radius must be > 0, got " << obstacle_radius);
+  UNVEIL_THROW_UNLESS(std::isfinite(dt) && dt > 0.0 && dt <= 0.1,
+                      "--dt must be in (0, 0.1] s, got " << dt);
+  UNVEIL_THROW_UNLESS(std::isfinite(t_max) && t_max >= dt && t_max <= 3600.0,
+                      "--t-max must be in [dt, 3600] s, got " << t_max);
+  UNVEIL_THROW_UNLESS(std::isfinite(settle_threshold) && settle_threshold > 0.0,
+                      "--settle-threshold must be > 0, got " << settle_threshold);
+  UNVEIL_THROW_UNLESS(std::isfinite(settle_hold) && settle_hold >= 0.0,
+                      "--settle-hold must be >= 0 s, got " << settle_hold);
+  UNVEIL_THROW_UNLESS(threads >= 0, "--threads must be >= 0, got " << threads);
+  if (fov.limited) {
+    UNVEIL_THROW_UNLESS(fov.horizontal_deg > 0.0 && fov.horizontal_deg < 180.0 &&
+                            fov.vertical_deg > 0.0 && fov.vertical_deg < 180.0,
+                        "--fov angles must be in (0, 180) degrees, got " << fov.ToString());
+  }
+  task.Validate();
+}
+
+Observation Observe(const PaperScene& scene, const SceneWorld& world,
+                    const FieldOfView& fov, const Eigen::Isometry3d& X_WC) {
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  const Eigen::Vector3d p_WC = X_WC.translation();
+  Observation observation;
+  observation.p_ooi_C.resize(3, static_cast<Eigen::Index>(scene.ooi_samples_W.size()));
+  for (const Eigen::Vector3d& p_W : scene.ooi_samples_W) {
+    const Eigen::Vector3d p_C = X_CW * p_W;
+    if (!fov.Contains(p_C) || world.IsSegmentBlocked(p_WC, p_W)) continue;
+    observation.p_ooi_C.col(observation.visible++) = p_C;
+  }
+  observation.p_ooi_C.conservativeResize(3, observation.visible);
+  observation.p_obstacle_C.resize(3, static_cast<Eigen::Index>(scene.obstacle_centers_W.size()));
+  for (std::size_t j = 0; j < scene.obstacle_centers_W.size(); ++j) {
+    observation.p_obstacle_C.col(static_cast<Eigen::Index>(j)) = X_CW * scene.obstacle_centers_W[j];
+  }
+  return observation;
+}
+
+SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
+                     const std::function<void(const StudyStep&)>& on_step) {
+  SceneWorld world;
+  for (const Eigen::Vector3d& center : scene.obstacle_centers_W) {
+    world.AddSphere(center, config.obstacle_radius);
+  }
+  UnveilTaskParams task_params = config.task;
+  task_params.control_period = config.dt;
+  UnveilTask task(task_params);
+
+  SceneResult result;
+  result.seed = scene.seed;
+  result.min_r_hat = std::numeric_limits<double>::infinity();
+  const double num_points = static_cast<double>(scene.ooi_samples_W.size());
+  const int max_steps = static_cast<int>(std::ceil(config.t_max / config.dt - 1e-9));
+
+  Eigen::Isometry3d X_WC = scene.X_WC0;
+  double quiet_since = -1.0;  // start of the current stretch below threshold
+  int step = 0;
+  for (;; ++step) {
+    const double t = step * config.dt;
+    const Observation observation = Observe(scene, world, config.fov, X_WC);
+    if (step == 0) result.initial_visible = observation.visible / num_points;
+    if (step == max_steps) break;  // t = t_max: observe, do not move
+
+    task.setRoiCenter(X_WC.inverse() * scene.roi_center_W);
+    task.setPoints(observation.p_ooi_C, observation.p_obstacle_C);
+    task.computeControlLaw();
+    const Twist& V_C = task.twist();
+    if (on_step) on_step(StudyStep{t, X_WC, observation, task});
+
+    const double r_hat = task.diagnostics().min_r_hat;
+    if (std::isfinite(r_hat)) result.min_r_hat = std::min(result.min_r_hat, r_hat);
+    result.max_linear_speed = std::max(result.max_linear_speed, V_C.head<3>().norm());
+    result.max_angular_speed = std::max(result.max_angular_speed, V_C.tail<3>().norm());
+
+    if (V_C.norm() < config.settle_threshold) {
+      if (quiet_since < 0.0) quiet_since = t;
+      if (t - quiet_since >= config.settle_hold) {
+        result.settled = true;
+        break;
+      }
+    } else {
+      quiet_since = -1.0;
+    }
+    IntegrateBodyTwist(V_C, config.dt, &X_WC);
+  }
+  result.steps = step;
+  if (!result.settled && quiet_since >= 0.0 && step * config.dt - quiet_since >= config.settle_hold) {
+    result.settled = true;  // the quiet stretch reached the hold exactly at t_max
+  }
+  result.duration = result.settled ? quiet_since : config.t_max;
+
+  const Observation final_view = Observe(scene, world, config.fov, X_WC);
+  result.final_visible = final_view.visible / num_points;
+  result.success = final_view.visible == static_cast<int>(scene.ooi_samples_W.size());
+  const Eigen::Vector3d p_r_C = X_WC.inverse() * scene.roi_center_W;
+  result.final_distance_roi = p_r_C.norm();
+  result.final_theta = ComputeRegionReaching(config.task.reaching, p_r_C).theta;
+  return result;
+}
+
+StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s) {
+  StudySummary summary;
+  summary.scenes = static_cast<int>(results.size());
+  summary.wall_time_s = wall_time_s;
+  summary.min_r_hat = std::numeric_limits<double>::infinity();
+  if (results.empty()) return summary;
+  std::vector<double> durations;
+  double settled_sum = 0.0;
+  int successes = 0;
+  for (const SceneResult& r : results) {
+    successes += r.success ? 1 : 0;
+    summary.initial_visible_mean += r.initial_visible;
+    summary.final_visible_mean += r.final_visible;
+    durations.push_back(r.duration);
+    if (r.settled) {
+      settled_sum += r.duration;
+    } else {
+      ++summary.unsettled;
+    }
+    summary.min_r_hat = std::min(summary.min_r_hat, r.min_r_hat);
+    if (r.min_r_hat <= 0.0) ++summary.scenes_r_hat_nonpositive;
+  }
+  const double count = static_cast<double>(results.size());
+  summary.success_rate = successes / count;
+  summary.initial_visible_mean /= count;
+  summary.final_visible_mean /= count;
+  std::sort(durations.begin(), durations.end());
+  double sum = 0.0;
+  for (double d : durations) sum += d;
+  summary.duration_mean_s = sum / count;
+  const std::size_t mid = durations.size() / 2;
+  summary.duration_median_s = durations.size() % 2 == 1
+                                  ? durations[mid]
+                                  : 0.5 * (durations[mid - 1] + durations[mid]);
+  summary.duration_max_s = durations.back();
+  const int settled = summary.scenes - summary.unsettled;
+  summary.duration_mean_settled_s =
+      settled > 0 ? settled_sum / settled : std::numeric_limits<double>::quiet_NaN();
+  return summary;
+}
+
+std::vector<SceneResult> RunStudy(const StudyConfig& config,
+                                  const std::function<void(int, int)>& on_progress) {
+  config.Validate();
+  std::vector<SceneResult> results(static_cast<std::size_t>(config.scenes));
+  int threads = config.threads > 0 ? config.threads
+                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, config.scenes);
+
+  std::atomic<int> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  std::exception_ptr failure;
+  auto worker = [&]() {
+    for (int i = next++; i < config.scenes; i = next++) {
+      try {
+        const PaperScene scene = GeneratePaperScene(config.seed + static_cast<std::uint64_t>(i),
+                                                    config.points);
+        results[static_cast<std::size_t>(i)] = RunScene(config, scene);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!failure) failure = std::current_exception();
+        next = config.scenes;
+        return;
+      }
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++done;
+      if (on_progress) on_progress(done, config.scenes);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results) {
+  std::ofstream out = OpenForWriting(path);
+  out << "seed,initial_visible,final_visible,duration_s,settled,success,min_r_hat,"
+         "final_distance_roi,final_theta,max_linear_speed,max_angular_speed\n";
+  for (const SceneResult& r : results) {
+    out << r.seed << ',' << r.initial_visible << ',' << r.final_visible << ','
+        << r.duration << ',' << (r.settled ? 1 : 0) << ',' << (r.success ? 1 : 0) << ','
+        << (std::isfinite(r.min_r_hat) ? std::to_string(r.min_r_hat) : std::string("inf"))
+        << ',' << r.final_distance_roi << ',' << r.final_theta << ','
+        << r.max_linear_speed << ',' << r.max_angular_speed << '\n';
+  }
+  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
+}
+
+void WriteSummaryJson(const std::string& path, const StudyConfig& config,
+                      const StudySummary& s) {
+  const UnveilTaskParams& p = config.task;
+  std::ofstream out = OpenForWriting(path);
+  out << "{\n"
+      << "  \"scenes\": " << s.scenes << ",\n"
+      << "  \"success_rate\": " << JsonNumber(s.success_rate) << ",\n"
+      << "  \"initial_visible_mean\": " << JsonNumber(s.initial_visible_mean) << ",\n"
+      << "  \"final_visible_mean\": " << JsonNumber(s.final_visible_mean) << ",\n"
+      << "  \"duration_mean_s\": " << JsonNumber(s.duration_mean_s) << ",\n"
+      << "  \"duration_median_s\": " << JsonNumber(s.duration_median_s) << ",\n"
+      << "  \"duration_max_s\": " << JsonNumber(s.duration_max_s) << ",\n"
+      << "  \"duration_mean_settled_s\": " << JsonNumber(s.duration_mean_settled_s) << ",\n"
+      << "  \"unsettled\": " << s.unsettled << ",\n"
+      << "  \"min_r_hat\": " << JsonNumber(s.min_r_hat) << ",\n"
+      << "  \"scenes_r_hat_nonpositive\": " << s.scenes_r_hat_nonpositive << ",\n"
+      << "  \"wall_time_s\": " << JsonNumber(s.wall_time_s) << ",\n"
+      << "  \"parameters\": {\n"
+      << "    \"protocol\": \"" << config.protocol << "\",\n"
+      << "    \"seed\": " << config.seed << ",\n"
+      << "    \"points\": " << config.points << ",\n"
+      << "    \"obstacles\": 5,\n"
+      << "    \"obstacle_radius\": " << JsonNumber(config.obstacle_radius) << ",\n"
+      << "    \"fov\": \"" << config.fov.ToString() << "\",\n"
+      << "    \"dt\": " << JsonNumber(config.dt) << ",\n"
+      << "    \"t_max\": " << JsonNumber(config.t_max) << ",\n"
+      << "    \"settle_threshold\": " << JsonNumber(config.settle_threshold) << ",\n"
+      << "    \"settle_hold\": " << JsonNumber(config.settle_hold) << ",\n"
+      << "    \"threads\": " << config.threads << ",\n"
+      << "    \"d_c\": " << JsonNumber(p.occlusion.d_c) << ",\n"
+      << "    \"d_0\": " << JsonNumber(p.occlusion.d_0) << ",\n"
+      << "    \"k\": " << JsonNumber(p.occlusion.k) << ",\n"
+      << "    \"k_p\": " << JsonNumber(p.reaching.k_p) << ",\n"
+      << "    \"k_o\": " << JsonNumber(p.reaching.k_o) << ",\n"
+      << "    \"roi_radius\": " << JsonNumber(p.reaching.roi_radius) << ",\n"
+      << "    \"filter_pole\": " << JsonNumber(p.filter_pole) << ",\n"
+      << "    \"max_linear_speed\": " << JsonNumber(p.max_linear_speed) << ",\n"
+      << "    \"max_angular_speed\": " << JsonNumber(p.max_angular_speed) << ",\n"
+      << "    \"r_hat_floor_ratio\": " << JsonNumber(p.occlusion.r_hat_floor_ratio) << ",\n"
+      << "    \"pivot_epsilon\": " << JsonNumber(p.occlusion.pivot_epsilon) << "\n"
+      << "  }\n"
+      << "}\n";
+  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
+}
+
+}  // namespace unveil

@@ -1,0 +1,128 @@
+#pragma once
+/// @file
+/// The paper's simulation study: a free-flying camera driven by the unveiling
+/// task in many random scenes, with the metrics of the paper's Fig. 4.
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "lib/controller/unveil_task.h"
+#include "sim/paper_scenes.h"
+#include "sim/scene_world.h"
+
+namespace unveil {
+
+/// A pinhole camera's field of view, a pyramid about +z of the camera.
+struct FieldOfView {
+  bool limited{false};          ///< false: everything in front (z > 0) is in view
+  double horizontal_deg{70.0};  ///< full angle about the camera's y axis
+  double vertical_deg{43.0};    ///< full angle about the camera's x axis
+  /// True when `p_C` is in front of the camera and inside the pyramid.
+  bool Contains(const Eigen::Vector3d& p_C) const;
+  std::string ToString() const;  ///< "70x43" or "none"
+};
+
+/// Everything one study run is configured with.
+struct StudyConfig {
+  std::string protocol{"paper"};
+  int scenes{100};
+  std::uint64_t seed{1};  ///< scene i uses seed + i
+  int points{100};        ///< OOI samples N
+  double obstacle_radius{0.1};  ///< radius of the Bullet spheres that occlude
+  FieldOfView fov;
+  double dt{0.002};      ///< integration and control period (s)
+  double t_max{10.0};    ///< time limit of a scene (s)
+  /// The motion has settled once ‖V_C‖ (the filtered twist, m/s and rad/s
+  /// in one 6-vector) stays below settle_threshold for settle_hold seconds;
+  /// the duration is when that final quiet stretch began.
+  double settle_threshold{1e-3};
+  double settle_hold{0.5};
+  int threads{0};  ///< 0: one per core
+  UnveilTaskParams task{UnveilTaskParams::PaperSimulation()};
+
+  /// The literal protocol ("paper") or the one calibrated to the paper's
+  /// 48 % initial visibility ("calibrated"). Throws InputError otherwise.
+  static StudyConfig ForProtocol(const std::string& protocol);
+  /// Throws InputError naming the first invalid field and its value.
+  void Validate() const;
+};
+
+/// The outcome of one scene.
+struct SceneResult {
+  std::uint64_t seed{0};
+  double initial_visible{0.0};  ///< fraction of OOI samples visible at t = 0
+  double final_visible{0.0};    ///< ... at the end
+  double duration{0.0};         ///< s; t_max when not settled
+  bool settled{false};
+  bool success{false};          ///< every OOI sample visible at the end
+  double min_r_hat{0.0};        ///< smallest r̂ over the run (m), +∞ if none
+  double final_distance_roi{0.0};  ///< ‖p_r‖ at the end (m)
+  double final_theta{0.0};         ///< θ at the end (rad)
+  double max_linear_speed{0.0};    ///< largest ‖v‖ commanded (m/s)
+  double max_angular_speed{0.0};   ///< largest ‖ω‖ commanded (rad/s)
+  int steps{0};
+};
+
+/// What the camera sees of a paper scene from a pose: the visible OOI
+/// samples and the obstacle points, both in the camera frame.
+struct Observation {
+  Points3 p_ooi_C;
+  Points3 p_obstacle_C;
+  int visible{0};
+};
+
+/// An OOI sample is visible when it is inside the field of view and the
+/// segment from the camera to it is not blocked in `world`. The obstacle
+/// points given to the controller are the obstacle centres (the controller
+/// models each as a sphere of radius d_c).
+Observation Observe(const PaperScene& scene, const SceneWorld& world,
+                    const FieldOfView& fov, const Eigen::Isometry3d& X_WC);
+
+/// One time step of the run, for callers that record trajectories.
+struct StudyStep {
+  double t;
+  const Eigen::Isometry3d& X_WC;
+  const Observation& observation;
+  const UnveilTask& task;
+};
+
+/// Runs one scene to settling or t_max. `on_step` (optional) sees each step.
+SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
+                     const std::function<void(const StudyStep&)>& on_step = {});
+
+struct StudySummary {
+  int scenes{0};
+  double success_rate{0.0};
+  double initial_visible_mean{0.0};
+  double final_visible_mean{0.0};
+  /// Over all scenes, an unsettled one counting as t_max (a lower bound).
+  double duration_mean_s{0.0};
+  double duration_median_s{0.0};
+  double duration_max_s{0.0};
+  double duration_mean_settled_s{0.0};  ///< over settled scenes only
+  int unsettled{0};
+  double min_r_hat{0.0};        ///< smallest r̂ over every scene
+  int scenes_r_hat_nonpositive{0};  ///< scenes where a ray entered a d_c sphere
+  double wall_time_s{0.0};
+};
+
+StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s);
+
+/// Runs config.scenes scenes on config.threads threads (each with its own
+/// Bullet world); results are in scene order whatever the scheduling.
+/// `on_progress(done, total)` is called from the workers, serialised.
+std::vector<SceneResult> RunStudy(const StudyConfig& config,
+                                  const std::function<void(int, int)>& on_progress = {});
+
+/// DIR/scenes.csv: one row per scene.
+void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results);
+/// DIR/summary.json: the summary and every parameter used.
+void WriteSummaryJson(const std::string& path, const StudyConfig& config,
+                      const StudySummary& summary);
+
+}  // namespace unveil

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(unveil_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main unveil_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+unveil_test(region_reaching_test unveil)
+unveil_test(occlusion_field_test unveil)
+unveil_test(unveil_task_test unveil)
+unveil_test(se3_test unveil_sim)
+unveil_test(scene_world_test unveil_sim)
+unveil_test(paper_scenes_test unveil_sim)
+unveil_test(study_test unveil_sim)
+
+# The executable's command line: bad flags give one error line.
+add_test(NAME unveil_study_cli COMMAND ${CMAKE_COMMAND}
+         -DSTUDY=$<TARGET_FILE:unveil-study> -DOUT=${CMAKE_BINARY_DIR}/test/study_cli
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_study_cli_test.cmake)

@@ -1,0 +1,178 @@
+#include "sim/study.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+PaperScene SceneWithoutObstacles(int points) {
+  PaperScene scene = GeneratePaperScene(1, points);
+  scene.obstacle_centers_W.clear();
+  return scene;
+}
+
+// The field of view against angles worked out from the scene geometry: from
+// the start pose (looking along world +x, camera y = world z) a sample at
+// height z_W and depth 3 is inside a 43° vertical FOV iff atan(z_W / 3) ≤ 21.5°.
+TEST(Study, FieldOfViewCountsAgainstHandGeometry) {
+  const PaperScene scene = SceneWithoutObstacles(101);
+  SceneWorld world;
+  FieldOfView fov;
+  fov.limited = true;
+  fov.horizontal_deg = 70;
+  fov.vertical_deg = 43;
+  int expected = 0;
+  for (const auto& p : scene.ooi_samples_W) {
+    if (std::atan2(p.z(), p.x()) <= 21.5 * M_PI / 180 &&
+        std::atan2(std::abs(p.y()), p.x()) <= 35 * M_PI / 180) {
+      ++expected;
+    }
+  }
+  ASSERT_GT(expected, 0);
+  ASSERT_LT(expected, 101);
+  EXPECT_EQ(Observe(scene, world, fov, scene.X_WC0).visible, expected);
+  EXPECT_EQ(Observe(scene, world, FieldOfView{}, scene.X_WC0).visible, 101);
+}
+
+// A sphere on the line of sight hides exactly the samples whose segment
+// from the camera passes within its radius (computed here directly).
+TEST(Study, OcclusionAgainstHandGeometry) {
+  PaperScene scene = SceneWithoutObstacles(100);
+  const Eigen::Vector3d center(1.5, 0.0, 0.5);
+  const double radius = 0.08;
+  scene.obstacle_centers_W = {center};
+  SceneWorld world;
+  world.AddSphere(center, radius);
+  int expected = 0;
+  for (const auto& p : scene.ooi_samples_W) {
+    const double s = std::clamp(p.dot(center) / p.squaredNorm(), 0.0, 1.0);
+    if ((s * p - center).norm() > radius) ++expected;
+  }
+  ASSERT_LT(expected, 100);
+  ASSERT_GT(expected, 0);
+  const Observation o = Observe(scene, world, FieldOfView{}, scene.X_WC0);
+  EXPECT_EQ(o.visible, expected);
+  EXPECT_EQ(o.p_ooi_C.cols(), expected);
+  ASSERT_EQ(o.p_obstacle_C.cols(), 1);
+  EXPECT_TRUE((scene.X_WC0 * Eigen::Vector3d(o.p_obstacle_C.col(0))).isApprox(center));
+}
+
+// Without obstacles the OOI is all visible, the controller centres the ROI
+// (θ → 0) and the motion settles; the camera stays inside the ROI.
+TEST(Study, UnoccludedSceneSettlesCentred) {
+  StudyConfig config = StudyConfig::ForProtocol("paper");
+  config.t_max = 10;
+  const SceneResult r = RunScene(config, SceneWithoutObstacles(50));
+  EXPECT_EQ(r.initial_visible, 1.0);
+  EXPECT_TRUE(r.success);
+  EXPECT_TRUE(r.settled);
+  EXPECT_GT(r.duration, 0.0);
+  EXPECT_LT(r.duration, config.t_max);
+  EXPECT_LT(r.final_theta, 1e-3);
+  EXPECT_NEAR(r.final_distance_roi, std::sqrt(10.0), 1e-9);  // pure rotation: no v_c2, f < 0
+  EXPECT_TRUE(std::isinf(r.min_r_hat));
+}
+
+// A scene cut short by t_max is reported unsettled with duration t_max.
+TEST(Study, UnsettledSceneIsReportedAtTMax) {
+  StudyConfig config = StudyConfig::ForProtocol("paper");
+  config.t_max = 0.1;
+  const SceneResult r = RunScene(config, GeneratePaperScene(3, 20));
+  EXPECT_FALSE(r.settled);
+  EXPECT_DOUBLE_EQ(r.duration, 0.1);
+  EXPECT_EQ(r.steps, 50);
+}
+
+// The commanded twist never exceeds the limits over whole runs.
+TEST(Study, RespectsVelocityLimits) {
+  StudyConfig config = StudyConfig::ForProtocol("calibrated");
+  config.t_max = 2;
+  config.task.max_linear_speed = 0.2;
+  config.task.max_angular_speed = 0.7;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SceneResult r = RunScene(config, GeneratePaperScene(seed, 30));
+    EXPECT_LE(r.max_linear_speed, 0.2 + 1e-12);
+    EXPECT_LE(r.max_angular_speed, 0.7 + 1e-12);
+  }
+}
+
+// The unveiling works: over a few occluded scenes of the calibrated protocol
+// the final visibility is, on average, above the initial one. (Without v_c2
+// the camera only rotates to centre the ROI.)
+TEST(Study, UnveilingIncreasesVisibility) {
+  StudyConfig config = StudyConfig::ForProtocol("calibrated");
+  config.scenes = 8;
+  config.points = 40;
+  config.t_max = 6;
+  const auto results = RunStudy(config);
+  double gain = 0.0;
+  for (const auto& r : results) gain += r.final_visible - r.initial_visible;
+  EXPECT_GT(gain / results.size(), 0.05);
+}
+
+// Results do not depend on the number of threads, and follow scene order.
+TEST(Study, ThreadCountDoesNotChangeResults) {
+  StudyConfig config = StudyConfig::ForProtocol("calibrated");
+  config.scenes = 6;
+  config.points = 20;
+  config.t_max = 1;
+  config.threads = 1;
+  const auto one = RunStudy(config);
+  config.threads = 2;
+  const auto two = RunStudy(config);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].seed, config.seed + i);
+    EXPECT_EQ(two[i].seed, one[i].seed);
+    EXPECT_EQ(two[i].final_visible, one[i].final_visible);
+    EXPECT_EQ(two[i].duration, one[i].duration);
+    EXPECT_EQ(two[i].final_distance_roi, one[i].final_distance_roi);
+  }
+}
+
+TEST(Study, SummaryStatistics) {
+  std::vector<SceneResult> results(4);
+  const double durations[] = {1.0, 4.0, 2.0, 10.0};
+  for (int i = 0; i < 4; ++i) {
+    results[i].initial_visible = 0.25 * i;
+    results[i].final_visible = i < 3 ? 1.0 : 0.5;
+    results[i].success = i < 3;
+    results[i].duration = durations[i];
+    results[i].settled = i < 3;
+    results[i].min_r_hat = 0.1 * i - 0.05;
+  }
+  const StudySummary s = Summarize(results, 12.5);
+  EXPECT_EQ(s.scenes, 4);
+  EXPECT_DOUBLE_EQ(s.success_rate, 0.75);
+  EXPECT_DOUBLE_EQ(s.initial_visible_mean, 0.375);
+  EXPECT_DOUBLE_EQ(s.final_visible_mean, 0.875);
+  EXPECT_DOUBLE_EQ(s.duration_mean_s, 17.0 / 4);
+  EXPECT_DOUBLE_EQ(s.duration_median_s, 3.0);
+  EXPECT_DOUBLE_EQ(s.duration_max_s, 10.0);
+  EXPECT_DOUBLE_EQ(s.duration_mean_settled_s, 7.0 / 3);
+  EXPECT_EQ(s.unsettled, 1);
+  EXPECT_DOUBLE_EQ(s.min_r_hat, -0.05);
+  EXPECT_EQ(s.scenes_r_hat_nonpositive, 1);
+}
+
+TEST(Study, ConfigValidation) {
+  EXPECT_THROW(StudyConfig::ForProtocol("literal"), InputError);
+  StudyConfig config = StudyConfig::ForProtocol("paper");
+  config.obstacle_radius = -1;
+  try {
+    config.Validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--obstacle-radius must be > 0, got -1");
+  }
+  config = StudyConfig::ForProtocol("paper");
+  config.dt = 0;
+  EXPECT_THROW(config.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace unveil
