@@ -34,6 +34,7 @@ struct Flags {
   std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
   std::optional<std::string> fov;
+  bool trajectories{false};
   bool no_plots{false};
   bool quiet{false};
 };
@@ -86,8 +87,12 @@ void ShowProgress(int done, int total, std::chrono::steady_clock::time_point sta
 }
 
 int Run(const Flags& flags, const std::string& exe_dir) {
-  const StudyConfig config = MakeConfig(flags);
+  StudyConfig config = MakeConfig(flags);
   std::filesystem::create_directories(flags.out);
+  if (flags.trajectories) {
+    config.trajectory_dir = flags.out + "/trajectories";
+    std::filesystem::create_directories(config.trajectory_dir);
+  }
 
   const auto start = std::chrono::steady_clock::now();
   const auto results = unveil::RunStudy(config, [&](int done, int total) {
@@ -116,8 +121,12 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   std::printf("  wall time             %.1f s\n", s.wall_time_s);
   std::printf("  wrote %ssummary.json, %sscenes.csv\n", dir.c_str(), dir.c_str());
 
+  std::fflush(stdout);
   if (flags.no_plots) return 0;
-  const std::string command = "python3 '" + exe_dir + "/plot_study.py' '" + flags.out + "'";
+ // Debian's python3 has python3-matplotlib; a python3 earlier on PATH may not.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + exe_dir + "/plot_study.py' '" + flags.out + "'";
   if (std::system(command.c_str()) != 0) {
     std::fprintf(stderr, "unveil-study: error: the histograms were not written (%s failed); "
                  "the CSV and JSON are complete\n", command.c_str());
@@ -143,12 +152,14 @@ int main(int argc, char** argv) {
   app.add_option("--dt", flags.dt, "control and integration period (s, default 0.002)");
   app.add_option("--t-max", flags.t_max, "time limit per scene (s, default 10)");
   app.add_option("--settle-threshold", flags.settle_threshold,
-                 "settled when the twist norm stays below this (default 1e-3)");
+                 "settled when the twist norm stays below this (default 1e-2)");
   app.add_option("--settle-hold", flags.settle_hold, "... for this long (s, default 0.5)");
   app.add_option("--max-linear-speed", flags.max_linear_speed, "twist limit (m/s)");
   app.add_option("--max-angular-speed", flags.max_angular_speed, "twist limit (rad/s)");
   app.add_option("--filter-pole", flags.filter_pole, "low-pass pole (1/s, < 0)");
   app.add_option("--threads", flags.threads, "worker threads (default: one per core)");
+  app.add_flag("--trajectories", flags.trajectories,
+               "also write each scene's time series to DIR/trajectories/scene_<seed>.csv");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG histograms");
   app.add_flag("--quiet", flags.quiet, "no progress display");
   try {

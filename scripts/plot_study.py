@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Histograms of an unveil-study run, like the paper's Fig. 4.
 
     python3 plot_study.py DIR

@@ -52,6 +52,11 @@ std::string FieldOfView::ToString() const {
 StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
   StudyConfig config;
   config.protocol = protocol;
+  // The paper's free-flying camera has no velocity limits. These are far
+  // above its nominal motion (‖v‖ < 1 m/s, ‖ω‖ < 20 rad/s here) and only cap
+  // the barrier's spikes, so that a 2 ms step stays small.
+  config.task.max_linear_speed = 10.0;
+  config.task.max_angular_speed = 100.0;
   if (protocol == "paper") {
     // Read literally: the occluders are the controller's d_c spheres and the
     // camera sees everything in front of it.
@@ -62,7 +67,7 @@ StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
     // the paper's 48.09 % (README, "Reproducing the paper's study"): a
     // RealSense-like field of view and larger occluders. The controller keeps
     // the paper's parameters.
-    config.obstacle_radius = 0.3;
+    config.obstacle_radius = 0.4;
     config.fov.limited = true;
     config.fov.horizontal_deg = 70.0;
     config.fov.vertical_deg = 43.0;
@@ -234,7 +239,13 @@ std::vector<SceneResult> RunStudy(const StudyConfig& config,
       try {
         const PaperScene scene = GeneratePaperScene(config.seed + static_cast<std::uint64_t>(i),
                                                     config.points);
-        results[static_cast<std::size_t>(i)] = RunScene(config, scene);
+        if (config.trajectory_dir.empty()) {
+          results[static_cast<std::size_t>(i)] = RunScene(config, scene);
+        } else {
+          std::ofstream out = OpenForWriting(config.trajectory_dir + "/scene_" +
+                                             std::to_string(scene.seed) + ".csv");
+          results[static_cast<std::size_t>(i)] = RunScene(config, scene, TrajectoryWriter(&out));
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         if (!failure) failure = std::current_exception();
@@ -252,6 +263,23 @@ std::vector<SceneResult> RunStudy(const StudyConfig& config,
   for (auto& thread : pool) thread.join();
   if (failure) std::rethrow_exception(failure);
   return results;
+}
+
+std::function<void(const StudyStep&)> TrajectoryWriter(std::ostream* out) {
+  *out << "t,px,py,pz,qw,qx,qy,qz,visible,n,m,active_pairs,min_r_hat,theta,f,"
+          "vx,vy,vz,wx,wy,wz\n";
+  return [out](const StudyStep& step) {
+    const Eigen::Vector3d p = step.X_WC.translation();
+    const Eigen::Quaterniond q(step.X_WC.linear());
+    const UnveilDiagnostics& d = step.task.diagnostics();
+    const Twist& V = step.task.twist();
+    *out << step.t << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.w() << ','
+         << q.x() << ',' << q.y() << ',' << q.z() << ',' << step.observation.visible << ','
+         << d.n << ',' << d.m << ',' << d.active_pairs << ',' << JsonNumber(d.min_r_hat) << ','
+         << d.theta << ',' << d.f;
+    for (int i = 0; i < 6; ++i) *out << ',' << V[i];
+    *out << '\n';
+  };
 }
 
 void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results) {

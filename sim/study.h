@@ -39,10 +39,16 @@ struct StudyConfig {
   double t_max{10.0};    ///< time limit of a scene (s)
   /// The motion has settled once ‖V_C‖ (the filtered twist, m/s and rad/s
   /// in one 6-vector) stays below settle_threshold for settle_hold seconds;
-  /// the duration is when that final quiet stretch began.
-  double settle_threshold{1e-3};
+  /// the duration is when that final quiet stretch began. 1e-2: at 1 cm/s
+  /// the camera moves less than 1 mm between two 15 Hz frames. The barrier's
+  /// push fades like (d_0 − r̂)³, so the twist decays slowly at the end and
+  /// the duration depends on this threshold (README: sensitivity).
+  double settle_threshold{1e-2};
   double settle_hold{0.5};
   int threads{0};  ///< 0: one per core
+  /// When set, each scene's time series goes to
+  /// trajectory_dir/scene_<seed>.csv (one row per control step).
+  std::string trajectory_dir;
   UnveilTaskParams task{UnveilTaskParams::PaperSimulation()};
 
   /// The literal protocol ("paper") or the one calibrated to the paper's
@@ -118,6 +124,11 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
 /// `on_progress(done, total)` is called from the workers, serialised.
 std::vector<SceneResult> RunStudy(const StudyConfig& config,
                                   const std::function<void(int, int)>& on_progress = {});
+
+/// Returns an on_step callback for RunScene() that writes one CSV row per
+/// step to `out`: t, camera pose (position, quaternion w x y z), visible,
+/// n, m, active_pairs, min_r_hat, theta, f and the twist.
+std::function<void(const StudyStep&)> TrajectoryWriter(std::ostream* out);
 
 /// DIR/scenes.csv: one row per scene.
 void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results);
