@@ -33,7 +33,8 @@ struct Flags {
   std::optional<std::uint64_t> seed;
   std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
-  std::optional<std::string> fov;
+  std::optional<std::string> fov, obstacle_points;
+  std::optional<double> surface_spacing;
   bool trajectories{false};
   bool no_plots{false};
   bool quiet{false};
@@ -60,6 +61,8 @@ StudyConfig MakeConfig(const Flags& flags) {
   if (flags.threads) config.threads = *flags.threads;
   if (flags.obstacle_radius) config.obstacle_radius = *flags.obstacle_radius;
   if (flags.fov) config.fov = ParseFov(*flags.fov);
+  if (flags.obstacle_points) config.obstacle_model = unveil::ParseObstacleModel(*flags.obstacle_points);
+  if (flags.surface_spacing) config.surface_spacing = *flags.surface_spacing;
   if (flags.dt) config.dt = *flags.dt;
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
@@ -105,10 +108,12 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
   unveil::WriteSummaryJson(dir + "summary.json", config, s);
 
-  std::printf("unveil-study: protocol %s, %d scenes (seeds %llu..%llu), obstacle radius %g m, fov %s\n",
+  std::printf("unveil-study: protocol %s, %d scenes (seeds %llu..%llu), obstacle radius %g m, "
+              "fov %s, obstacle points %s\n",
               config.protocol.c_str(), s.scenes, static_cast<unsigned long long>(config.seed),
               static_cast<unsigned long long>(config.seed + config.scenes - 1),
-              config.obstacle_radius, config.fov.ToString().c_str());
+              config.obstacle_radius, config.fov.ToString().c_str(),
+              unveil::ToString(config.obstacle_model).c_str());
   std::printf("  success rate          %6.1f %%\n", 100.0 * s.success_rate);
   std::printf("  initial visible mean  %6.1f %%\n", 100.0 * s.initial_visible_mean);
   std::printf("  final visible mean    %6.1f %%\n", 100.0 * s.final_visible_mean);
@@ -149,6 +154,11 @@ int main(int argc, char** argv) {
   app.add_option("--points", flags.points, "OOI samples N (default 100)");
   app.add_option("--obstacle-radius", flags.obstacle_radius, "radius of the occluding spheres (m)");
   app.add_option("--fov", flags.fov, "field of view HxV in degrees, or none");
+  app.add_option("--obstacle-points", flags.obstacle_points,
+                 "what the controller sees of the occluders: centers (the paper) or surface "
+                 "(points on their visible surfaces, as a depth camera)");
+  app.add_option("--surface-spacing", flags.surface_spacing,
+                 "spacing of the surface points (m, default 0.1)");
   app.add_option("--dt", flags.dt, "control and integration period (s, default 0.002)");
   app.add_option("--t-max", flags.t_max, "time limit per scene (s, default 10)");
   app.add_option("--settle-threshold", flags.settle_threshold,

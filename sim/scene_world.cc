@@ -25,8 +25,8 @@ struct SceneWorld::Impl {
   btCollisionWorld world{&dispatcher, &broadphase, &configuration};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> objects;
-  // Analytic copies for the "starts inside" rule (Bullet's convex ray test
-  // ignores a body that contains the ray's start).
+  // Analytic copies for the "starts inside" rule: Bullet 3.24's rayTest
+  // reports no hit on a sphere that contains the ray's start (measured).
   struct Sphere {
     Eigen::Vector3d center;
     double radius;

@@ -91,6 +91,8 @@ void StudyConfig::Validate() const {
                       "--settle-threshold must be > 0, got " << settle_threshold);
   UNVEIL_THROW_UNLESS(std::isfinite(settle_hold) && settle_hold >= 0.0,
                       "--settle-hold must be >= 0 s, got " << settle_hold);
+  UNVEIL_THROW_UNLESS(std::isfinite(surface_spacing) && surface_spacing >= 0.01,
+                      "--surface-spacing must be >= 0.01 m, got " << surface_spacing);
   UNVEIL_THROW_UNLESS(threads >= 0, "--threads must be >= 0, got " << threads);
   if (fov.limited) {
     UNVEIL_THROW_UNLESS(fov.horizontal_deg > 0.0 && fov.horizontal_deg < 180.0 &&
@@ -100,8 +102,48 @@ void StudyConfig::Validate() const {
   task.Validate();
 }
 
-Observation Observe(const PaperScene& scene, const SceneWorld& world,
-                    const FieldOfView& fov, const Eigen::Isometry3d& X_WC) {
+std::string ToString(ObstacleModel model) {
+  return model == ObstacleModel::kCenters ? "centers" : "surface";
+}
+
+ObstacleModel ParseObstacleModel(const std::string& text) {
+  if (text == "centers") return ObstacleModel::kCenters;
+  if (text == "surface") return ObstacleModel::kSurface;
+  UNVEIL_THROW_UNLESS(false, "--obstacle-points must be 'centers' or 'surface', got '"
+                                 << text << "'");
+  return ObstacleModel::kCenters;
+}
+
+ObstacleCloud MakeObstacleCloud(const PaperScene& scene, const StudyConfig& config) {
+  ObstacleCloud cloud;
+  const auto& centers = scene.obstacle_centers_W;
+  if (config.obstacle_model == ObstacleModel::kCenters) {
+    cloud.points_W = centers;
+    cloud.normals_W.assign(centers.size(), Eigen::Vector3d::Zero());
+    cloud.sphere.assign(centers.size(), -1);
+    return cloud;
+  }
+  const double radius = config.obstacle_radius;
+  const int count = static_cast<int>(std::ceil(4.0 * M_PI * radius * radius /
+                                               (config.surface_spacing * config.surface_spacing)));
+  const double golden_angle = M_PI * (3.0 - std::sqrt(5.0));
+  for (std::size_t j = 0; j < centers.size(); ++j) {
+    for (int i = 0; i < count; ++i) {  // Fibonacci lattice: near-uniform spacing
+      const double z = 1.0 - (2.0 * i + 1.0) / count;
+      const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+      const double phi = golden_angle * i;
+      const Eigen::Vector3d n(ring * std::cos(phi), ring * std::sin(phi), z);
+      cloud.points_W.push_back(centers[j] + radius * n);
+      cloud.normals_W.push_back(n);
+      cloud.sphere.push_back(static_cast<int>(j));
+    }
+  }
+  return cloud;
+}
+
+Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
+                    const SceneWorld& world, const FieldOfView& fov,
+                    const Eigen::Isometry3d& X_WC) {
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   const Eigen::Vector3d p_WC = X_WC.translation();
   Observation observation;
@@ -112,10 +154,26 @@ Observation Observe(const PaperScene& scene, const SceneWorld& world,
     observation.p_ooi_C.col(observation.visible++) = p_C;
   }
   observation.p_ooi_C.conservativeResize(3, observation.visible);
-  observation.p_obstacle_C.resize(3, static_cast<Eigen::Index>(scene.obstacle_centers_W.size()));
-  for (std::size_t j = 0; j < scene.obstacle_centers_W.size(); ++j) {
-    observation.p_obstacle_C.col(static_cast<Eigen::Index>(j)) = X_CW * scene.obstacle_centers_W[j];
+
+  observation.p_obstacle_C.resize(3, static_cast<Eigen::Index>(cloud.points_W.size()));
+  Eigen::Index kept = 0;
+  for (std::size_t k = 0; k < cloud.points_W.size(); ++k) {
+    const Eigen::Vector3d& p_W = cloud.points_W[k];
+    const Eigen::Vector3d p_C = X_CW * p_W;
+    if (cloud.sphere[k] >= 0) {
+      // A surface point is seen when it faces the camera, is in view, and no
+      // other sphere is hit first on the ray to it. (For a front-facing
+      // point the ray's first contact with its own sphere is the point
+      // itself; Bullet's single-precision hit point is only compared by body,
+      // since it drifts by millimetres at grazing incidence.)
+      if (cloud.normals_W[k].dot(p_WC - p_W) <= 0.0 || !fov.Contains(p_C)) continue;
+      const Eigen::Vector3d beyond = p_W + 0.01 * (p_W - p_WC).normalized();
+      const std::optional<RayHit> hit = world.CastRay(p_WC, beyond);
+      if (hit && hit->body != cloud.sphere[k]) continue;
+    }
+    observation.p_obstacle_C.col(kept++) = p_C;
   }
+  observation.p_obstacle_C.conservativeResize(3, kept);
   return observation;
 }
 
@@ -125,6 +183,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   for (const Eigen::Vector3d& center : scene.obstacle_centers_W) {
     world.AddSphere(center, config.obstacle_radius);
   }
+  const ObstacleCloud cloud = MakeObstacleCloud(scene, config);
   UnveilTaskParams task_params = config.task;
   task_params.control_period = config.dt;
   UnveilTask task(task_params);
@@ -140,7 +199,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   int step = 0;
   for (;; ++step) {
     const double t = step * config.dt;
-    const Observation observation = Observe(scene, world, config.fov, X_WC);
+    const Observation observation = Observe(scene, cloud, world, config.fov, X_WC);
     if (step == 0) result.initial_visible = observation.visible / num_points;
     if (step == max_steps) break;  // t = t_max: observe, do not move
 
@@ -172,7 +231,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   }
   result.duration = result.settled ? quiet_since : config.t_max;
 
-  const Observation final_view = Observe(scene, world, config.fov, X_WC);
+  const Observation final_view = Observe(scene, cloud, world, config.fov, X_WC);
   result.final_visible = final_view.visible / num_points;
   result.success = final_view.visible == static_cast<int>(scene.ooi_samples_W.size());
   const Eigen::Vector3d p_r_C = X_WC.inverse() * scene.roi_center_W;
@@ -320,6 +379,8 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
       << "    \"obstacles\": 5,\n"
       << "    \"obstacle_radius\": " << JsonNumber(config.obstacle_radius) << ",\n"
       << "    \"fov\": \"" << config.fov.ToString() << "\",\n"
+      << "    \"obstacle_points\": \"" << ToString(config.obstacle_model) << "\",\n"
+      << "    \"surface_spacing\": " << JsonNumber(config.surface_spacing) << ",\n"
       << "    \"dt\": " << JsonNumber(config.dt) << ",\n"
       << "    \"t_max\": " << JsonNumber(config.t_max) << ",\n"
       << "    \"settle_threshold\": " << JsonNumber(config.settle_threshold) << ",\n"

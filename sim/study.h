@@ -27,6 +27,16 @@ struct FieldOfView {
   std::string ToString() const;  ///< "70x43" or "none"
 };
 
+/// Which obstacle points the controller is given.
+enum class ObstacleModel {
+  kCenters,  ///< the paper's reading: the m = 5 sphere centres p_o,j
+  kSurface,  ///< what a depth camera returns: points on the spheres' visible
+             ///< surfaces (front-facing, in view, not hidden by another sphere)
+};
+std::string ToString(ObstacleModel model);
+/// "centers" or "surface"; throws InputError otherwise.
+ObstacleModel ParseObstacleModel(const std::string& text);
+
 /// Everything one study run is configured with.
 struct StudyConfig {
   std::string protocol{"paper"};
@@ -35,6 +45,10 @@ struct StudyConfig {
   int points{100};        ///< OOI samples N
   double obstacle_radius{0.1};  ///< radius of the Bullet spheres that occlude
   FieldOfView fov;
+  ObstacleModel obstacle_model{ObstacleModel::kCenters};
+  /// Spacing of the surface points (m) for ObstacleModel::kSurface: each
+  /// sphere carries ⌈4πR²/spacing²⌉ Fibonacci-lattice points.
+  double surface_spacing{0.1};
   double dt{0.002};      ///< integration and control period (s)
   double t_max{10.0};    ///< time limit of a scene (s)
   /// The motion has settled once ‖V_C‖ (the filtered twist, m/s and rad/s
@@ -74,6 +88,14 @@ struct SceneResult {
   int steps{0};
 };
 
+/// The candidate obstacle points of a scene, in the world.
+struct ObstacleCloud {
+  std::vector<Eigen::Vector3d> points_W;
+  std::vector<Eigen::Vector3d> normals_W;  ///< outward normals (surface model)
+  std::vector<int> sphere;  ///< owning sphere, or −1 for a centre (always given)
+};
+ObstacleCloud MakeObstacleCloud(const PaperScene& scene, const StudyConfig& config);
+
 /// What the camera sees of a paper scene from a pose: the visible OOI
 /// samples and the obstacle points, both in the camera frame.
 struct Observation {
@@ -84,10 +106,12 @@ struct Observation {
 
 /// An OOI sample is visible when it is inside the field of view and the
 /// segment from the camera to it is not blocked in `world`. The obstacle
-/// points given to the controller are the obstacle centres (the controller
-/// models each as a sphere of radius d_c).
-Observation Observe(const PaperScene& scene, const SceneWorld& world,
-                    const FieldOfView& fov, const Eigen::Isometry3d& X_WC);
+/// points given to the controller (which models each as a sphere of radius
+/// d_c) are every centre of `cloud`, and those of its surface points that
+/// face the camera, are in view and are not hidden by another sphere.
+Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
+                    const SceneWorld& world, const FieldOfView& fov,
+                    const Eigen::Isometry3d& X_WC);
 
 /// One time step of the run, for callers that record trajectories.
 struct StudyStep {

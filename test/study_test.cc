@@ -1,5 +1,6 @@
 #include "sim/study.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -34,8 +35,8 @@ TEST(Study, FieldOfViewCountsAgainstHandGeometry) {
   }
   ASSERT_GT(expected, 0);
   ASSERT_LT(expected, 101);
-  EXPECT_EQ(Observe(scene, world, fov, scene.X_WC0).visible, expected);
-  EXPECT_EQ(Observe(scene, world, FieldOfView{}, scene.X_WC0).visible, 101);
+  EXPECT_EQ(Observe(scene, MakeObstacleCloud(scene, StudyConfig{}), world, fov, scene.X_WC0).visible, expected);
+  EXPECT_EQ(Observe(scene, MakeObstacleCloud(scene, StudyConfig{}), world, FieldOfView{}, scene.X_WC0).visible, 101);
 }
 
 // A sphere on the line of sight hides exactly the samples whose segment
@@ -54,11 +55,46 @@ TEST(Study, OcclusionAgainstHandGeometry) {
   }
   ASSERT_LT(expected, 100);
   ASSERT_GT(expected, 0);
-  const Observation o = Observe(scene, world, FieldOfView{}, scene.X_WC0);
+  const Observation o = Observe(scene, MakeObstacleCloud(scene, StudyConfig{}), world, FieldOfView{}, scene.X_WC0);
   EXPECT_EQ(o.visible, expected);
   EXPECT_EQ(o.p_ooi_C.cols(), expected);
   ASSERT_EQ(o.p_obstacle_C.cols(), 1);
   EXPECT_TRUE((scene.X_WC0 * Eigen::Vector3d(o.p_obstacle_C.col(0))).isApprox(center));
+}
+
+// The surface model gives the controller the points a depth camera would
+// return: front-facing ones only, and none hidden behind a nearer sphere.
+TEST(Study, SurfaceObstaclePointsAreTheVisibleOnes) {
+  PaperScene scene = SceneWithoutObstacles(10);
+  const Eigen::Vector3d near(1.5, 0.0, 0.0), far(3.0, 0.0, 0.0);
+  scene.obstacle_centers_W = {near, far};
+  StudyConfig config;
+  config.obstacle_model = ObstacleModel::kSurface;
+  config.obstacle_radius = 0.3;
+  config.surface_spacing = 0.05;
+  const ObstacleCloud cloud = MakeObstacleCloud(scene, config);
+  const int per_sphere = static_cast<int>(std::ceil(4 * M_PI * 0.09 / 0.0025));
+  ASSERT_EQ(cloud.points_W.size(), 2u * per_sphere);
+  for (std::size_t k = 0; k < cloud.points_W.size(); ++k) {
+    const Eigen::Vector3d& c = cloud.sphere[k] == 0 ? near : far;
+    EXPECT_NEAR((cloud.points_W[k] - c).norm(), 0.3, 1e-12);
+  }
+  SceneWorld world;
+  world.AddSphere(near, 0.3);
+  world.AddSphere(far, 0.3);
+  const Observation o = Observe(scene, cloud, world, FieldOfView{}, scene.X_WC0);
+  // The far sphere (same angular size as the near one's shadow at twice the
+  // distance) is entirely behind the near one: only near front points remain.
+  int expected = 0;
+  for (std::size_t k = 0; k < cloud.points_W.size(); ++k) {
+    if (cloud.sphere[k] == 0 && cloud.normals_W[k].dot(-cloud.points_W[k]) > 0) ++expected;
+  }
+  EXPECT_GT(expected, per_sphere / 3);
+  EXPECT_LT(expected, per_sphere / 2);  // less than a hemisphere is seen from 1.5 m
+  EXPECT_EQ(o.p_obstacle_C.cols(), expected);
+  for (Eigen::Index k = 0; k < o.p_obstacle_C.cols(); ++k) {
+    EXPECT_NEAR((scene.X_WC0 * Eigen::Vector3d(o.p_obstacle_C.col(k)) - near).norm(), 0.3, 1e-9);
+  }
 }
 
 // Without obstacles the OOI is all visible, the controller centres the ROI
