@@ -20,6 +20,7 @@
 #include <CLI/CLI.hpp>
 
 #include "lib/common/check.h"
+#include "lib/controller/task_params_file.h"
 #include "sim/study.h"
 
 namespace {
@@ -33,7 +34,7 @@ struct Flags {
   std::optional<std::uint64_t> seed;
   std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
-  std::optional<std::string> fov, obstacle_points;
+  std::optional<std::string> fov, obstacle_points, params;
   std::optional<double> surface_spacing;
   bool trajectories{false};
   bool no_plots{false};
@@ -55,6 +56,7 @@ unveil::FieldOfView ParseFov(const std::string& text) {
 
 StudyConfig MakeConfig(const Flags& flags) {
   StudyConfig config = StudyConfig::ForProtocol(flags.protocol);
+  if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   if (flags.scenes) config.scenes = *flags.scenes;
   if (flags.seed) config.seed = *flags.seed;
   if (flags.points) config.points = *flags.points;
@@ -63,7 +65,11 @@ StudyConfig MakeConfig(const Flags& flags) {
   if (flags.fov) config.fov = ParseFov(*flags.fov);
   if (flags.obstacle_points) config.obstacle_model = unveil::ParseObstacleModel(*flags.obstacle_points);
   if (flags.surface_spacing) config.surface_spacing = *flags.surface_spacing;
-  if (flags.dt) config.dt = *flags.dt;
+  if (flags.dt) {
+    config.dt = *flags.dt;
+  } else if (flags.params) {
+    config.dt = config.task.control_period;
+  }
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
   if (flags.settle_hold) config.settle_hold = *flags.settle_hold;
@@ -149,6 +155,9 @@ int main(int argc, char** argv) {
                  "paper: the literal protocol (occluders of radius d_c, no FOV); "
                  "calibrated: occluders and FOV giving the paper's ~48 % initial visibility");
   app.add_option("--out", flags.out, "output folder")->required();
+  app.add_option("--params", flags.params,
+                 "servo task parameters (YAML, e.g. data/params/paper_simulation.yaml); "
+                 "flags below override it");
   app.add_option("--scenes", flags.scenes, "number of scenes (default 100)");
   app.add_option("--seed", flags.seed, "seed of the first scene; scene i uses seed + i (default 1)");
   app.add_option("--points", flags.points, "OOI samples N (default 100)");

@@ -52,11 +52,6 @@ std::string FieldOfView::ToString() const {
 StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
   StudyConfig config;
   config.protocol = protocol;
-  // The paper's free-flying camera has no velocity limits. These are far
-  // above its nominal motion (‖v‖ < 1 m/s, ‖ω‖ < 20 rad/s here) and only cap
-  // the barrier's spikes, so that a 2 ms step stays small.
-  config.task.max_linear_speed = 10.0;
-  config.task.max_angular_speed = 100.0;
   if (protocol == "paper") {
     // Read literally: the occluders are the controller's d_c spheres and the
     // camera sees everything in front of it.

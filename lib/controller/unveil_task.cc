@@ -16,6 +16,11 @@ UnveilTaskParams UnveilTaskParams::PaperSimulation() {
   p.reaching.k_o = 200.0;
   p.reaching.roi_radius = 3.262;
   p.filter_pole = -10.0;
+  // The paper's free-flying camera has no velocity limits. These lie far
+  // above its nominal motion (‖v‖ < 1 m/s, ‖ω‖ < 20 rad/s in the study) and
+  // only cap the barrier's spikes, so that a 2 ms step stays small.
+  p.max_linear_speed = 10.0;
+  p.max_angular_speed = 100.0;
   return p;
 }
 

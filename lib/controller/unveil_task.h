@@ -48,10 +48,10 @@ struct UnveilTaskParams {
   double input_timeout{0.25};    ///< older inputs are stale (s)
 
   /// The paper's simulation study: d_c = 0.1, d_0 = 0.3, k = 0.04, k_p = 5,
-  /// k_o = 200, r = 3.262, pole −10.
+  /// k_o = 200, r = 3.262, pole −10; limits 10 m/s and 100 rad/s.
   static UnveilTaskParams PaperSimulation();
   /// The paper's UR5e experiment: d_c = 1e-3, d_0 = 0.01, k = 0.05,
-  /// k_p = k_o = 5, r = 0.5, pole −2.5, 2 ms cycle.
+  /// k_p = k_o = 5, r = 0.5, pole −2.5, 2 ms cycle; limits 1 m/s, 3 rad/s.
   static UnveilTaskParams PaperExperiment();
 
   /// Throws InputError naming the first invalid field and its value.
