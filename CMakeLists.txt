@@ -58,6 +58,7 @@ target_link_libraries(unveil_bullet INTERFACE ${BULLET_LIBRARIES})
 add_library(unveil_warnings INTERFACE)
 target_compile_options(unveil_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
+add_subdirectory(lcm_types) # lcm-gen: message types
 add_subdirectory(lib)      # libunveil: the product (controller, perception, LCM translators)
 add_subdirectory(sim)      # libunveil_sim: simulators and the paper's study
 add_subdirectory(app)      # thin executables -> build/bin/

@@ -276,13 +276,18 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
   return summary;
 }
 
+int ResolvedThreads(const StudyConfig& config) {
+  const int threads = config.threads > 0
+                          ? config.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::min(threads, config.scenes);
+}
+
 std::vector<SceneResult> RunStudy(const StudyConfig& config,
                                   const std::function<void(int, int)>& on_progress) {
   config.Validate();
   std::vector<SceneResult> results(static_cast<std::size_t>(config.scenes));
-  int threads = config.threads > 0 ? config.threads
-                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, config.scenes);
+  const int threads = ResolvedThreads(config);
 
   std::atomic<int> next{0};
   std::mutex progress_mutex;
@@ -380,7 +385,7 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
       << "    \"t_max\": " << JsonNumber(config.t_max) << ",\n"
       << "    \"settle_threshold\": " << JsonNumber(config.settle_threshold) << ",\n"
       << "    \"settle_hold\": " << JsonNumber(config.settle_hold) << ",\n"
-      << "    \"threads\": " << config.threads << ",\n"
+      << "    \"threads\": " << ResolvedThreads(config) << ",\n"
       << "    \"d_c\": " << JsonNumber(p.occlusion.d_c) << ",\n"
       << "    \"d_0\": " << JsonNumber(p.occlusion.d_0) << ",\n"
       << "    \"k\": " << JsonNumber(p.occlusion.k) << ",\n"

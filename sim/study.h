@@ -143,6 +143,10 @@ struct StudySummary {
 
 StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s);
 
+/// The number of worker threads a study uses (config.threads, or one per
+/// core, and never more than the scenes).
+int ResolvedThreads(const StudyConfig& config);
+
 /// Runs config.scenes scenes on config.threads threads (each with its own
 /// Bullet world); results are in scene order whatever the scheduling.
 /// `on_progress(done, total)` is called from the workers, serialised.
