@@ -3,6 +3,7 @@ add_library(unveil
   controller/occlusion_field.cc
   controller/unveil_task.cc
   controller/task_params_file.cc
+  common/yaml_fields.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

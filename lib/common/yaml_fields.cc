@@ -1,0 +1,91 @@
+#include "lib/common/yaml_fields.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+
+#include <yaml-cpp/yaml.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+std::string Where(const std::string& path, const YAML::Node& node) {
+  return path + ":" + std::to_string(node.Mark().line + 1);
+}
+
+}  // namespace
+
+void ReadYamlFields(const std::string& path, const std::vector<YamlField>& fields,
+                    const std::function<void()>& validate) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    UNVEIL_THROW_UNLESS(false, path << ": cannot open the parameter file");
+  } catch (const YAML::Exception& e) {
+    UNVEIL_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg);
+  }
+  UNVEIL_THROW_UNLESS(root.IsMap() || root.IsNull(),
+                      path << ": expected a map of parameter fields");
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    const YamlField* field = nullptr;
+    for (const YamlField& f : fields) {
+      if (key == f.name) field = &f;
+    }
+    UNVEIL_THROW_UNLESS(field != nullptr,
+                        Where(path, entry.first) << ": unknown field '" << key << "'");
+    const YAML::Node& value = entry.second;
+    UNVEIL_THROW_UNLESS(value.IsScalar(), Where(path, value) << ": " << key << ": expected a number");
+    const bool is_int = std::holds_alternative<int*>(field->target);
+    try {
+      if (is_int) {
+        *std::get<int*>(field->target) = value.as<int>();
+      } else {
+        *std::get<double*>(field->target) = value.as<double>();
+      }
+    } catch (const YAML::Exception&) {
+      UNVEIL_THROW_UNLESS(false, Where(path, value) << ": " << key << ": expected "
+                                                    << (is_int ? "an integer" : "a number")
+                                                    << ", got '" << value.Scalar() << "'");
+    }
+    // Validate as each field is read, so the error carries its line. An
+    // error about another field (invalid in the base) is left for the end.
+    try {
+      validate();
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      UNVEIL_THROW_UNLESS(message.rfind(key + " ", 0) != 0, Where(path, value) << ": " << message);
+    }
+  }
+  try {
+    validate();
+  } catch (const InputError& e) {
+    UNVEIL_THROW_UNLESS(false, path << ": " << e.what());
+  }
+}
+
+void WriteYamlFields(const std::string& path, const std::vector<YamlField>& fields) {
+  std::ofstream out(path);
+  UNVEIL_THROW_UNLESS(out.good(), path << ": cannot open for writing");
+  out << std::setprecision(17);
+  for (const YamlField& field : fields) {
+    out << field.name << ": ";
+    if (std::holds_alternative<int*>(field.target)) {
+      out << *std::get<int*>(field.target);
+    } else {
+      const double value = *std::get<double*>(field.target);
+      if (std::isinf(value)) {
+        out << (value < 0 ? "-.inf" : ".inf");
+      } else {
+        out << value;
+      }
+    }
+    out << '\n';
+  }
+  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
+}
+
+}  // namespace unveil
