@@ -1,2 +1,5 @@
 add_executable(unveil-study unveil_study.cc)
 target_link_libraries(unveil-study PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-replay unveil_replay.cc)
+target_link_libraries(unveil-replay PRIVATE unveil_replay CLI11::CLI11 unveil_warnings)

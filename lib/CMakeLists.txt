@@ -14,3 +14,21 @@ add_library(unveil_lcm
   lcm/twist_translator.cc
 )
 target_link_libraries(unveil_lcm PUBLIC unveil unveil_lcm_types PRIVATE unveil_warnings)
+
+# Perception: OpenCV red segmentation, PCL labelled clouds and cloud files.
+# The only library that compiles PCL headers (its public headers do not).
+add_library(unveil_perception
+  perception/intrinsics.cc
+  perception/red_segmenter.cc
+  perception/rgbd_to_cloud.cc
+  perception/cloud_io.cc
+)
+target_include_directories(unveil_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(unveil_perception PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(unveil_perception
+  PUBLIC unveil opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE pcl_common pcl_io pcl_filters unveil_warnings)
+
+# Offline replay of recorded frames through perception and the servo task.
+add_library(unveil_replay replay/replay.cc)
+target_link_libraries(unveil_replay PUBLIC unveil_perception PRIVATE unveil_warnings)

@@ -1,0 +1,137 @@
+/// unveil-replay: recorded frames through perception and the servo task.
+///
+///   unveil-replay --input PATH --roi X,Y,Z --roi-radius R --out twists.csv
+///
+/// PATH: a .pcd file, or a folder of .pcd files or of RGB-D frames
+/// (NAME_color.png, NAME_depth.png, NAME_intrinsics.yaml), in name order.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "lib/common/check.h"
+#include "lib/controller/task_params_file.h"
+#include "lib/replay/replay.h"
+
+namespace {
+
+struct Flags {
+  std::string input, roi, out;
+  std::optional<double> roi_radius, voxel, min_depth, max_depth, frame_rate;
+  std::optional<int> stride;
+  std::optional<std::string> params, segmentation, write_clouds;
+  bool skip_bad{false};
+  bool quiet{false};
+};
+
+Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
+  static const std::regex kNumber(R"(\s*([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)\s*)");
+  Eigen::Vector3d v;
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = i < 2 ? text.find(',', start) : text.size();
+    const std::string part =
+        comma == std::string::npos ? std::string() : text.substr(start, comma - start);
+    std::smatch match;
+    UNVEIL_THROW_UNLESS(comma != std::string::npos && std::regex_match(part, match, kNumber),
+                        flag << " must be X,Y,Z in metres, got '" << text << "'");
+    v[i] = std::stod(match[1]);
+    start = comma + 1;
+  }
+  return v;
+}
+
+unveil::ReplayConfig MakeConfig(const Flags& flags) {
+  unveil::ReplayConfig config;
+  config.input = flags.input;
+  config.roi_center_C = ParseVector("--roi", flags.roi);
+  if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
+  if (flags.segmentation) {
+    config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
+  }
+  if (flags.stride) config.cloud.stride = *flags.stride;
+  if (flags.voxel) config.cloud.voxel_leaf = *flags.voxel;
+  if (flags.min_depth) config.cloud.min_depth = *flags.min_depth;
+  if (flags.max_depth) config.cloud.max_depth = *flags.max_depth;
+  if (flags.frame_rate) config.frame_rate = *flags.frame_rate;
+  if (flags.write_clouds) config.write_clouds_dir = *flags.write_clouds;
+  config.skip_bad = flags.skip_bad;
+  // Name the flag rather than the field where they differ.
+  UNVEIL_THROW_UNLESS(std::isfinite(config.task.reaching.roi_radius) &&
+                          config.task.reaching.roi_radius > 0.0,
+                      "--roi-radius must be > 0, got " << config.task.reaching.roi_radius);
+  UNVEIL_THROW_UNLESS(config.cloud.stride >= 1, "--stride must be >= 1, got " << config.cloud.stride);
+  UNVEIL_THROW_UNLESS(config.cloud.voxel_leaf >= 0.0,
+                      "--voxel must be >= 0 m, got " << config.cloud.voxel_leaf);
+  config.Validate();
+  return config;
+}
+
+int Run(const Flags& flags) {
+  const unveil::ReplayConfig config = MakeConfig(flags);
+  std::ofstream csv(flags.out);
+  UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
+  auto on_error = [](const std::string& message) {
+    std::fprintf(stderr, "unveil-replay: skipped: %s\n", message.c_str());
+  };
+  auto on_row = [&](const unveil::ReplayRow& row) {
+    if (flags.quiet) return;
+    std::printf("  %4d %-24s n_ooi %6d  n_obstacle %7d  active %7d  |v| %.3g m/s  |w| %.3g rad/s  %s\n",
+                row.frame, row.file.c_str(), row.n_ooi, row.n_obstacle, row.active_pairs,
+                row.twist.head<3>().norm(), row.twist.tail<3>().norm(),
+                unveil::ToString(row.status).c_str());
+  };
+  const unveil::ReplaySummary summary = unveil::RunReplay(config, &csv, on_error, on_row);
+  std::printf("unveil-replay: %d frames replayed, %d skipped -> %s\n", summary.frames,
+              summary.skipped, flags.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  CLI::App app{"unveil-replay: recorded frames through perception and the servo task"};
+  app.add_option("--input", flags.input, "a .pcd file, or a folder of .pcd files or RGB-D frames")
+      ->required();
+  app.add_option("--roi", flags.roi, "ROI centre X,Y,Z in the camera frame (m)")->required();
+  app.add_option("--out", flags.out, "the CSV to write, one row per frame")->required();
+  app.add_option("--roi-radius", flags.roi_radius, "ROI radius r (m; default the params' 0.5)");
+  app.add_option("--params", flags.params,
+                 "servo task parameters (YAML; default the paper's experiment, "
+                 "data/params/paper_experiment.yaml)");
+  app.add_option("--segmentation", flags.segmentation,
+                 "red segmentation thresholds (YAML; default data/params/red_segmentation.yaml's)");
+  app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (the paper: 5)");
+  app.add_option("--voxel", flags.voxel, "RGB-D frames: voxel-grid leaf (m; 0 = none)");
+  app.add_option("--min-depth", flags.min_depth, "RGB-D frames: nearest depth kept (m, 0.1)");
+  app.add_option("--max-depth", flags.max_depth, "RGB-D frames: farthest depth kept (m, 3)");
+  app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, 15)");
+  app.add_option("--write-clouds", flags.write_clouds,
+                 "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
+  app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
+  app.add_flag("--quiet", flags.quiet, "no per-frame lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "unveil-replay: error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return Run(flags);
+  } catch (const unveil::InputError& e) {
+    std::fprintf(stderr, "unveil-replay: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "unveil-replay: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,88 @@
+#include "lib/perception/red_segmenter.h"
+
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "lib/common/check.h"
+#include "lib/common/yaml_fields.h"
+
+namespace unveil {
+namespace {
+
+std::vector<YamlField> Fields(RedSegmentationParams* p) {
+  return {{"hue_low_max", &p->hue_low_max},       {"hue_high_min", &p->hue_high_min},
+          {"saturation_min", &p->saturation_min}, {"value_min", &p->value_min},
+          {"open_kernel", &p->open_kernel},       {"close_kernel", &p->close_kernel},
+          {"min_blob_area", &p->min_blob_area}};
+}
+
+void Morph(int operation, int size, cv::Mat* mask) {
+  if (size <= 1) return;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
+  cv::morphologyEx(*mask, *mask, operation, kernel);
+}
+
+}  // namespace
+
+void RedSegmentationParams::Validate() const {
+  UNVEIL_THROW_UNLESS(hue_low_max >= 0 && hue_low_max < 90,
+                      "hue_low_max must be in [0, 90), got " << hue_low_max);
+  UNVEIL_THROW_UNLESS(hue_high_min >= 90 && hue_high_min <= 180,
+                      "hue_high_min must be in [90, 180] (180: no second band), got "
+                          << hue_high_min);
+  UNVEIL_THROW_UNLESS(saturation_min >= 0 && saturation_min <= 255,
+                      "saturation_min must be in [0, 255], got " << saturation_min);
+  UNVEIL_THROW_UNLESS(value_min >= 0 && value_min <= 255,
+                      "value_min must be in [0, 255], got " << value_min);
+  UNVEIL_THROW_UNLESS(open_kernel >= 1 && open_kernel % 2 == 1 && open_kernel <= 31,
+                      "open_kernel must be odd in [1, 31], got " << open_kernel);
+  UNVEIL_THROW_UNLESS(close_kernel >= 1 && close_kernel % 2 == 1 && close_kernel <= 31,
+                      "close_kernel must be odd in [1, 31], got " << close_kernel);
+  UNVEIL_THROW_UNLESS(min_blob_area >= 0, "min_blob_area must be >= 0, got " << min_blob_area);
+}
+
+RedSegmentationParams LoadRedSegmentationParams(const std::string& path,
+                                                const RedSegmentationParams& base) {
+  RedSegmentationParams p = base;
+  ReadYamlFields(path, Fields(&p), [&p]() { p.Validate(); });
+  return p;
+}
+
+void SaveRedSegmentationParams(const std::string& path, const RedSegmentationParams& params) {
+  RedSegmentationParams copy = params;
+  WriteYamlFields(path, Fields(&copy));
+}
+
+cv::Mat SegmentRed(const cv::Mat& bgr, const RedSegmentationParams& params) {
+  UNVEIL_THROW_UNLESS(!bgr.empty() && bgr.type() == CV_8UC3,
+                      "the colour image must be 8-bit BGR (CV_8UC3), got type "
+                          << bgr.type() << " of " << bgr.cols << "x" << bgr.rows);
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  const int s = params.saturation_min, v = params.value_min;
+  cv::Mat mask, high;
+  cv::inRange(hsv, cv::Scalar(0, s, v), cv::Scalar(params.hue_low_max, 255, 255), mask);
+  if (params.hue_high_min <= 179) {
+    cv::inRange(hsv, cv::Scalar(params.hue_high_min, s, v), cv::Scalar(179, 255, 255), high);
+    mask |= high;
+  }
+  Morph(cv::MORPH_OPEN, params.open_kernel, &mask);
+  Morph(cv::MORPH_CLOSE, params.close_kernel, &mask);
+  if (params.min_blob_area > 1) {
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    std::vector<std::uint8_t> keep(static_cast<std::size_t>(count), 0);
+    for (int c = 1; c < count; ++c) {
+      keep[static_cast<std::size_t>(c)] = stats.at<int>(c, cv::CC_STAT_AREA) >= params.min_blob_area;
+    }
+    for (int r = 0; r < mask.rows; ++r) {
+      const int* label = labels.ptr<int>(r);
+      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+      for (int c = 0; c < mask.cols; ++c) m[c] = keep[static_cast<std::size_t>(label[c])] ? 255 : 0;
+    }
+  }
+  return mask;
+}
+
+}  // namespace unveil

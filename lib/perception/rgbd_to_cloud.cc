@@ -1,0 +1,114 @@
+#include "lib/perception/rgbd_to_cloud.h"
+
+#include <cmath>
+
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+
+void CloudOptions::Validate() const {
+  UNVEIL_THROW_UNLESS(std::isfinite(min_depth) && min_depth >= 0.0,
+                      "min_depth must be >= 0, got " << min_depth);
+  UNVEIL_THROW_UNLESS(std::isfinite(max_depth) && max_depth > min_depth,
+                      "max_depth must be > min_depth (" << min_depth << "), got " << max_depth);
+  UNVEIL_THROW_UNLESS(stride >= 1, "stride must be >= 1, got " << stride);
+  UNVEIL_THROW_UNLESS(std::isfinite(voxel_leaf) && voxel_leaf >= 0.0,
+                      "voxel_leaf must be >= 0, got " << voxel_leaf);
+}
+
+ClassifiedPoints SplitByLabel(const LabelledCloud& cloud) {
+  Eigen::Index n_ooi = 0;
+  for (const auto& p : cloud.points) n_ooi += p.label == kLabelOoi ? 1 : 0;
+  ClassifiedPoints out;
+  out.ooi_C.resize(3, n_ooi);
+  out.obstacle_C.resize(3, static_cast<Eigen::Index>(cloud.size()) - n_ooi);
+  Eigen::Index i = 0, j = 0;
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3d xyz(p.x, p.y, p.z);
+    if (p.label == kLabelOoi) {
+      out.ooi_C.col(i++) = xyz;
+    } else {
+      out.obstacle_C.col(j++) = xyz;
+    }
+  }
+  return out;
+}
+
+LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv::Mat& mask,
+                             const CameraIntrinsics& k, const CloudOptions& options,
+                             CloudStats* stats_out) {
+  options.Validate();
+  k.Validate();
+  UNVEIL_THROW_UNLESS(!bgr.empty() && bgr.type() == CV_8UC3,
+                      "the colour image must be 8-bit BGR, got OpenCV type " << bgr.type());
+  UNVEIL_THROW_UNLESS(depth.type() == CV_16UC1 || depth.type() == CV_32FC1,
+                      "the depth image must be 16-bit (units) or 32-bit float (m), got OpenCV type "
+                          << depth.type());
+  UNVEIL_THROW_UNLESS(depth.size() == bgr.size(),
+                      "the depth image is " << depth.cols << "x" << depth.rows
+                                            << " but the colour image is " << bgr.cols << "x"
+                                            << bgr.rows);
+  UNVEIL_THROW_UNLESS(mask.empty() || (mask.type() == CV_8UC1 && mask.size() == bgr.size()),
+                      "the mask must be 8-bit and " << bgr.cols << "x" << bgr.rows);
+  CloudStats stats;
+  auto cloud = std::make_shared<LabelledCloud>();
+  const int s = options.stride;
+  cloud->points.reserve(static_cast<std::size_t>(((bgr.rows + s - 1) / s) * ((bgr.cols + s - 1) / s)));
+  const bool millimetres = depth.type() == CV_16UC1;
+  const float scale = static_cast<float>(k.depth_scale);
+  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  const float z_min = static_cast<float>(options.min_depth);
+  const float z_max = static_cast<float>(options.max_depth);
+  for (int v = 0; v < bgr.rows; v += s) {
+    const cv::Vec3b* color = bgr.ptr<cv::Vec3b>(v);
+    const std::uint8_t* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
+    const std::uint16_t* d16 = millimetres ? depth.ptr<std::uint16_t>(v) : nullptr;
+    const float* d32 = millimetres ? nullptr : depth.ptr<float>(v);
+    const float y_factor = (static_cast<float>(v) - cy) * inv_fy;
+    for (int u = 0; u < bgr.cols; u += s) {
+      ++stats.pixels;
+      const float z = millimetres ? static_cast<float>(d16[u]) * scale : d32[u];
+      if (!(z > 0.0f) || !std::isfinite(z)) {  // 0, negative, NaN or inf
+        ++stats.invalid_depth;
+        continue;
+      }
+      if (z < z_min || z > z_max) {
+        ++stats.out_of_range;
+        continue;
+      }
+      pcl::PointXYZRGBL p;
+      p.x = (static_cast<float>(u) - cx) * inv_fx * z;
+      p.y = y_factor * z;
+      p.z = z;
+      p.b = color[u][0];
+      p.g = color[u][1];
+      p.r = color[u][2];
+      p.a = 255;
+      p.label = (m != nullptr && m[u] != 0) ? kLabelOoi : kLabelOther;
+      cloud->points.push_back(p);
+    }
+  }
+  cloud->width = static_cast<std::uint32_t>(cloud->points.size());
+  cloud->height = 1;
+  cloud->is_dense = true;
+  if (options.voxel_leaf > 0.0) {
+    pcl::VoxelGrid<pcl::PointXYZRGBL> grid;
+    const float leaf = static_cast<float>(options.voxel_leaf);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.setInputCloud(cloud);
+    auto filtered = std::make_shared<LabelledCloud>();
+    grid.filter(*filtered);
+    cloud = filtered;
+  }
+  stats.points = static_cast<int>(cloud->size());
+  for (const auto& p : cloud->points) stats.ooi_points += p.label == kLabelOoi ? 1 : 0;
+  if (stats_out != nullptr) *stats_out = stats;
+  return cloud;
+}
+
+}  // namespace unveil
