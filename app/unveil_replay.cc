@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
                  "data/params/paper_experiment.yaml)");
   app.add_option("--segmentation", flags.segmentation,
                  "red segmentation thresholds (YAML; default data/params/red_segmentation.yaml's)");
-  app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (the paper: 5)");
+  app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (default 5, as the paper)");
   app.add_option("--voxel", flags.voxel, "RGB-D frames: voxel-grid leaf (m; 0 = none)");
   app.add_option("--min-depth", flags.min_depth, "RGB-D frames: nearest depth kept (m, 0.1)");
   app.add_option("--max-depth", flags.max_depth, "RGB-D frames: farthest depth kept (m, 3)");

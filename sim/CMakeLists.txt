@@ -3,5 +3,6 @@ add_library(unveil_sim
   scene_world.cc
   paper_scenes.cc
   study.cc
+  synthetic_frames.cc
 )
-target_link_libraries(unveil_sim PUBLIC unveil unveil_bullet Threads::Threads PRIVATE unveil_warnings)
+target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE unveil_warnings)

@@ -28,7 +28,7 @@ struct ReplayConfig {
   Eigen::Vector3d roi_center_C{0.0, 0.0, 0.5};  ///< p_r, camera frame (m)
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};
   RedSegmentationParams segmentation;
-  CloudOptions cloud;                ///< for RGB-D frames
+  CloudOptions cloud{0.1, 3.0, 5, 0.0};  ///< for RGB-D frames; stride 5 as the paper
   double frame_rate{15.0};           ///< Hz: clouds per second of control loop
   std::string write_clouds_dir;      ///< when set: the labelled cloud of each frame, as PCD
   bool skip_bad{false};              ///< go on past a bad frame (counted), else stop
