@@ -16,6 +16,16 @@ target_compile_definitions(task_params_file_test PRIVATE UNVEIL_DATA_DIR="${PROJ
 unveil_test(twist_translator_test unveil_lcm)
 unveil_test(red_segmenter_test unveil_sim)
 target_compile_definitions(red_segmenter_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# Tests that look inside PCL clouds compile PCL headers themselves.
+function(unveil_pcl_test name)
+  unveil_test(${name} ${ARGN} pcl_common pcl_io pcl_filters)
+  target_include_directories(${name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(${name} PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endfunction()
+unveil_pcl_test(rgbd_to_cloud_test unveil_perception)
+unveil_pcl_test(cloud_io_test unveil_perception)
+unveil_test(replay_test unveil_replay)
+target_compile_definitions(replay_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(se3_test unveil_sim)
 unveil_test(scene_world_test unveil_sim)
 unveil_test(paper_scenes_test unveil_sim)
@@ -25,3 +35,12 @@ unveil_test(study_test unveil_sim)
 add_test(NAME unveil_study_cli COMMAND ${CMAKE_COMMAND}
          -DSTUDY=$<TARGET_FILE:unveil-study> -DOUT=${CMAKE_BINARY_DIR}/test/study_cli
          -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_study_cli_test.cmake)
+
+add_test(NAME sample_files_regenerate COMMAND ${CMAKE_COMMAND}
+         -DMAKE_SAMPLES=$<TARGET_FILE:unveil-make-samples> -DOUT=${CMAKE_BINARY_DIR}/test/samples_check
+         -DSHIPPED=${PROJECT_SOURCE_DIR}/data/samples
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/sample_files_test.cmake)
+add_test(NAME unveil_replay_cli COMMAND ${CMAKE_COMMAND}
+         -DREPLAY=$<TARGET_FILE:unveil-replay> -DOUT=${CMAKE_BINARY_DIR}/test/replay_cli
+         -DSAMPLES=${PROJECT_SOURCE_DIR}/data/samples
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_replay_cli_test.cmake)

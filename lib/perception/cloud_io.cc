@@ -68,8 +68,10 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_index = 0;
+  // PCL's readHeader accepts some garbage with no fields at all.
   UNVEIL_THROW_UNLESS(reader.readHeader(path, header, origin, orientation, version, data_type,
-                                        data_index) == 0,
+                                        data_index) == 0 &&
+                          !header.fields.empty(),
                       path << ": not a PCD file (its header does not parse)");
   for (const char* name : {"x", "y", "z", "label"}) {
     UNVEIL_THROW_UNLESS(HasField(header, name), path << ": missing field '" << name

@@ -1,0 +1,204 @@
+#include "lib/perception/cloud_io.h"
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <iomanip>
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+namespace fs = std::filesystem;
+
+class CloudIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("unveil_cloud_io_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string ErrorOf(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  fs::path dir_;
+};
+
+LabelledCloud ThreePoints() {
+  LabelledCloud cloud;
+  pcl::PointXYZRGBL p;
+  p.x = 0.1f; p.y = -0.25f; p.z = 1.5f; p.r = 200; p.g = 10; p.b = 20; p.a = 255; p.label = 1;
+  cloud.push_back(p);
+  p.x = 1e-3f; p.y = 3.0f; p.z = 0.123456789f; p.r = 1; p.g = 2; p.b = 3; p.a = 255; p.label = 0;
+  cloud.push_back(p);
+  p.x = -2.5f; p.y = 0.0f; p.z = 2.75f; p.r = 0; p.g = 255; p.b = 0; p.a = 255; p.label = 1;
+  cloud.push_back(p);
+  return cloud;
+}
+
+void ExpectSameCloud(const LabelledCloud& a, const LabelledCloud& b, float tolerance) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i].x, b[i].x, tolerance);
+    EXPECT_NEAR(a[i].y, b[i].y, tolerance);
+    EXPECT_NEAR(a[i].z, b[i].z, tolerance);
+    EXPECT_EQ(a[i].rgba, b[i].rgba) << i;
+    EXPECT_EQ(a[i].label, b[i].label) << i;
+  }
+}
+
+TEST_F(CloudIo, RoundTripKeepsEveryField) {
+  const LabelledCloud cloud = ThreePoints();
+  SaveLabelledPcd(Path("b.pcd"), cloud, PcdFormat::kBinary);
+  SaveLabelledPcd(Path("a.pcd"), cloud, PcdFormat::kAscii);
+  ExpectSameCloud(*LoadLabelledPcd(Path("b.pcd")), cloud, 0.0f);   // bit for bit
+  ExpectSameCloud(*LoadLabelledPcd(Path("a.pcd")), cloud, 1e-6f);  // ASCII decimals
+}
+
+// Our files load in PCL's own loader, with the fields PCL's tools expect.
+TEST_F(CloudIo, OurFileLoadsInPcl) {
+  SaveLabelledPcd(Path("ours.pcd"), ThreePoints(), PcdFormat::kBinary);
+  LabelledCloud theirs;
+  ASSERT_EQ(pcl::io::loadPCDFile(Path("ours.pcd"), theirs), 0);
+  ExpectSameCloud(theirs, ThreePoints(), 0.0f);
+  pcl::PCLPointCloud2 blob;
+  ASSERT_EQ(pcl::io::loadPCDFile(Path("ours.pcd"), blob), 0);
+  std::string fields;
+  for (const auto& f : blob.fields) fields += f.name + " ";
+  EXPECT_EQ(fields, "x y z rgba label ");
+}
+
+// PCL's files load in ours, including the float "rgb" spelling of colour.
+TEST_F(CloudIo, PclFileLoadsInOurs) {
+  ASSERT_EQ(pcl::io::savePCDFileASCII(Path("pcl.pcd"), ThreePoints()), 0);
+  ExpectSameCloud(*LoadLabelledPcd(Path("pcl.pcd")), ThreePoints(), 1e-6f);
+  // Hand-written, FIELDS x y z rgb label with rgb a packed float
+  // (0x00C80A14 = r 200, g 10, b 20).
+  std::uint32_t packed = 0x00C80A14;
+  float rgb;
+  std::memcpy(&rgb, &packed, 4);
+  std::ofstream(Path("rgb.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb label\n"
+                                    "SIZE 4 4 4 4 4\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n"
+                                    "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\n"
+                                    "DATA ascii\n0.5 0.25 2 "
+                                 << std::setprecision(9) << rgb << " 1\n";
+  const auto cloud = LoadLabelledPcd(Path("rgb.pcd"));
+  ASSERT_EQ(cloud->size(), 1u);
+  EXPECT_EQ((*cloud)[0].r, 200);
+  EXPECT_EQ((*cloud)[0].g, 10);
+  EXPECT_EQ((*cloud)[0].b, 20);
+  EXPECT_EQ((*cloud)[0].label, 1u);
+}
+
+TEST_F(CloudIo, BadPcdFilesGiveOneClearLine) {
+  // Truncated: a binary file cut in the middle of its data.
+  SaveLabelledPcd(Path("whole.pcd"), ThreePoints(), PcdFormat::kBinary);
+  const auto size = fs::file_size(Path("whole.pcd"));
+  fs::copy_file(Path("whole.pcd"), Path("cut.pcd"));
+  fs::resize_file(Path("cut.pcd"), size - 30);
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("cut.pcd")); }),
+            Path("cut.pcd") + ": truncated or corrupt data (the header declares 3 points)");
+  // Corrupt: not a PCD at all.
+  std::ofstream(Path("junk.pcd")) << "this is not a point cloud\n\x01\x02\x03";
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("junk.pcd")); }),
+            Path("junk.pcd") + ": not a PCD file (its header does not parse)");
+  // No label field.
+  pcl::PointCloud<pcl::PointXYZRGB> unlabelled;
+  pcl::PointXYZRGB q;
+  q.x = 1; q.y = 2; q.z = 3;
+  unlabelled.push_back(q);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(Path("nolabel.pcd"), unlabelled), 0);
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("nolabel.pcd")); }),
+            Path("nolabel.pcd") + ": missing field 'label' (fields: x y z rgb)");
+  // A NaN coordinate.
+  LabelledCloud with_nan = ThreePoints();
+  with_nan[1].y = std::numeric_limits<float>::quiet_NaN();
+  SaveLabelledPcd(Path("nan.pcd"), with_nan, PcdFormat::kBinary);
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("nan.pcd")); }),
+            Path("nan.pcd") + ": point 1 has a non-finite coordinate (0.001, nan, 0.123457)");
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("missing.pcd")); }),
+            Path("missing.pcd") + ": cannot open: no such file");
+}
+
+class RgbdFrameIo : public CloudIo {
+ protected:
+  RgbdFramePaths Frame(const std::string& stem) {
+    return {Path(stem + "_color.png"), Path(stem + "_depth.png"), Path(stem + "_intrinsics.yaml")};
+  }
+  void WriteGood(const std::string& stem) {
+    RgbdFrame frame{cv::Mat(36, 64, CV_8UC3, cv::Scalar(1, 2, 3)),
+                    cv::Mat(36, 64, CV_16UC1, cv::Scalar(777)),
+                    CameraIntrinsics{45.5, 45.5, 32, 18, 0.001}};
+    SaveRgbdFrame(Frame(stem), frame);
+  }
+};
+
+TEST_F(RgbdFrameIo, RoundTrip) {
+  WriteGood("f");
+  const RgbdFrame frame = LoadRgbdFrame(Frame("f"));
+  EXPECT_EQ(frame.bgr.at<cv::Vec3b>(5, 5), cv::Vec3b(1, 2, 3));
+  EXPECT_EQ(frame.depth.at<std::uint16_t>(5, 5), 777);
+  EXPECT_EQ(frame.intrinsics.fx, 45.5);
+}
+
+TEST_F(RgbdFrameIo, BadFramesGiveOneClearLine) {
+  WriteGood("f");
+  // Depth of another size.
+  cv::imwrite(Path("f_depth.png"), cv::Mat(18, 32, CV_16UC1, cv::Scalar(500)));
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("f")); }),
+            Path("f_depth.png") + ": the depth image is 32x18 but the colour image " +
+                Path("f_color.png") + " is 64x36");
+  // An 8-bit colour image where the depth should be.
+  cv::imwrite(Path("f_depth.png"), cv::Mat(36, 64, CV_8UC3, cv::Scalar(9, 9, 9)));
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("f")); }),
+            Path("f_depth.png") +
+                ": the depth image must be 16-bit single-channel, got 8-bit 3-channel");
+  // A file that is not an image.
+  WriteGood("g");
+  std::ofstream(Path("g_color.png")) << "not a png";
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("g")); }),
+            Path("g_color.png") + ": not an image (unknown format)");
+  // A PNG cut short.
+  WriteGood("h");
+  fs::resize_file(Path("h_color.png"), 40);
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("h")); }),
+            Path("h_color.png") + ": not a readable image (truncated or corrupt)");
+  // Bad intrinsics.
+  WriteGood("i");
+  std::ofstream(Path("i_intrinsics.yaml")) << "fx: 455\nfy: -1\n";
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("i")); }),
+            Path("i_intrinsics.yaml") + ":2: fy must be a finite number > 0, got -1");
+}
+
+TEST_F(RgbdFrameIo, ListsInputsInNameOrder) {
+  WriteGood("b");
+  WriteGood("a");
+  const auto inputs = ListReplayInputs(dir_.string());
+  ASSERT_EQ(inputs.size(), 2u);
+  EXPECT_EQ(inputs[0].name, "a");
+  EXPECT_EQ(inputs[1].name, "b");
+  EXPECT_FALSE(inputs[0].is_pcd);
+  SaveLabelledPcd(Path("c.pcd"), ThreePoints(), PcdFormat::kBinary);
+  EXPECT_EQ(ErrorOf([&] { ListReplayInputs(dir_.string()); }),
+            dir_.string() + ": holds both .pcd files and RGB-D frames; give a folder of one kind");
+  EXPECT_EQ(ListReplayInputs(Path("c.pcd")).size(), 1u);
+}
+
+}  // namespace
+}  // namespace unveil
