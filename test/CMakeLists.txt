@@ -44,3 +44,10 @@ add_test(NAME unveil_replay_cli COMMAND ${CMAKE_COMMAND}
          -DREPLAY=$<TARGET_FILE:unveil-replay> -DOUT=${CMAKE_BINARY_DIR}/test/replay_cli
          -DSAMPLES=${PROJECT_SOURCE_DIR}/data/samples
          -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_replay_cli_test.cmake)
+
+# Benchmarks: built, not run by ctest (a time is never asserted in a test).
+if(UNVEIL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(unveil-perception-benchmark perception_benchmark.cc)
+  target_link_libraries(unveil-perception-benchmark PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
+endif()

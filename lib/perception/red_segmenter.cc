@@ -70,16 +70,26 @@ cv::Mat SegmentRed(const cv::Mat& bgr, const RedSegmentationParams& params) {
   Morph(cv::MORPH_OPEN, params.open_kernel, &mask);
   Morph(cv::MORPH_CLOSE, params.close_kernel, &mask);
   if (params.min_blob_area > 1) {
-    cv::Mat labels, stats, centroids;
-    const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-    std::vector<std::uint8_t> keep(static_cast<std::size_t>(count), 0);
-    for (int c = 1; c < count; ++c) {
-      keep[static_cast<std::size_t>(c)] = stats.at<int>(c, cv::CC_STAT_AREA) >= params.min_blob_area;
-    }
-    for (int r = 0; r < mask.rows; ++r) {
-      const int* label = labels.ptr<int>(r);
-      std::uint8_t* m = mask.ptr<std::uint8_t>(r);
-      for (int c = 0; c < mask.cols; ++c) m[c] = keep[static_cast<std::size_t>(label[c])] ? 255 : 0;
+    // Connected components only inside the bounding box of the red pixels:
+    // the OOI is small in the frame, and labelling the whole 1280x720 image
+    // took 5 ms of the stage's 8 (unveil-perception-benchmark).
+    const cv::Rect box = cv::boundingRect(mask);
+    if (box.area() > 0) {
+      cv::Mat roi = mask(box);
+      cv::Mat labels, stats, centroids;
+      const int count = cv::connectedComponentsWithStats(roi, labels, stats, centroids, 8, CV_32S);
+      std::vector<std::uint8_t> keep(static_cast<std::size_t>(count), 0);
+      bool all_kept = true;
+      for (int c = 1; c < count; ++c) {
+        keep[static_cast<std::size_t>(c)] =
+            stats.at<int>(c, cv::CC_STAT_AREA) >= params.min_blob_area ? 255 : 0;
+        all_kept = all_kept && keep[static_cast<std::size_t>(c)] != 0;
+      }
+      for (int r = 0; r < roi.rows && !all_kept; ++r) {
+        const int* label = labels.ptr<int>(r);
+        std::uint8_t* m = roi.ptr<std::uint8_t>(r);
+        for (int c = 0; c < roi.cols; ++c) m[c] = keep[static_cast<std::size_t>(label[c])];
+      }
     }
   }
   return mask;
