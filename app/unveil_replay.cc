@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/replay/replay.h"
@@ -117,21 +118,5 @@ int main(int argc, char** argv) {
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
   app.add_flag("--quiet", flags.quiet, "no per-frame lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "unveil-replay: error: %s\n", e.what());
-    return 2;
-  }
-  try {
-    return Run(flags);
-  } catch (const unveil::InputError& e) {
-    std::fprintf(stderr, "unveil-replay: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "unveil-replay: error: %s\n", e.what());
-    return 1;
-  }
+  return unveil::RunCli("unveil-replay", app, argc, argv, [&flags]() { return Run(flags); });
 }

@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
 #include "sim/study.h"
@@ -181,23 +182,9 @@ int main(int argc, char** argv) {
                "also write each scene's time series to DIR/trajectories/scene_<seed>.csv");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG histograms");
   app.add_flag("--quiet", flags.quiet, "no progress display");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "unveil-study: error: %s\n", e.what());
-    return 2;
-  }
-  try {
+  return unveil::RunCli("unveil-study", app, argc, argv, [&flags]() {
     const std::string exe_dir =
         std::filesystem::canonical("/proc/self/exe").parent_path().string();
     return Run(flags, exe_dir);
-  } catch (const unveil::InputError& e) {
-    std::fprintf(stderr, "unveil-study: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "unveil-study: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

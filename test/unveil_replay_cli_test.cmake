@@ -1,24 +1,15 @@
 # unveil-replay's command line: bad values and bad files give one stderr line;
 # the shipped samples replay and the summary names the CSV.
-function(expect_error expected)
-  execute_process(COMMAND ${REPLAY} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(STRIP "${err}" err)
-  string(REGEX MATCHALL "\n" newlines "${err}")
-  list(LENGTH newlines extra_lines)
-  if(rc EQUAL 0 OR NOT extra_lines EQUAL 0 OR NOT err MATCHES "${expected}")
-    message(FATAL_ERROR "unveil-replay ${ARGN}: rc=${rc}, stderr='${err}', wanted one line matching '${expected}'")
-  endif()
-  message(STATUS "ok: ${err}")
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/cli_expect.cmake)
 
 set(common --roi-radius 0.5 --out ${OUT}/t.csv)
 file(MAKE_DIRECTORY ${OUT})
-expect_error("--roi must be X,Y,Z in metres, got '1,2'" --input ${SAMPLES}/pcd --roi 1,2 ${common})
-expect_error("--roi-radius must be > 0, got -1" --input ${SAMPLES}/pcd --roi 0,0,0.4 --roi-radius -1 --out ${OUT}/t.csv)
-expect_error("--stride must be >= 1, got 0" --input ${SAMPLES}/frames --roi 0,0,0.4 --stride 0 ${common})
-expect_error("nowhere: no such file or folder" --input ${OUT}/nowhere --roi 0,0,0.4 ${common})
+expect_error(${REPLAY} "--roi must be X,Y,Z in metres, got '1,2'" --input ${SAMPLES}/pcd --roi 1,2 ${common})
+expect_error(${REPLAY} "--roi-radius must be > 0, got -1" --input ${SAMPLES}/pcd --roi 0,0,0.4 --roi-radius -1 --out ${OUT}/t.csv)
+expect_error(${REPLAY} "--stride must be >= 1, got 0" --input ${SAMPLES}/frames --roi 0,0,0.4 --stride 0 ${common})
+expect_error(${REPLAY} "nowhere: no such file or folder" --input ${OUT}/nowhere --roi 0,0,0.4 ${common})
 file(WRITE ${OUT}/junk/x.pcd "not a cloud")
-expect_error("x.pcd: not a PCD file" --input ${OUT}/junk --roi 0,0,0.4 ${common})
+expect_error(${REPLAY} "x.pcd: not a PCD file" --input ${OUT}/junk --roi 0,0,0.4 ${common})
 
 execute_process(COMMAND ${REPLAY} --input ${SAMPLES}/frames --roi 0,0.01,0.45 ${common}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
