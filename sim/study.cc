@@ -396,7 +396,8 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
       << "    \"max_linear_speed\": " << JsonNumber(p.max_linear_speed) << ",\n"
       << "    \"max_angular_speed\": " << JsonNumber(p.max_angular_speed) << ",\n"
       << "    \"r_hat_floor_ratio\": " << JsonNumber(p.occlusion.r_hat_floor_ratio) << ",\n"
-      << "    \"pivot_epsilon\": " << JsonNumber(p.occlusion.pivot_epsilon) << "\n"
+      << "    \"pivot_lever_ratio\": " << JsonNumber(p.occlusion.pivot_lever_ratio) << ",\n"
+      << "    \"input_timeout\": " << JsonNumber(p.input_timeout) << "\n"
       << "  }\n"
       << "}\n";
   UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");

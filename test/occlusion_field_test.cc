@@ -185,21 +185,36 @@ TEST(OcclusionField, SuperposesPivots) {
   EXPECT_NEAR(both.omega_norm[0], only_a.v_c2.tail<3>().norm() / Params().k, 1e-9);
 }
 
-// r̂ ≤ 0 (a ray inside the d_c sphere): the barrier is evaluated at the
-// floor, stays finite, and still pushes away from the obstacle centre.
-TEST(OcclusionField, RayInsideObstacleSphereUsesTheFloor) {
+// r̂ ≤ 0 (a ray inside the d_c sphere) and 0 < r̂ below the floor: the
+// barrier is evaluated at the floor, stays finite, is never stronger than
+// at the floor, and still pushes away from the obstacle centre.
+TEST(OcclusionField, BarrierFloorNearAndInsideTheSphere) {
   const OcclusionFieldParams p = Params();
   const Eigen::Vector3d p_i(0, 0, 2);
+  const double floor = p.r_hat_floor_ratio * p.d_0;
+  const double at_floor = BarrierGain(p.d_0, floor) * (p.d_0 - floor);
   const auto inside = ComputeRayObstaclePair(p, p_i, {0.05, 0, 1});  // r̂ = −0.05
   EXPECT_TRUE(inside.inside);
   EXPECT_NEAR(inside.r_hat, -0.05, 1e-15);
   EXPECT_TRUE(inside.u.allFinite());
   EXPECT_LT(inside.u.x(), 0.0);  // away from p_o, which is at +x
-  const double floor = p.r_hat_floor_ratio * p.d_0;
-  EXPECT_NEAR(inside.u.norm(), BarrierGain(p.d_0, floor) * (p.d_0 - floor), 1e-6);
-  // It is the strongest push: stronger than just outside the surface.
-  const auto outside = ComputeRayObstaclePair(p, p_i, {0.1 + 2 * floor, 0, 1});
-  EXPECT_GT(inside.u.norm(), outside.u.norm());
+  EXPECT_NEAR(inside.u.norm(), at_floor, 1e-6 * at_floor);
+  // Just outside the surface, r̂ ∈ (0, floor): the same bounded push (an
+  // unguarded r̂ = 1e-17 gives d_0 − r̂ = d_0 in floating point, g = 0, inf).
+  for (const double x : {std::nextafter(0.1, 1.0), 0.1 + 1e-17, 0.1 + 1e-6, 0.1 + 0.5 * floor}) {
+    const auto near = ComputeRayObstaclePair(p, p_i, {x, 0, 1});
+    EXPECT_FALSE(near.inside) << x;
+    ASSERT_TRUE(near.u.allFinite() && near.omega.allFinite()) << x;
+    EXPECT_NEAR(near.u.norm(), at_floor, 1e-6 * at_floor) << x;
+  }
+  // Above the floor the push is weaker, and grows monotonically toward it.
+  double previous = 0.0;
+  for (const double r_hat : {0.2, 0.1, 0.03, 0.01, 3 * floor, 1.5 * floor}) {
+    const double push = ComputeRayObstaclePair(p, p_i, {0.1 + r_hat, 0, 1}).u.norm();
+    EXPECT_GT(push, previous) << r_hat;
+    EXPECT_LT(push, at_floor) << r_hat;
+    previous = push;
+  }
   const auto field = ComputeOcclusionField(p, Cols({p_i}), Cols({{0.05, 0, 1}}));
   EXPECT_EQ(field.inside_pairs, 1);
   EXPECT_NEAR(field.min_r_hat, -0.05, 1e-15);
@@ -210,17 +225,30 @@ TEST(OcclusionField, RayInsideObstacleSphereUsesTheFloor) {
   EXPECT_TRUE(through.omega.isZero(0.0));
 }
 
-// p̂ at the pivot: the obstacle's foot lands within pivot_epsilon of p_i, so
-// ω_ij (which grows as 1/‖p̂ − p_i‖) is set to 0, as in the third case.
-TEST(OcclusionField, FootAtThePivotGivesNoRotation) {
+// p̂ near the pivot: ω_ij grows as 1/‖p̂ − p_i‖ until the lever reaches its
+// floor pivot_lever_ratio·‖p_i‖, and then shrinks continuously to 0 at the
+// pivot, never exceeding ‖u‖ / (pivot_lever_ratio·‖p_i‖).
+TEST(OcclusionField, RotationNearThePivotIsBounded) {
   const OcclusionFieldParams p = Params();
   const Eigen::Vector3d p_i(0, 0, 2);
-  const auto at_pivot = ComputeRayObstaclePair(p, p_i, {0.15, 0, 2.0 - 1e-8});
-  EXPECT_EQ(at_pivot.nearest_case, NearestCase::kAlongRay);
-  EXPECT_TRUE(at_pivot.omega.isZero(0.0));
-  const auto near_pivot = ComputeRayObstaclePair(p, p_i, {0.15, 0, 2.0 - 1e-3});
-  EXPECT_GT(near_pivot.omega.norm(), 0.0);
-  EXPECT_TRUE(near_pivot.omega.allFinite());
+  const double lever_floor = p.pivot_lever_ratio * 2.0;  // 2 mm
+  double at_floor = 0.0;
+  for (const double lever : {0.5, 0.1, 0.01, lever_floor, 1e-3, 1e-6, 1e-12}) {
+    const auto pair = ComputeRayObstaclePair(p, p_i, {0.15, 0, 2.0 - lever});
+    ASSERT_EQ(pair.nearest_case, NearestCase::kAlongRay) << lever;
+    ASSERT_TRUE(pair.omega.allFinite()) << lever;
+    const double bound = pair.u.norm() / lever_floor;
+    EXPECT_LE(pair.omega.norm(), bound * (1 + 1e-12)) << lever;
+    if (lever > lever_floor) {
+      EXPECT_NEAR(pair.omega.norm(), pair.u.norm() / lever, 1e-9 * bound) << lever;
+    } else if (lever == lever_floor) {
+      at_floor = pair.omega.norm();
+    } else {
+      EXPECT_NEAR(pair.omega.norm(), pair.u.norm() * lever / (lever_floor * lever_floor),
+                  1e-6 * bound) << lever;
+      EXPECT_LT(pair.omega.norm(), at_floor) << lever;
+    }
+  }
 }
 
 // NaN and infinite points are skipped and counted, as are OOI points at the

@@ -17,7 +17,7 @@ void ExpectSame(const UnveilTaskParams& a, const UnveilTaskParams& b) {
   EXPECT_EQ(a.occlusion.d_0, b.occlusion.d_0);
   EXPECT_EQ(a.occlusion.k, b.occlusion.k);
   EXPECT_EQ(a.occlusion.r_hat_floor_ratio, b.occlusion.r_hat_floor_ratio);
-  EXPECT_EQ(a.occlusion.pivot_epsilon, b.occlusion.pivot_epsilon);
+  EXPECT_EQ(a.occlusion.pivot_lever_ratio, b.occlusion.pivot_lever_ratio);
   EXPECT_EQ(a.reaching.k_p, b.reaching.k_p);
   EXPECT_EQ(a.reaching.k_o, b.reaching.k_o);
   EXPECT_EQ(a.reaching.roi_radius, b.reaching.roi_radius);

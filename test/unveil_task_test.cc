@@ -197,17 +197,50 @@ TEST(UnveilTask, NeverEmitsNaNOrExceedsLimits) {
       for (int i = 0; i < 20; ++i) ooi.col(i) = hostile();
       for (int j = 0; j < 40; ++j) {
         // Many obstacles hugging the rays: r̂ near or below 0.
-        obstacles.col(j) = (j % 2 == 0) ? Eigen::Vector3d(0.6 * ooi.col(j / 2) +
-                                                          Eigen::Vector3d(0.1, 0, 0))
-                                        : hostile();
+        // and some a hair outside the d_c sphere (r̂ ≈ 1e-17, where an
+        // unguarded barrier gives inf).
+        const Eigen::Vector3d foot = 0.6 * ooi.col(j / 2);
+        const Eigen::Vector3d side = foot.cross(Eigen::Vector3d(0.3, 1, 0.2)).normalized();
+        obstacles.col(j) = (j % 4 == 0)   ? Eigen::Vector3d(foot + Eigen::Vector3d(0.1, 0, 0))
+                           : (j % 4 == 2) ? Eigen::Vector3d(foot + std::nextafter(0.1, 1.0) * side)
+                                          : hostile();
       }
       task.setPoints(ooi, obstacles);
     }
     const Twist V = ToTwist(task.computeControlLaw());
     ASSERT_TRUE(V.allFinite()) << "cycle " << cycle;
+    ASSERT_TRUE(task.v_c1().allFinite() && task.v_c2().allFinite() && task.u_c().allFinite());
+    for (const double w : task.diagnostics().omega_norm) ASSERT_TRUE(std::isfinite(w));
+    ASSERT_FALSE(std::isnan(task.diagnostics().min_r_hat));
     ASSERT_LE(V.head<3>().norm(), params.max_linear_speed * (1 + 1e-12)) << cycle;
     ASSERT_LE(V.tail<3>().norm(), params.max_angular_speed * (1 + 1e-12)) << cycle;
   }
+}
+
+// Each part is limited on its own before the sum: a barrier spike in v_c2
+// cannot scale v_c1's centring away (with one saturation of the sum it would
+// shrink v_c1 by the spike's factor, here ~1e-3).
+TEST(UnveilTask, ASpikeInOnePartDoesNotEraseTheOther) {
+  UnveilTaskParams params = Unfiltered();
+  params.max_linear_speed = 1.0;
+  params.max_angular_speed = 1.0;
+  UnveilTask task(params);
+  // A ray grazing an obstacle near the pivot: a huge v_c2.
+  task.setPoints(Cols({{0, 0, 2}}), Cols({{std::nextafter(0.1, 1.0), 0, 1.999}}));
+  ASSERT_GT(task.v_c2().tail<3>().norm(), 1e3);
+  // The ROI centre off to the side: v_c1 rotates about −x.
+  task.setRoiCenter(Eigen::Vector3d(0, 0.3, 1.0));
+  const Twist V = ToTwist(task.computeControlLaw());
+  ASSERT_GT(task.v_c1().tail<3>().norm(), 1.0);
+  const Eigen::Vector3d w_1 = task.v_c1().tail<3>().normalized();
+  const Eigen::Vector3d w_2 = task.v_c2().tail<3>().normalized();
+  ASSERT_LT(std::abs(w_1.dot(w_2)), 0.5);  // the two rotations differ
+  // Both directions are present in about equal measure in the command.
+  const Eigen::Vector3d w = V.tail<3>();
+  EXPECT_GT(w.dot(w_1), 0.3);
+  EXPECT_GT(w.dot(w_2), 0.3);
+  EXPECT_LE(w.norm(), 1.0 + 1e-12);
+  EXPECT_LT(task.diagnostics().saturation_scale, 1e-2);
 }
 
 // Bad parameters are refused with the field's name and value.

@@ -11,4 +11,4 @@ filter_pole: -2.5        # low-pass pole (1/s)
 control_period: 0.002    # 500 Hz robot cycle (s)
 input_timeout: 0.25      # s; clouds arrive at 15 Hz (67 ms)
 r_hat_floor_ratio: 0.001
-pivot_epsilon: 1.0e-6
+pivot_lever_ratio: 0.001

@@ -11,5 +11,5 @@ max_angular_speed: 100   # |w| limit (rad/s)
 filter_pole: -10         # low-pass pole (1/s); -.inf disables the filter
 control_period: 0.002    # s
 input_timeout: 0.25      # older inputs are stale: zero twist (s)
-r_hat_floor_ratio: 0.001 # r_hat <= 0 is evaluated at this fraction of d_0
-pivot_epsilon: 1.0e-6    # |p_hat - p_i| below this (m): no rotation
+r_hat_floor_ratio: 0.001 # the barrier is evaluated at r_hat >= this fraction of d_0
+pivot_lever_ratio: 0.001 # the lever |p_hat - p_i| counts as >= this fraction of |p_i|

@@ -1,5 +1,6 @@
 #include "lib/controller/occlusion_field.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -53,14 +54,12 @@ RayObstaclePair ComputeRayObstaclePair(const OcclusionFieldParams& params,
   if (pair.nearest_case != NearestCase::kAlongRay) return pair;
   if (pair.r_hat >= params.d_0) return pair;  // outside the influence zone
   const Eigen::Vector3d lever = pair.p_hat - p_i_C;
-  const double lever_sq = lever.squaredNorm();
-  if (lever_sq < params.pivot_epsilon * params.pivot_epsilon) {
-    return pair;  // p̂ at the pivot: treated as p̂ = p_i, ω_ij = 0.
-  }
+  // The lever's floor near the pivot (see OcclusionFieldParams).
+  const double lever_floor = params.pivot_lever_ratio * ray_length;
+  const double lever_sq = std::max(lever.squaredNorm(), lever_floor * lever_floor);
   pair.inside = pair.r_hat <= 0.0;
-  // r̂ ≤ 0: evaluate the barrier at the floor (see OcclusionFieldParams).
-  const double r_hat_eval =
-      pair.inside ? params.r_hat_floor_ratio * params.d_0 : pair.r_hat;
+  // The barrier's floor near and inside the sphere (see OcclusionFieldParams).
+  const double r_hat_eval = std::max(pair.r_hat, params.r_hat_floor_ratio * params.d_0);
   // At ‖p̂ − p_o‖ = 0 (the ray through the obstacle point) the normal has no
   // direction; it is a zero-measure set, and we let that pair push nothing.
   if (normal_length == 0.0) return pair;
@@ -104,9 +103,9 @@ OcclusionFieldResult ComputeOcclusionField(const OcclusionFieldParams& params,
           ComputeRayObstaclePair(params, p_i, p_obstacle_C.col(j));
       if (pair.nearest_case != NearestCase::kAlongRay) continue;
       result.min_r_hat = std::min(result.min_r_hat, pair.r_hat);
-      if (pair.inside) ++result.inside_pairs;
       if (!pair.omega.isZero(0.0)) {
         ++result.active_pairs;
+        if (pair.inside) ++result.inside_pairs;
         omega_i += pair.omega;
       }
     }

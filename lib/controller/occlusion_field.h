@@ -30,15 +30,19 @@ struct OcclusionFieldParams {
   double d_c{0.1};  ///< obstacle sphere radius d_c (m)
   double d_0{0.3};  ///< influence distance d_0 from the sphere surface (m)
   double k{0.04};   ///< gain k of eq. (v_c2)
-  /// Rule for r̂ ≤ 0 (the ray passes inside an obstacle sphere, where the
-  /// barrier is infinite): u_ij is evaluated at r̂ = r_hat_floor_ratio·d_0,
-  /// the strongest finite push, still directed away from p_o,j. The pair is
-  /// counted in OcclusionFieldResult::inside_pairs.
+  /// Rule for r̂ → 0 and r̂ ≤ 0 (the ray at or inside an obstacle sphere,
+  /// where the barrier is infinite): u_ij is evaluated at
+  /// max(r̂, r_hat_floor_ratio·d_0), so it is bounded by its value at the
+  /// floor, the strongest push, and still directed away from p_o,j. (Without
+  /// the floor, 0 < r̂ < 3e-17 rounds d_0 − r̂ to d_0 and gives inf.) Pairs
+  /// with r̂ ≤ 0 are counted in OcclusionFieldResult::inside_pairs.
   double r_hat_floor_ratio{1e-3};
-  /// Rule for p̂ at the pivot: when ‖p̂_ij − p_i‖ < pivot_epsilon (m) the pair
-  /// is treated as the paper's third case (p̂ = p_i, ω_ij = 0); ω_ij grows as
-  /// 1/‖p̂ − p_i‖ and is undefined at the pivot itself.
-  double pivot_epsilon{1e-6};
+  /// Rule for p̂ at the pivot: ω_ij = S(p̂ − p_i) u / ‖p̂ − p_i‖² grows as
+  /// 1/‖p̂ − p_i‖ and is undefined at p_i. The squared lever is taken as at
+  /// least (pivot_lever_ratio·‖p_i‖)², which bounds ‖ω_ij‖ by
+  /// ‖u‖/(pivot_lever_ratio·‖p_i‖) and is continuous, with ω_ij → 0 as the
+  /// lever → 0 (the paper's third case, p̂ = p_i, has ω_ij = 0).
+  double pivot_lever_ratio{1e-3};
 };
 
 /// Which branch of eq. (nearest) a ray/obstacle pair is in.
@@ -53,7 +57,7 @@ struct RayObstaclePair {
   NearestCase nearest_case{NearestCase::kBehindCamera};
   Eigen::Vector3d p_hat{Eigen::Vector3d::Zero()};  ///< eq. (nearest)
   double r_hat{0.0};  ///< ‖p̂ − p_o‖ − d_c (m), unclamped
-  bool inside{false};  ///< r̂ ≤ 0: the r_hat_floor rule applied
+  bool inside{false};  ///< r̂ ≤ 0: the ray is inside the d_c sphere
   Eigen::Vector3d u{Eigen::Vector3d::Zero()};      ///< eq. (u_ij)
   Eigen::Vector3d omega{Eigen::Vector3d::Zero()};  ///< eq. (omega_pivot)
 };
@@ -79,7 +83,7 @@ struct OcclusionFieldResult {
   int skipped_ooi{0};       ///< OOI points dropped: NaN/inf or at the camera centre
   int skipped_obstacle{0};  ///< obstacle points dropped: NaN/inf
   int active_pairs{0};  ///< pairs with ω_ij ≠ 0 (along the ray and r̂ < d_0)
-  int inside_pairs{0};  ///< pairs along the ray with r̂ ≤ 0 (floor rule)
+  int inside_pairs{0};  ///< active pairs with r̂ ≤ 0 (ray inside a d_c sphere)
   /// Smallest r̂ over the pairs along the ray (kAlongRay), +∞ if none.
   double min_r_hat{0.0};
   /// ‖ω_i‖ for each used OOI point, in input order of the used points.

@@ -22,7 +22,7 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"control_period", &p->control_period},
       {"input_timeout", &p->input_timeout},
       {"r_hat_floor_ratio", &p->occlusion.r_hat_floor_ratio},
-      {"pivot_epsilon", &p->occlusion.pivot_epsilon},
+      {"pivot_lever_ratio", &p->occlusion.pivot_lever_ratio},
   };
 }
 

@@ -10,7 +10,7 @@
 ///
 /// Fields: d_c, d_0, k, k_p, k_o, roi_radius, max_linear_speed,
 /// max_angular_speed, filter_pole (-.inf: no filter), control_period,
-/// input_timeout, r_hat_floor_ratio, pivot_epsilon.
+/// input_timeout, r_hat_floor_ratio, pivot_lever_ratio.
 
 #include <string>
 

@@ -1,5 +1,6 @@
 #include "lib/controller/unveil_task.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,7 +53,8 @@ void UnveilTaskParams::Validate() const {
   positive("max_angular_speed", max_angular_speed);
   positive("control_period", control_period);
   positive("input_timeout", input_timeout);
-  positive("pivot_epsilon", occlusion.pivot_epsilon);
+  UNVEIL_THROW_UNLESS(occlusion.pivot_lever_ratio > 0.0 && occlusion.pivot_lever_ratio < 1.0,
+                      "pivot_lever_ratio must be in (0, 1), got " << occlusion.pivot_lever_ratio);
   UNVEIL_THROW_UNLESS(occlusion.r_hat_floor_ratio > 0.0 && occlusion.r_hat_floor_ratio < 1.0,
                       "r_hat_floor_ratio must be in (0, 1), got " << occlusion.r_hat_floor_ratio);
   UNVEIL_THROW_UNLESS(filter_pole < 0.0,
@@ -65,6 +67,7 @@ std::string ToString(TaskStatus status) {
     case TaskStatus::kNoRoi: return "no_roi";
     case TaskStatus::kInvalidRoi: return "invalid_roi";
     case TaskStatus::kNoCloud: return "no_cloud";
+    case TaskStatus::kInvalidCloud: return "invalid_cloud";
   }
   return "unknown";
 }
@@ -90,6 +93,7 @@ UnveilTask::UnveilTask(const UnveilTaskParams& params) : params_(params) {
 
 void UnveilTask::reset() {
   have_roi_ = have_cloud_ = roi_valid_ = false;
+  cloud_valid_ = true;
   roi_age_ = cloud_age_ = 0.0;
   p_r_C_.setZero();
   v_c1_.setZero();
@@ -110,7 +114,10 @@ void UnveilTask::setRoiCenter(const Eigen::Vector3d& p_r_C) {
 void UnveilTask::setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) {
   const OcclusionFieldResult field =
       ComputeOcclusionField(params_.occlusion, p_ooi_C, p_obstacle_C);
-  v_c2_ = field.v_c2;
+  // Every division in the field is guarded, so this cannot happen for finite
+  // points; if it ever did, the cloud is refused rather than passed on.
+  cloud_valid_ = field.v_c2.allFinite();
+  v_c2_ = cloud_valid_ ? field.v_c2 : Twist::Zero();
   have_cloud_ = true;
   cloud_age_ = 0.0;
   diagnostics_.n = field.n;
@@ -121,6 +128,7 @@ void UnveilTask::setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) 
   diagnostics_.inside_pairs = field.inside_pairs;
   diagnostics_.min_r_hat = field.min_r_hat;
   diagnostics_.omega_norm = field.omega_norm;
+  if (!cloud_valid_) diagnostics_.omega_norm.assign(diagnostics_.omega_norm.size(), 0.0);
 }
 
 void UnveilTask::CommandZero(TaskStatus why) {
@@ -141,6 +149,8 @@ vpColVector UnveilTask::computeControlLaw() {
     CommandZero(TaskStatus::kInvalidRoi);
   } else if (!have_cloud_ || cloud_age_ > timeout) {
     CommandZero(TaskStatus::kNoCloud);
+  } else if (!cloud_valid_) {
+    CommandZero(TaskStatus::kInvalidCloud);
   } else {
     const RegionReachingResult reaching =
         ComputeRegionReaching(params_.reaching, p_r_C_);
@@ -149,15 +159,15 @@ vpColVector UnveilTask::computeControlLaw() {
     diagnostics_.f = reaching.f;
     v_c1_ = reaching.v_c1;
     u_c_ = v_c1_ + v_c2_;  // eq. (superimposition)
-    if (!u_c_.allFinite()) {
-      // Cannot happen for finite inputs (every division is guarded); kept so
-      // that no NaN can ever leave the task.
-      CommandZero(TaskStatus::kInvalidRoi);
-    } else {
-      const Twist limited = Saturate(u_c_, &diagnostics_.saturation_scale);
-      filtered_ += filter_alpha_ * (limited - filtered_);
-      output_ = Saturate(filtered_, nullptr);
-    }
+    // Each part is limited on its own first, so that a barrier spike in v_c2
+    // (or a far ROI in v_c1) cannot scale the other part away, then the sum.
+    double scale_1 = 1.0, scale_2 = 1.0;
+    const Twist limited_parts = Saturate(v_c1_, &scale_1) + Saturate(v_c2_, &scale_2);
+    double scale_sum = 1.0;
+    const Twist limited = Saturate(limited_parts, &scale_sum);
+    diagnostics_.saturation_scale = std::min({scale_1, scale_2, scale_sum});
+    filtered_ += filter_alpha_ * (limited - filtered_);
+    output_ = Saturate(filtered_, nullptr);
   }
   diagnostics_.cloud_age = cloud_age_;
   roi_age_ += params_.control_period;

@@ -12,9 +12,10 @@
 /// Per cycle: u_c = v_c1 + v_c2 (eq. (superimposition)), where v_c1 is
 /// recomputed every cycle and v_c2 is recomputed on each setPoints() and held
 /// between clouds (sample-and-hold, as in the paper's experiment). u_c is
-/// saturated, then low-pass filtered, and the filter output is saturated
-/// again (a no-op in exact arithmetic: the filter output is a convex
-/// combination of saturated twists).
+/// saturated (v_c1 and v_c2 each on its own, then their sum, each time by one
+/// factor that keeps the direction), then low-pass filtered, and the filter
+/// output is saturated again (a no-op in exact arithmetic: the filter output
+/// is a convex combination of saturated twists).
 ///
 /// Safety rules: the output is always finite and within the limits. When the
 /// ROI centre is non-finite, or either input is older than input_timeout (or
@@ -64,6 +65,7 @@ enum class TaskStatus {
   kNoRoi,          ///< no ROI centre given yet, or it is stale
   kInvalidRoi,     ///< the last ROI centre was NaN or infinite
   kNoCloud,        ///< no classified cloud given yet, or it is stale
+  kInvalidCloud,   ///< the last cloud gave a non-finite v_c2 (never seen; guarded)
 };
 std::string ToString(TaskStatus status);
 
@@ -80,7 +82,7 @@ struct UnveilDiagnostics {
   int inside_pairs{0};
   double min_r_hat{0.0};  ///< +∞ when no ray passes an obstacle
   std::vector<double> omega_norm;  ///< each pivot's ‖ω_i‖
-  double saturation_scale{1.0};    ///< factor applied to u_c (1 = not saturated)
+  double saturation_scale{1.0};    ///< smallest factor applied (1 = not saturated)
   double cloud_age{0.0};           ///< age of the held v_c2 (s)
 };
 
@@ -123,6 +125,7 @@ class UnveilTask {
   double roi_age_{0.0};
   bool have_roi_{false};
   bool have_cloud_{false};
+  bool cloud_valid_{true};
   double cloud_age_{0.0};
 
   Twist v_c1_{Twist::Zero()};
