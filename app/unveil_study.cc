@@ -32,7 +32,7 @@ struct Flags {
   std::string protocol{"paper"};
   std::string out;
   std::optional<int> scenes, points, threads;
-  std::optional<std::uint64_t> seed;
+  std::optional<long long> seed;
   std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
   std::optional<std::string> fov, obstacle_points, params;
@@ -55,30 +55,46 @@ unveil::FieldOfView ParseFov(const std::string& text) {
   return fov;
 }
 
+// A flag's value must be a finite number > 0 (or, with allow_zero, >= 0).
+void RequirePositive(const char* flag, const std::optional<double>& value, bool allow_zero = false) {
+  if (!value) return;
+  UNVEIL_THROW_UNLESS(std::isfinite(*value) && (*value > 0.0 || (allow_zero && *value == 0.0)),
+                      flag << " must be " << (allow_zero ? ">= 0" : "> 0") << ", got " << *value);
+}
+
 StudyConfig MakeConfig(const Flags& flags) {
+  // Flags that set the task's fields are checked here, to name the flag.
+  RequirePositive("--max-linear-speed", flags.max_linear_speed);
+  RequirePositive("--max-angular-speed", flags.max_angular_speed);
+  UNVEIL_THROW_UNLESS(!flags.filter_pole || *flags.filter_pole < 0.0,
+                      "--filter-pole must be < 0 (or -inf for no filter), got " << *flags.filter_pole);
+  UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
+
   StudyConfig config = StudyConfig::ForProtocol(flags.protocol);
-  if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  if (flags.params) {
+    config.task = unveil::LoadTaskParams(*flags.params, config.task);
+    config.params_file = *flags.params;
+    config.dt = config.task.control_period;
+    // Read literally, the occluders are the controller's own d_c spheres.
+    if (flags.protocol == "paper") config.obstacle_radius = config.task.occlusion.d_c;
+  }
   if (flags.scenes) config.scenes = *flags.scenes;
-  if (flags.seed) config.seed = *flags.seed;
+  if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);
   if (flags.points) config.points = *flags.points;
   if (flags.threads) config.threads = *flags.threads;
   if (flags.obstacle_radius) config.obstacle_radius = *flags.obstacle_radius;
   if (flags.fov) config.fov = ParseFov(*flags.fov);
   if (flags.obstacle_points) config.obstacle_model = unveil::ParseObstacleModel(*flags.obstacle_points);
   if (flags.surface_spacing) config.surface_spacing = *flags.surface_spacing;
-  if (flags.dt) {
-    config.dt = *flags.dt;
-  } else if (flags.params) {
-    config.dt = config.task.control_period;
-  }
+  if (flags.dt) config.dt = *flags.dt;
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
   if (flags.settle_hold) config.settle_hold = *flags.settle_hold;
   if (flags.max_linear_speed) config.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.task.max_angular_speed = *flags.max_angular_speed;
   if (flags.filter_pole) config.task.filter_pole = *flags.filter_pole;
-  config.task.control_period = config.dt;
   config.Validate();
+  config.task.control_period = config.dt;
   return config;
 }
 
@@ -154,7 +170,8 @@ int main(int argc, char** argv) {
   CLI::App app{"unveil-study: the paper's simulation study of the unveiling controller"};
   app.add_option("--protocol", flags.protocol,
                  "paper: the literal protocol (occluders of radius d_c, no FOV); "
-                 "calibrated: occluders and FOV giving the paper's ~48 % initial visibility");
+                 "calibrated: occluders and FOV giving the paper's ~48 % initial visibility, "
+                 "the controller seeing their surfaces");
   app.add_option("--out", flags.out, "output folder")->required();
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML, e.g. data/params/paper_simulation.yaml); "

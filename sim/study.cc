@@ -61,8 +61,11 @@ StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
     // Chosen so that the mean initial visibility over seeds 1..100 is close to
     // the paper's 48.09 % (README, "Reproducing the paper's study"): a
     // RealSense-like field of view and larger occluders. The controller keeps
-    // the paper's parameters.
+    // the paper's parameters and sees the occluders as a depth camera would,
+    // as points on their visible surfaces: with the centres alone it cannot
+    // sense them (R = d_c + d_0 puts every visible ray outside the zone).
     config.obstacle_radius = 0.4;
+    config.obstacle_model = ObstacleModel::kSurface;
     config.fov.limited = true;
     config.fov.horizontal_deg = 70.0;
     config.fov.vertical_deg = 43.0;
@@ -136,6 +139,20 @@ ObstacleCloud MakeObstacleCloud(const PaperScene& scene, const StudyConfig& conf
   return cloud;
 }
 
+SettleDetector::SettleDetector(double threshold, int hold_steps)
+    : threshold_(threshold), hold_steps_(std::max(1, hold_steps)) {}
+
+bool SettleDetector::Update(int step, double twist_norm) {
+  if (settled_) return true;
+  if (twist_norm < threshold_) {
+    if (quiet_since_ < 0) quiet_since_ = step;
+    settled_ = step - quiet_since_ + 1 >= hold_steps_;
+  } else {
+    quiet_since_ = -1;
+  }
+  return settled_;
+}
+
 Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
                     const SceneWorld& world, const FieldOfView& fov,
                     const Eigen::Isometry3d& X_WC) {
@@ -187,10 +204,12 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   result.seed = scene.seed;
   result.min_r_hat = std::numeric_limits<double>::infinity();
   const double num_points = static_cast<double>(scene.ooi_samples_W.size());
-  const int max_steps = static_cast<int>(std::ceil(config.t_max / config.dt - 1e-9));
+  // Time is counted in whole steps (t = step·dt), so nothing drifts.
+  const int max_steps = static_cast<int>(std::floor(config.t_max / config.dt + 1e-9));
+  SettleDetector settle(config.settle_threshold,
+                        static_cast<int>(std::llround(config.settle_hold / config.dt)));
 
   Eigen::Isometry3d X_WC = scene.X_WC0;
-  double quiet_since = -1.0;  // start of the current stretch below threshold
   int step = 0;
   for (;; ++step) {
     const double t = step * config.dt;
@@ -204,27 +223,17 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
     const Twist& V_C = task.twist();
     if (on_step) on_step(StudyStep{t, X_WC, observation, task});
 
-    const double r_hat = task.diagnostics().min_r_hat;
-    if (std::isfinite(r_hat)) result.min_r_hat = std::min(result.min_r_hat, r_hat);
+    const UnveilDiagnostics& d = task.diagnostics();
+    if (std::isfinite(d.min_r_hat)) result.min_r_hat = std::min(result.min_r_hat, d.min_r_hat);
+    if (d.saturation_scale < 1.0) ++result.saturated_steps;
     result.max_linear_speed = std::max(result.max_linear_speed, V_C.head<3>().norm());
     result.max_angular_speed = std::max(result.max_angular_speed, V_C.tail<3>().norm());
-
-    if (V_C.norm() < config.settle_threshold) {
-      if (quiet_since < 0.0) quiet_since = t;
-      if (t - quiet_since >= config.settle_hold) {
-        result.settled = true;
-        break;
-      }
-    } else {
-      quiet_since = -1.0;
-    }
+    if (settle.Update(step, V_C.norm())) break;
     IntegrateBodyTwist(V_C, config.dt, &X_WC);
   }
   result.steps = step;
-  if (!result.settled && quiet_since >= 0.0 && step * config.dt - quiet_since >= config.settle_hold) {
-    result.settled = true;  // the quiet stretch reached the hold exactly at t_max
-  }
-  result.duration = result.settled ? quiet_since : config.t_max;
+  result.settled = settle.settled();
+  result.duration = result.settled ? settle.quiet_since() * config.dt : config.t_max;
 
   const Observation final_view = Observe(scene, cloud, world, config.fov, X_WC);
   result.final_visible = final_view.visible / num_points;
@@ -244,6 +253,7 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
   std::vector<double> durations;
   double settled_sum = 0.0;
   int successes = 0;
+  long long saturated = 0, steps = 0;
   for (const SceneResult& r : results) {
     successes += r.success ? 1 : 0;
     summary.initial_visible_mean += r.initial_visible;
@@ -256,9 +266,13 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
     }
     summary.min_r_hat = std::min(summary.min_r_hat, r.min_r_hat);
     if (r.min_r_hat <= 0.0) ++summary.scenes_r_hat_nonpositive;
+    if (r.saturated_steps > 0) ++summary.scenes_saturated;
+    saturated += r.saturated_steps;
+    steps += r.steps;
   }
   const double count = static_cast<double>(results.size());
   summary.success_rate = successes / count;
+  summary.saturated_step_fraction = steps > 0 ? static_cast<double>(saturated) / steps : 0.0;
   summary.initial_visible_mean /= count;
   summary.final_visible_mean /= count;
   std::sort(durations.begin(), durations.end());
@@ -317,7 +331,10 @@ std::vector<SceneResult> RunStudy(const StudyConfig& config,
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  } catch (...) {  // could not start a thread: run on the ones we have
+  }
   worker();
   for (auto& thread : pool) thread.join();
   if (failure) std::rethrow_exception(failure);
@@ -344,13 +361,14 @@ std::function<void(const StudyStep&)> TrajectoryWriter(std::ostream* out) {
 void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results) {
   std::ofstream out = OpenForWriting(path);
   out << "seed,initial_visible,final_visible,duration_s,settled,success,min_r_hat,"
-         "final_distance_roi,final_theta,max_linear_speed,max_angular_speed\n";
+         "final_distance_roi,final_theta,max_linear_speed,max_angular_speed,saturated_steps,"
+         "steps\n";
   for (const SceneResult& r : results) {
     out << r.seed << ',' << r.initial_visible << ',' << r.final_visible << ','
         << r.duration << ',' << (r.settled ? 1 : 0) << ',' << (r.success ? 1 : 0) << ','
-        << (std::isfinite(r.min_r_hat) ? std::to_string(r.min_r_hat) : std::string("inf"))
-        << ',' << r.final_distance_roi << ',' << r.final_theta << ','
-        << r.max_linear_speed << ',' << r.max_angular_speed << '\n';
+        << JsonNumber(r.min_r_hat) << ',' << r.final_distance_roi << ',' << r.final_theta << ','
+        << r.max_linear_speed << ',' << r.max_angular_speed << ',' << r.saturated_steps << ','
+        << r.steps << '\n';
   }
   UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
 }
@@ -371,9 +389,12 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
       << "  \"unsettled\": " << s.unsettled << ",\n"
       << "  \"min_r_hat\": " << JsonNumber(s.min_r_hat) << ",\n"
       << "  \"scenes_r_hat_nonpositive\": " << s.scenes_r_hat_nonpositive << ",\n"
+      << "  \"scenes_saturated\": " << s.scenes_saturated << ",\n"
+      << "  \"saturated_step_fraction\": " << JsonNumber(s.saturated_step_fraction) << ",\n"
       << "  \"wall_time_s\": " << JsonNumber(s.wall_time_s) << ",\n"
       << "  \"parameters\": {\n"
       << "    \"protocol\": \"" << config.protocol << "\",\n"
+      << "    \"params_file\": \"" << config.params_file << "\",\n"
       << "    \"seed\": " << config.seed << ",\n"
       << "    \"points\": " << config.points << ",\n"
       << "    \"obstacles\": 5,\n"

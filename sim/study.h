@@ -60,6 +60,7 @@ struct StudyConfig {
   double settle_threshold{1e-2};
   double settle_hold{0.5};
   int threads{0};  ///< 0: one per core
+  std::string params_file;  ///< where `task` was read from, if a file (for the record)
   /// When set, each scene's time series goes to
   /// trajectory_dir/scene_<seed>.csv (one row per control step).
   std::string trajectory_dir;
@@ -85,7 +86,26 @@ struct SceneResult {
   double final_theta{0.0};         ///< θ at the end (rad)
   double max_linear_speed{0.0};    ///< largest ‖v‖ commanded (m/s)
   double max_angular_speed{0.0};   ///< largest ‖ω‖ commanded (rad/s)
-  int steps{0};
+  int saturated_steps{0};          ///< control steps where a velocity limit acted
+  int steps{0};                    ///< control steps run
+};
+
+/// Decides when a run's motion has settled: the twist norm below
+/// `threshold` for `hold_steps` consecutive control steps (at least 1).
+class SettleDetector {
+ public:
+  SettleDetector(double threshold, int hold_steps);
+  /// Feeds step `step`'s twist norm; true once settled (and from then on).
+  bool Update(int step, double twist_norm);
+  bool settled() const { return settled_; }
+  /// First step of the current quiet stretch, or −1.
+  int quiet_since() const { return quiet_since_; }
+
+ private:
+  double threshold_;
+  int hold_steps_;
+  int quiet_since_{-1};
+  bool settled_{false};
 };
 
 /// The candidate obstacle points of a scene, in the world.
@@ -138,6 +158,8 @@ struct StudySummary {
   int unsettled{0};
   double min_r_hat{0.0};        ///< smallest r̂ over every scene
   int scenes_r_hat_nonpositive{0};  ///< scenes where a ray entered a d_c sphere
+  int scenes_saturated{0};          ///< scenes where a velocity limit acted at least once
+  double saturated_step_fraction{0.0};  ///< of all control steps, those saturated
   double wall_time_s{0.0};
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -121,33 +122,65 @@ TEST(Study, UnsettledSceneIsReportedAtTMax) {
   EXPECT_FALSE(r.settled);
   EXPECT_DOUBLE_EQ(r.duration, 0.1);
   EXPECT_EQ(r.steps, 50);
+  // A t_max that is not a whole number of steps never runs past it.
+  config.dt = 0.003;
+  config.t_max = 0.005;
+  EXPECT_EQ(RunScene(config, GeneratePaperScene(3, 20)).steps, 1);
 }
 
-// The commanded twist never exceeds the limits over whole runs.
+// The commanded twist never exceeds the limits over whole runs, with the
+// surface points' barrier spikes (the calibrated protocol).
 TEST(Study, RespectsVelocityLimits) {
   StudyConfig config = StudyConfig::ForProtocol("calibrated");
+  ASSERT_EQ(config.obstacle_model, ObstacleModel::kSurface);
   config.t_max = 2;
   config.task.max_linear_speed = 0.2;
   config.task.max_angular_speed = 0.7;
+  int saturated = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const SceneResult r = RunScene(config, GeneratePaperScene(seed, 30));
     EXPECT_LE(r.max_linear_speed, 0.2 + 1e-12);
     EXPECT_LE(r.max_angular_speed, 0.7 + 1e-12);
+    saturated += r.saturated_steps;
   }
+  EXPECT_GT(saturated, 0);  // the limits were exercised
 }
 
-// The unveiling works: over a few occluded scenes of the calibrated protocol
-// the final visibility is, on average, above the initial one. (Without v_c2
-// the camera only rotates to centre the ROI.)
+// v_c2 does the unveiling: over occluded scenes of the calibrated protocol
+// the final visibility is higher than with v_c2 switched off (k = 1e-12),
+// where only v_c1's centring acts.
 TEST(Study, UnveilingIncreasesVisibility) {
   StudyConfig config = StudyConfig::ForProtocol("calibrated");
   config.scenes = 8;
   config.points = 40;
-  config.t_max = 6;
-  const auto results = RunStudy(config);
-  double gain = 0.0;
-  for (const auto& r : results) gain += r.final_visible - r.initial_visible;
-  EXPECT_GT(gain / results.size(), 0.05);
+  config.t_max = 4;
+  auto mean_final = [](const std::vector<SceneResult>& results) {
+    double sum = 0.0;
+    for (const auto& r : results) sum += r.final_visible;
+    return sum / results.size();
+  };
+  const double with_v_c2 = mean_final(RunStudy(config));
+  config.task.occlusion.k = 1e-12;
+  const double without = mean_final(RunStudy(config));
+  std::printf("mean final visible: %.3f with v_c2, %.3f without\n", with_v_c2, without);
+  EXPECT_GT(with_v_c2, without + 0.1);
+}
+
+// Settling: the quiet stretch must last hold_steps steps in a row; a loud
+// step restarts it; the duration is where the final stretch began.
+TEST(Study, SettleDetector) {
+  SettleDetector settle(1e-2, 3);
+  const double norms[] = {1.0, 0.005, 0.005, 0.5, 0.001, 0.002, 0.003, 0.0};
+  bool settled_at[8];
+  for (int step = 0; step < 8; ++step) settled_at[step] = settle.Update(step, norms[step]);
+  for (int step = 0; step < 6; ++step) EXPECT_FALSE(settled_at[step]) << step;
+  EXPECT_TRUE(settled_at[6]);
+  EXPECT_TRUE(settled_at[7]);  // stays settled
+  EXPECT_EQ(settle.quiet_since(), 4);
+  SettleDetector immediate(1e-2, 0);  // a zero hold still needs one quiet step
+  EXPECT_FALSE(immediate.Update(0, 0.5));
+  EXPECT_TRUE(immediate.Update(1, 0.0));
+  EXPECT_EQ(immediate.quiet_since(), 1);
 }
 
 // Results do not depend on the number of threads, and follow scene order.

@@ -14,6 +14,12 @@ expect_study_error("--dt must be in" --dt 0)
 expect_study_error("--t-max" --t-max -1)
 expect_study_error("--points must be >= 2, got 1" --points 1)
 expect_study_error("--bogus" --bogus 1)
+expect_study_error("--max-linear-speed must be > 0, got -1" --max-linear-speed -1)
+expect_study_error("--filter-pole must be < 0" --filter-pole 2)
+expect_study_error("--seed must be >= 0, got -1" --seed -1)
+expect_study_error("--obstacle-points must be 'centers' or 'surface', got 'edges'" --obstacle-points edges)
+file(WRITE ${OUT}/bad_params.yaml "k_o: 200\nd_0: zero\n")
+expect_study_error("bad_params.yaml:2: d_0: expected a number, got 'zero'" --params ${OUT}/bad_params.yaml)
 
 file(REMOVE_RECURSE ${OUT}/good)
 execute_process(COMMAND ${STUDY} --protocol paper --scenes 3 --seed 5 --t-max 0.5 --points 10
