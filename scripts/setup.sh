@@ -9,9 +9,9 @@ packages=(
   build-essential cmake pkg-config ccache
   libvisp-dev libopencv-dev libeigen3-dev libpcl-dev libbullet-dev
   liblcm-dev liblcm-bin libglib2.0-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib
 )
 
 missing=()
@@ -22,7 +22,14 @@ for p in "${packages[@]}"; do
 done
 
 if [ "${#missing[@]}" -gt 0 ]; then
-  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
+  if [ "$(id -u)" -eq 0 ]; then
+    sudo=()
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo=(sudo)
+  else
+    echo "setup: ${#missing[@]} Debian packages are missing and this is not root; run as root or install sudo" >&2
+    exit 1
+  fi
   echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
