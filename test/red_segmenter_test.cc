@@ -92,6 +92,25 @@ TEST(RedSegmentationDistractors, NotTaken) {
   EXPECT_EQ(cv::countNonZero(SegmentRed(bgr, RedSegmentationParams())), 0);
 }
 
+// The colour table gives exactly the plain cvtColor + inRange thresholds, on
+// random colours and for several sets of thresholds (morphology off).
+TEST(RedSegmentationTable, MatchesThePlainThresholds) {
+  cv::Mat bgr(240, 320, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+  for (const RedSegmentationParams& base :
+       {RedSegmentationParams(), RedSegmentationParams{12, 165, 60, 30, 1, 1, 0},
+        RedSegmentationParams{0, 180, 200, 200, 1, 1, 0}}) {
+    RedSegmentationParams p = base;
+    p.open_kernel = p.close_kernel = 1;
+    p.min_blob_area = 0;
+    const cv::Mat plain = ThresholdRedHsv(bgr, p);
+    const cv::Mat table = SegmentRed(bgr, p);
+    EXPECT_EQ(cv::countNonZero(plain != table), 0) << p.hue_low_max << " " << p.hue_high_min;
+    EXPECT_GT(cv::countNonZero(plain), 0);
+  }
+}
+
 // Specks below the blob area are dropped; a blob above it is kept whole.
 TEST(RedSegmentationBlobs, MinimumArea) {
   cv::Mat bgr(120, 120, CV_8UC3, cv::Scalar(80, 90, 70));

@@ -1,5 +1,9 @@
 #include "lib/perception/red_segmenter.h"
 
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -54,10 +58,7 @@ void SaveRedSegmentationParams(const std::string& path, const RedSegmentationPar
   WriteYamlFields(path, Fields(&copy));
 }
 
-cv::Mat SegmentRed(const cv::Mat& bgr, const RedSegmentationParams& params) {
-  UNVEIL_THROW_UNLESS(!bgr.empty() && bgr.type() == CV_8UC3,
-                      "the colour image must be 8-bit BGR (CV_8UC3), got type "
-                          << bgr.type() << " of " << bgr.cols << "x" << bgr.rows);
+cv::Mat ThresholdRedHsv(const cv::Mat& bgr, const RedSegmentationParams& params) {
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
   const int s = params.saturation_min, v = params.value_min;
@@ -66,6 +67,55 @@ cv::Mat SegmentRed(const cv::Mat& bgr, const RedSegmentationParams& params) {
   if (params.hue_high_min <= 179) {
     cv::inRange(hsv, cv::Scalar(params.hue_high_min, s, v), cv::Scalar(179, 255, 255), high);
     mask |= high;
+  }
+  return mask;
+}
+
+namespace {
+
+// The thresholds' verdict on every 8-bit BGR colour, index (b << 16 | g << 8 | r),
+// computed once per set of thresholds by ThresholdRedHsv itself (so the two
+// agree exactly) on a 4096x4096 image holding each colour once: 16 MB, about
+// 0.1 s the first time. Per frame a lookup then replaces cvtColor and the two
+// inRange passes (unveil-perception-benchmark).
+std::shared_ptr<const cv::Mat> ColourTable(const RedSegmentationParams& params) {
+  using Key = std::array<int, 4>;
+  static std::mutex mutex;
+  static std::map<Key, std::shared_ptr<const cv::Mat>> cache;
+  const Key key{params.hue_low_max, params.hue_high_min, params.saturation_min, params.value_min};
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& table = cache[key];
+  if (!table) {
+    cv::Mat all(4096, 4096, CV_8UC3);
+    for (int row = 0; row < 4096; ++row) {
+      cv::Vec3b* pixel = all.ptr<cv::Vec3b>(row);
+      for (int col = 0; col < 4096; ++col) {
+        const std::uint32_t i = static_cast<std::uint32_t>(row) * 4096u + static_cast<std::uint32_t>(col);
+        pixel[col] = cv::Vec3b(static_cast<std::uint8_t>(i >> 16), static_cast<std::uint8_t>(i >> 8),
+                               static_cast<std::uint8_t>(i));
+      }
+    }
+    table = std::make_shared<const cv::Mat>(ThresholdRedHsv(all, params));
+  }
+  return table;
+}
+
+}  // namespace
+
+cv::Mat SegmentRed(const cv::Mat& bgr, const RedSegmentationParams& params) {
+  UNVEIL_THROW_UNLESS(!bgr.empty() && bgr.type() == CV_8UC3,
+                      "the colour image must be 8-bit BGR (CV_8UC3), got type "
+                          << bgr.type() << " of " << bgr.cols << "x" << bgr.rows);
+  const std::shared_ptr<const cv::Mat> table = ColourTable(params);
+  const std::uint8_t* lookup = table->ptr<std::uint8_t>(0);  // continuous, 2^24 bytes
+  cv::Mat mask(bgr.size(), CV_8UC1);
+  for (int r = 0; r < bgr.rows; ++r) {
+    const cv::Vec3b* pixel = bgr.ptr<cv::Vec3b>(r);
+    std::uint8_t* m = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < bgr.cols; ++c) {
+      m[c] = lookup[(static_cast<std::uint32_t>(pixel[c][0]) << 16) |
+                    (static_cast<std::uint32_t>(pixel[c][1]) << 8) | pixel[c][2]];
+    }
   }
   Morph(cv::MORPH_OPEN, params.open_kernel, &mask);
   Morph(cv::MORPH_CLOSE, params.close_kernel, &mask);

@@ -30,7 +30,14 @@ RedSegmentationParams LoadRedSegmentationParams(
 void SaveRedSegmentationParams(const std::string& path, const RedSegmentationParams& params);
 
 /// The OOI mask of an 8-bit BGR image: CV_8UC1, 255 on the OOI, 0 elsewhere.
-/// Throws InputError unless `bgr` is a non-empty CV_8UC3 image.
+/// Throws InputError unless `bgr` is a non-empty CV_8UC3 image. The colour
+/// thresholds are applied through a 2^24-entry table built once per set of
+/// thresholds (16 MB, ~0.1 s on first use, thread-safe).
 cv::Mat SegmentRed(const cv::Mat& bgr, const RedSegmentationParams& params);
+
+/// The plain colour thresholds alone (cvtColor to HSV, the two hue bands,
+/// saturation and value minima), no morphology: the reference the table is
+/// built from.
+cv::Mat ThresholdRedHsv(const cv::Mat& bgr, const RedSegmentationParams& params);
 
 }  // namespace unveil
