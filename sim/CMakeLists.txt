@@ -4,5 +4,6 @@ add_library(unveil_sim
   paper_scenes.cc
   study.cc
   synthetic_frames.cc
+  ur5e.cc
 )
 target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE unveil_warnings)

@@ -1,0 +1,117 @@
+#include "sim/ur5e.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <visp3/core/vpHomogeneousMatrix.h>
+#include <visp3/core/vpVelocityTwistMatrix.h>
+
+namespace unveil {
+namespace {
+
+Eigen::Isometry3d DhTransform(double theta, double d, double a, double alpha) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  T.linear() << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca;
+  T.translation() << a * ct, a * st, d;
+  return T;
+}
+
+vpHomogeneousMatrix ToVisp(const Eigen::Isometry3d& X) {
+  vpHomogeneousMatrix M;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) M[r][c] = X.matrix()(r, c);
+  }
+  return M;
+}
+
+}  // namespace
+
+Eigen::Isometry3d FlangePose(const Ur5eModel& model, const Joints& q) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 6; ++i) X = X * DhTransform(q[i], model.d[i], model.a[i], model.alpha[i]);
+  return X;
+}
+
+Eigen::Isometry3d CameraPose(const Ur5eModel& model, const Joints& q) {
+  return model.X_WB * FlangePose(model, q) * model.X_EC;
+}
+
+Jacobian6 CameraJacobian(const Ur5eModel& model, const Joints& q) {
+  // Joint i turns about z_{i-1} through o_{i-1} (frame i−1 of the DH chain).
+  std::array<Eigen::Vector3d, 6> z, o;
+  Eigen::Isometry3d X = model.X_WB;
+  for (int i = 0; i < 6; ++i) {
+    z[i] = X.linear().col(2);
+    o[i] = X.translation();
+    X = X * DhTransform(q[i], model.d[i], model.a[i], model.alpha[i]);
+  }
+  const Eigen::Vector3d p_WC = (X * model.X_EC).translation();
+  Jacobian6 J;
+  for (int i = 0; i < 6; ++i) {
+    J.block<3, 1>(0, i) = z[i].cross(p_WC - o[i]);
+    J.block<3, 1>(3, i) = z[i];
+  }
+  return J;
+}
+
+Twist CameraTwistInWorld(const Ur5eModel& model, const Joints& q, const Twist& V_C) {
+  // ViSP: the flange's body twist from the camera's, V_E = eVc V_C, then both
+  // parts rotated into the world; the camera origin's velocity follows from
+  // the flange's by v_C = v_E + ω × p_EC (in the world).
+  const vpHomogeneousMatrix eMc = ToVisp(model.X_EC);
+  const vpVelocityTwistMatrix eVc(eMc);
+  vpColVector v_c(6);
+  for (int i = 0; i < 6; ++i) v_c[i] = V_C[i];
+  const vpColVector v_e = eVc * v_c;
+  const Eigen::Isometry3d X_WE = model.X_WB * FlangePose(model, q);
+  const Eigen::Matrix3d& R_WE = X_WE.linear();
+  const Eigen::Vector3d v_E(v_e[0], v_e[1], v_e[2]), w_E(v_e[3], v_e[4], v_e[5]);
+  const Eigen::Vector3d w_W = R_WE * w_E;
+  const Eigen::Vector3d p_EC_W = R_WE * model.X_EC.translation();
+  Twist V_W;
+  V_W << R_WE * v_E + w_W.cross(p_EC_W), w_W;
+  return V_W;
+}
+
+JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const Twist& V_C) {
+  JointCommand command;
+  const Jacobian6 J = CameraJacobian(model, q);
+  const Twist x = CameraTwistInWorld(model, q, V_C);
+  // σ_min² is the smallest eigenvalue of the symmetric J Jᵀ.
+  const Jacobian6 JJt0 = J * J.transpose();
+  const Eigen::SelfAdjointEigenSolver<Jacobian6> eigen(JJt0, Eigen::EigenvaluesOnly);
+  command.sigma_min = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
+  if (command.sigma_min < model.singular_zone) {
+    const double ratio = command.sigma_min / model.singular_zone;
+    command.damping = model.damping_max * model.damping_max * (1.0 - ratio * ratio);
+  }
+  const Jacobian6 JJt = JJt0 + command.damping * Jacobian6::Identity();
+  command.qdot = J.transpose() * JJt.ldlt().solve(x);
+  // Hold a joint at a position limit the command pushes through.
+  for (int i = 0; i < 6; ++i) {
+    if ((q[i] >= model.q_max[i] && command.qdot[i] > 0.0) ||
+        (q[i] <= model.q_min[i] && command.qdot[i] < 0.0)) {
+      command.qdot[i] = 0.0;
+      command.at_position_limit = true;
+    }
+  }
+  // The joint speed limit, by one factor for all joints.
+  const double fastest = command.qdot.cwiseAbs().maxCoeff();
+  if (fastest > model.max_joint_speed) {
+    command.speed_scale = model.max_joint_speed / fastest;
+    command.qdot *= command.speed_scale;
+  }
+  if (!command.qdot.allFinite()) command.qdot.setZero();  // never move on NaN
+  return command;
+}
+
+JointCommand StepJoints(const Ur5eModel& model, const Twist& V_C, double dt, Joints* q) {
+  const JointCommand command = ComputeJointVelocity(model, *q, V_C);
+  *q = (*q + command.qdot * dt).cwiseMax(model.q_min).cwiseMin(model.q_max);
+  return command;
+}
+
+}  // namespace unveil
