@@ -1,9 +1,11 @@
 add_library(unveil_sim
   se3.cc
+  primitive.cc
   scene_world.cc
   paper_scenes.cc
   study.cc
   synthetic_frames.cc
   ur5e.cc
+  raycast_camera.cc
 )
 target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE unveil_warnings)

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "sim/primitive.h"
+
 namespace unveil {
 
 /// The first surface a ray meets.
@@ -31,7 +33,18 @@ class SceneWorld {
   /// radius > 0 and the centre is finite.
   int AddSphere(const Eigen::Vector3d& center_W, double radius);
 
+  /// Adds any primitive (see PrimitiveShape); returns its body index.
+  /// Throws InputError for a bad primitive.
+  int AddPrimitive(const Primitive& primitive);
+
   int num_bodies() const;
+
+  /// Bullet's default ray test against convex shapes (subsimplex convex
+  /// cast) is off by up to 1 cm at oblique incidence (measured: a box face
+  /// at 0.98 m, rays up to 20° off its normal); the GJK convex cast is exact
+  /// to 1e-7 m and about 3x slower. The camera uses it; the study's
+  /// occlusion tests keep the fast default (its calibration was measured so).
+  void SetExactRayCasts(bool exact) { exact_rays_ = exact; }
 
   /// The first hit on the segment from → to, if any. A segment that starts
   /// inside a body hits it at fraction 0 (the camera is inside a solid).
@@ -43,6 +56,7 @@ class SceneWorld {
                         const Eigen::Vector3d& to_W) const;
 
  private:
+  bool exact_rays_{false};
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

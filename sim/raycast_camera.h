@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// An RGB-D camera simulated by Bullet ray casts: a pinhole model (a
+/// RealSense D435 colour stream by default) that renders, for a camera pose,
+/// a BGR image with Lambert shading (the light at the camera), a depth image
+/// in metres and the ground-truth OOI mask.
+///
+/// Debian's Bullet is not thread-safe for rayTest on one world, so the
+/// camera builds one collision world per thread from the same primitives,
+/// and each thread renders its own rows.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "lib/perception/intrinsics.h"
+#include "sim/primitive.h"
+
+namespace unveil {
+
+struct RaycastCameraParams {
+  CameraIntrinsics intrinsics{910.0, 910.0, 640.0, 360.0, 0.001};  ///< full resolution
+  int width{1280};
+  int height{720};
+  int stride{1};  ///< render every stride-th pixel (5: the paper's 256x144)
+  double min_depth{0.1};  ///< m; nearer hits have depth 0, as a RealSense
+  double max_depth{3.0};  ///< m; rays end here, farther is depth 0
+  double ambient{0.3};    ///< Lambert: colour · (ambient + (1 − ambient)·cos)
+  Eigen::Vector3d background_rgb{0.75, 0.8, 0.85};
+  double depth_noise{0.0};  ///< σ of depth noise = depth_noise · z² (m)
+  double color_noise{0.0};  ///< σ of colour noise (8-bit levels)
+  unsigned seed{1};
+  int threads{0};  ///< 0: one per core
+  void Validate() const;
+};
+
+struct RenderedFrame {
+  cv::Mat bgr;       ///< CV_8UC3
+  cv::Mat depth;     ///< CV_32FC1, metres along the optical axis; 0 = no return
+  cv::Mat ooi_mask;  ///< CV_8UC1, 255 where an OOI primitive is seen (ground truth)
+  CameraIntrinsics intrinsics;  ///< of these (strided) images
+};
+
+class RaycastCamera {
+ public:
+  RaycastCamera(const std::vector<Primitive>& primitives, const RaycastCameraParams& params);
+  ~RaycastCamera();
+  RaycastCamera(const RaycastCamera&) = delete;
+  RaycastCamera& operator=(const RaycastCamera&) = delete;
+
+  /// Renders the view from camera pose X_WC (camera z forward, x right, y down).
+  /// Noise, when on, is seeded by (seed, frame number): runs are repeatable.
+  RenderedFrame Render(const Eigen::Isometry3d& X_WC);
+
+  const RaycastCameraParams& params() const { return params_; }
+  int threads() const;
+
+ private:
+  struct Impl;
+  RaycastCameraParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace unveil

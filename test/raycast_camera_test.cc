@@ -1,0 +1,174 @@
+#include "sim/raycast_camera.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+// A 64x48 camera with f = 50 px, looking along the world's +z (X_WC = I).
+RaycastCameraParams SmallCamera() {
+  RaycastCameraParams p;
+  p.intrinsics = CameraIntrinsics{50.0, 50.0, 32.0, 24.0, 0.001};
+  p.width = 64;
+  p.height = 48;
+  p.ambient = 0.3;
+  return p;
+}
+
+Primitive Box(const std::string& name, const Eigen::Vector3d& center, const Eigen::Vector3d& half,
+              const Eigen::Vector3d& rgb, bool ooi = false) {
+  Primitive p;
+  p.name = name;
+  p.shape = PrimitiveShape::kBox;
+  p.X_WP = Eigen::Translation3d(center) * Eigen::Isometry3d::Identity();
+  p.size = half;
+  p.color_rgb = rgb;
+  p.ooi = ooi;
+  return p;
+}
+
+// A wall facing the camera at z = 1: depth 1 everywhere (depth is along the
+// optical axis, not the ray), and Lambert shading from the headlight,
+// colour·(ambient + (1 − ambient)·cos) with cos = 1/‖(x, y, 1)‖ at pixel
+// (x, y) in normalised coordinates.
+TEST(RaycastCamera, WallDepthAndLambertShading) {
+  const Eigen::Vector3d rgb(0.2, 0.6, 1.0);
+  RaycastCamera camera({Box("wall", {0, 0, 1.05}, {5, 5, 0.05}, rgb)}, SmallCamera());
+  const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+  ASSERT_EQ(f.bgr.cols, 64);
+  ASSERT_EQ(f.bgr.rows, 48);
+  for (int r = 0; r < 48; r += 7) {
+    for (int c = 0; c < 64; c += 9) {
+      EXPECT_NEAR(f.depth.at<float>(r, c), 1.0f, 1e-5) << r << "," << c;
+      const double x = (c - 32) / 50.0, y = (r - 24) / 50.0;
+      const double shade = 0.3 + 0.7 / std::sqrt(x * x + y * y + 1.0);
+      const cv::Vec3b bgr = f.bgr.at<cv::Vec3b>(r, c);
+      EXPECT_NEAR(bgr[0], 255.0 * rgb.z() * shade, 1.5) << r << "," << c;  // blue
+      EXPECT_NEAR(bgr[1], 255.0 * rgb.y() * shade, 1.5) << r << "," << c;
+      EXPECT_NEAR(bgr[2], 255.0 * rgb.x() * shade, 1.5) << r << "," << c;
+    }
+  }
+  EXPECT_EQ(cv::countNonZero(f.ooi_mask), 0);
+}
+
+// A sphere straight ahead: depth at the centre pixel = distance − radius;
+// an OOI sphere is in the mask exactly where it is seen.
+TEST(RaycastCamera, SphereDepthAndMask) {
+  Primitive ball;
+  ball.name = "ball";
+  ball.shape = PrimitiveShape::kSphere;
+  ball.X_WP = Eigen::Translation3d(0, 0, 2.0) * Eigen::Isometry3d::Identity();
+  ball.size = Eigen::Vector3d(0.25, 0, 0);
+  ball.ooi = true;
+  RaycastCamera camera({ball}, SmallCamera());
+  const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+  EXPECT_NEAR(f.depth.at<float>(24, 32), 1.75f, 1e-5);
+  EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(24, 32), 255);
+  EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(0, 0), 0);
+  EXPECT_EQ(f.depth.at<float>(0, 0), 0.0f);  // background: no return
+  // The disc the sphere projects to: radius ≈ f·r/√(d² − r²) px.
+  const double radius_px = 50.0 * 0.25 / std::sqrt(4.0 - 0.0625);
+  EXPECT_NEAR(cv::countNonZero(f.ooi_mask), M_PI * radius_px * radius_px, 0.15 * M_PI * radius_px * radius_px);
+  EXPECT_EQ(cv::countNonZero(f.ooi_mask), cv::countNonZero(f.depth > 0));
+}
+
+// A leaf (disc) in front of an OOI stalk hides it where it covers it.
+TEST(RaycastCamera, LeafOccludesTheStalk) {
+  Primitive leaf;
+  leaf.name = "leaf";
+  leaf.shape = PrimitiveShape::kDisc;
+  leaf.X_WP = Eigen::Translation3d(0, 0, 0.6) * Eigen::Isometry3d::Identity();
+  leaf.size = Eigen::Vector3d(0.1, 0.05, 0);
+  leaf.color_rgb = Eigen::Vector3d(0.2, 0.7, 0.2);
+  RaycastCamera camera({Box("stalk", {0, 0, 1.0}, {0.03, 0.4, 0.02}, {0.9, 0.1, 0.1}, true), leaf},
+                       SmallCamera());
+  const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+  EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(24, 32), 0);          // behind the leaf
+  EXPECT_NEAR(f.depth.at<float>(24, 32), 0.6f, 1e-5);
+  EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(6, 32), 255);          // above it: y = −0.36·z
+  EXPECT_NEAR(f.depth.at<float>(6, 32), 0.98f, 1e-5);  // oblique: exact ray casts
+  // Seen from the side (the camera moved 0.3 m along +x) the leaf, nearer,
+  // shifts more in the image than the stalk (parallax) and uncovers it.
+  const Eigen::Isometry3d moved = Eigen::Translation3d(0.3, 0, 0) * Eigen::Isometry3d::Identity();
+  EXPECT_GT(cv::countNonZero(camera.Render(moved).ooi_mask), cv::countNonZero(f.ooi_mask));
+}
+
+// One thread or two: the same images, pixel for pixel.
+TEST(RaycastCamera, ThreadsDoNotChangeTheImage) {
+  std::vector<Primitive> scene = {Box("wall", {0, 0, 2.05}, {5, 5, 0.05}, {0.5, 0.5, 0.5}),
+                                  Box("stalk", {0.1, 0, 1.0}, {0.02, 0.3, 0.02}, {1, 0, 0}, true)};
+  RaycastCameraParams p = SmallCamera();
+  p.threads = 1;
+  RaycastCamera one(scene, p);
+  p.threads = 2;
+  RaycastCamera two(scene, p);
+  ASSERT_EQ(two.threads(), 2);
+  const Eigen::Isometry3d X = Eigen::Translation3d(0.05, -0.02, 0.1) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY());
+  const RenderedFrame a = one.Render(X), b = two.Render(X);
+  EXPECT_EQ(cv::norm(a.bgr, b.bgr, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.ooi_mask, b.ooi_mask, cv::NORM_INF), 0.0);
+}
+
+// Depth range: nearer than min_depth has depth 0 (the colour is still seen),
+// farther than max_depth is not hit at all.
+TEST(RaycastCamera, DepthRange) {
+  RaycastCameraParams p = SmallCamera();
+  RaycastCamera near({Box("near", {0, 0, 0.08}, {5, 5, 0.02}, {1, 1, 1})}, p);
+  const RenderedFrame n = near.Render(Eigen::Isometry3d::Identity());
+  EXPECT_EQ(cv::countNonZero(n.depth), 0);
+  EXPECT_GT(n.bgr.at<cv::Vec3b>(24, 32)[0], 250);
+  RaycastCamera far({Box("far", {0, 0, 5.0}, {5, 5, 0.02}, {1, 1, 1})}, p);
+  const RenderedFrame f = far.Render(Eigen::Isometry3d::Identity());
+  EXPECT_EQ(cv::countNonZero(f.depth), 0);
+  EXPECT_EQ(f.bgr.at<cv::Vec3b>(24, 32), cv::Vec3b(217, 204, 191));  // the background
+}
+
+// Stride: a smaller image with scaled intrinsics that still project right.
+TEST(RaycastCamera, StrideScalesIntrinsics) {
+  RaycastCameraParams p = SmallCamera();
+  p.stride = 4;
+  RaycastCamera camera({Box("wall", {0, 0, 1.05}, {5, 5, 0.05}, {0.5, 0.5, 0.5})}, p);
+  const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+  EXPECT_EQ(f.bgr.cols, 16);
+  EXPECT_EQ(f.bgr.rows, 12);
+  EXPECT_DOUBLE_EQ(f.intrinsics.fx, 12.5);
+  EXPECT_DOUBLE_EQ(f.intrinsics.cx, 8.0);
+}
+
+// Seeded noise: the same seed gives the same frames; depth noise grows with
+// z² (σ ≈ depth_noise at z = 1 m).
+TEST(RaycastCamera, SeededNoise) {
+  RaycastCameraParams p = SmallCamera();
+  p.depth_noise = 0.01;
+  p.color_noise = 3.0;
+  const std::vector<Primitive> wall = {Box("wall", {0, 0, 1.05}, {5, 5, 0.05}, {0.5, 0.5, 0.5})};
+  RaycastCamera a(wall, p), b(wall, p);
+  const RenderedFrame fa = a.Render(Eigen::Isometry3d::Identity());
+  const RenderedFrame fb = b.Render(Eigen::Isometry3d::Identity());
+  EXPECT_EQ(cv::norm(fa.depth, fb.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(fa.bgr, fb.bgr, cv::NORM_INF), 0.0);
+  cv::Scalar mean, sigma;
+  cv::meanStdDev(fa.depth, mean, sigma);
+  EXPECT_NEAR(mean[0], 1.0, 0.003);
+  EXPECT_NEAR(sigma[0], 0.01, 0.002);
+  EXPECT_GT(cv::norm(fa.depth, a.Render(Eigen::Isometry3d::Identity()).depth, cv::NORM_INF), 0.0);
+}
+
+TEST(RaycastCamera, BadPrimitiveIsNamed) {
+  Primitive bad = Box("leaf3", {0, 0, 1}, {0.1, -0.2, 0.1}, {0.5, 0.5, 0.5});
+  try {
+    RaycastCamera camera({bad}, SmallCamera());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "primitive 'leaf3': half extent y must be > 0, got -0.2");
+  }
+}
+
+}  // namespace
+}  // namespace unveil
