@@ -7,5 +7,6 @@ add_library(unveil_sim
   synthetic_frames.cc
   ur5e.cc
   raycast_camera.cc
+  scene_file.cc
 )
-target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE unveil_warnings)
+target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)

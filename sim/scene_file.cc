@@ -1,0 +1,216 @@
+#include "sim/scene_file.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Reading context: the file and a node's line, for every error.
+struct Reader {
+  std::string path;
+  std::string At(const YAML::Node& node) const {
+    return path + ":" + std::to_string(node.Mark().line + 1);
+  }
+  YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    const YAML::Node node = map[key];
+    UNVEIL_THROW_UNLESS(node.IsDefined() && !node.IsNull(),
+                        At(map) << ": " << where << ": missing field '" << key << "'");
+    return node;
+  }
+  double Number(const YAML::Node& node, const std::string& field) const {
+    UNVEIL_THROW_UNLESS(node.IsScalar(), At(node) << ": " << field << ": expected a number");
+    try {
+      const double value = node.as<double>();
+      UNVEIL_THROW_UNLESS(std::isfinite(value), At(node) << ": " << field << ": must be finite, got "
+                                                         << node.Scalar());
+      return value;
+    } catch (const YAML::Exception&) {
+      UNVEIL_THROW_UNLESS(false, At(node) << ": " << field << ": expected a number, got '"
+                                          << node.Scalar() << "'");
+    }
+    return 0.0;
+  }
+  double Number(const YAML::Node& map, const std::string& key, const std::string& where,
+                double fallback) const {
+    const YAML::Node node = map[key];
+    if (!node.IsDefined()) return fallback;
+    return Number(node, where + ": " + key);
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> Vector(const YAML::Node& node, const std::string& field) const {
+    UNVEIL_THROW_UNLESS(node.IsSequence() && static_cast<int>(node.size()) == N,
+                        At(node) << ": " << field << ": expected a list of " << N << " numbers");
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = Number(node[i], field);
+    return v;
+  }
+  Eigen::Isometry3d Pose(const YAML::Node& map, const std::string& where) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    if (map["position"].IsDefined()) X.translation() = Vector<3>(map["position"], where + ": position");
+    if (map["rpy"].IsDefined()) X.linear() = RotationFromRpyDegrees(Vector<3>(map["rpy"], where + ": rpy"));
+    return X;
+  }
+  void OnlyKeys(const YAML::Node& map, const std::vector<std::string>& keys, const std::string& where) const {
+    for (const auto& entry : map) {
+      const std::string key = entry.first.as<std::string>();
+      bool known = false;
+      for (const auto& k : keys) known = known || k == key;
+      UNVEIL_THROW_UNLESS(known, At(entry.first) << ": " << where << ": unknown field '" << key << "'");
+    }
+  }
+};
+
+PrimitiveShape ShapeOf(const Reader& reader, const YAML::Node& node, const std::string& where) {
+  const std::string s = node.IsScalar() ? node.Scalar() : "";
+  if (s == "sphere") return PrimitiveShape::kSphere;
+  if (s == "box") return PrimitiveShape::kBox;
+  if (s == "cylinder") return PrimitiveShape::kCylinder;
+  if (s == "capsule") return PrimitiveShape::kCapsule;
+  if (s == "disc") return PrimitiveShape::kDisc;
+  UNVEIL_THROW_UNLESS(false, reader.At(node) << ": " << where
+                                             << ": shape must be sphere, box, cylinder, capsule or disc, got '"
+                                             << s << "'");
+  return PrimitiveShape::kSphere;
+}
+
+Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index) {
+  std::string where = "primitives[" + std::to_string(index) + "]";
+  UNVEIL_THROW_UNLESS(node.IsMap(), reader.At(node) << ": " << where << ": expected a map");
+  Primitive p;
+  p.name = node["name"].IsDefined() ? node["name"].as<std::string>() : "#" + std::to_string(index);
+  where += " '" + p.name + "'";
+  reader.OnlyKeys(node, {"name", "shape", "position", "rpy", "radius", "half_extents", "half_length",
+                         "semi_axes", "color", "ooi"}, where);
+  p.shape = ShapeOf(reader, reader.Required(node, "shape", where), where);
+  p.X_WP = reader.Pose(node, where);
+  switch (p.shape) {
+    case PrimitiveShape::kSphere:
+      p.size = Eigen::Vector3d(reader.Number(reader.Required(node, "radius", where), where + ": radius"), 0, 0);
+      break;
+    case PrimitiveShape::kBox:
+      p.size = reader.Vector<3>(reader.Required(node, "half_extents", where), where + ": half_extents");
+      break;
+    case PrimitiveShape::kCylinder:
+    case PrimitiveShape::kCapsule:
+      p.size = Eigen::Vector3d(reader.Number(reader.Required(node, "radius", where), where + ": radius"), 0,
+                               reader.Number(reader.Required(node, "half_length", where), where + ": half_length"));
+      break;
+    case PrimitiveShape::kDisc: {
+      const Eigen::Vector2d ab = reader.Vector<2>(reader.Required(node, "semi_axes", where), where + ": semi_axes");
+      p.size = Eigen::Vector3d(ab.x(), ab.y(), 0);
+      break;
+    }
+  }
+  if (node["color"].IsDefined()) p.color_rgb = reader.Vector<3>(node["color"], where + ": color");
+  if (node["ooi"].IsDefined()) {
+    try {
+      p.ooi = node["ooi"].as<bool>();
+    } catch (const YAML::Exception&) {
+      UNVEIL_THROW_UNLESS(false, reader.At(node["ooi"]) << ": " << where << ": ooi must be true or false");
+    }
+  }
+  try {
+    ValidatePrimitive(p);
+  } catch (const InputError& e) {
+    // "primitive 'x': field ..." -> "file:line: primitives[i] 'x': field ..."
+    const std::string message = e.what();
+    const std::size_t colon = message.find(": ");
+    UNVEIL_THROW_UNLESS(false, reader.At(node) << ": " << where << ": " << message.substr(colon + 2));
+  }
+  return p;
+}
+
+}  // namespace
+
+Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
+  return (Eigen::AngleAxisd(rpy_deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+SceneDescription LoadSceneFile(const std::string& path) {
+  Reader reader{path};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    UNVEIL_THROW_UNLESS(false, path << ": cannot open the scene file");
+  } catch (const YAML::Exception& e) {
+    UNVEIL_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg);
+  }
+  UNVEIL_THROW_UNLESS(root.IsMap(), path << ": expected a map with roi, robot, camera and primitives");
+  reader.OnlyKeys(root, {"roi", "robot", "camera", "primitives"}, "scene");
+  SceneDescription scene;
+  scene.path = path;
+
+  const YAML::Node roi = reader.Required(root, "roi", "scene");
+  reader.OnlyKeys(roi, {"center", "radius"}, "roi");
+  scene.roi_center_W = reader.Vector<3>(reader.Required(roi, "center", "roi"), "roi: center");
+  scene.roi_radius = reader.Number(reader.Required(roi, "radius", "roi"), "roi: radius");
+  UNVEIL_THROW_UNLESS(scene.roi_radius > 0.0, reader.At(roi["radius"]) << ": roi: radius must be > 0, got "
+                                                                       << scene.roi_radius);
+
+  const YAML::Node robot = reader.Required(root, "robot", "scene");
+  reader.OnlyKeys(robot, {"base", "start_joints"}, "robot");
+  if (robot["base"].IsDefined()) scene.X_WB = reader.Pose(robot["base"], "robot: base");
+  const Eigen::Matrix<double, 6, 1> q_deg =
+      reader.Vector<6>(reader.Required(robot, "start_joints", "robot"), "robot: start_joints");
+  scene.start_joints = q_deg * kDeg;
+  const Ur5eModel limits;
+  for (int i = 0; i < 6; ++i) {
+    UNVEIL_THROW_UNLESS(scene.start_joints[i] >= limits.q_min[i] && scene.start_joints[i] <= limits.q_max[i],
+                        reader.At(robot["start_joints"]) << ": robot: start_joints: joint " << i + 1
+                                                         << " is outside its limits, got " << q_deg[i] << " deg");
+  }
+
+  const YAML::Node camera = reader.Required(root, "camera", "scene");
+  reader.OnlyKeys(camera, {"mount", "width", "height", "fx", "fy", "cx", "cy", "stride", "depth_noise",
+                           "color_noise", "seed", "min_depth", "max_depth"}, "camera");
+  if (camera["mount"].IsDefined()) scene.X_EC = reader.Pose(camera["mount"], "camera: mount");
+  RaycastCameraParams& c = scene.camera;
+  c.width = static_cast<int>(reader.Number(camera, "width", "camera", c.width));
+  c.height = static_cast<int>(reader.Number(camera, "height", "camera", c.height));
+  c.intrinsics.fx = reader.Number(camera, "fx", "camera", c.intrinsics.fx);
+  c.intrinsics.fy = reader.Number(camera, "fy", "camera", c.intrinsics.fy);
+  c.intrinsics.cx = reader.Number(camera, "cx", "camera", c.intrinsics.cx);
+  c.intrinsics.cy = reader.Number(camera, "cy", "camera", c.intrinsics.cy);
+  c.stride = static_cast<int>(reader.Number(camera, "stride", "camera", c.stride));
+  c.depth_noise = reader.Number(camera, "depth_noise", "camera", c.depth_noise);
+  c.color_noise = reader.Number(camera, "color_noise", "camera", c.color_noise);
+  c.seed = static_cast<unsigned>(reader.Number(camera, "seed", "camera", c.seed));
+  c.min_depth = reader.Number(camera, "min_depth", "camera", c.min_depth);
+  c.max_depth = reader.Number(camera, "max_depth", "camera", c.max_depth);
+  try {
+    c.Validate();
+  } catch (const InputError& e) {
+    UNVEIL_THROW_UNLESS(false, reader.At(camera) << ": " << e.what());
+  }
+
+  const YAML::Node primitives = reader.Required(root, "primitives", "scene");
+  UNVEIL_THROW_UNLESS(primitives.IsSequence() && primitives.size() > 0,
+                      reader.At(primitives) << ": primitives: expected a non-empty list");
+  for (std::size_t i = 0; i < primitives.size(); ++i) {
+    scene.primitives.push_back(ReadPrimitive(reader, primitives[i], static_cast<int>(i)));
+  }
+  bool any_ooi = false;
+  for (const auto& p : scene.primitives) any_ooi = any_ooi || p.ooi;
+  UNVEIL_THROW_UNLESS(any_ooi, reader.At(primitives) << ": primitives: none is marked ooi: true");
+  return scene;
+}
+
+Ur5eModel RobotOf(const SceneDescription& scene) {
+  Ur5eModel model;
+  model.X_WB = scene.X_WB;
+  model.X_EC = scene.X_EC;
+  return model;
+}
+
+}  // namespace unveil

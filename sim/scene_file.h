@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// Scene files (data/scenes/*.yaml): the solid primitives of a simulated
+/// scene, the ROI, the robot's base and start joints, and the camera. Every
+/// error names the file, the line and the field:
+///   "data/scenes/vine.yaml:41: primitives[3] 'leaf_1': radius must be > 0, got -1"
+///
+/// Format (lengths in metres, angles in degrees, colours RGB in [0, 1]):
+///   roi: {center: [x, y, z], radius: r}
+///   robot: {base: {position: [x, y, z], rpy: [r, p, y]}, start_joints: [q1, ..., q6]}
+///   camera: {mount: {position: [...], rpy: [...]},    # the camera in the flange frame
+///            width: 1280, height: 720, fx: 910, fy: 910, cx: 640, cy: 360,
+///            stride: 5, depth_noise: 0, color_noise: 0, seed: 1}
+///   primitives:
+///     - {name: stalk, shape: cylinder, position: [...], rpy: [...], radius: 0.004,
+///        half_length: 0.02, color: [0.85, 0.05, 0.05], ooi: true}
+///   shapes and their size fields: sphere (radius), box (half_extents: [x, y, z]),
+///   cylinder and capsule (radius, half_length; axis z), disc (semi_axes: [a, b];
+///   a flat ellipse in its xy plane, for leaves).
+/// rpy is roll, pitch, yaw about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "sim/primitive.h"
+#include "sim/raycast_camera.h"
+#include "sim/ur5e.h"
+
+namespace unveil {
+
+struct SceneDescription {
+  std::string path;
+  std::vector<Primitive> primitives;
+  Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
+  double roi_radius{0.5};
+  Eigen::Isometry3d X_WB{Eigen::Isometry3d::Identity()};  ///< robot base
+  Joints start_joints{Joints::Zero()};                    ///< rad
+  Eigen::Isometry3d X_EC{Eigen::Isometry3d::Identity()};  ///< camera mount
+  RaycastCameraParams camera;
+};
+
+/// Reads and validates a scene file; throws InputError (file:line: field).
+SceneDescription LoadSceneFile(const std::string& path);
+
+/// The robot model of a scene: the UR5e with the scene's base and mount.
+Ur5eModel RobotOf(const SceneDescription& scene);
+
+/// R = Rz(yaw) Ry(pitch) Rx(roll), angles in degrees.
+Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
+
+}  // namespace unveil
