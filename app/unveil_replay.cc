@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <regex>
@@ -41,7 +42,8 @@ Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
     std::smatch match;
     UNVEIL_THROW_UNLESS(comma != std::string::npos && std::regex_match(part, match, kNumber),
                         flag << " must be X,Y,Z in metres, got '" << text << "'");
-    v[i] = std::stod(match[1]);
+    v[i] = std::strtod(match[1].str().c_str(), nullptr);
+    UNVEIL_THROW_UNLESS(std::isfinite(v[i]), flag << " must be X,Y,Z in metres, got '" << text << "'");
     start = comma + 1;
   }
   return v;
@@ -63,6 +65,7 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   if (flags.frame_rate) config.frame_rate = *flags.frame_rate;
   if (flags.write_clouds) config.write_clouds_dir = *flags.write_clouds;
   config.skip_bad = flags.skip_bad;
+  config.csv_name = flags.out;
   // Name the flag rather than the field where they differ.
   UNVEIL_THROW_UNLESS(std::isfinite(config.task.reaching.roi_radius) &&
                           config.task.reaching.roi_radius > 0.0,

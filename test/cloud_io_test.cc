@@ -136,6 +136,56 @@ TEST_F(CloudIo, BadPcdFilesGiveOneClearLine) {
             Path("missing.pcd") + ": cannot open: no such file");
 }
 
+std::string Header(const std::string& fields, const std::string& size, const std::string& type,
+                   const std::string& count, int points, const std::string& data) {
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " + size + "\nTYPE " + type +
+         "\nCOUNT " + count + "\nWIDTH " + std::to_string(points) + "\nHEIGHT 1\n" +
+         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(points) + "\nDATA " + data + "\n";
+}
+
+// PCL reads what it can of short or garbled data, and fills fields it cannot
+// match with zeros: each of these is refused with its own line.
+TEST_F(CloudIo, MalformedDataAndFieldTypes) {
+  const std::string good = Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1", 2, "ascii");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  };
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(write("ok.pcd", good + "0 0 1 255 1\n0 1 1 255 0\n")); }),
+            "no error");
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(write("cut.pcd", good + "0 0 1 255 1\n0 1\n")); }),
+            Path("cut.pcd") + ":13: expected 5 values, got 2");
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(write("words.pcd", good + "0 0 1 255 1\nfoo bar baz qux 1\n")); }),
+            Path("words.pcd") + ":13: 'foo' is not a number");
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(write("short.pcd", good + "0 0 1 255 1\n")); }),
+            Path("short.pcd") + ": truncated data: 1 of the 2 declared points");
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(write("long.pcd", good + "0 0 1 255 1\n0 1 1 255 0\n1 1 1 255 0\n")); }),
+            Path("long.pcd") + ": 1 points after the 2 declared ones");
+  EXPECT_EQ(ErrorOf([&] {
+              LoadLabelledPcd(write("flabel.pcd", Header("x y z rgba label", "4 4 4 4 4", "F F F U F",
+                                                         "1 1 1 1 1", 1, "ascii") + "0 0 1 255 1\n"));
+            }),
+            Path("flabel.pcd") + ": field 'label' is F 4 with count 1, expected U 4 with count 1");
+  EXPECT_EQ(ErrorOf([&] {
+              LoadLabelledPcd(write("dx.pcd", Header("x y z rgba label", "8 4 4 4 4", "F F F U U",
+                                                     "1 1 1 1 1", 1, "ascii") + "0 0 1 255 1\n"));
+            }),
+            Path("dx.pcd") + ": field 'x' is F 8 with count 1, expected F 4 with count 1");
+  // Binary with bytes beyond the declared points.
+  SaveLabelledPcd(Path("b.pcd"), ThreePoints(), PcdFormat::kBinary);
+  std::ofstream(Path("b.pcd"), std::ios::app | std::ios::binary) << std::string(20, '\0');
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("b.pcd")); }),
+            Path("b.pcd") + ": 20 bytes after the 3 declared points");
+}
+
+// A float "rgb" field has no alpha: the points are made opaque.
+TEST_F(CloudIo, RgbFieldGivesOpaquePoints) {
+  std::ofstream(Path("rgb.pcd")) << Header("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1", 1, "ascii")
+                                 << "0.5 0.25 2 4.2e-39 1\n";
+  const auto cloud = LoadLabelledPcd(Path("rgb.pcd"));
+  EXPECT_EQ((*cloud)[0].a, 255);
+}
+
 class RgbdFrameIo : public CloudIo {
  protected:
   RgbdFramePaths Frame(const std::string& stem) {
@@ -181,9 +231,17 @@ TEST_F(RgbdFrameIo, BadFramesGiveOneClearLine) {
             Path("h_color.png") + ": not a readable image (truncated or corrupt)");
   // Bad intrinsics.
   WriteGood("i");
-  std::ofstream(Path("i_intrinsics.yaml")) << "fx: 455\nfy: -1\n";
+  std::ofstream(Path("i_intrinsics.yaml")) << "fx: 455\nfy: -1\ncx: 32\ncy: 18\n";
   EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("i")); }),
             Path("i_intrinsics.yaml") + ":2: fy must be a finite number > 0, got -1");
+  // Intrinsics must all be given (defaults for another resolution would skew
+  // every point), and must fit the image.
+  std::ofstream(Path("i_intrinsics.yaml")) << "fx: 45.5\nfy: 45.5\ncy: 18\n";
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("i")); }),
+            Path("i_intrinsics.yaml") + ": missing field 'cx'");
+  std::ofstream(Path("i_intrinsics.yaml")) << "fx: 910\nfy: 910\ncx: 640\ncy: 360\n";
+  EXPECT_EQ(ErrorOf([&] { LoadRgbdFrame(Frame("i")); }),
+            Path("i_intrinsics.yaml") + ": the principal point (640, 360) is outside the 64x36 image");
 }
 
 TEST_F(RgbdFrameIo, ListsInputsInNameOrder) {

@@ -109,6 +109,26 @@ TEST(RedSegmentationTable, MatchesThePlainThresholds) {
     EXPECT_EQ(cv::countNonZero(plain != table), 0) << p.hue_low_max << " " << p.hue_high_min;
     EXPECT_GT(cv::countNonZero(plain), 0);
   }
+  // And at the edges of each threshold, one step inside and one outside
+  // (hue 8 | 9, 171 | 172, saturation 119 | 120, value 49 | 50).
+  cv::Mat hsv(1, 8, CV_8UC3);
+  const cv::Vec3b edges[] = {{8, 200, 200}, {9, 200, 200}, {172, 200, 200}, {171, 200, 200},
+                             {2, 120, 200}, {2, 119, 200}, {2, 200, 50},   {2, 200, 49}};
+  for (int i = 0; i < 8; ++i) hsv.at<cv::Vec3b>(0, i) = edges[i];
+  cv::Mat edge_bgr;
+  cv::cvtColor(hsv, edge_bgr, cv::COLOR_HSV2BGR);
+  RedSegmentationParams p;
+  p.open_kernel = p.close_kernel = 1;
+  p.min_blob_area = 0;
+  const cv::Mat plain = ThresholdRedHsv(edge_bgr, p), table = SegmentRed(edge_bgr, p);
+  EXPECT_EQ(cv::countNonZero(plain != table), 0);
+  cv::Mat back;
+  cv::cvtColor(edge_bgr, back, cv::COLOR_BGR2HSV);  // the round trip may move a value by one
+  for (int i = 0; i < 8; ++i) {
+    const cv::Vec3b v = back.at<cv::Vec3b>(0, i);
+    const bool inside = (v[0] <= 8 || v[0] >= 172) && v[1] >= 120 && v[2] >= 50;
+    EXPECT_EQ(table.at<std::uint8_t>(0, i) != 0, inside) << "hsv " << int(v[0]) << " " << int(v[1]) << " " << int(v[2]);
+  }
 }
 
 // Specks below the blob area are dropped; a blob above it is kept whole.

@@ -43,6 +43,24 @@ TEST(Replay, AgreesWithTheTaskCalledDirectly) {
   const std::vector<ReplayRow> rows = Replay(config, &csv);
   ASSERT_EQ(rows.size(), 3u);
 
+  // The CSV rows, column by column (written with 17 digits: exact).
+  std::vector<std::vector<std::string>> table;
+  {
+    std::istringstream lines(csv);
+    std::string line;
+    while (std::getline(lines, line)) {
+      std::vector<std::string> cells;
+      std::istringstream cols(line);
+      std::string cell;
+      while (std::getline(cols, cell, ',')) cells.push_back(cell);
+      table.push_back(cells);
+    }
+  }
+  ASSERT_EQ(table.size(), 4u);
+  ASSERT_EQ(table[0].size(), 26u);
+  EXPECT_EQ(table[0][0], "frame");
+  EXPECT_EQ(table[0][25], "status");
+
   UnveilTask task(config.task);
   const int cycles = static_cast<int>(std::lround(1.0 / (15.0 * config.task.control_period)));
   ASSERT_EQ(cycles, 33);
@@ -63,20 +81,27 @@ TEST(Replay, AgreesWithTheTaskCalledDirectly) {
     EXPECT_EQ(rows[i].twist, task.twist()) << "frame " << i;
     EXPECT_EQ(rows[i].v_c2, task.v_c2()) << "frame " << i;
     EXPECT_EQ(rows[i].file, "vine_00" + std::to_string(i));
+    // Every column of the CSV row against the task called directly.
+    const std::vector<std::string>& r = table[static_cast<std::size_t>(i) + 1];
+    ASSERT_EQ(r.size(), 26u);
+    EXPECT_EQ(r[0], std::to_string(i));
+    EXPECT_EQ(r[1], "vine_00" + std::to_string(i));
+    EXPECT_EQ(std::stoi(r[2]), task.diagnostics().n);
+    EXPECT_EQ(std::stoi(r[3]), task.diagnostics().m);
+    EXPECT_EQ(std::stoi(r[4]), task.diagnostics().active_pairs);
+    EXPECT_EQ(std::stod(r[5]), task.diagnostics().min_r_hat);
+    EXPECT_EQ(std::stod(r[6]), task.diagnostics().theta);
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_EQ(std::stod(r[7 + k]), task.twist()[k]) << "frame " << i << " twist " << k;
+      EXPECT_EQ(std::stod(r[13 + k]), task.v_c1()[k]) << "frame " << i << " v_c1 " << k;
+      EXPECT_EQ(std::stod(r[19 + k]), task.v_c2()[k]) << "frame " << i << " v_c2 " << k;
+    }
+    EXPECT_EQ(r[25], ToString(task.status()));
   }
   // The leaf moves aside over the three frames: more of the tube is seen.
   EXPECT_LT(rows[0].n_ooi, rows[1].n_ooi);
   EXPECT_LT(rows[1].n_ooi, rows[2].n_ooi);
   EXPECT_GT(rows[0].active_pairs, 0);
-  // The CSV: a header and three complete rows.
-  std::istringstream lines(csv);
-  std::string line;
-  int count = 0;
-  while (std::getline(lines, line)) {
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 25) << line;
-    ++count;
-  }
-  EXPECT_EQ(count, 4);
 }
 
 // The shipped PCD files are the same frames' clouds: the binary ones replay
@@ -123,6 +148,26 @@ TEST_F(ReplayBadInput, StopsAtTheBadFrame) {
   EXPECT_EQ(text.back(), '\n');
 }
 
+// An output that cannot be written stops the replay even with skip_bad (it
+// is not a bad frame).
+TEST_F(ReplayBadInput, WriteFailureIsNotABadFrame) {
+  fs::remove(dir_ / "b.pcd");
+  ReplayConfig config = SampleConfig(dir_.string());
+  config.skip_bad = true;
+  config.write_clouds_dir = (dir_ / "out").string();
+  fs::create_directories(dir_ / "out" / "c.pcd");  // a folder where c.pcd should go
+  std::ostringstream csv;
+  EXPECT_THROW(RunReplay(config, &csv), InputError);
+  config.write_clouds_dir = (dir_ / "a.pcd").string();  // a file, not a folder
+  try {
+    config.Validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--write-clouds: '" + (dir_ / "a.pcd").string() +
+                                         "' exists and is not a folder");
+  }
+}
+
 // With skip_bad it goes on, reports and counts the bad frame.
 TEST_F(ReplayBadInput, SkipBadGoesOn) {
   ReplayConfig config = SampleConfig(dir_.string());
@@ -133,6 +178,7 @@ TEST_F(ReplayBadInput, SkipBadGoesOn) {
       RunReplay(config, &csv, [&](const std::string& e) { errors.push_back(e); });
   EXPECT_EQ(summary.frames, 2);
   EXPECT_EQ(summary.skipped, 1);
+  EXPECT_NE(csv.str().find("\n2,c,"), std::string::npos);  // frame keeps its input position
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("b.pcd: truncated"), std::string::npos);
   const std::string text = csv.str();

@@ -9,6 +9,13 @@ expect_error(${REPLAY} "--roi-radius must be > 0, got -1" --input ${SAMPLES}/pcd
 expect_error(${REPLAY} "--stride must be >= 1, got 0" --input ${SAMPLES}/frames --roi 0,0,0.4 --stride 0 ${common})
 expect_error(${REPLAY} "nowhere: no such file or folder" --input ${OUT}/nowhere --roi 0,0,0.4 ${common})
 file(WRITE ${OUT}/junk/x.pcd "not a cloud")
+# A PNG cut short: libpng's own complaint must not add a line.
+file(MAKE_DIRECTORY ${OUT}/cutpng)
+configure_file(${SAMPLES}/frames/vine_000_intrinsics.yaml ${OUT}/cutpng/f_intrinsics.yaml COPYONLY)
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy ${SAMPLES}/frames/vine_000_depth.png ${OUT}/cutpng/f_depth.png)
+execute_process(COMMAND head -c 1000 ${SAMPLES}/frames/vine_000_color.png OUTPUT_FILE ${OUT}/cutpng/f_color.png)
+expect_error(${REPLAY} "f_color.png: not a readable image \\(truncated or corrupt\\)" --input ${OUT}/cutpng --roi 0,0,0.4 ${common})
+expect_error(${REPLAY} "--write-clouds: '.*t.csv' exists and is not a folder" --input ${SAMPLES}/pcd --roi 0,0,0.4 --write-clouds ${OUT}/t.csv ${common})
 expect_error(${REPLAY} "x.pcd: not a PCD file" --input ${OUT}/junk --roi 0,0,0.4 ${common})
 
 execute_process(COMMAND ${REPLAY} --input ${SAMPLES}/frames --roi 0,0.01,0.45 ${common}

@@ -18,7 +18,8 @@ std::string Where(const std::string& path, const YAML::Node& node) {
 }  // namespace
 
 void ReadYamlFields(const std::string& path, const std::vector<YamlField>& fields,
-                    const std::function<void()>& validate) {
+                    const std::function<void()>& validate,
+                    const std::vector<std::string>& required) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -27,8 +28,11 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
   } catch (const YAML::Exception& e) {
     UNVEIL_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg);
   }
-  UNVEIL_THROW_UNLESS(root.IsMap() || root.IsNull(),
+  UNVEIL_THROW_UNLESS(root.IsMap() || (root.IsNull() && required.empty()),
                       path << ": expected a map of parameter fields");
+  for (const std::string& name : required) {
+    UNVEIL_THROW_UNLESS(root[name].IsDefined(), path << ": missing field '" << name << "'");
+  }
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     const YamlField* field = nullptr;

@@ -22,9 +22,11 @@ struct YamlField {
 /// values). `validate` throws InputError whose message starts with the
 /// offending field's name; it is called after each field is read and once at
 /// the end. Throws InputError for an unreadable file, bad YAML, an unknown
-/// field, a non-numeric or non-integral value, or a value `validate` refuses.
+/// field, a non-numeric or non-integral value, a value `validate` refuses, or
+/// a missing field named in `required`.
 void ReadYamlFields(const std::string& path, const std::vector<YamlField>& fields,
-                    const std::function<void()>& validate);
+                    const std::function<void()>& validate,
+                    const std::vector<std::string>& required = {});
 
 /// Writes `fields` as a flat YAML map (doubles round-trip exactly; ±inf as
 /// YAML's ±.inf).

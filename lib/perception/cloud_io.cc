@@ -1,9 +1,15 @@
 #include "lib/perception/cloud_io.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -38,6 +44,114 @@ bool HasField(const pcl::PCLPointCloud2& header, const std::string& name) {
                      [&](const pcl::PCLPointField& f) { return f.name == name; });
 }
 
+// "F 4", "U 1", ... as in a PCD header.
+std::string PcdType(const pcl::PCLPointField& f) {
+  using F = pcl::PCLPointField;
+  switch (f.datatype) {
+    case F::INT8: return "I 1";
+    case F::UINT8: return "U 1";
+    case F::INT16: return "I 2";
+    case F::UINT16: return "U 2";
+    case F::INT32: return "I 4";
+    case F::UINT32: return "U 4";
+    case F::FLOAT32: return "F 4";
+    case F::FLOAT64: return "F 8";
+    default: return "?";
+  }
+}
+
+// PCL fills a field it cannot match with zeros, silently: check the types.
+void CheckFieldTypes(const std::string& path, const pcl::PCLPointCloud2& header) {
+  for (const auto& f : header.fields) {
+    std::string expected;
+    bool ok = true;
+    if (f.name == "x" || f.name == "y" || f.name == "z") {
+      ok = f.datatype == pcl::PCLPointField::FLOAT32;
+      expected = "F 4";
+    } else if (f.name == "label" || f.name == "rgba") {
+      ok = f.datatype == pcl::PCLPointField::UINT32;
+      expected = "U 4";
+    } else if (f.name == "rgb") {
+      ok = f.datatype == pcl::PCLPointField::FLOAT32 || f.datatype == pcl::PCLPointField::UINT32;
+      expected = "F 4 or U 4";
+    } else {
+      continue;  // other fields are ignored
+    }
+    ok = ok && f.count <= 1;
+    UNVEIL_THROW_UNLESS(ok, path << ": field '" << f.name << "' is " << PcdType(f) << " with count "
+                                 << f.count << ", expected " << expected << " with count 1");
+  }
+}
+
+// PCL reads what it can of short or garbled data: check the data ourselves.
+void CheckData(const std::string& path, const pcl::PCLPointCloud2& header, int data_type,
+               unsigned int data_index) {
+  const std::size_t points = static_cast<std::size_t>(header.width) * header.height;
+  if (data_type == 1) {  // binary: exactly points × point_step bytes
+    std::size_t step = 0;
+    for (const auto& f : header.fields) step += pcl::getFieldSize(f.datatype) * std::max<std::uint32_t>(1, f.count);
+    const std::size_t size = fs::file_size(path);
+    const std::size_t expected = data_index + points * step;
+    UNVEIL_THROW_UNLESS(size >= expected, path << ": truncated or corrupt data (the header declares "
+                                                << points << " points)");
+    UNVEIL_THROW_UNLESS(size == expected, path << ": " << size - expected << " bytes after the "
+                                                << points << " declared points");
+  } else if (data_type == 0) {  // ASCII: one line per point, one value per field element
+    std::size_t values = 0;
+    for (const auto& f : header.fields) values += std::max<std::uint32_t>(1, f.count);
+    std::ifstream in(path);
+    std::string line;
+    std::size_t line_number = 0, read = 0;
+    while (line_number < data_index && std::getline(in, line)) {
+      ++line_number;
+      if (line.rfind("DATA", 0) == 0) break;
+    }
+    while (std::getline(in, line)) {
+      ++line_number;
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      std::istringstream tokens(line);
+      std::string token;
+      std::size_t count = 0;
+      while (tokens >> token) {
+        char* end = nullptr;
+        std::strtod(token.c_str(), &end);
+        UNVEIL_THROW_UNLESS(end != token.c_str() && *end == '\0',
+                            path << ":" << line_number << ": '" << token << "' is not a number");
+        ++count;
+      }
+      UNVEIL_THROW_UNLESS(count == values, path << ":" << line_number << ": expected " << values
+                                                << " values, got " << count);
+      ++read;
+    }
+    UNVEIL_THROW_UNLESS(read >= points, path << ": truncated data: " << read << " of the " << points
+                                             << " declared points");
+    UNVEIL_THROW_UNLESS(read == points, path << ": " << read - points << " points after the "
+                                             << points << " declared ones");
+  }
+}
+
+// libpng prints its own errors on stderr: quiet it while OpenCV decodes, so
+// that our error is the only line.
+class QuietStderr {
+ public:
+  QuietStderr() : saved_(::dup(STDERR_FILENO)) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_;
+};
+
 std::string TypeName(const cv::Mat& image) {
   const int depth = image.depth();
   const char* bits = depth == CV_8U ? "8-bit" : depth == CV_16U ? "16-bit" : depth == CV_32F ? "32-bit float" : "other-depth";
@@ -49,6 +163,7 @@ cv::Mat ReadImage(const std::string& path, int flags) {
   UNVEIL_THROW_UNLESS(cv::haveImageReader(path), path << ": not an image (unknown format)");
   cv::Mat image;
   try {
+    const QuietStderr quiet;
     image = cv::imread(path, flags);
   } catch (const cv::Exception&) {
     image.release();
@@ -79,6 +194,8 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
   }
   UNVEIL_THROW_UNLESS(HasField(header, "rgb") || HasField(header, "rgba"),
                       path << ": missing field 'rgb' or 'rgba' (fields: " << FieldList(header) << ")");
+  CheckFieldTypes(path, header);
+  CheckData(path, header, data_type, data_index);
   auto cloud = std::make_shared<LabelledCloud>();
   int status = -1;
   try {
@@ -90,8 +207,11 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
   UNVEIL_THROW_UNLESS(status == 0 && cloud->size() == expected,
                       path << ": truncated or corrupt data (the header declares " << expected
                            << " points)");
+  // A float "rgb" field carries no alpha: make the points opaque.
+  const bool opaque = !HasField(header, "rgba");
   for (std::size_t i = 0; i < cloud->size(); ++i) {
-    const auto& p = (*cloud)[i];
+    auto& p = (*cloud)[i];
+    if (opaque) p.a = 255;
     UNVEIL_THROW_UNLESS(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z),
                         path << ": point " << i << " has a non-finite coordinate (" << p.x << ", "
                              << p.y << ", " << p.z << ")");
@@ -124,6 +244,11 @@ RgbdFrame LoadRgbdFrame(const RgbdFramePaths& paths) {
                                   << frame.depth.rows << " but the colour image " << paths.color
                                   << " is " << frame.bgr.cols << "x" << frame.bgr.rows);
   frame.intrinsics = LoadIntrinsics(paths.intrinsics);
+  const CameraIntrinsics& k = frame.intrinsics;
+  UNVEIL_THROW_UNLESS(k.cx >= 0 && k.cx <= frame.bgr.cols && k.cy >= 0 && k.cy <= frame.bgr.rows,
+                      paths.intrinsics << ": the principal point (" << k.cx << ", " << k.cy
+                                       << ") is outside the " << frame.bgr.cols << "x" << frame.bgr.rows
+                                       << " image");
   return frame;
 }
 

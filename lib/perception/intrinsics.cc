@@ -28,7 +28,9 @@ void CameraIntrinsics::Validate() const {
 
 CameraIntrinsics LoadIntrinsics(const std::string& path, const CameraIntrinsics& base) {
   CameraIntrinsics k = base;
-  ReadYamlFields(path, Fields(&k), [&k]() { k.Validate(); });
+  // A frame's intrinsics must all be given: defaults for another resolution
+  // would silently skew every point.
+  ReadYamlFields(path, Fields(&k), [&k]() { k.Validate(); }, {"fx", "fy", "cx", "cy"});
   return k;
 }
 

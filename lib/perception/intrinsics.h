@@ -18,8 +18,8 @@ struct CameraIntrinsics {
   void Validate() const;
 };
 
-/// Reads an intrinsics YAML (fields fx, fy, cx, cy, depth_scale; absent ones
-/// keep `base`'s); errors name the file, line, field and value.
+/// Reads an intrinsics YAML (fields fx, fy, cx, cy, required, and
+/// depth_scale, else `base`'s); errors name the file, line, field and value.
 CameraIntrinsics LoadIntrinsics(const std::string& path,
                                 const CameraIntrinsics& base = CameraIntrinsics());
 void SaveIntrinsics(const std::string& path, const CameraIntrinsics& intrinsics);

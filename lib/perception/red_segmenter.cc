@@ -1,7 +1,7 @@
 #include "lib/perception/red_segmenter.h"
 
+#include <algorithm>
 #include <array>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -81,11 +81,18 @@ namespace {
 std::shared_ptr<const cv::Mat> ColourTable(const RedSegmentationParams& params) {
   using Key = std::array<int, 4>;
   static std::mutex mutex;
-  static std::map<Key, std::shared_ptr<const cv::Mat>> cache;
+  // The most recently used first; at most 4 tables (64 MB) are kept, so a
+  // sweep over thresholds does not grow without bound.
+  static std::vector<std::pair<Key, std::shared_ptr<const cv::Mat>>> cache;
   const Key key{params.hue_low_max, params.hue_high_min, params.saturation_min, params.value_min};
   std::lock_guard<std::mutex> lock(mutex);
-  auto& table = cache[key];
-  if (!table) {
+  auto found = std::find_if(cache.begin(), cache.end(), [&](const auto& e) { return e.first == key; });
+  if (found != cache.end()) {
+    std::rotate(cache.begin(), found, found + 1);  // move to the front
+    return cache.front().second;
+  }
+  std::shared_ptr<const cv::Mat> table;
+  {
     cv::Mat all(4096, 4096, CV_8UC3);
     for (int row = 0; row < 4096; ++row) {
       cv::Vec3b* pixel = all.ptr<cv::Vec3b>(row);
@@ -97,6 +104,8 @@ std::shared_ptr<const cv::Mat> ColourTable(const RedSegmentationParams& params) 
     }
     table = std::make_shared<const cv::Mat>(ThresholdRedHsv(all, params));
   }
+  cache.insert(cache.begin(), {key, table});
+  if (cache.size() > 4) cache.pop_back();
   return table;
 }
 

@@ -1,6 +1,7 @@
 #include "lib/perception/rgbd_to_cloud.h"
 
 #include <cmath>
+#include <limits>
 
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
@@ -100,7 +101,18 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
   cloud->width = static_cast<std::uint32_t>(cloud->points.size());
   cloud->height = 1;
   cloud->is_dense = true;
-  if (options.voxel_leaf > 0.0) {
+  if (options.voxel_leaf > 0.0 && !cloud->empty()) {
+    // PCL's grid indexes voxels with 32-bit integers; past that it warns
+    // (silenced) and returns the cloud unfiltered. Refuse instead.
+    Eigen::Array3d lo = Eigen::Array3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& p : cloud->points) {
+      lo = lo.min(Eigen::Array3d(p.x, p.y, p.z));
+      hi = hi.max(Eigen::Array3d(p.x, p.y, p.z));
+    }
+    const Eigen::Array3d cells = (hi - lo) / options.voxel_leaf + 1.0;
+    UNVEIL_THROW_UNLESS(cells.prod() < 2147483647.0,
+                        "voxel_leaf " << options.voxel_leaf << " m is too small for the cloud's extent ("
+                                      << (hi - lo).transpose() << " m)");
     pcl::VoxelGrid<pcl::PointXYZRGBL> grid;
     const float leaf = static_cast<float>(options.voxel_leaf);
     grid.setLeafSize(leaf, leaf, leaf);

@@ -14,8 +14,13 @@ namespace unveil {
 void ReplayConfig::Validate() const {
   UNVEIL_THROW_UNLESS(roi_center_C.allFinite(),
                       "--roi must be finite, got " << roi_center_C.transpose());
-  UNVEIL_THROW_UNLESS(std::isfinite(frame_rate) && frame_rate > 0.0,
-                      "--frame-rate must be > 0, got " << frame_rate);
+  UNVEIL_THROW_UNLESS(std::isfinite(frame_rate) && frame_rate >= 0.1 && frame_rate <= 1000.0,
+                      "--frame-rate must be in [0.1, 1000] Hz, got " << frame_rate);
+  if (!write_clouds_dir.empty()) {
+    UNVEIL_THROW_UNLESS(!std::filesystem::exists(write_clouds_dir) ||
+                            std::filesystem::is_directory(write_clouds_dir),
+                        "--write-clouds: '" << write_clouds_dir << "' exists and is not a folder");
+  }
   task.Validate();
   segmentation.Validate();
   cloud.Validate();
@@ -31,7 +36,7 @@ std::string FormatReplayRow(const ReplayRow& row) {
   std::ostringstream out;
   out << std::setprecision(17);
   std::string file = row.file;  // quoted when it holds a comma or a quote
-  if (file.find_first_of(",\"") != std::string::npos) {
+  if (file.find_first_of(",\"\n\r") != std::string::npos) {
     std::string quoted = "\"";
     for (char c : file) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
     file = quoted + "\"";
@@ -68,27 +73,33 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
                         const std::function<void(const ReplayRow&)>& on_row) {
   config.Validate();
   const std::vector<ReplayInput> inputs = ListReplayInputs(config.input);
-  if (!config.write_clouds_dir.empty()) std::filesystem::create_directories(config.write_clouds_dir);
+  if (!config.write_clouds_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(config.write_clouds_dir, error);
+    UNVEIL_THROW_UNLESS(!error, "--write-clouds: cannot create '" << config.write_clouds_dir
+                                                                   << "': " << error.message());
+  }
   UnveilTask task(config.task);
   const int cycles_per_frame = std::max(
       1, static_cast<int>(std::lround(1.0 / (config.frame_rate * config.task.control_period))));
 
   ReplaySummary summary;
   *csv << ReplayCsvHeader() << '\n' << std::flush;
-  for (const ReplayInput& input : inputs) {
+  for (std::size_t index = 0; index < inputs.size(); ++index) {
+    const ReplayInput& input = inputs[index];
     LabelledCloudPtr cloud;
     try {
       cloud = MakeCloud(input, config);
-      if (!config.write_clouds_dir.empty()) {
-        SaveLabelledPcd(config.write_clouds_dir + "/" + input.name + ".pcd", *cloud,
-                        PcdFormat::kBinary);
-      }
     } catch (const InputError& e) {
       if (!config.skip_bad) throw;
       ++summary.skipped;
       if (summary.first_error.empty()) summary.first_error = e.what();
       if (on_error) on_error(e.what());
       continue;
+    }
+    // An output that cannot be written is not a bad frame: it always stops.
+    if (!config.write_clouds_dir.empty()) {
+      SaveLabelledPcd(config.write_clouds_dir + "/" + input.name + ".pcd", *cloud, PcdFormat::kBinary);
     }
     const ClassifiedPoints points = SplitByLabel(*cloud);
     task.setPoints(points.ooi_C, points.obstacle_C);
@@ -98,7 +109,7 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
     }
     const UnveilDiagnostics& d = task.diagnostics();
     ReplayRow row;
-    row.frame = summary.frames;
+    row.frame = static_cast<int>(index);  // the input's position, skipped ones included
     row.file = input.name;
     row.n_ooi = d.n;
     row.n_obstacle = d.m;
@@ -110,10 +121,12 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
     row.v_c2 = task.v_c2();
     row.status = task.status();
     *csv << FormatReplayRow(row) << '\n' << std::flush;
-    UNVEIL_THROW_UNLESS(csv->good(), "the CSV output failed (disk full?)");
+    UNVEIL_THROW_UNLESS(csv->good(), config.csv_name << ": writing the CSV failed (disk full?)");
     ++summary.frames;
     if (on_row) on_row(row);
   }
+  UNVEIL_THROW_UNLESS(summary.frames > 0, config.input << ": no frame could be replayed ("
+                                                       << summary.skipped << " skipped)");
   return summary;
 }
 

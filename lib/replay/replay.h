@@ -32,12 +32,13 @@ struct ReplayConfig {
   double frame_rate{15.0};           ///< Hz: clouds per second of control loop
   std::string write_clouds_dir;      ///< when set: the labelled cloud of each frame, as PCD
   bool skip_bad{false};              ///< go on past a bad frame (counted), else stop
+  std::string csv_name{"the CSV"};   ///< the output's name, for its error messages
   void Validate() const;
 };
 
 /// One frame's outcome, as written to the CSV.
 struct ReplayRow {
-  int frame{0};
+  int frame{0};  ///< position of the input in name order (skipped inputs count)
   std::string file;
   int n_ooi{0}, n_obstacle{0}, active_pairs{0};
   double min_r_hat{0.0}, theta{0.0};
