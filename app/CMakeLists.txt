@@ -6,3 +6,6 @@ target_link_libraries(unveil-replay PRIVATE unveil_replay CLI11::CLI11 unveil_wa
 
 add_executable(unveil-make-samples unveil_make_samples.cc)
 target_link_libraries(unveil-make-samples PRIVATE unveil_sim unveil_warnings)
+
+add_executable(unveil-experiment unveil_experiment.cc)
+target_link_libraries(unveil-experiment PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)

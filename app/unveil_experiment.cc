@@ -1,0 +1,90 @@
+/// unveil-experiment: the paper's UR5e experiment in simulation, one process.
+///
+///   unveil-experiment --scene data/scenes/vine.yaml --out out/vine
+///
+/// Writes run.csv, run.json, initial.png, final.png, and the figures of
+/// plot_run.py (next to this executable).
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+
+#include "app/cli.h"
+#include "lib/common/check.h"
+#include "lib/controller/task_params_file.h"
+#include "sim/closed_loop.h"
+
+namespace {
+
+struct Flags {
+  std::string scene, out;
+  std::optional<std::string> params, segmentation;
+  std::optional<double> t_max, camera_rate, settle_threshold;
+  bool no_plots{false};
+};
+
+int Run(const Flags& flags, const std::string& exe_dir) {
+  unveil::ClosedLoopConfig config;
+  config.scene = unveil::LoadSceneFile(flags.scene);
+  if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  if (flags.segmentation) config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
+  if (flags.t_max) config.t_max = *flags.t_max;
+  if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
+  if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
+  config.Validate();
+
+  unveil::RunWriter writer(flags.out);
+  int last_second = -1;
+  const unveil::ClosedLoopResult r = unveil::RunClosedLoop(config, [&](const unveil::ClosedLoopStep& s) {
+    writer.Row(s);
+    if (static_cast<int>(s.t) != last_second) {
+      last_second = static_cast<int>(s.t);
+      std::fprintf(stderr, "  t %5.1f s  OOI points %4d  distance to ROI %.3f m  theta %.3f rad  |v| %.4f m/s\n",
+                   s.t, s.task.diagnostics().n, s.dist_roi, s.task.diagnostics().theta,
+                   s.task.twist().head<3>().norm());
+    }
+  });
+  writer.Finish(config, r);
+  std::printf("unveil-experiment: %s\n", flags.scene.c_str());
+  std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", r.first.n_ooi,
+              r.last.n_ooi, cv::countNonZero(r.first.frame.ooi_mask), cv::countNonZero(r.last.frame.ooi_mask));
+  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", r.final_dist_roi, config.scene.roi_radius);
+  std::printf("  final theta            %.4f rad\n", r.final_theta);
+  std::printf("  duration               %.2f s (%s)\n", r.duration,
+              r.settled ? "settled" : "not settled by --t-max");
+  std::printf("  wall time              %.1f s for %.1f s simulated\n", r.wall_time_s, r.steps / config.control_rate);
+  std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out.c_str());
+  std::fflush(stdout);
+  if (flags.no_plots) return 0;
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + exe_dir + "/plot_run.py' '" + flags.out + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "unveil-experiment: error: the figures were not written (%s failed)\n", command.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  CLI::App app{"unveil-experiment: the paper's UR5e experiment in simulation"};
+  app.add_option("--scene", flags.scene, "scene file (data/scenes/vine.yaml)")->required();
+  app.add_option("--out", flags.out, "output folder")->required();
+  app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
+  app.add_option("--segmentation", flags.segmentation,
+                 "red segmentation thresholds (YAML; data/params/red_segmentation_sim.yaml suits the 256x144 camera)");
+  app.add_option("--t-max", flags.t_max, "time limit (s, default 30)");
+  app.add_option("--camera-rate", flags.camera_rate, "camera frames per second (default 15)");
+  app.add_option("--settle-threshold", flags.settle_threshold, "settled when |twist| stays below (default 2e-3)");
+  app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
+  return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {
+    return Run(flags, std::filesystem::canonical("/proc/self/exe").parent_path().string());
+  });
+}

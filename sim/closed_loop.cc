@@ -1,0 +1,197 @@
+#include "sim/closed_loop.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "lib/common/check.h"
+#include "lib/perception/rgbd_to_cloud.h"
+#include "sim/study.h"
+
+namespace unveil {
+
+void ClosedLoopConfig::Validate() const {
+  UNVEIL_THROW_UNLESS(std::isfinite(camera_rate) && camera_rate > 0.0 && camera_rate <= control_rate,
+                      "--camera-rate must be in (0, control rate], got " << camera_rate);
+  UNVEIL_THROW_UNLESS(std::isfinite(control_rate) && control_rate > 0.0 && control_rate <= 10000.0,
+                      "--control-rate must be in (0, 10000] Hz, got " << control_rate);
+  UNVEIL_THROW_UNLESS(std::isfinite(t_max) && t_max > 0.0 && t_max <= 3600.0,
+                      "--t-max must be in (0, 3600] s, got " << t_max);
+  UNVEIL_THROW_UNLESS(settle_threshold > 0.0, "--settle-threshold must be > 0, got " << settle_threshold);
+  UNVEIL_THROW_UNLESS(settle_hold >= 0.0, "--settle-hold must be >= 0, got " << settle_hold);
+  task.Validate();
+  segmentation.Validate();
+}
+
+namespace {
+
+ObservedFrame Observe(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
+                      const RedSegmentationParams& segmentation, double t, Points3* ooi,
+                      Points3* obstacles) {
+  ObservedFrame o;
+  o.t = t;
+  o.frame = camera->Render(X_WC);
+  o.segmentation = SegmentRed(o.frame.bgr, segmentation);
+  CloudOptions options;  // the camera already rendered at its stride
+  options.min_depth = camera->params().min_depth;
+  options.max_depth = camera->params().max_depth;
+  const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options);
+  ClassifiedPoints points = SplitByLabel(*cloud);
+  o.n_ooi = static_cast<int>(points.ooi_C.cols());
+  o.n_obstacle = static_cast<int>(points.obstacle_C.cols());
+  *ooi = std::move(points.ooi_C);
+  *obstacles = std::move(points.obstacle_C);
+  return o;
+}
+
+}  // namespace
+
+ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
+                               const std::function<void(const ClosedLoopStep&)>& on_step) {
+  config.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  const SceneDescription& scene = config.scene;
+  const Ur5eModel robot = RobotOf(scene);
+  RaycastCamera camera(scene.primitives, scene.camera);
+  UnveilTaskParams params = config.task;
+  params.reaching.roi_radius = scene.roi_radius;
+  params.control_period = 1.0 / config.control_rate;
+  UnveilTask task(params);
+
+  const double dt = params.control_period;
+  const int steps_per_frame = std::max(1, static_cast<int>(std::lround(config.control_rate / config.camera_rate)));
+  const int max_steps = static_cast<int>(std::floor(config.t_max / dt + 1e-9));
+  SettleDetector settle(config.settle_threshold, static_cast<int>(std::llround(config.settle_hold / dt)));
+
+  ClosedLoopResult result;
+  Joints q = scene.start_joints;
+  Points3 ooi, obstacles;
+  int step = 0;
+  for (;; ++step) {
+    const double t = step * dt;
+    const Eigen::Isometry3d X_WC = CameraPose(robot, q);
+    const bool new_frame = step % steps_per_frame == 0;
+    if (new_frame) {
+      result.last = Observe(&camera, X_WC, config.segmentation, t, &ooi, &obstacles);
+      if (step == 0) result.first = result.last;
+      task.setPoints(ooi, obstacles);
+      ++result.frames;
+    }
+    const Eigen::Vector3d p_r_C = X_WC.inverse() * scene.roi_center_W;
+    task.setRoiCenter(p_r_C);
+    task.computeControlLaw();
+    if (on_step) {
+      on_step(ClosedLoopStep{t, q, X_WC, task, p_r_C.norm(), new_frame,
+                             cv::countNonZero(result.last.frame.ooi_mask),
+                             cv::countNonZero(result.last.segmentation)});
+    }
+    if (step == max_steps || settle.Update(step, task.twist().norm())) break;
+    StepJoints(robot, task.twist(), dt, &q);
+  }
+  result.steps = step;
+  result.settled = settle.settled();
+  result.duration = result.settled ? settle.quiet_since() * dt : config.t_max;
+  const Eigen::Isometry3d X_WC = CameraPose(robot, q);
+  result.last = Observe(&camera, X_WC, config.segmentation, step * dt, &ooi, &obstacles);
+  const Eigen::Vector3d p_r_C = X_WC.inverse() * scene.roi_center_W;
+  result.final_dist_roi = p_r_C.norm();
+  result.final_theta = ComputeRegionReaching(params.reaching, p_r_C).theta;
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+struct RunWriter::Impl {
+  std::string dir;
+  std::ofstream csv;
+};
+
+RunWriter::RunWriter(const std::string& dir) : impl_(std::make_unique<Impl>()) {
+  impl_->dir = dir;
+  std::filesystem::create_directories(dir);
+  impl_->csv.open(dir + "/run.csv");
+  UNVEIL_THROW_UNLESS(impl_->csv.good(), dir << "/run.csv: cannot open for writing");
+  impl_->csv << std::setprecision(10)
+             << "t,q1,q2,q3,q4,q5,q6,px,py,pz,qw,qx,qy,qz,n_ooi,n_obstacle,dist_roi,theta,"
+                "vx,vy,vz,wx,wy,wz,active_pairs,min_r_hat,visible_ooi_px,segmented_ooi_px,"
+                "new_frame,status\n";
+}
+
+RunWriter::~RunWriter() = default;
+
+void RunWriter::Row(const ClosedLoopStep& s) {
+  std::ostream& out = impl_->csv;
+  const Eigen::Vector3d p = s.X_WC.translation();
+  const Eigen::Quaterniond r(s.X_WC.linear());
+  const UnveilDiagnostics& d = s.task.diagnostics();
+  out << s.t;
+  for (int i = 0; i < 6; ++i) out << ',' << s.q[i];
+  out << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << r.w() << ',' << r.x() << ',' << r.y()
+      << ',' << r.z() << ',' << d.n << ',' << d.m << ',' << s.dist_roi << ',' << d.theta;
+  for (int i = 0; i < 6; ++i) out << ',' << s.task.twist()[i];
+  out << ',' << d.active_pairs << ',';
+  if (std::isfinite(d.min_r_hat)) {
+    out << d.min_r_hat;
+  } else {
+    out << "inf";
+  }
+  out << ',' << s.visible_ooi_px << ',' << s.segmented_ooi_px << ',' << (s.new_frame ? 1 : 0) << ','
+      << ToString(d.status) << '\n';
+}
+
+namespace {
+
+// The camera image, 4x larger, with the segmented OOI outlined in yellow.
+void WriteOverlay(const std::string& path, const ObservedFrame& o) {
+  cv::Mat big, mask;
+  cv::resize(o.frame.bgr, big, cv::Size(), 4, 4, cv::INTER_NEAREST);
+  cv::resize(o.segmentation, mask, cv::Size(), 4, 4, cv::INTER_NEAREST);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(big, contours, -1, cv::Scalar(0, 255, 255), 2);
+  const std::string label = "t = " + std::to_string(o.t).substr(0, 5) + " s, OOI points " +
+                            std::to_string(o.n_ooi);
+  cv::putText(big, label, cv::Point(12, 32), cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(0, 0, 0), 4);
+  cv::putText(big, label, cv::Point(12, 32), cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(255, 255, 255), 2);
+  UNVEIL_THROW_UNLESS(cv::imwrite(path, big), path << ": cannot write");
+}
+
+}  // namespace
+
+void RunWriter::Finish(const ClosedLoopConfig& config, const ClosedLoopResult& r) {
+  impl_->csv.flush();
+  UNVEIL_THROW_UNLESS(impl_->csv.good(), impl_->dir << "/run.csv: write failed");
+  WriteOverlay(impl_->dir + "/initial.png", r.first);
+  WriteOverlay(impl_->dir + "/final.png", r.last);
+  const UnveilTaskParams& p = config.task;
+  const Eigen::Isometry3d& X = config.scene.X_EC;
+  const Eigen::Quaterniond q(X.linear());
+  std::ofstream json(impl_->dir + "/run.json");
+  json << std::setprecision(10) << "{\n"
+       << "  \"scene\": \"" << config.scene.path << "\",\n"
+       << "  \"camera_mount\": {\"position\": [" << X.translation().x() << ", " << X.translation().y()
+       << ", " << X.translation().z() << "], \"quaternion_wxyz\": [" << q.w() << ", " << q.x() << ", "
+       << q.y() << ", " << q.z() << "]},\n"
+       << "  \"parameters\": {\"d_c\": " << p.occlusion.d_c << ", \"d_0\": " << p.occlusion.d_0
+       << ", \"k\": " << p.occlusion.k << ", \"k_p\": " << p.reaching.k_p << ", \"k_o\": " << p.reaching.k_o
+       << ", \"roi_radius\": " << config.scene.roi_radius << ", \"filter_pole\": " << p.filter_pole
+       << ", \"max_linear_speed\": " << p.max_linear_speed << ", \"max_angular_speed\": " << p.max_angular_speed
+       << ", \"camera_rate\": " << config.camera_rate << ", \"control_rate\": " << config.control_rate
+       << ", \"t_max\": " << config.t_max << ", \"settle_threshold\": " << config.settle_threshold
+       << ", \"settle_hold\": " << config.settle_hold << ", \"camera_stride\": " << config.scene.camera.stride
+       << "},\n"
+       << "  \"summary\": {\"ooi_points_start\": " << r.first.n_ooi << ", \"ooi_points_end\": " << r.last.n_ooi
+       << ", \"ooi_pixels_start\": " << cv::countNonZero(r.first.frame.ooi_mask)
+       << ", \"ooi_pixels_end\": " << cv::countNonZero(r.last.frame.ooi_mask)
+       << ", \"final_distance_roi\": " << r.final_dist_roi << ", \"final_theta\": " << r.final_theta
+       << ", \"duration_s\": " << r.duration << ", \"settled\": " << (r.settled ? "true" : "false")
+       << ", \"frames\": " << r.frames << ", \"steps\": " << r.steps << ", \"wall_time_s\": " << r.wall_time_s
+       << "}\n}\n";
+  UNVEIL_THROW_UNLESS(json.good(), impl_->dir << "/run.json: write failed");
+}
+
+}  // namespace unveil
