@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", flags.out, "output folder")->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   app.add_option("--segmentation", flags.segmentation,
-                 "red segmentation thresholds (YAML; data/params/red_segmentation_sim.yaml suits the 256x144 camera)");
+                 "red segmentation thresholds (YAML; default those of data/params/red_segmentation_sim.yaml)");
   app.add_option("--t-max", flags.t_max, "time limit (s, default 30)");
   app.add_option("--camera-rate", flags.camera_rate, "camera frames per second (default 15)");
   app.add_option("--settle-threshold", flags.settle_threshold, "settled when |twist| stays below (default 2e-3)");

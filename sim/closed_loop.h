@@ -22,7 +22,10 @@ namespace unveil {
 struct ClosedLoopConfig {
   SceneDescription scene;
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};  ///< roi_radius from the scene
-  RedSegmentationParams segmentation;
+  /// The thresholds of data/params/red_segmentation_sim.yaml: the camera
+  /// renders every stride-th pixel, where the 8 mm stalk is ~2 pixels wide,
+  /// so no opening (it would erase it) and blobs of 2 pixels are kept.
+  RedSegmentationParams segmentation{8, 172, 120, 50, 1, 3, 2};
   double camera_rate{15.0};   ///< Hz
   double control_rate{500.0}; ///< Hz (robot, v_c1)
   double t_max{30.0};         ///< s

@@ -1,0 +1,85 @@
+#include "sim/scene_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+const std::string kVine = UNVEIL_DATA_DIR "/scenes/vine.yaml";
+
+TEST(SceneFile, VineLoads) {
+  const SceneDescription s = LoadSceneFile(kVine);
+  int ooi = 0, leaves = 0;
+  for (const auto& p : s.primitives) {
+    ooi += p.ooi ? 1 : 0;
+    leaves += p.shape == PrimitiveShape::kDisc ? 1 : 0;
+  }
+  EXPECT_EQ(ooi, 1);
+  EXPECT_GE(leaves, 2);
+  EXPECT_EQ(s.roi_radius, 0.5);
+  EXPECT_EQ(s.camera.stride, 5);
+  // The start pose is outside the ROI, looking at its centre.
+  const Eigen::Isometry3d X_WC = CameraPose(RobotOf(s), s.start_joints);
+  const Eigen::Vector3d p_r_C = X_WC.inverse() * s.roi_center_W;
+  EXPECT_GT(p_r_C.norm(), s.roi_radius);
+  EXPECT_GT(p_r_C.normalized().z(), 0.999);
+}
+
+TEST(SceneFile, RpyIsFixedAxesXYZ) {
+  // yaw 90 maps x to y; pitch 90 maps z to x; roll 90 maps y to z.
+  EXPECT_TRUE((RotationFromRpyDegrees({0, 0, 90}) * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE((RotationFromRpyDegrees({0, 90, 0}) * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE((RotationFromRpyDegrees({90, 0, 0}) * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ()));
+}
+
+class BadScene : public ::testing::Test {
+ protected:
+  std::string ErrorOf(const std::string& text) {
+    std::ofstream(path_) << text;
+    try {
+      LoadSceneFile(path_);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  const std::string head_ =
+      "roi: {center: [0, 0, 0], radius: 0.5}\n"
+      "robot: {start_joints: [0, -90, 90, -90, -90, 0]}\n"
+      "camera: {stride: 5}\n"
+      "primitives:\n";
+  std::string path_ = ::testing::TempDir() + "unveil_bad_scene.yaml";
+};
+
+TEST_F(BadScene, ErrorsNameFileLineAndField) {
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: stalk, shape: cylinder, radius: 0.004, half_length: 0.02, ooi: true}\n"),
+            "no error");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: cylinder, radius: 0.004, half_length: 0.02, ooi: true}\n"
+                            "  - {name: leaf_1, shape: disc, semi_axes: [0.05, -1]}\n"),
+            path_ + ":6: primitives[1] 'leaf_1': semi-axis y must be > 0, got -1");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: cone, radius: 0.1, ooi: true}\n"),
+            path_ + ":5: primitives[0] 's': shape must be sphere, box, cylinder, capsule or disc, got 'cone'");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: sphere, radius: big, ooi: true}\n"),
+            path_ + ":5: primitives[0] 's': radius: expected a number, got 'big'");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: sphere, radius: 0.1, colour: [1, 0, 0], ooi: true}\n"),
+            path_ + ":5: primitives[0] 's': unknown field 'colour'");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: sphere, radius: 0.1}\n"),
+            path_ + ":5: primitives: none is marked ooi: true");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: box, half_extents: [1, 2], ooi: true}\n"),
+            path_ + ":5: primitives[0] 's': half_extents: expected a list of 3 numbers");
+  EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: -1}\n"), path_ + ":1: roi: radius must be > 0, got -1");
+  EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, 0, 200, 0, 0, 0]}\n"),
+            path_ + ":2: robot: start_joints: joint 3 is outside its limits, got 200 deg");
+  EXPECT_EQ(ErrorOf("roi: {radius: 0.5}\n"), path_ + ":1: roi: missing field 'center'");
+  EXPECT_EQ(ErrorOf("roi: [1, 2"), path_ + ":1: not valid YAML: end of sequence flow not found");
+}
+
+}  // namespace
+}  // namespace unveil
