@@ -1,5 +1,6 @@
 add_executable(unveil-study unveil_study.cc)
 target_link_libraries(unveil-study PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+target_compile_definitions(unveil-study PRIVATE UNVEIL_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml")
 
 add_executable(unveil-replay unveil_replay.cc)
 target_link_libraries(unveil-replay PRIVATE unveil_replay CLI11::CLI11 unveil_warnings)

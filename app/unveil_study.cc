@@ -23,6 +23,7 @@
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
 #include "sim/study.h"
+#include "sim/vine_study.h"
 
 namespace {
 
@@ -35,7 +36,8 @@ struct Flags {
   std::optional<long long> seed;
   std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
-  std::optional<std::string> fov, obstacle_points, params;
+  std::optional<std::string> fov, obstacle_points, params, perception;
+  std::string scene{UNVEIL_DEFAULT_SCENE};
   std::optional<double> surface_spacing;
   bool trajectories{false};
   bool no_plots{false};
@@ -112,7 +114,88 @@ void ShowProgress(int done, int total, std::chrono::steady_clock::time_point sta
   }
 }
 
+void PrintSummary(const unveil::StudySummary& s, double t_max, const std::string& dir) {
+  std::printf("  success rate          %6.1f %%\n", 100.0 * s.success_rate);
+  std::printf("  initial visible mean  %6.1f %%\n", 100.0 * s.initial_visible_mean);
+  std::printf("  final visible mean    %6.1f %%\n", 100.0 * s.final_visible_mean);
+  std::printf("  duration mean/median/max  %.2f / %.2f / %.2f s (unsettled: %d of %d, counted at t_max = %g s)\n",
+              s.duration_mean_s, s.duration_median_s, s.duration_max_s, s.unsettled, s.scenes,
+              t_max);
+  std::printf("  smallest r_hat        %s m (%d scenes with r_hat <= 0)\n",
+              std::isfinite(s.min_r_hat) ? std::to_string(s.min_r_hat).c_str() : "none",
+              s.scenes_r_hat_nonpositive);
+  std::printf("  wall time             %.1f s\n", s.wall_time_s);
+  std::printf("  wrote %ssummary.json, %sscenes.csv\n", dir.c_str(), dir.c_str());
+}
+
+int Plot(const Flags& flags, const std::string& exe_dir) {
+  std::fflush(stdout);
+  if (flags.no_plots) return 0;
+  // Debian's python3 has python3-matplotlib; a python3 earlier on PATH may not.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + exe_dir + "/plot_study.py' '" + flags.out + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "unveil-study: error: the histograms were not written (%s failed); "
+                 "the CSV and JSON are complete\n", command.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+// The vine protocol: the closed loop through the camera, on jittered leaves.
+int RunVine(const Flags& flags, const std::string& exe_dir) {
+  UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "camera",
+                      "--perception must be 'camera' for --protocol vine, got '" << *flags.perception << "'");
+  unveil::VineStudyConfig config;
+  config.scene_path = flags.scene;
+  config.scenes = flags.scenes.value_or(10);
+  UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
+  config.seed = static_cast<std::uint64_t>(flags.seed.value_or(1));
+  if (flags.params) config.loop.task = unveil::LoadTaskParams(*flags.params, config.loop.task);
+  if (flags.t_max) config.loop.t_max = *flags.t_max;
+  if (flags.settle_threshold) config.loop.settle_threshold = *flags.settle_threshold;
+  if (flags.settle_hold) config.loop.settle_hold = *flags.settle_hold;
+  RequirePositive("--max-linear-speed", flags.max_linear_speed);
+  RequirePositive("--max-angular-speed", flags.max_angular_speed);
+  if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
+  if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
+  config.Validate();
+  std::filesystem::create_directories(flags.out);
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = unveil::RunVineStudy(config, [&](int done, int total) {
+    if (!flags.quiet) ShowProgress(done, total, start);
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const unveil::StudySummary s = unveil::Summarize(results, wall);
+  const std::string dir = flags.out + "/";
+  unveil::WriteScenesCsv(dir + "scenes.csv", results);
+  std::ostringstream params;
+  params << "    \"protocol\": \"vine\",\n    \"perception\": \"camera\",\n"
+         << "    \"scene\": \"" << config.scene_path << "\",\n"
+         << "    \"seed\": " << config.seed << ",\n"
+         << "    \"leaf_jitter\": " << config.leaf_jitter << ",\n"
+         << "    \"leaf_yaw_jitter_deg\": " << config.leaf_yaw_jitter << ",\n"
+         << "    \"success_ratio\": " << config.success_ratio << ",\n"
+         << "    \"t_max\": " << config.loop.t_max << ",\n"
+         << "    \"settle_threshold\": " << config.loop.settle_threshold << ",\n"
+         << "    \"settle_hold\": " << config.loop.settle_hold << ",\n"
+         << "    \"camera_rate\": " << config.loop.camera_rate << ",\n"
+         << "    \"control_rate\": " << config.loop.control_rate << ",\n"
+         << unveil::TaskParametersJson(config.loop.task);
+  unveil::WriteSummaryJson(dir + "summary.json", s, params.str());
+  std::printf("unveil-study: protocol vine (camera perception), %d scenes (seeds %llu..%llu), %s\n", s.scenes,
+              static_cast<unsigned long long>(config.seed),
+              static_cast<unsigned long long>(config.seed + config.scenes - 1), config.scene_path.c_str());
+  PrintSummary(s, config.loop.t_max, dir);
+  return Plot(flags, exe_dir);
+}
+
 int Run(const Flags& flags, const std::string& exe_dir) {
+  if (flags.protocol == "vine") return RunVine(flags, exe_dir);
+  UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
+                      "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
+                          << *flags.perception << "'");
   StudyConfig config = MakeConfig(flags);
   std::filesystem::create_directories(flags.out);
   if (flags.trajectories) {
@@ -137,30 +220,8 @@ int Run(const Flags& flags, const std::string& exe_dir) {
               static_cast<unsigned long long>(config.seed + config.scenes - 1),
               config.obstacle_radius, config.fov.ToString().c_str(),
               unveil::ToString(config.obstacle_model).c_str());
-  std::printf("  success rate          %6.1f %%\n", 100.0 * s.success_rate);
-  std::printf("  initial visible mean  %6.1f %%\n", 100.0 * s.initial_visible_mean);
-  std::printf("  final visible mean    %6.1f %%\n", 100.0 * s.final_visible_mean);
-  std::printf("  duration mean/median/max  %.2f / %.2f / %.2f s (unsettled: %d of %d, counted at t_max = %g s)\n",
-              s.duration_mean_s, s.duration_median_s, s.duration_max_s, s.unsettled, s.scenes,
-              config.t_max);
-  std::printf("  smallest r_hat        %s m (%d scenes with r_hat <= 0)\n",
-              std::isfinite(s.min_r_hat) ? std::to_string(s.min_r_hat).c_str() : "none",
-              s.scenes_r_hat_nonpositive);
-  std::printf("  wall time             %.1f s\n", s.wall_time_s);
-  std::printf("  wrote %ssummary.json, %sscenes.csv\n", dir.c_str(), dir.c_str());
-
-  std::fflush(stdout);
-  if (flags.no_plots) return 0;
- // Debian's python3 has python3-matplotlib; a python3 earlier on PATH may not.
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + exe_dir + "/plot_study.py' '" + flags.out + "'";
-  if (std::system(command.c_str()) != 0) {
-    std::fprintf(stderr, "unveil-study: error: the histograms were not written (%s failed); "
-                 "the CSV and JSON are complete\n", command.c_str());
-    return 3;
-  }
-  return 0;
+  PrintSummary(s, config.t_max, dir);
+  return Plot(flags, exe_dir);
 }
 
 }  // namespace
@@ -169,10 +230,15 @@ int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"unveil-study: the paper's simulation study of the unveiling controller"};
   app.add_option("--protocol", flags.protocol,
-                 "paper: the literal protocol (occluders of radius d_c, no FOV); "
+                 "vine: the closed loop (camera, segmentation, UR5e) on the vine scene with "
+                 "jittered leaves; paper: the literal protocol (occluders of radius d_c, no FOV); "
                  "calibrated: occluders and FOV giving the paper's ~48 % initial visibility, "
                  "the controller seeing their surfaces");
   app.add_option("--out", flags.out, "output folder")->required();
+  app.add_option("--perception", flags.perception,
+                 "direct (the simulator hands the classified points: paper, calibrated) or camera "
+                 "(rendered images through the segmentation: vine)");
+  app.add_option("--scene", flags.scene, "scene file of the vine protocol (default data/scenes/vine.yaml)");
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML, e.g. data/params/paper_simulation.yaml); "
                  "flags below override it");

@@ -33,8 +33,12 @@ def main(argv):
         print(f"plot_study.py: error: {out / 'scenes.csv'} has no rows", file=sys.stderr)
         return 1
     params = summary["parameters"]
-    subtitle = (f"protocol {params['protocol']}, {summary['scenes']} scenes, "
-                f"obstacle radius {params['obstacle_radius']} m, fov {params['fov']}")
+    if params["protocol"] == "vine":
+        subtitle = (f"protocol vine (camera), {summary['scenes']} scenes, "
+                    f"leaf jitter {params['leaf_jitter']} m")
+    else:
+        subtitle = (f"protocol {params['protocol']}, {summary['scenes']} scenes, "
+                    f"obstacle radius {params['obstacle_radius']} m, fov {params['fov']}")
     pct_bins = [10 * i for i in range(11)]
 
     def hist(values, bins, xlabel, title, name, note=""):

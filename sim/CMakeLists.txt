@@ -9,5 +9,6 @@ add_library(unveil_sim
   raycast_camera.cc
   scene_file.cc
   closed_loop.cc
+  vine_study.cc
 )
 target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)

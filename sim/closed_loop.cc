@@ -35,6 +35,7 @@ ObservedFrame Observe(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
                       Points3* obstacles) {
   ObservedFrame o;
   o.t = t;
+  o.X_WC = X_WC;
   o.frame = camera->Render(X_WC);
   o.segmentation = SegmentRed(o.frame.bgr, segmentation);
   CloudOptions options;  // the camera already rendered at its stride

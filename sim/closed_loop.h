@@ -49,6 +49,7 @@ struct ClosedLoopStep {
 /// A camera frame with what the perception made of it.
 struct ObservedFrame {
   double t{0.0};
+  Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};  ///< where it was taken
   RenderedFrame frame;
   cv::Mat segmentation;  ///< CV_8UC1 mask
   int n_ooi{0}, n_obstacle{0};

@@ -70,7 +70,7 @@ StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
     config.fov.horizontal_deg = 70.0;
     config.fov.vertical_deg = 43.0;
   } else {
-    UNVEIL_THROW_UNLESS(false, "--protocol must be 'paper' or 'calibrated', got '"
+    UNVEIL_THROW_UNLESS(false, "--protocol must be 'paper', 'calibrated' or 'vine', got '"
                                    << protocol << "'");
   }
   return config;
@@ -373,9 +373,8 @@ void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& res
   UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
 }
 
-void WriteSummaryJson(const std::string& path, const StudyConfig& config,
-                      const StudySummary& s) {
-  const UnveilTaskParams& p = config.task;
+void WriteSummaryJson(const std::string& path, const StudySummary& s,
+                      const std::string& parameters_json) {
   std::ofstream out = OpenForWriting(path);
   out << "{\n"
       << "  \"scenes\": " << s.scenes << ",\n"
@@ -392,7 +391,32 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
       << "  \"scenes_saturated\": " << s.scenes_saturated << ",\n"
       << "  \"saturated_step_fraction\": " << JsonNumber(s.saturated_step_fraction) << ",\n"
       << "  \"wall_time_s\": " << JsonNumber(s.wall_time_s) << ",\n"
-      << "  \"parameters\": {\n"
+      << "  \"parameters\": {\n" << parameters_json << "  }\n"
+      << "}\n";
+  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
+}
+
+std::string TaskParametersJson(const UnveilTaskParams& p) {
+  std::ostringstream out;
+  out << "    \"d_c\": " << JsonNumber(p.occlusion.d_c) << ",\n"
+      << "    \"d_0\": " << JsonNumber(p.occlusion.d_0) << ",\n"
+      << "    \"k\": " << JsonNumber(p.occlusion.k) << ",\n"
+      << "    \"k_p\": " << JsonNumber(p.reaching.k_p) << ",\n"
+      << "    \"k_o\": " << JsonNumber(p.reaching.k_o) << ",\n"
+      << "    \"roi_radius\": " << JsonNumber(p.reaching.roi_radius) << ",\n"
+      << "    \"filter_pole\": " << JsonNumber(p.filter_pole) << ",\n"
+      << "    \"max_linear_speed\": " << JsonNumber(p.max_linear_speed) << ",\n"
+      << "    \"max_angular_speed\": " << JsonNumber(p.max_angular_speed) << ",\n"
+      << "    \"r_hat_floor_ratio\": " << JsonNumber(p.occlusion.r_hat_floor_ratio) << ",\n"
+      << "    \"pivot_lever_ratio\": " << JsonNumber(p.occlusion.pivot_lever_ratio) << ",\n"
+      << "    \"input_timeout\": " << JsonNumber(p.input_timeout) << "\n";
+  return out.str();
+}
+
+void WriteSummaryJson(const std::string& path, const StudyConfig& config,
+                      const StudySummary& s) {
+  std::ostringstream out;
+  out << std::setprecision(10)
       << "    \"protocol\": \"" << config.protocol << "\",\n"
       << "    \"params_file\": \"" << config.params_file << "\",\n"
       << "    \"seed\": " << config.seed << ",\n"
@@ -407,21 +431,8 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
       << "    \"settle_threshold\": " << JsonNumber(config.settle_threshold) << ",\n"
       << "    \"settle_hold\": " << JsonNumber(config.settle_hold) << ",\n"
       << "    \"threads\": " << ResolvedThreads(config) << ",\n"
-      << "    \"d_c\": " << JsonNumber(p.occlusion.d_c) << ",\n"
-      << "    \"d_0\": " << JsonNumber(p.occlusion.d_0) << ",\n"
-      << "    \"k\": " << JsonNumber(p.occlusion.k) << ",\n"
-      << "    \"k_p\": " << JsonNumber(p.reaching.k_p) << ",\n"
-      << "    \"k_o\": " << JsonNumber(p.reaching.k_o) << ",\n"
-      << "    \"roi_radius\": " << JsonNumber(p.reaching.roi_radius) << ",\n"
-      << "    \"filter_pole\": " << JsonNumber(p.filter_pole) << ",\n"
-      << "    \"max_linear_speed\": " << JsonNumber(p.max_linear_speed) << ",\n"
-      << "    \"max_angular_speed\": " << JsonNumber(p.max_angular_speed) << ",\n"
-      << "    \"r_hat_floor_ratio\": " << JsonNumber(p.occlusion.r_hat_floor_ratio) << ",\n"
-      << "    \"pivot_lever_ratio\": " << JsonNumber(p.occlusion.pivot_lever_ratio) << ",\n"
-      << "    \"input_timeout\": " << JsonNumber(p.input_timeout) << "\n"
-      << "  }\n"
-      << "}\n";
-  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
+      << TaskParametersJson(config.task);
+  WriteSummaryJson(path, s, out.str());
 }
 
 }  // namespace unveil

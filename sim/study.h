@@ -185,5 +185,11 @@ void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& res
 /// DIR/summary.json: the summary and every parameter used.
 void WriteSummaryJson(const std::string& path, const StudyConfig& config,
                       const StudySummary& summary);
+/// The same with the "parameters" object's members given as JSON text
+/// (each line indented by 4 spaces, no trailing comma).
+void WriteSummaryJson(const std::string& path, const StudySummary& summary,
+                      const std::string& parameters_json);
+/// The task's parameters as such JSON members.
+std::string TaskParametersJson(const UnveilTaskParams& params);
 
 }  // namespace unveil

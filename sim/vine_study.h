@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// The vine protocol of the study: the vine scene with its leaves placed at
+/// random (seeded), each run through the closed loop (camera, segmentation,
+/// servo task, UR5e), with the paper study's metrics.
+///
+/// Visible fraction: the OOI pixels the camera sees, over those it would see
+/// from the same pose with every non-OOI primitive removed (an unoccluded
+/// view). Success: the final visible fraction is at least success_ratio
+/// (0.95): the stalk's visible area reaches 95 % of the unoccluded view's.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/closed_loop.h"
+#include "sim/study.h"
+
+namespace unveil {
+
+struct VineStudyConfig {
+  std::string scene_path;
+  int scenes{10};
+  std::uint64_t seed{1};      ///< scene i uses seed + i
+  double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
+  double leaf_yaw_jitter{20.0};  ///< and turns about the vertical by U(−a, a) (deg)
+  double success_ratio{0.95};
+  ClosedLoopConfig loop;      ///< scene filled per run; t_max 8 s by default
+  VineStudyConfig() { loop.t_max = 8.0; }
+  void Validate() const;
+};
+
+/// The scene of run `seed`: the base scene with its disc leaves jittered.
+SceneDescription JitterLeaves(const SceneDescription& base, std::uint64_t seed,
+                              double jitter, double yaw_jitter_deg);
+
+SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& base,
+                         std::uint64_t seed);
+
+/// Runs the scenes one after the other (each camera renders on every core).
+std::vector<SceneResult> RunVineStudy(const VineStudyConfig& config,
+                                      const std::function<void(int, int)>& on_progress = {});
+
+}  // namespace unveil
