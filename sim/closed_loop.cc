@@ -97,8 +97,9 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   result.steps = step;
   result.settled = settle.settled();
   result.duration = result.settled ? settle.quiet_since() * dt : config.t_max;
+  // The summary is that of the last row: the last frame and the final pose
+  // (the loop stops before moving the joints again).
   const Eigen::Isometry3d X_WC = CameraPose(robot, q);
-  result.last = Observe(&camera, X_WC, config.segmentation, step * dt, &ooi, &obstacles);
   const Eigen::Vector3d p_r_C = X_WC.inverse() * scene.roi_center_W;
   result.final_dist_roi = p_r_C.norm();
   result.final_theta = ComputeRegionReaching(params.reaching, p_r_C).theta;

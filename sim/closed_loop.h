@@ -56,7 +56,7 @@ struct ObservedFrame {
 };
 
 struct ClosedLoopResult {
-  ObservedFrame first, last;
+  ObservedFrame first, last;  ///< the first and the last camera frame of the run
   double duration{0.0};   ///< s; t_max when unsettled
   bool settled{false};
   double final_dist_roi{0.0}, final_theta{0.0};

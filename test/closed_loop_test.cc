@@ -1,5 +1,9 @@
 #include "sim/closed_loop.h"
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
@@ -39,6 +43,56 @@ TEST(ClosedLoop, VineIsUnveiled) {
   // The segmentation finds what the camera sees of the stalk.
   EXPECT_NEAR(cv::countNonZero(r.last.segmentation), cv::countNonZero(r.last.frame.ooi_mask),
               0.2 * cv::countNonZero(r.last.frame.ooi_mask) + 2);
+}
+
+// The run's files: run.json's summary is what run.csv says.
+TEST(ClosedLoop, SummaryMatchesTheCsv) {
+  ClosedLoopConfig config;
+  config.scene = LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+  config.t_max = 1.0;
+  const std::string dir = ::testing::TempDir() + "unveil_run_test";
+  ClosedLoopResult r;
+  {
+    RunWriter writer(dir);
+    r = RunClosedLoop(config, [&](const ClosedLoopStep& s) { writer.Row(s); });
+    writer.Finish(config, r);
+  }
+  std::ifstream csv(dir + "/run.csv");
+  std::string header, line, first_row, last_row;
+  std::getline(csv, header);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    if (rows == 0) first_row = line;
+    last_row = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, r.steps + 1);
+  auto column = [&](const std::string& row, const std::string& name) {
+    std::vector<std::string> names, cells;
+    std::string cell;
+    for (std::istringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
+    for (std::istringstream c(row); std::getline(c, cell, ',');) cells.push_back(cell);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == name) return cells.at(i);
+    }
+    return std::string("missing");
+  };
+  std::ifstream json_file(dir + "/run.json");
+  const std::string json((std::istreambuf_iterator<char>(json_file)), std::istreambuf_iterator<char>());
+  auto summary = [&](const std::string& key) {
+    const std::size_t at = json.find("\"" + key + "\": ");
+    EXPECT_NE(at, std::string::npos) << key;
+    return std::stod(json.substr(at + key.size() + 4));
+  };
+  EXPECT_EQ(summary("ooi_points_start"), std::stod(column(first_row, "n_ooi")));
+  EXPECT_EQ(summary("ooi_points_end"), std::stod(column(last_row, "n_ooi")));
+  EXPECT_NEAR(summary("final_distance_roi"), std::stod(column(last_row, "dist_roi")), 1e-9);
+  EXPECT_NEAR(summary("final_theta"), std::stod(column(last_row, "theta")), 1e-9);
+  EXPECT_EQ(summary("steps"), r.steps);
+  EXPECT_NEAR(std::stod(column(last_row, "t")), r.steps / config.control_rate, 1e-9);
+  for (const char* image : {"/initial.png", "/final.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + image)) << image;
+  }
 }
 
 }  // namespace
