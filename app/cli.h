@@ -5,8 +5,11 @@
 /// Exit codes: 0 success, 2 a bad flag or bad input, 1 anything else.
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -33,6 +36,28 @@ inline int RunCli(const char* name, CLI::App& app, int argc, char** argv,
     std::fprintf(stderr, "%s: error: %s\n", name, e.what());
     return 1;
   }
+}
+
+/// Runs `script` (next to the executable, in `exe_dir`) on `out` with Debian's
+/// python3 (which has python3-matplotlib; a python3 earlier on PATH may not).
+/// Returns 0, or 3 after one error line when the figures were not written.
+inline int RunPlotScript(const char* name, const std::string& exe_dir, const std::string& script,
+                         const std::string& out) {
+  std::fflush(stdout);
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + exe_dir + "/" + script + "' '" + out + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "%s: error: the figures were not written (%s failed); the CSV and JSON are complete\n",
+                 name, command.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+/// The folder of the running executable.
+inline std::string ExecutableDir() {
+  return std::filesystem::canonical("/proc/self/exe").parent_path().string();
 }
 
 }  // namespace unveil

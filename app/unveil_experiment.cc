@@ -61,13 +61,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out.c_str());
   std::fflush(stdout);
   if (flags.no_plots) return 0;
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + exe_dir + "/plot_run.py' '" + flags.out + "'";
-  if (std::system(command.c_str()) != 0) {
-    std::fprintf(stderr, "unveil-experiment: error: the figures were not written (%s failed)\n", command.c_str());
-    return 3;
-  }
-  return 0;
+  return unveil::RunPlotScript("unveil-experiment", exe_dir, "plot_run.py", flags.out);
 }
 
 }  // namespace
@@ -85,6 +79,6 @@ int main(int argc, char** argv) {
   app.add_option("--settle-threshold", flags.settle_threshold, "settled when |twist| stays below (default 2e-3)");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
   return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {
-    return Run(flags, std::filesystem::canonical("/proc/self/exe").parent_path().string());
+    return Run(flags, unveil::ExecutableDir());
   });
 }

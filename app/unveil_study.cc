@@ -131,16 +131,7 @@ void PrintSummary(const unveil::StudySummary& s, double t_max, const std::string
 int Plot(const Flags& flags, const std::string& exe_dir) {
   std::fflush(stdout);
   if (flags.no_plots) return 0;
-  // Debian's python3 has python3-matplotlib; a python3 earlier on PATH may not.
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + exe_dir + "/plot_study.py' '" + flags.out + "'";
-  if (std::system(command.c_str()) != 0) {
-    std::fprintf(stderr, "unveil-study: error: the histograms were not written (%s failed); "
-                 "the CSV and JSON are complete\n", command.c_str());
-    return 3;
-  }
-  return 0;
+  return unveil::RunPlotScript("unveil-study", exe_dir, "plot_study.py", flags.out);
 }
 
 // The vine protocol: the closed loop through the camera, on jittered leaves.
@@ -266,8 +257,6 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG histograms");
   app.add_flag("--quiet", flags.quiet, "no progress display");
   return unveil::RunCli("unveil-study", app, argc, argv, [&flags]() {
-    const std::string exe_dir =
-        std::filesystem::canonical("/proc/self/exe").parent_path().string();
-    return Run(flags, exe_dir);
+    return Run(flags, unveil::ExecutableDir());
   });
 }

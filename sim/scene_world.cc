@@ -39,6 +39,24 @@ struct SceneWorld::Impl {
   ~Impl() {
     for (auto& object : objects) world.removeCollisionObject(object.get());
   }
+
+  // Places `shape` at X_WP in the world; returns its body index.
+  int AddBody(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WP) {
+    auto object = std::make_unique<btCollisionObject>();
+    btTransform pose;
+    const Eigen::Quaterniond q(X_WP.linear());
+    pose.setRotation(btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()),
+                                  static_cast<btScalar>(q.z()), static_cast<btScalar>(q.w())));
+    pose.setOrigin(ToBt(X_WP.translation()));
+    object->setWorldTransform(pose);
+    object->setCollisionShape(shape.get());
+    const int index = static_cast<int>(objects.size());
+    object->setUserIndex(index);
+    world.addCollisionObject(object.get());
+    shapes.push_back(std::move(shape));
+    objects.push_back(std::move(object));
+    return index;
+  }
 };
 
 SceneWorld::SceneWorld() : impl_(std::make_unique<Impl>()) {}
@@ -49,18 +67,8 @@ int SceneWorld::AddSphere(const Eigen::Vector3d& center_W, double radius) {
                       "sphere radius must be > 0, got " << radius);
   UNVEIL_THROW_UNLESS(center_W.allFinite(), "sphere centre must be finite, got "
                                                 << center_W.transpose());
-  auto shape = std::make_unique<btSphereShape>(static_cast<btScalar>(radius));
-  auto object = std::make_unique<btCollisionObject>();
-  btTransform pose;
-  pose.setIdentity();
-  pose.setOrigin(ToBt(center_W));
-  object->setWorldTransform(pose);
-  object->setCollisionShape(shape.get());
-  const int index = static_cast<int>(impl_->objects.size());
-  object->setUserIndex(index);
-  impl_->world.addCollisionObject(object.get());
-  impl_->shapes.push_back(std::move(shape));
-  impl_->objects.push_back(std::move(object));
+  const int index = impl_->AddBody(std::make_unique<btSphereShape>(static_cast<btScalar>(radius)),
+                                   Eigen::Translation3d(center_W) * Eigen::Isometry3d::Identity());
   impl_->spheres.push_back({center_W, radius, index});
   return index;
 }
@@ -100,20 +108,7 @@ int SceneWorld::AddPrimitive(const Primitive& primitive) {
     case PrimitiveShape::kSphere:
       break;
   }
-  auto object = std::make_unique<btCollisionObject>();
-  btTransform pose;
-  const Eigen::Quaterniond q(primitive.X_WP.linear());
-  pose.setRotation(btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()),
-                                static_cast<btScalar>(q.z()), static_cast<btScalar>(q.w())));
-  pose.setOrigin(ToBt(primitive.X_WP.translation()));
-  object->setWorldTransform(pose);
-  object->setCollisionShape(shape.get());
-  const int index = static_cast<int>(impl_->objects.size());
-  object->setUserIndex(index);
-  impl_->world.addCollisionObject(object.get());
-  impl_->shapes.push_back(std::move(shape));
-  impl_->objects.push_back(std::move(object));
-  return index;
+  return impl_->AddBody(std::move(shape), primitive.X_WP);
 }
 
 int SceneWorld::num_bodies() const { return static_cast<int>(impl_->objects.size()); }
