@@ -65,7 +65,12 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   UnveilTask task(params);
 
   const double dt = params.control_period;
-  const int steps_per_frame = std::max(1, static_cast<int>(std::lround(config.control_rate / config.camera_rate)));
+  // Frame k is taken at the first step at or after k / camera_rate, so the
+  // frames come at the camera rate on average (15 Hz at 500 Hz: every 33 or
+  // 34 steps).
+  auto frame_of = [&](int step) {
+    return static_cast<long long>(std::floor(step * config.camera_rate / config.control_rate + 1e-9));
+  };
   const int max_steps = static_cast<int>(std::floor(config.t_max / dt + 1e-9));
   SettleDetector settle(config.settle_threshold, static_cast<int>(std::llround(config.settle_hold / dt)));
 
@@ -76,7 +81,7 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   for (;; ++step) {
     const double t = step * dt;
     const Eigen::Isometry3d X_WC = CameraPose(robot, q);
-    const bool new_frame = step % steps_per_frame == 0;
+    const bool new_frame = step == 0 || frame_of(step) != frame_of(step - 1);
     if (new_frame) {
       result.last = Observe(&camera, X_WC, config.segmentation, t, &ooi, &obstacles);
       if (step == 0) result.first = result.last;
@@ -86,13 +91,14 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
     const Eigen::Vector3d p_r_C = X_WC.inverse() * scene.roi_center_W;
     task.setRoiCenter(p_r_C);
     task.computeControlLaw();
+    const JointCommand joints = ComputeJointVelocity(robot, q, task.twist());
     if (on_step) {
-      on_step(ClosedLoopStep{t, q, X_WC, task, p_r_C.norm(), new_frame,
+      on_step(ClosedLoopStep{t, q, joints, X_WC, task, p_r_C.norm(), new_frame,
                              cv::countNonZero(result.last.frame.ooi_mask),
                              cv::countNonZero(result.last.segmentation)});
     }
     if (step == max_steps || settle.Update(step, task.twist().norm())) break;
-    StepJoints(robot, task.twist(), dt, &q);
+    ApplyJointCommand(robot, joints, dt, &q);
   }
   result.steps = step;
   result.settled = settle.settled();
@@ -120,7 +126,7 @@ RunWriter::RunWriter(const std::string& dir) : impl_(std::make_unique<Impl>()) {
   impl_->csv << std::setprecision(10)
              << "t,q1,q2,q3,q4,q5,q6,px,py,pz,qw,qx,qy,qz,n_ooi,n_obstacle,dist_roi,theta,"
                 "vx,vy,vz,wx,wy,wz,active_pairs,min_r_hat,visible_ooi_px,segmented_ooi_px,"
-                "new_frame,status\n";
+                "new_frame,status,sigma_min,joint_speed_scale,at_position_limit\n";
 }
 
 RunWriter::~RunWriter() = default;
@@ -142,7 +148,8 @@ void RunWriter::Row(const ClosedLoopStep& s) {
     out << "inf";
   }
   out << ',' << s.visible_ooi_px << ',' << s.segmented_ooi_px << ',' << (s.new_frame ? 1 : 0) << ','
-      << ToString(d.status) << '\n';
+      << ToString(d.status) << ',' << s.joints.sigma_min << ',' << s.joints.speed_scale << ','
+      << (s.joints.at_position_limit ? 1 : 0) << '\n';
 }
 
 namespace {
@@ -169,23 +176,34 @@ void RunWriter::Finish(const ClosedLoopConfig& config, const ClosedLoopResult& r
   UNVEIL_THROW_UNLESS(impl_->csv.good(), impl_->dir << "/run.csv: write failed");
   WriteOverlay(impl_->dir + "/initial.png", r.first);
   WriteOverlay(impl_->dir + "/final.png", r.last);
-  const UnveilTaskParams& p = config.task;
+  UnveilTaskParams p = config.task;
+  p.reaching.roi_radius = config.scene.roi_radius;
   const Eigen::Isometry3d& X = config.scene.X_EC;
   const Eigen::Quaterniond q(X.linear());
+  const RaycastCameraParams& c = config.scene.camera;
+  const RedSegmentationParams& g = config.segmentation;
   std::ofstream json(impl_->dir + "/run.json");
   json << std::setprecision(10) << "{\n"
-       << "  \"scene\": \"" << config.scene.path << "\",\n"
+       << "  \"scene\": " << JsonString(config.scene.path) << ",\n"
        << "  \"camera_mount\": {\"position\": [" << X.translation().x() << ", " << X.translation().y()
        << ", " << X.translation().z() << "], \"quaternion_wxyz\": [" << q.w() << ", " << q.x() << ", "
        << q.y() << ", " << q.z() << "]},\n"
-       << "  \"parameters\": {\"d_c\": " << p.occlusion.d_c << ", \"d_0\": " << p.occlusion.d_0
-       << ", \"k\": " << p.occlusion.k << ", \"k_p\": " << p.reaching.k_p << ", \"k_o\": " << p.reaching.k_o
-       << ", \"roi_radius\": " << config.scene.roi_radius << ", \"filter_pole\": " << p.filter_pole
-       << ", \"max_linear_speed\": " << p.max_linear_speed << ", \"max_angular_speed\": " << p.max_angular_speed
-       << ", \"camera_rate\": " << config.camera_rate << ", \"control_rate\": " << config.control_rate
-       << ", \"t_max\": " << config.t_max << ", \"settle_threshold\": " << config.settle_threshold
-       << ", \"settle_hold\": " << config.settle_hold << ", \"camera_stride\": " << config.scene.camera.stride
-       << "},\n"
+       << "  \"camera\": {\"width\": " << c.width << ", \"height\": " << c.height << ", \"fx\": "
+       << c.intrinsics.fx << ", \"fy\": " << c.intrinsics.fy << ", \"cx\": " << c.intrinsics.cx
+       << ", \"cy\": " << c.intrinsics.cy << ", \"stride\": " << c.stride << ", \"min_depth\": "
+       << c.min_depth << ", \"max_depth\": " << c.max_depth << ", \"depth_noise\": " << c.depth_noise
+       << ", \"color_noise\": " << c.color_noise << ", \"seed\": " << c.seed << "},\n"
+       << "  \"segmentation\": {\"hue_low_max\": " << g.hue_low_max << ", \"hue_high_min\": "
+       << g.hue_high_min << ", \"saturation_min\": " << g.saturation_min << ", \"value_min\": "
+       << g.value_min << ", \"open_kernel\": " << g.open_kernel << ", \"close_kernel\": "
+       << g.close_kernel << ", \"min_blob_area\": " << g.min_blob_area << "},\n"
+       << "  \"parameters\": {\n"
+       << "    \"camera_rate\": " << config.camera_rate << ",\n"
+       << "    \"control_rate\": " << config.control_rate << ",\n"
+       << "    \"t_max\": " << config.t_max << ",\n"
+       << "    \"settle_threshold\": " << config.settle_threshold << ",\n"
+       << "    \"settle_hold\": " << config.settle_hold << ",\n"
+       << TaskParametersJson(p) << "  },\n"
        << "  \"summary\": {\"ooi_points_start\": " << r.first.n_ooi << ", \"ooi_points_end\": " << r.last.n_ooi
        << ", \"ooi_pixels_start\": " << cv::countNonZero(r.first.frame.ooi_mask)
        << ", \"ooi_pixels_end\": " << cv::countNonZero(r.last.frame.ooi_mask)

@@ -38,6 +38,7 @@ struct ClosedLoopConfig {
 struct ClosedLoopStep {
   double t;
   const Joints& q;
+  const JointCommand& joints;  ///< what the arm does with the twist this step
   const Eigen::Isometry3d& X_WC;
   const UnveilTask& task;
   double dist_roi;      ///< ‖p_r‖ (m)

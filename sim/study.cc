@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -396,6 +397,23 @@ void WriteSummaryJson(const std::string& path, const StudySummary& s,
   UNVEIL_THROW_UNLESS(out.good(), path << ": write failed");
 }
 
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof(buffer), "\\u%04x", ch);
+      out += buffer;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
 std::string TaskParametersJson(const UnveilTaskParams& p) {
   std::ostringstream out;
   out << "    \"d_c\": " << JsonNumber(p.occlusion.d_c) << ",\n"
@@ -418,7 +436,7 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
   std::ostringstream out;
   out << std::setprecision(10)
       << "    \"protocol\": \"" << config.protocol << "\",\n"
-      << "    \"params_file\": \"" << config.params_file << "\",\n"
+      << "    \"params_file\": " << JsonString(config.params_file) << ",\n"
       << "    \"seed\": " << config.seed << ",\n"
       << "    \"points\": " << config.points << ",\n"
       << "    \"obstacles\": 5,\n"

@@ -189,6 +189,8 @@ void WriteSummaryJson(const std::string& path, const StudyConfig& config,
 /// (each line indented by 4 spaces, no trailing comma).
 void WriteSummaryJson(const std::string& path, const StudySummary& summary,
                       const std::string& parameters_json);
+/// `text` as a JSON string literal (quoted, escaped).
+std::string JsonString(const std::string& text);
 /// The task's parameters as such JSON members.
 std::string TaskParametersJson(const UnveilTaskParams& params);
 

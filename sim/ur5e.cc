@@ -78,25 +78,34 @@ Twist CameraTwistInWorld(const Ur5eModel& model, const Joints& q, const Twist& V
 
 JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const Twist& V_C) {
   JointCommand command;
-  const Jacobian6 J = CameraJacobian(model, q);
+  Jacobian6 J = CameraJacobian(model, q);
   const Twist x = CameraTwistInWorld(model, q, V_C);
-  // σ_min² is the smallest eigenvalue of the symmetric J Jᵀ.
-  const Jacobian6 JJt0 = J * J.transpose();
-  const Eigen::SelfAdjointEigenSolver<Jacobian6> eigen(JJt0, Eigen::EigenvaluesOnly);
-  command.sigma_min = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
-  if (command.sigma_min < model.singular_zone) {
-    const double ratio = command.sigma_min / model.singular_zone;
-    command.damping = model.damping_max * model.damping_max * (1.0 - ratio * ratio);
-  }
-  const Jacobian6 JJt = JJt0 + command.damping * Jacobian6::Identity();
-  command.qdot = J.transpose() * JJt.ldlt().solve(x);
-  // Hold a joint at a position limit the command pushes through.
-  for (int i = 0; i < 6; ++i) {
-    if ((q[i] >= model.q_max[i] && command.qdot[i] > 0.0) ||
-        (q[i] <= model.q_min[i] && command.qdot[i] < 0.0)) {
-      command.qdot[i] = 0.0;
-      command.at_position_limit = true;
+  // A joint at a position limit that the solution pushes further is held:
+  // its column is removed and the rest re-solved, so that the other joints
+  // still follow the twist as well as they can (at most 6 rounds).
+  for (int round = 0; round < 6; ++round) {
+    // σ_min² is the smallest eigenvalue of the symmetric J Jᵀ.
+    const Jacobian6 JJt0 = J * J.transpose();
+    const Eigen::SelfAdjointEigenSolver<Jacobian6> eigen(JJt0, Eigen::EigenvaluesOnly);
+    command.sigma_min = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
+    command.damping = 0.0;
+    if (command.sigma_min < model.singular_zone) {
+      const double ratio = command.sigma_min / model.singular_zone;
+      command.damping = model.damping_max * model.damping_max * (1.0 - ratio * ratio);
     }
+    const Jacobian6 JJt = JJt0 + command.damping * Jacobian6::Identity();
+    command.qdot = J.transpose() * JJt.ldlt().solve(x);
+    bool newly_held = false;
+    for (int i = 0; i < 6; ++i) {
+      if (J.col(i).isZero(0.0)) continue;  // held already
+      if ((q[i] >= model.q_max[i] && command.qdot[i] > 0.0) ||
+          (q[i] <= model.q_min[i] && command.qdot[i] < 0.0)) {
+        J.col(i).setZero();
+        newly_held = true;
+        command.at_position_limit = true;
+      }
+    }
+    if (!newly_held) break;
   }
   // The joint speed limit, by one factor for all joints.
   const double fastest = command.qdot.cwiseAbs().maxCoeff();
@@ -108,9 +117,13 @@ JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const
   return command;
 }
 
+void ApplyJointCommand(const Ur5eModel& model, const JointCommand& command, double dt, Joints* q) {
+  *q = (*q + command.qdot * dt).cwiseMax(model.q_min).cwiseMin(model.q_max);
+}
+
 JointCommand StepJoints(const Ur5eModel& model, const Twist& V_C, double dt, Joints* q) {
   const JointCommand command = ComputeJointVelocity(model, *q, V_C);
-  *q = (*q + command.qdot * dt).cwiseMax(model.q_min).cwiseMin(model.q_max);
+  ApplyJointCommand(model, command, dt, q);
   return command;
 }
 

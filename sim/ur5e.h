@@ -62,12 +62,16 @@ struct JointCommand {
   bool at_position_limit{false};  ///< some joint was held at its limit
 };
 
-/// q̇ = Jᵀ(JJᵀ + λ²I)⁻¹ x for the camera twist V_C (camera frame); joints at
-/// a position limit that the command pushes further are held, and q̇ is
-/// scaled as a whole (keeping its direction) to the joint speed limit.
+/// q̇ = Jᵀ(JJᵀ + λ²I)⁻¹ x for the camera twist V_C (camera frame); a joint at
+/// a position limit that the solution pushes further is held (its column
+/// removed, the rest re-solved), and q̇ is scaled as a whole (keeping its
+/// direction) to the joint speed limit.
 JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const Twist& V_C);
 
-/// One control step: q ← clamp(q + q̇·dt) with q̇ from ComputeJointVelocity.
+/// q ← clamp(q + q̇·dt) to the position limits.
+void ApplyJointCommand(const Ur5eModel& model, const JointCommand& command, double dt, Joints* q);
+
+/// One control step: ComputeJointVelocity, then ApplyJointCommand.
 JointCommand StepJoints(const Ur5eModel& model, const Twist& V_C, double dt, Joints* q);
 
 }  // namespace unveil

@@ -1,6 +1,9 @@
 #include "sim/closed_loop.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <vector>
 #include <fstream>
 #include <sstream>
 
@@ -22,7 +25,18 @@ TEST(ClosedLoop, VineIsUnveiled) {
   double max_v = 0.0, max_w = 0.0, max_qdot = 0.0;
   Joints previous = config.scene.start_joints;
   double previous_t = 0.0;
+  // Tracking: the camera's actual displacement over a step against the
+  // commanded linear velocity (in the world), where it is not tiny.
+  std::vector<double> angles_deg;
+  Eigen::Vector3d last_p = Eigen::Vector3d::Zero(), last_v_W = Eigen::Vector3d::Zero();
   const ClosedLoopResult r = RunClosedLoop(config, [&](const ClosedLoopStep& s) {
+    const Eigen::Vector3d p = s.X_WC.translation();
+    if (s.t > 0 && last_v_W.norm() > 1e-2) {
+      const Eigen::Vector3d moved = p - last_p;
+      angles_deg.push_back(std::acos(std::clamp(moved.normalized().dot(last_v_W.normalized()), -1.0, 1.0)) * 180 / M_PI);
+    }
+    last_p = p;
+    last_v_W = s.X_WC.linear() * s.task.twist().head<3>();
     max_v = std::max(max_v, s.task.twist().head<3>().norm());
     max_w = std::max(max_w, s.task.twist().tail<3>().norm());
     if (s.t > previous_t) max_qdot = std::max(max_qdot, ((s.q - previous) / (s.t - previous_t)).cwiseAbs().maxCoeff());
@@ -40,6 +54,13 @@ TEST(ClosedLoop, VineIsUnveiled) {
   EXPECT_LE(max_v, config.task.max_linear_speed + 1e-9);
   EXPECT_LE(max_w, config.task.max_angular_speed + 1e-9);
   EXPECT_LE(max_qdot, robot.max_joint_speed + 1e-6);
+  // The arm follows the commanded twist: the camera moves within a few
+  // degrees of the commanded direction on 95 % of the steps.
+  ASSERT_GT(angles_deg.size(), 100u);
+  std::sort(angles_deg.begin(), angles_deg.end());
+  const double p95 = angles_deg[angles_deg.size() * 95 / 100];
+  std::printf("tracking: 95th percentile of the direction error %.2f deg over %zu steps\n", p95, angles_deg.size());
+  EXPECT_LT(p95, 5.0);
   // The segmentation finds what the camera sees of the stalk.
   EXPECT_NEAR(cv::countNonZero(r.last.segmentation), cv::countNonZero(r.last.frame.ooi_mask),
               0.2 * cv::countNonZero(r.last.frame.ooi_mask) + 2);
@@ -89,6 +110,14 @@ TEST(ClosedLoop, SummaryMatchesTheCsv) {
   EXPECT_NEAR(summary("final_distance_roi"), std::stod(column(last_row, "dist_roi")), 1e-9);
   EXPECT_NEAR(summary("final_theta"), std::stod(column(last_row, "theta")), 1e-9);
   EXPECT_EQ(summary("steps"), r.steps);
+  EXPECT_EQ(summary("duration_s"), config.t_max);  // 1 s is too short to settle
+  EXPECT_NE(json.find("\"settled\": false"), std::string::npos);
+  // Frames at 15 Hz: 15 or 16 new_frame rows in 1 s (t = 0 included).
+  int frames = 0;
+  std::ifstream again(dir + "/run.csv");
+  std::getline(again, line);
+  while (std::getline(again, line)) frames += column(line, "new_frame") == "1";
+  EXPECT_EQ(frames, 16);  // t = 0, 1/15, ..., 15/15 s
   EXPECT_NEAR(std::stod(column(last_row, "t")), r.steps / config.control_rate, 1e-9);
   for (const char* image : {"/initial.png", "/final.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + image)) << image;

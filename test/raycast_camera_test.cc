@@ -129,6 +129,28 @@ TEST(RaycastCamera, DepthRange) {
   EXPECT_EQ(f.bgr.at<cv::Vec3b>(24, 32), cv::Vec3b(217, 204, 191));  // the background
 }
 
+// An object off the axis, up and to the left in the image (x < 0, y < 0 in
+// the camera frame), lands at the pixel its intrinsics predict, and not at
+// the mirrored one; the same with the strided intrinsics.
+TEST(RaycastCamera, OffAxisProjection) {
+  const Eigen::Vector3d p_C(-0.3, -0.2, 1.5);
+  for (const int stride : {1, 4}) {
+    RaycastCameraParams p = SmallCamera();
+    p.stride = stride;
+    RaycastCamera camera({Box("cube", p_C, {0.1, 0.1, 0.03}, {1, 0, 0}, true)}, p);
+    const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+    const double z = p_C.z() - 0.03;  // the face toward the camera
+    const int u = static_cast<int>(std::lround(f.intrinsics.fx * p_C.x() / z + f.intrinsics.cx));
+    const int v = static_cast<int>(std::lround(f.intrinsics.fy * p_C.y() / z + f.intrinsics.cy));
+    ASSERT_GE(u, 0);
+    ASSERT_GE(v, 0);
+    EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(v, u), 255) << "stride " << stride;
+    EXPECT_NEAR(f.depth.at<float>(v, u), z, 1e-5) << "stride " << stride;
+    EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(f.bgr.rows - 1 - v, f.bgr.cols - 1 - u), 0) << "stride " << stride;
+    EXPECT_EQ(f.ooi_mask.at<std::uint8_t>(v, f.bgr.cols - 1 - u), 0) << "stride " << stride;
+  }
+}
+
 // Stride: a smaller image with scaled intrinsics that still project right.
 TEST(RaycastCamera, StrideScalesIntrinsics) {
   RaycastCameraParams p = SmallCamera();

@@ -119,6 +119,47 @@ TEST(Ur5e, LimitsHoldThroughASingularity) {
   EXPECT_LT(smallest_scale, 1.0);    // and the speed limit acted
 }
 
+// Driven into a position limit over many steps: the joint stops at it, stays
+// within it, and the other joints keep the camera moving (its column is
+// removed and the rest re-solved, not merely zeroed).
+TEST(Ur5e, RunningIntoALimitKeepsTheOthersTracking) {
+  Ur5eModel model;
+  Joints q;
+  q << 0.3, -1.2, 1.5, -1.4, -1.5, 0.2;
+  model.q_max[5] = 0.25;  // the wrist's last joint, 0.05 rad from its limit
+  Twist V_C;
+  V_C << 0.0, 0.0, 0.0, 0.0, 0.0, 0.5;  // roll about the optical axis: mostly joint 6
+  int held = 0;
+  for (int step = 0; step < 200; ++step) {
+    const Eigen::Isometry3d before = CameraPose(model, q);
+    const JointCommand c = StepJoints(model, V_C, 0.002, &q);
+    ASSERT_LE(q[5], 0.25 + 1e-12);
+    if (c.at_position_limit) {
+      ++held;
+      EXPECT_EQ(c.qdot[5], 0.0);
+      // The camera still turns about its axis, by the other joints.
+      const Eigen::AngleAxisd turn(before.linear().transpose() * CameraPose(model, q).linear());
+      EXPECT_GT((turn.angle() * turn.axis()).z(), 0.5 * 0.5 * 0.002) << step;
+    }
+  }
+  EXPECT_GT(held, 100);
+}
+
+// The joint speed limit scales q̇ as a whole: its direction is kept.
+TEST(Ur5e, SpeedLimitKeepsTheDirection) {
+  const Ur5eModel model;
+  Joints q;
+  q << 0.3, -1.2, 1.5, -1.4, -1.5, 0.2;
+  Twist V_C;
+  V_C << 0.4, -0.3, 0.5, 2.0, -1.0, 3.0;
+  const JointCommand fast = ComputeJointVelocity(model, q, V_C);
+  const JointCommand slow = ComputeJointVelocity(model, q, 1e-3 * V_C);
+  ASSERT_LT(fast.speed_scale, 1.0);
+  ASSERT_EQ(slow.speed_scale, 1.0);
+  EXPECT_NEAR(fast.qdot.cwiseAbs().maxCoeff(), model.max_joint_speed, 1e-12);
+  EXPECT_TRUE(fast.qdot.normalized().isApprox(slow.qdot.normalized(), 1e-9));
+}
+
 // A joint at its position limit is held when the command pushes further.
 TEST(Ur5e, PositionLimitHoldsTheJoint) {
   Ur5eModel model;
