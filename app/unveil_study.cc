@@ -138,6 +138,17 @@ int Plot(const Flags& flags, const std::string& exe_dir) {
 int RunVine(const Flags& flags, const std::string& exe_dir) {
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "camera",
                       "--perception must be 'camera' for --protocol vine, got '" << *flags.perception << "'");
+  // The paper protocols' flags mean nothing here: refuse them rather than ignore them.
+  const std::pair<const char*, bool> paper_only[] = {
+      {"--points", flags.points.has_value()},           {"--threads", flags.threads.has_value()},
+      {"--obstacle-radius", flags.obstacle_radius.has_value()}, {"--fov", flags.fov.has_value()},
+      {"--obstacle-points", flags.obstacle_points.has_value()},
+      {"--surface-spacing", flags.surface_spacing.has_value()}, {"--dt", flags.dt.has_value()},
+      {"--filter-pole", flags.filter_pole.has_value()}, {"--trajectories", flags.trajectories}};
+  for (const auto& [flag, given] : paper_only) {
+    UNVEIL_THROW_UNLESS(!given, flag << " is not used by --protocol vine (the scene file and the task's "
+                                        "parameters set the closed loop)");
+  }
   unveil::VineStudyConfig config;
   config.scene_path = flags.scene;
   config.scenes = flags.scenes.value_or(10);
@@ -151,6 +162,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
+  config.loop.task.reaching.roi_radius = unveil::LoadSceneFile(config.scene_path).roi_radius;
   config.Validate();
   std::filesystem::create_directories(flags.out);
   const auto start = std::chrono::steady_clock::now();
@@ -163,7 +175,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
   std::ostringstream params;
   params << "    \"protocol\": \"vine\",\n    \"perception\": \"camera\",\n"
-         << "    \"scene\": \"" << config.scene_path << "\",\n"
+         << "    \"scene\": " << unveil::JsonString(config.scene_path) << ",\n"
          << "    \"seed\": " << config.seed << ",\n"
          << "    \"leaf_jitter\": " << config.leaf_jitter << ",\n"
          << "    \"leaf_yaw_jitter_deg\": " << config.leaf_yaw_jitter << ",\n"

@@ -111,7 +111,9 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
       for (int c = 0; c < cols; ++c) {
         if (params_.depth_noise > 0.0 && depth[c] > 0.0f) {
           const double z = depth[c];
-          depth[c] = static_cast<float>(std::max(0.0, z + rng.gaussian(params_.depth_noise * z * z)));
+          const double noisy = z + rng.gaussian(params_.depth_noise * z * z);
+          // Noise does not carry a return out of the depth range: 0 there, as a RealSense.
+          depth[c] = noisy >= params_.min_depth && noisy <= params_.max_depth ? static_cast<float>(noisy) : 0.0f;
         }
         if (params_.color_noise > 0.0) {
           for (int ch = 0; ch < 3; ++ch) {

@@ -1,6 +1,7 @@
 #include "sim/scene_file.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -18,7 +19,11 @@ struct Reader {
   std::string At(const YAML::Node& node) const {
     return path + ":" + std::to_string(node.Mark().line + 1);
   }
+  void Map(const YAML::Node& node, const std::string& where) const {
+    UNVEIL_THROW_UNLESS(node.IsMap(), At(node) << ": " << where << ": expected a map of fields");
+  }
   YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& where) const {
+    Map(map, where);
     const YAML::Node node = map[key];
     UNVEIL_THROW_UNLESS(node.IsDefined() && !node.IsNull(),
                         At(map) << ": " << where << ": missing field '" << key << "'");
@@ -43,6 +48,21 @@ struct Reader {
     if (!node.IsDefined()) return fallback;
     return Number(node, where + ": " + key);
   }
+  // An integer field in [lo, hi], or `fallback` when absent.
+  int Integer(const YAML::Node& map, const std::string& key, const std::string& where, int fallback,
+              int lo, int hi) const {
+    const YAML::Node node = map[key];
+    if (!node.IsDefined()) return fallback;
+    const double value = Number(node, where + ": " + key);
+    UNVEIL_THROW_UNLESS(value == std::floor(value) && value >= lo && value <= hi,
+                        At(node) << ": " << where << ": " << key << " must be an integer in [" << lo << ", "
+                                 << hi << "], got " << node.Scalar());
+    return static_cast<int>(value);
+  }
+  std::string Text(const YAML::Node& node, const std::string& field) const {
+    UNVEIL_THROW_UNLESS(node.IsScalar(), At(node) << ": " << field << ": expected a name");
+    return node.Scalar();
+  }
   template <int N>
   Eigen::Matrix<double, N, 1> Vector(const YAML::Node& node, const std::string& field) const {
     UNVEIL_THROW_UNLESS(node.IsSequence() && static_cast<int>(node.size()) == N,
@@ -52,14 +72,26 @@ struct Reader {
     return v;
   }
   Eigen::Isometry3d Pose(const YAML::Node& map, const std::string& where) const {
+    Map(map, where);
+    OnlyKeys(map, {"position", "rpy"}, where);
+    return PoseOf(map, where);
+  }
+  // The position and rpy of a map that may hold other fields too.
+  Eigen::Isometry3d PoseOf(const YAML::Node& map, const std::string& where) const {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    if (map["position"].IsDefined()) X.translation() = Vector<3>(map["position"], where + ": position");
+    if (map["position"].IsDefined()) {
+      X.translation() = Vector<3>(map["position"], where + ": position");
+      UNVEIL_THROW_UNLESS(X.translation().cwiseAbs().maxCoeff() <= 1000.0,
+                          At(map["position"]) << ": " << where << ": position must be within 1 km, got "
+                                              << X.translation().transpose());
+    }
     if (map["rpy"].IsDefined()) X.linear() = RotationFromRpyDegrees(Vector<3>(map["rpy"], where + ": rpy"));
     return X;
   }
   void OnlyKeys(const YAML::Node& map, const std::vector<std::string>& keys, const std::string& where) const {
+    Map(map, where);
     for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
+      const std::string key = Text(entry.first, where);
       bool known = false;
       for (const auto& k : keys) known = known || k == key;
       UNVEIL_THROW_UNLESS(known, At(entry.first) << ": " << where << ": unknown field '" << key << "'");
@@ -84,12 +116,12 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
   std::string where = "primitives[" + std::to_string(index) + "]";
   UNVEIL_THROW_UNLESS(node.IsMap(), reader.At(node) << ": " << where << ": expected a map");
   Primitive p;
-  p.name = node["name"].IsDefined() ? node["name"].as<std::string>() : "#" + std::to_string(index);
+  p.name = node["name"].IsDefined() ? reader.Text(node["name"], where + ": name") : "#" + std::to_string(index);
   where += " '" + p.name + "'";
   reader.OnlyKeys(node, {"name", "shape", "position", "rpy", "radius", "half_extents", "half_length",
                          "semi_axes", "color", "ooi"}, where);
   p.shape = ShapeOf(reader, reader.Required(node, "shape", where), where);
-  p.X_WP = reader.Pose(node, where);
+  p.X_WP = reader.PoseOf(node, where);
   switch (p.shape) {
     case PrimitiveShape::kSphere:
       p.size = Eigen::Vector3d(reader.Number(reader.Required(node, "radius", where), where + ": radius"), 0, 0);
@@ -176,16 +208,17 @@ SceneDescription LoadSceneFile(const std::string& path) {
                            "color_noise", "seed", "min_depth", "max_depth"}, "camera");
   if (camera["mount"].IsDefined()) scene.X_EC = reader.Pose(camera["mount"], "camera: mount");
   RaycastCameraParams& c = scene.camera;
-  c.width = static_cast<int>(reader.Number(camera, "width", "camera", c.width));
-  c.height = static_cast<int>(reader.Number(camera, "height", "camera", c.height));
+  c.width = reader.Integer(camera, "width", "camera", c.width, 1, 8192);
+  c.height = reader.Integer(camera, "height", "camera", c.height, 1, 8192);
   c.intrinsics.fx = reader.Number(camera, "fx", "camera", c.intrinsics.fx);
   c.intrinsics.fy = reader.Number(camera, "fy", "camera", c.intrinsics.fy);
   c.intrinsics.cx = reader.Number(camera, "cx", "camera", c.intrinsics.cx);
   c.intrinsics.cy = reader.Number(camera, "cy", "camera", c.intrinsics.cy);
-  c.stride = static_cast<int>(reader.Number(camera, "stride", "camera", c.stride));
+  c.stride = reader.Integer(camera, "stride", "camera", c.stride, 1, 64);
   c.depth_noise = reader.Number(camera, "depth_noise", "camera", c.depth_noise);
   c.color_noise = reader.Number(camera, "color_noise", "camera", c.color_noise);
-  c.seed = static_cast<unsigned>(reader.Number(camera, "seed", "camera", c.seed));
+  c.seed = static_cast<unsigned>(reader.Integer(camera, "seed", "camera", static_cast<int>(c.seed), 0,
+                                                std::numeric_limits<int>::max()));
   c.min_depth = reader.Number(camera, "min_depth", "camera", c.min_depth);
   c.max_depth = reader.Number(camera, "max_depth", "camera", c.max_depth);
   try {

@@ -42,8 +42,10 @@ class SceneWorld {
   /// Bullet's default ray test against convex shapes (subsimplex convex
   /// cast) is off by up to 1 cm at oblique incidence (measured: a box face
   /// at 0.98 m, rays up to 20° off its normal); the GJK convex cast is exact
-  /// to 1e-7 m and about 3x slower. The camera uses it; the study's
-  /// occlusion tests keep the fast default (its calibration was measured so).
+  /// to 1e-7 m. The platform notes measured GJK 3x slower on boxes, spheres
+  /// and capsules; on the vine scene the camera with it costs about the same
+  /// as the default cast (unveil-camera-benchmark). The camera uses it; the
+  /// study's occlusion tests keep the default (its calibration was measured so).
   void SetExactRayCasts(bool exact) { exact_rays_ = exact; }
 
   /// The first hit on the segment from → to, if any. A segment that starts

@@ -79,6 +79,15 @@ TEST_F(BadScene, ErrorsNameFileLineAndField) {
             path_ + ":2: robot: start_joints: joint 3 is outside its limits, got 200 deg");
   EXPECT_EQ(ErrorOf("roi: {radius: 0.5}\n"), path_ + ":1: roi: missing field 'center'");
   EXPECT_EQ(ErrorOf("roi: [1, 2"), path_ + ":1: not valid YAML: end of sequence flow not found");
+  EXPECT_EQ(ErrorOf("roi: 5\n"), path_ + ":1: roi: expected a map of fields");
+  EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {base: {positon: [0, 0, 1]}, "
+                    "start_joints: [0, 0, 0, 0, 0, 0]}\n"),
+            path_ + ":2: robot: base: unknown field 'positon'");
+  EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, 0, 0, 0, 0, 0]}\n"
+                    "camera: {width: 1e12}\n"),
+            path_ + ":3: camera: width must be an integer in [1, 8192], got 1e12");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: [a, b], shape: sphere, radius: 0.1, ooi: true}\n"),
+            path_ + ":5: primitives[0]: name: expected a name");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ expect_study_error("--obstacle-radius must be > 0, got -0.2" --obstacle-radius -
 expect_study_error("--fov must be HxV" --fov wide)
 expect_study_error("--protocol must be 'paper', 'calibrated' or 'vine', got 'literal'" --protocol literal)
 expect_study_error("--perception camera is for --protocol vine" --perception camera)
+expect_study_error("--fov is not used by --protocol vine" --protocol vine --fov 70x43)
 expect_study_error("--dt must be in" --dt 0)
 expect_study_error("--t-max" --t-max -1)
 expect_study_error("--points must be >= 2, got 1" --points 1)
