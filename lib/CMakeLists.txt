@@ -12,6 +12,7 @@ target_link_libraries(unveil PUBLIC Eigen3::Eigen ${VISP_LIBRARIES} PRIVATE yaml
 # LCM translators: messages <-> library structs (no transport inside).
 add_library(unveil_lcm
   lcm/twist_translator.cc
+  lcm/translators.cc
 )
 target_link_libraries(unveil_lcm PUBLIC unveil unveil_lcm_types PRIVATE unveil_warnings)
 

@@ -19,7 +19,6 @@
 
 namespace unveil {
 
-using Joints = Eigen::Matrix<double, 6, 1>;
 using Jacobian6 = Eigen::Matrix<double, 6, 6>;
 
 /// The fixed model: DH table, limits, mount, base pose.

@@ -14,6 +14,7 @@ unveil_test(unveil_task_test unveil)
 unveil_test(task_params_file_test unveil)
 target_compile_definitions(task_params_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(twist_translator_test unveil_lcm)
+unveil_test(translators_test unveil_lcm)
 unveil_test(red_segmenter_test unveil_sim)
 target_compile_definitions(red_segmenter_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # Tests that look inside PCL clouds compile PCL headers themselves.

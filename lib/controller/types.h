@@ -16,4 +16,7 @@ using Twist = Eigen::Matrix<double, 6, 1>;
 /// A set of 3-D points, one per column.
 using Points3 = Eigen::Matrix3Xd;
 
+/// The six joint positions (rad) or velocities (rad/s) of a 6-axis arm.
+using Joints = Eigen::Matrix<double, 6, 1>;
+
 }  // namespace unveil

@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// Translators between the unveil LCM messages (lcm_types/) and the
+/// library's plain structs. They never subscribe or publish: transport is
+/// the caller's (tests use memq://). A message that carries a NaN or an
+/// infinity where a number is expected is refused: the From*() functions
+/// return nullopt and say why, and the receiving process counts and ignores
+/// it.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <unveil/labelled_cloud_t.hpp>
+#include <unveil/robot_state_t.hpp>
+#include <unveil/servo_status_t.hpp>
+
+#include "lib/controller/unveil_task.h"
+#include "lib/perception/intrinsics.h"
+#include "lib/controller/types.h"
+#include "lib/perception/labelled_cloud.h"
+
+namespace unveil {
+
+/// A classified cloud with where and how it was taken.
+struct StampedCloud {
+  std::int64_t utime{0};
+  std::int64_t frame{0};
+  Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};
+  CameraIntrinsics intrinsics;
+  int width{0}, height{0};
+  ClassifiedPoints points;  ///< camera frame
+};
+labelled_cloud_t ToCloudMessage(const StampedCloud& cloud);
+std::optional<StampedCloud> FromCloudMessage(const labelled_cloud_t& message, std::string* why);
+
+struct RobotState {
+  std::int64_t utime{0};
+  Joints q{Joints::Zero()};
+  Joints qdot{Joints::Zero()};
+  Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};
+  bool stopped{false};
+};
+robot_state_t ToRobotStateMessage(const RobotState& state);
+std::optional<RobotState> FromRobotStateMessage(const robot_state_t& message, std::string* why);
+
+enum class ServoState { kWaiting, kReaching, kUnveiling, kSettled, kStopped };
+
+struct ServoStatus {
+  std::int64_t utime{0};
+  ServoState state{ServoState::kWaiting};
+  TaskStatus reason{TaskStatus::kNoRoi};
+  int n{0}, m{0}, active_pairs{0};
+  double min_r_hat{0.0};  ///< +∞ when no ray passes an obstacle
+  double theta{0.0}, f{0.0}, dist_roi{0.0};
+  double v_c1_norm{0.0}, v_c2_norm{0.0}, twist_norm{0.0};
+  double cloud_age{0.0};
+};
+
+/// The status of `task` after its last computeControlLaw(): stopped (or
+/// waiting, before any valid input) when it commands zero for a reason,
+/// settled when `settled`, unveiling when some (i, j) pair is active,
+/// reaching otherwise.
+ServoStatus MakeServoStatus(const UnveilTask& task, double dist_roi, bool settled, bool ever_ok,
+                            std::int64_t utime);
+servo_status_t ToStatusMessage(const ServoStatus& status);
+std::optional<ServoStatus> FromStatusMessage(const servo_status_t& message, std::string* why);
+
+}  // namespace unveil
