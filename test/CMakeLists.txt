@@ -61,3 +61,16 @@ if(UNVEIL_BUILD_BENCHMARKS)
   target_link_libraries(unveil-camera-benchmark PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
   target_compile_definitions(unveil-camera-benchmark PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
+
+# LCM's Java library decodes our messages (the types jar lcm-spy loads).
+add_executable(lcm_log_writer lcm_log_writer.cc)
+target_link_libraries(lcm_log_writer PRIVATE unveil_lcm unveil_warnings)
+set_target_properties(lcm_log_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+add_jar(decode_log_jar SOURCES java/DecodeLog.java INCLUDE_JARS ${LCM_JAR} unveil_lcm_types_jar
+        OUTPUT_NAME decode_log OUTPUT_DIR ${CMAKE_BINARY_DIR}/test)
+get_target_property(UNVEIL_TYPES_JAR unveil_lcm_types_jar JAR_FILE)
+get_target_property(UNVEIL_DECODE_JAR decode_log_jar JAR_FILE)
+add_test(NAME lcm_java_decodes_our_messages COMMAND ${CMAKE_COMMAND}
+         -DWRITER=$<TARGET_FILE:lcm_log_writer> -DOUT=${CMAKE_BINARY_DIR}/test/messages.lcm
+         -DJAVA=${Java_JAVA_EXECUTABLE} -DCLASSPATH=${LCM_JAR}:${UNVEIL_TYPES_JAR}:${UNVEIL_DECODE_JAR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/java_decode_test.cmake)
