@@ -8,7 +8,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(
   build-essential cmake pkg-config ccache
   libvisp-dev libopencv-dev libeigen3-dev libpcl-dev libbullet-dev
-  liblcm-dev liblcm-bin libglib2.0-dev liblcm-java default-jdk-headless
+  liblcm-dev liblcm-bin libglib2.0-dev liblcm-java default-jdk-headless libjchart2d-java
   libgtest-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib
