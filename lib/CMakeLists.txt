@@ -33,3 +33,7 @@ target_link_libraries(unveil_perception
 # Offline replay of recorded frames through perception and the servo task.
 add_library(unveil_replay replay/replay.cc)
 target_link_libraries(unveil_replay PUBLIC unveil_perception PRIVATE unveil_warnings)
+
+# The servo as an LCM node (unveil-servo): clouds and robot state in, twists and status out.
+add_library(unveil_servo servo/servo_node.cc)
+target_link_libraries(unveil_servo PUBLIC unveil_lcm PRIVATE unveil_warnings)

@@ -10,5 +10,6 @@ add_library(unveil_sim
   scene_file.cc
   closed_loop.cc
   vine_study.cc
+  sim_node.cc
 )
-target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)
+target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_lcm unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)

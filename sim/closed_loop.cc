@@ -28,11 +28,9 @@ void ClosedLoopConfig::Validate() const {
   segmentation.Validate();
 }
 
-namespace {
-
-ObservedFrame Observe(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
-                      const RedSegmentationParams& segmentation, double t, Points3* ooi,
-                      Points3* obstacles) {
+ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
+                           const RedSegmentationParams& segmentation, double t, Points3* ooi,
+                           Points3* obstacles) {
   ObservedFrame o;
   o.t = t;
   o.X_WC = X_WC;
@@ -49,8 +47,6 @@ ObservedFrame Observe(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
   *obstacles = std::move(points.obstacle_C);
   return o;
 }
-
-}  // namespace
 
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const ClosedLoopStep&)>& on_step) {
@@ -83,7 +79,7 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
     const Eigen::Isometry3d X_WC = CameraPose(robot, q);
     const bool new_frame = step == 0 || frame_of(step) != frame_of(step - 1);
     if (new_frame) {
-      result.last = Observe(&camera, X_WC, config.segmentation, t, &ooi, &obstacles);
+      result.last = ObserveScene(&camera, X_WC, config.segmentation, t, &ooi, &obstacles);
       if (step == 0) result.first = result.last;
       task.setPoints(ooi, obstacles);
       ++result.frames;

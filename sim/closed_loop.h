@@ -56,6 +56,12 @@ struct ObservedFrame {
   int n_ooi{0}, n_obstacle{0};
 };
 
+/// Renders the view from X_WC, segments it and converts it to the two point
+/// sets (camera frame) of the servo task.
+ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
+                           const RedSegmentationParams& segmentation, double t, Points3* ooi,
+                           Points3* obstacles);
+
 struct ClosedLoopResult {
   ObservedFrame first, last;  ///< the first and the last camera frame of the run
   double duration{0.0};   ///< s; t_max when unsettled

@@ -1,0 +1,61 @@
+#include "lib/servo/servo_node.h"
+
+#include <cmath>
+
+#include "lib/lcm/channels.h"
+#include "lib/lcm/twist_translator.h"
+
+namespace unveil {
+
+ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config)
+    : bus_(bus), config_(config), task_(config.task) {
+  subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
+  subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
+}
+
+ServoNode::~ServoNode() {
+  for (lcm::Subscription* s : subscriptions_) bus_->unsubscribe(s);
+}
+
+void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string&) {
+  labelled_cloud_t message;
+  std::string why = "does not decode as labelled_cloud_t (wrong type or truncated)";
+  const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
+  const auto cloud = decoded ? FromCloudMessage(message, &why) : std::nullopt;
+  if (!cloud) {
+    ++counters_.bad_clouds;
+    counters_.last_error = std::string(kCloudChannel) + ": " + why;
+    return;
+  }
+  ++counters_.clouds;
+  task_.setPoints(cloud->points.ooi_C, cloud->points.obstacle_C);
+}
+
+void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string&) {
+  robot_state_t message;
+  std::string why = "does not decode as robot_state_t (wrong type or truncated)";
+  const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
+  const auto state = decoded ? FromRobotStateMessage(message, &why) : std::nullopt;
+  if (!state) {
+    ++counters_.bad_states;
+    counters_.last_error = std::string(kRobotStateChannel) + ": " + why;
+    return;  // no cycle: the arm stops by itself when commands stop coming
+  }
+  ++counters_.states;
+  const Eigen::Vector3d p_r_C = state->X_WC.inverse() * config_.roi_center_W;
+  task_.setRoiCenter(p_r_C);
+  task_.computeControlLaw();
+  ever_ok_ = ever_ok_ || task_.status() == TaskStatus::kOk;
+  const int hold = static_cast<int>(std::llround(config_.settle_hold / config_.task.control_period));
+  quiet_cycles_ = task_.status() == TaskStatus::kOk && task_.twist().norm() < config_.settle_threshold
+                      ? quiet_cycles_ + 1
+                      : 0;
+  const twist_t twist = ToTwistMessage(task_.twist(), state->utime);
+  bus_->publish(kTwistChannel, &twist);
+  ++counters_.twists;
+  status_ = MakeServoStatus(task_, p_r_C.norm(), quiet_cycles_ >= std::max(1, hold), ever_ok_, state->utime);
+  const servo_status_t status = ToStatusMessage(status_);
+  bus_->publish(kServoStatusChannel, &status);
+}
+
+}  // namespace unveil

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// The servo as an LCM node: it takes the classified cloud (UNVEIL_CLOUD)
+/// and the robot state (UNVEIL_ROBOT_STATE), runs the unveiling task, and
+/// answers each robot state with a twist (UNVEIL_TWIST) and a status
+/// (UNVEIL_SERVO_STATUS). The bus is injected (memq:// in tests, udpm:// in
+/// unveil-servo). Messages that do not decode (wrong type or truncated) or
+/// carry NaN are counted and ignored, never thrown through LCM's callback.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <lcm/lcm-cpp.hpp>
+
+#include "lib/controller/unveil_task.h"
+#include "lib/lcm/translators.h"
+
+namespace unveil {
+
+struct ServoNodeConfig {
+  UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};
+  Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
+  double settle_threshold{2e-3};  ///< ‖twist‖ below this ...
+  double settle_hold{1.0};        ///< ... for this long (s): state "settled"
+};
+
+struct ServoNodeCounters {
+  long long clouds{0}, states{0}, twists{0};
+  long long bad_clouds{0}, bad_states{0};  ///< undecodable or invalid, ignored
+  std::string last_error;
+};
+
+class ServoNode {
+ public:
+  ServoNode(lcm::LCM* bus, const ServoNodeConfig& config);
+  ~ServoNode();  ///< unsubscribes: the bus may outlive the node
+  ServoNode(const ServoNode&) = delete;
+  ServoNode& operator=(const ServoNode&) = delete;
+  const ServoNodeCounters& counters() const { return counters_; }
+  const UnveilTask& task() const { return task_; }
+  const ServoStatus& status() const { return status_; }
+
+ private:
+  void OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel);
+  void OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel);
+
+  lcm::LCM* bus_;
+  std::vector<lcm::Subscription*> subscriptions_;
+  ServoNodeConfig config_;
+  UnveilTask task_;
+  ServoStatus status_;
+  ServoNodeCounters counters_;
+  bool ever_ok_{false};
+  int quiet_cycles_{0};
+};
+
+}  // namespace unveil

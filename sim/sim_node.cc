@@ -1,0 +1,82 @@
+#include "sim/sim_node.h"
+
+#include <cmath>
+
+#include "lib/lcm/channels.h"
+#include "lib/lcm/translators.h"
+#include "lib/lcm/twist_translator.h"
+
+namespace unveil {
+
+SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
+    : bus_(bus), config_(config), robot_(RobotOf(config.scene)),
+      camera_(std::make_unique<RaycastCamera>(config.scene.primitives, config.scene.camera)),
+      q_(config.scene.start_joints) {
+  subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
+}
+
+SimNode::~SimNode() { bus_->unsubscribe(subscription_); }
+
+std::int64_t SimNode::utime() const {
+  return static_cast<std::int64_t>(std::llround(time() * 1e6));
+}
+
+Eigen::Isometry3d SimNode::X_WC() const { return CameraPose(robot_, q_); }
+
+void SimNode::Publish() {
+  const Eigen::Isometry3d X = X_WC();
+  auto frame_of = [&](long long step) {
+    return static_cast<long long>(std::floor(step * config_.camera_rate / config_.control_rate + 1e-9));
+  };
+  if (step_ == 0 || frame_of(step_) != frame_of(step_ - 1)) {
+    StampedCloud cloud;
+    last_ = ObserveScene(camera_.get(), X, config_.segmentation, time(), &cloud.points.ooi_C,
+                         &cloud.points.obstacle_C);
+    if (step_ == 0) first_ = last_;
+    cloud.utime = utime();
+    cloud.frame = counters_.frames++;
+    cloud.X_WC = X;
+    cloud.intrinsics = last_.frame.intrinsics;
+    cloud.width = last_.frame.bgr.cols;
+    cloud.height = last_.frame.bgr.rows;
+    const labelled_cloud_t message = ToCloudMessage(cloud);
+    bus_->publish(kCloudChannel, &message);
+  }
+  RobotState state;
+  state.utime = utime();
+  state.q = q_;
+  state.qdot = qdot_;
+  state.X_WC = X;
+  state.stopped = stopped_;
+  const robot_state_t message = ToRobotStateMessage(state);
+  bus_->publish(kRobotStateChannel, &message);
+  ++counters_.states;
+}
+
+void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {
+  twist_t message;
+  const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
+  const auto twist = decoded ? FromTwistMessage(message) : std::nullopt;
+  if (!twist) {
+    ++counters_.bad_twists;
+    counters_.last_error = decoded ? "UNVEIL_TWIST: a field is not finite"
+                                   : "UNVEIL_TWIST: does not decode as twist_t (wrong type or truncated)";
+    return;
+  }
+  ++counters_.twists;
+  command_ = *twist;
+  command_time_ = time();
+}
+
+void SimNode::Advance() {
+  const double dt = 1.0 / config_.control_rate;
+  stopped_ = command_time_ < 0.0 || time() - command_time_ > config_.command_timeout + 1e-9;
+  const Twist V_C = stopped_ ? Twist::Zero() : command_;
+  if (stopped_) ++counters_.stopped_steps;
+  const JointCommand joints = ComputeJointVelocity(robot_, q_, V_C);
+  qdot_ = joints.qdot;
+  ApplyJointCommand(robot_, joints, dt, &q_);
+  ++step_;
+}
+
+}  // namespace unveil

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// The simulated robot and camera as an LCM node, speaking what a real UR5e
+/// driver and camera driver would: the robot state (UNVEIL_ROBOT_STATE) every
+/// control period, the classified cloud (UNVEIL_CLOUD) at the camera rate,
+/// and twist commands (UNVEIL_TWIST) executed through the arm's speed
+/// interface. Like a real UR, it stops the arm when no valid command has
+/// arrived for command_timeout and resumes when commands come again.
+/// Simulated time advances only by Advance(): a test can run it in lock
+/// step, unveil-sim paces it in real time.
+
+#include <cstdint>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "lib/controller/types.h"
+#include "sim/closed_loop.h"
+
+namespace unveil {
+
+struct SimNodeConfig {
+  SceneDescription scene;
+  RedSegmentationParams segmentation{8, 172, 120, 50, 1, 3, 2};  ///< see ClosedLoopConfig
+  double camera_rate{15.0};      ///< Hz
+  double control_rate{500.0};    ///< Hz
+  double command_timeout{0.1};   ///< s without a valid command: stop
+};
+
+struct SimNodeCounters {
+  long long frames{0}, states{0}, twists{0}, bad_twists{0}, stopped_steps{0};
+  std::string last_error;
+};
+
+class SimNode {
+ public:
+  SimNode(lcm::LCM* bus, const SimNodeConfig& config);
+  ~SimNode();  ///< unsubscribes: the bus may outlive the node
+  SimNode(const SimNode&) = delete;
+  SimNode& operator=(const SimNode&) = delete;
+
+  /// Publishes the robot state at the current time, and a cloud when a
+  /// camera frame is due.
+  void Publish();
+  /// One control period with the latest valid command (zero after the timeout).
+  void Advance();
+
+  double time() const { return step_ / config_.control_rate; }
+  std::int64_t utime() const;
+  const Joints& q() const { return q_; }
+  Eigen::Isometry3d X_WC() const;
+  bool stopped() const { return stopped_; }
+  const ObservedFrame& first_frame() const { return first_; }
+  const ObservedFrame& last_frame() const { return last_; }
+  const SimNodeCounters& counters() const { return counters_; }
+
+ private:
+  void OnTwist(const lcm::ReceiveBuffer* buffer, const std::string& channel);
+
+  lcm::LCM* bus_;
+  lcm::Subscription* subscription_{nullptr};
+  SimNodeConfig config_;
+  Ur5eModel robot_;
+  std::unique_ptr<RaycastCamera> camera_;
+  Joints q_, qdot_{Joints::Zero()};
+  long long step_{0};
+  Twist command_{Twist::Zero()};
+  double command_time_{-1.0};  // sim time of the last valid command, < 0: none
+  bool stopped_{true};
+  ObservedFrame first_, last_;
+  SimNodeCounters counters_;
+};
+
+}  // namespace unveil

@@ -1,0 +1,111 @@
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "lib/lcm/channels.h"
+#include "lib/lcm/twist_translator.h"
+#include "lib/servo/servo_node.h"
+#include "sim/sim_node.h"
+
+namespace unveil {
+namespace {
+
+// The simulator and the servo as LCM nodes on one in-process bus, in lock
+// step: the servo cannot tell the simulator from a robot; everything goes
+// through the messages.
+class LcmLoop : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(bus_.good());
+    sim_config_.scene = LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+    servo_config_.roi_center_W = sim_config_.scene.roi_center_W;
+    servo_config_.task.reaching.roi_radius = sim_config_.scene.roi_radius;
+    sim_ = std::make_unique<SimNode>(&bus_, sim_config_);
+    servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
+  }
+  void Drain() {
+    while (bus_.handleTimeout(0) > 0) {
+    }
+  }
+  void Run(int steps) {
+    for (int i = 0; i < steps; ++i) {
+      sim_->Publish();
+      Drain();
+      sim_->Advance();
+    }
+  }
+  lcm::LCM bus_{"memq://"};
+  SimNodeConfig sim_config_;
+  ServoNodeConfig servo_config_;
+  std::unique_ptr<SimNode> sim_;
+  std::unique_ptr<ServoNode> servo_;
+};
+
+TEST_F(LcmLoop, UnveilsThroughMessages) {
+  Run(3000);  // 6 s
+  const int first = sim_->first_frame().n_ooi, last = sim_->last_frame().n_ooi;
+  std::printf("through LCM: stalk points %d -> %d, distance %.3f m, servo state %d\n", first, last,
+              (sim_->X_WC().inverse() * sim_config_.scene.roi_center_W).norm(),
+              static_cast<int>(servo_->status().state));
+  EXPECT_LE(first, 5);
+  EXPECT_GE(last, 4 * std::max(1, first));
+  EXPECT_LE((sim_->X_WC().inverse() * sim_config_.scene.roi_center_W).norm(), sim_config_.scene.roi_radius + 0.01);
+  EXPECT_EQ(servo_->counters().states, 3000);
+  EXPECT_EQ(servo_->counters().twists, 3000);
+  EXPECT_EQ(sim_->counters().twists, 3000);
+  EXPECT_EQ(servo_->counters().clouds, sim_->counters().frames);
+  EXPECT_EQ(sim_->counters().stopped_steps, 0);  // the first command arrives before the first step
+}
+
+// The servo dies mid-run: the arm stops within the command timeout (100 ms)
+// and the simulator goes on; a new servo takes over and the arm moves again.
+TEST_F(LcmLoop, ServoLossStopsTheArmAndANewServoTakesOver) {
+  Run(200);
+  ASSERT_FALSE(sim_->stopped());
+  servo_.reset();  // as kill -9: no more commands
+  int steps_to_stop = 0;
+  while (!sim_->stopped() && steps_to_stop < 1000) {
+    Run(1);
+    ++steps_to_stop;
+  }
+  EXPECT_LE(steps_to_stop / sim_config_.control_rate, sim_config_.command_timeout + 0.004);
+  const Joints held = sim_->q();
+  Run(100);
+  EXPECT_TRUE(sim_->stopped());
+  EXPECT_EQ(sim_->q(), held);  // the arm does not move without commands
+  servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
+  Run(100);
+  EXPECT_FALSE(sim_->stopped());
+  EXPECT_NE(sim_->q(), held);
+}
+
+// Garbage on every channel: wrong fingerprints, truncated messages, NaN
+// fields. Each is counted and ignored; nothing crashes, and the loop goes on.
+TEST_F(LcmLoop, BadMessagesAreCountedAndIgnored) {
+  Run(10);
+  const char junk[] = "not an LCM message at all";
+  for (const char* channel : {kCloudChannel, kRobotStateChannel, kTwistChannel}) {
+    bus_.publish(channel, junk, sizeof(junk));
+  }
+  // A truncated robot state and a twist with a NaN.
+  robot_state_t state{};
+  std::vector<char> bytes(static_cast<std::size_t>(state.getEncodedSize()));
+  state.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  bus_.publish(kRobotStateChannel, bytes.data(), static_cast<unsigned>(bytes.size() / 2));
+  Twist nan_twist = Twist::Zero();
+  nan_twist[2] = std::nan("");
+  const twist_t bad_twist = ToTwistMessage(nan_twist, 0);
+  bus_.publish(kTwistChannel, &bad_twist);
+  Drain();
+  EXPECT_EQ(servo_->counters().bad_clouds, 1);
+  EXPECT_EQ(servo_->counters().bad_states, 2);
+  EXPECT_EQ(sim_->counters().bad_twists, 2);
+  EXPECT_NE(sim_->counters().last_error.find("not finite"), std::string::npos);
+  Run(10);
+  EXPECT_FALSE(sim_->stopped());
+  EXPECT_TRUE(sim_->q().allFinite());
+}
+
+}  // namespace
+}  // namespace unveil
