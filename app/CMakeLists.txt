@@ -10,3 +10,8 @@ target_link_libraries(unveil-make-samples PRIVATE unveil_sim unveil_warnings)
 
 add_executable(unveil-experiment unveil_experiment.cc)
 target_link_libraries(unveil-experiment PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-sim unveil_sim.cc)
+target_link_libraries(unveil-sim PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+add_executable(unveil-servo unveil_servo.cc)
+target_link_libraries(unveil-servo PRIVATE unveil_servo unveil_sim CLI11::CLI11 unveil_warnings)

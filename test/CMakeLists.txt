@@ -76,3 +76,8 @@ add_test(NAME lcm_java_decodes_our_messages COMMAND ${CMAKE_COMMAND}
          -DWRITER=$<TARGET_FILE:lcm_log_writer> -DOUT=${CMAKE_BINARY_DIR}/test/messages.lcm
          -DJAVA=${Java_JAVA_EXECUTABLE} -DCLASSPATH=${LCM_JAR}:${UNVEIL_TYPES_JAR}:${UNVEIL_DECODE_JAR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/java_decode_test.cmake)
+
+# The two LCM processes over udpm on this host.
+add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_processes_test.sh
+         ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml ${CMAKE_BINARY_DIR}/test/lcm_processes)
+set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

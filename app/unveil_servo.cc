@@ -1,0 +1,83 @@
+/// unveil-servo: the unveiling servo as an LCM process.
+///
+///   unveil-servo --scene data/scenes/vine.yaml [--params FILE] [--lcm-url URL]
+///
+/// Subscribes UNVEIL_CLOUD and UNVEIL_ROBOT_STATE, answers each robot state
+/// with UNVEIL_TWIST and UNVEIL_SERVO_STATUS (zero, with the reason, when its
+/// input is stale, invalid or missing). The ROI comes from the scene file.
+/// One line per second on stderr; stops on SIGINT/SIGTERM.
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "app/cli.h"
+#include "app/lcm_process.h"
+#include "lib/controller/task_params_file.h"
+#include "lib/servo/servo_node.h"
+#include "sim/scene_file.h"
+
+namespace {
+
+struct Flags {
+  std::string scene, lcm_url{unveil::kDefaultLcmUrl};
+  std::optional<std::string> params;
+  double t_max{0.0};
+};
+
+const char* StateName(unveil::ServoState s) {
+  switch (s) {
+    case unveil::ServoState::kWaiting: return "waiting";
+    case unveil::ServoState::kReaching: return "reaching";
+    case unveil::ServoState::kUnveiling: return "unveiling";
+    case unveil::ServoState::kSettled: return "settled";
+    case unveil::ServoState::kStopped: return "stopped";
+  }
+  return "?";
+}
+
+int Run(const Flags& flags) {
+  const unveil::SceneDescription scene = unveil::LoadSceneFile(flags.scene);
+  unveil::ServoNodeConfig config;
+  if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  config.task.reaching.roi_radius = scene.roi_radius;
+  config.roi_center_W = scene.roi_center_W;
+  auto bus = unveil::OpenBus(flags.lcm_url);
+  unveil::ServoNode servo(bus.get(), config);
+  unveil::InstallStopHandlers();
+  const auto start = std::chrono::steady_clock::now();
+  auto next_line = start;
+  while (!unveil::g_stop) {
+    bus->handleTimeout(50);
+    const auto now = std::chrono::steady_clock::now();
+    if (flags.t_max > 0 && std::chrono::duration<double>(now - start).count() > flags.t_max) break;
+    if (now >= next_line) {
+      next_line += std::chrono::seconds(1);
+      const auto& c = servo.counters();
+      const auto& s = servo.status();
+      std::fprintf(stderr, "unveil-servo: %-9s (%s)  n %4d  active pairs %5d  twists %lld  clouds %lld  bad %lld\n",
+                   StateName(s.state), unveil::ToString(s.reason).c_str(), s.n, s.active_pairs, c.twists, c.clouds,
+                   c.bad_clouds + c.bad_states);
+    }
+  }
+  const auto& c = servo.counters();
+  std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds; refused %lld clouds, %lld states%s\n",
+              c.twists, c.states, c.clouds, c.bad_clouds, c.bad_states,
+              c.last_error.empty() ? "" : (" (last: " + c.last_error + ")").c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags flags;
+  CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
+  app.add_option("--scene", flags.scene, "scene file (for the ROI)")->required();
+  app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
+  app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
+  app.add_option("--t-max", flags.t_max, "stop after this many wall-clock seconds (0: run until a signal)");
+  return unveil::RunCli("unveil-servo", app, argc, argv, [&flags]() { return Run(flags); });
+}

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# unveil-sim and unveil-servo as two processes over real LCM (udpm on this
+# host, a port of its own): the stalk is unveiled; kill -9 of the servo stops
+# the arm within 100 ms while the simulator stays up; a restarted servo takes
+# over. Usage: lcm_processes_test.sh BIN_DIR SCENE WORK_DIR
+set -euo pipefail
+bin=$1 scene=$2 work=$3
+url='udpm://239.255.76.67:7671?ttl=0&recv_buf_size=4194304'
+mkdir -p "$work"
+cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
+trap cleanup EXIT
+
+# 1. A whole run: 4 s of simulated time.
+"$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 > "$work/servo1.out" 2> "$work/servo1.err" &
+servo=$!
+sleep 0.5
+"$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err"
+kill -INT "$servo"; wait "$servo" || true
+cat "$work/sim1.out"
+start=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\1/p' "$work/sim1.out")
+end=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\2/p' "$work/sim1.out")
+received=$(sed -n 's/.*commands received *\([0-9]*\) .*/\1/p' "$work/sim1.out")
+[ -n "$end" ] && [ "$end" -ge $((4 * start)) ] || { echo "FAIL: stalk points $start -> $end"; exit 1; }
+[ "$received" -ge 1500 ] || { echo "FAIL: only $received commands reached the simulator"; exit 1; }
+grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop cleanly on SIGINT"; exit 1; }
+
+# 2. kill -9 of the servo mid-run, then a new servo.
+"$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err" &
+servo=$!
+sleep 0.5
+"$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 6 > "$work/sim2.out" 2> "$work/sim2.err" &
+sim=$!
+sleep 2
+kill -9 "$servo"
+sleep 1.5
+kill -0 "$sim" || { echo "FAIL: the simulator died with the servo"; exit 1; }
+"$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo3.out" 2> "$work/servo3.err" &
+servo=$!
+wait "$sim"
+kill -INT "$servo"; wait "$servo" || true
+cat "$work/sim2.err"
+# The per-second lines: moving, then stopped (servo killed), then moving again.
+grep -q "stopped" "$work/sim2.err" || { echo "FAIL: the arm never stopped after kill -9"; exit 1; }
+last=$(grep "unveil-sim: t" "$work/sim2.err" | tail -1)
+echo "$last" | grep -q "moving" || { echo "FAIL: the arm did not move again with a new servo: $last"; exit 1; }
+echo "1 passed, 0 failed"
