@@ -3,7 +3,7 @@ target_link_libraries(unveil-study PRIVATE unveil_sim CLI11::CLI11 unveil_warnin
 target_compile_definitions(unveil-study PRIVATE UNVEIL_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml")
 
 add_executable(unveil-replay unveil_replay.cc)
-target_link_libraries(unveil-replay PRIVATE unveil_replay CLI11::CLI11 unveil_warnings)
+target_link_libraries(unveil-replay PRIVATE unveil_replay unveil_sim CLI11::CLI11 unveil_warnings)
 
 add_executable(unveil-make-samples unveil_make_samples.cc)
 target_link_libraries(unveil-make-samples PRIVATE unveil_sim unveil_warnings)

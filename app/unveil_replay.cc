@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <regex>
@@ -18,12 +19,15 @@
 #include "app/cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
+#include "lib/replay/lcm_log_replay.h"
 #include "lib/replay/replay.h"
+#include "sim/scene_file.h"
 
 namespace {
 
 struct Flags {
-  std::string input, roi, out;
+  std::string input, out;
+  std::optional<std::string> roi, scene;
   std::optional<double> roi_radius, voxel, min_depth, max_depth, frame_rate;
   std::optional<int> stride;
   std::optional<std::string> params, segmentation, write_clouds;
@@ -52,7 +56,8 @@ Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
 unveil::ReplayConfig MakeConfig(const Flags& flags) {
   unveil::ReplayConfig config;
   config.input = flags.input;
-  config.roi_center_C = ParseVector("--roi", flags.roi);
+  UNVEIL_THROW_UNLESS(flags.roi.has_value(), "--roi is required for PCD files and RGB-D frames");
+  config.roi_center_C = ParseVector("--roi", *flags.roi);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
   if (flags.segmentation) {
@@ -77,7 +82,28 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   return config;
 }
 
+// An LCM log of a run: its clouds and robot states through the servo node,
+// its twists compared with the ones replayed.
+int RunLog(const Flags& flags) {
+  UNVEIL_THROW_UNLESS(flags.scene.has_value(), "--scene is required with an LCM log (the ROI is in the world)");
+  const unveil::SceneDescription scene = unveil::LoadSceneFile(*flags.scene);
+  unveil::ServoNodeConfig config;
+  if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  config.task.reaching.roi_radius = flags.roi_radius.value_or(scene.roi_radius);
+  config.roi_center_W = scene.roi_center_W;
+  std::ofstream csv(flags.out);
+  UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
+  const unveil::LogReplaySummary s = unveil::ReplayLcmLog(flags.input, config, &csv);
+  std::printf("unveil-replay: %s: %lld clouds, %lld robot states -> %s\n", flags.input.c_str(), s.clouds, s.states,
+              flags.out.c_str());
+  std::printf("  twists: %lld replayed, %lld compared with the run's, %lld differing (max difference %.3g), "
+              "%lld events refused\n",
+              s.twists_replayed, s.twists_compared, s.twists_differing, s.max_difference, s.bad_events);
+  return 0;
+}
+
 int Run(const Flags& flags) {
+  if (std::filesystem::path(flags.input).extension() == ".lcm") return RunLog(flags);
   const unveil::ReplayConfig config = MakeConfig(flags);
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
@@ -104,7 +130,8 @@ int main(int argc, char** argv) {
   CLI::App app{"unveil-replay: recorded frames through perception and the servo task"};
   app.add_option("--input", flags.input, "a .pcd file, or a folder of .pcd files or RGB-D frames")
       ->required();
-  app.add_option("--roi", flags.roi, "ROI centre X,Y,Z in the camera frame (m)")->required();
+  app.add_option("--roi", flags.roi, "ROI centre X,Y,Z in the camera frame (m); for PCD and RGB-D input");
+  app.add_option("--scene", flags.scene, "scene file giving the ROI in the world; for an LCM log (.lcm)");
   app.add_option("--out", flags.out, "the CSV to write, one row per frame")->required();
   app.add_option("--roi-radius", flags.roi_radius, "ROI radius r (m; default the params' 0.5)");
   app.add_option("--params", flags.params,

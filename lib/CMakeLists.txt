@@ -37,3 +37,5 @@ target_link_libraries(unveil_replay PUBLIC unveil_perception PRIVATE unveil_warn
 # The servo as an LCM node (unveil-servo): clouds and robot state in, twists and status out.
 add_library(unveil_servo servo/servo_node.cc)
 target_link_libraries(unveil_servo PUBLIC unveil_lcm PRIVATE unveil_warnings)
+target_sources(unveil_replay PRIVATE replay/lcm_log_replay.cc)
+target_link_libraries(unveil_replay PUBLIC unveil_servo)

@@ -1,10 +1,14 @@
+#include <algorithm>
+#include <cstdio>
 #include <memory>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/lcm/channels.h"
 #include "lib/lcm/twist_translator.h"
+#include "lib/replay/lcm_log_replay.h"
 #include "lib/servo/servo_node.h"
 #include "sim/sim_node.h"
 
@@ -105,6 +109,42 @@ TEST_F(LcmLoop, BadMessagesAreCountedAndIgnored) {
   Run(10);
   EXPECT_FALSE(sim_->stopped());
   EXPECT_TRUE(sim_->q().allFinite());
+}
+
+// A complete log of a run (every message, in the order the nodes exchanged
+// them) replays offline to exactly the twists the run published.
+TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
+  const std::string path = ::testing::TempDir() + "unveil_loop_test.lcm";
+  {
+    struct Recorder {
+      lcm::LogFile* log;
+      void Handle(const lcm::ReceiveBuffer* b, const std::string& channel) {
+        lcm::LogEvent e;
+        e.eventnum = 0;
+        e.timestamp = b->recv_utime;
+        e.channel = channel;
+        e.datalen = static_cast<int32_t>(b->data_size);
+        e.data = b->data;
+        log->writeEvent(&e);
+      }
+    };
+    lcm::LogFile log(path, "w");
+    ASSERT_TRUE(log.good());
+    Recorder recorder{&log};
+    lcm::Subscription* all = bus_.subscribe(".*", &Recorder::Handle, &recorder);
+    Run(1500);  // 3 s
+    bus_.unsubscribe(all);
+  }
+  std::ostringstream csv;
+  const LogReplaySummary s = ReplayLcmLog(path, servo_config_, &csv);
+  EXPECT_EQ(s.states, 1500);
+  EXPECT_EQ(s.clouds, sim_->counters().frames);
+  EXPECT_EQ(s.twists_compared, 1500);
+  EXPECT_EQ(s.twists_differing, 0);
+  EXPECT_EQ(s.max_difference, 0.0);  // bit for bit
+  const std::string text = csv.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), s.clouds + 1);
+  std::remove(path.c_str());
 }
 
 }  // namespace

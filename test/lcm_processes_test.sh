@@ -10,12 +10,15 @@ mkdir -p "$work"
 cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
 trap cleanup EXIT
 
-# 1. A whole run: 4 s of simulated time.
+# 1. A whole run: 4 s of simulated time, recorded by lcm-logger.
+lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
+logger=$!
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 > "$work/servo1.out" 2> "$work/servo1.err" &
 servo=$!
 sleep 0.5
 "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err"
 kill -INT "$servo"; wait "$servo" || true
+sleep 0.3; kill -INT "$logger"; wait "$logger" || true
 cat "$work/sim1.out"
 start=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\1/p' "$work/sim1.out")
 end=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\2/p' "$work/sim1.out")
@@ -23,6 +26,14 @@ received=$(sed -n 's/.*commands received *\([0-9]*\) .*/\1/p' "$work/sim1.out")
 [ -n "$end" ] && [ "$end" -ge $((4 * start)) ] || { echo "FAIL: stalk points $start -> $end"; exit 1; }
 [ "$received" -ge 1500 ] || { echo "FAIL: only $received commands reached the simulator"; exit 1; }
 grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop cleanly on SIGINT"; exit 1; }
+# The log replays offline to the twists the run published.
+"$bin/unveil-replay" --input "$work/run.lcm" --scene "$scene" --out "$work/replay.csv" | tee "$work/replay.out"
+# (lcm-logger over udpm misses some messages on this machine, so the replayed
+# servo sees a shorter input than the live one and its twists drift from the
+# published ones; the exact replay of a complete log is checked in-process by
+# LcmLoop.ReplayOfACompleteLogIsExact. Here: the log replays and is compared.)
+compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay.out")
+[ "$compared" -ge 1000 ] || { echo "FAIL: the replay compared only $compared twists"; exit 1; }
 
 # 2. kill -9 of the servo mid-run, then a new servo.
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err" &

@@ -1,0 +1,94 @@
+#include "lib/replay/lcm_log_replay.h"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <ostream>
+
+#include "lib/common/check.h"
+#include "lib/lcm/channels.h"
+#include "lib/lcm/twist_translator.h"
+#include "lib/replay/replay.h"
+
+namespace unveil {
+namespace {
+
+// Collects the twists the replayed servo publishes.
+struct TwistSink {
+  std::vector<twist_t> twists;
+  void Handle(const lcm::ReceiveBuffer*, const std::string&, const twist_t* m) { twists.push_back(*m); }
+};
+
+}  // namespace
+
+LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& config, std::ostream* csv) {
+  UNVEIL_THROW_UNLESS(std::filesystem::is_regular_file(path), path << ": cannot open: no such file");
+  lcm::LogFile log(path, "r");
+  UNVEIL_THROW_UNLESS(log.good(), path << ": not an LCM log");
+  lcm::LCM bus("memq://");
+  UNVEIL_THROW_UNLESS(bus.good(), "memq:// LCM failed");
+  ServoNode servo(&bus, config);
+  TwistSink sink;
+  bus.subscribe(kTwistChannel, &TwistSink::Handle, &sink);
+
+  LogReplaySummary summary;
+  std::map<std::int64_t, twist_t> logged;  // the run's twists, by utime
+  *csv << ReplayCsvHeader() << '\n';
+  ReplayRow row;
+  bool have_row = false;
+  auto flush_row = [&]() {
+    if (have_row) *csv << FormatReplayRow(row) << '\n';
+  };
+  while (const lcm::LogEvent* event = log.readNextEvent()) {
+    if (event->channel == kTwistChannel) {
+      twist_t m;
+      if (m.decode(event->data, 0, event->datalen) >= 0) logged[m.utime] = m;
+      continue;
+    }
+    if (event->channel != kCloudChannel && event->channel != kRobotStateChannel) continue;
+    const bool is_cloud = event->channel == kCloudChannel;
+    if (is_cloud) {
+      flush_row();
+      row = ReplayRow();
+      row.frame = static_cast<int>(summary.clouds);
+      row.file = path;
+      have_row = true;
+      ++summary.clouds;
+    } else {
+      ++summary.states;
+    }
+    // Re-publish the recorded bytes as they were, and let the servo handle them.
+    bus.publish(event->channel, event->data, static_cast<unsigned>(event->datalen));
+    while (bus.handleTimeout(0) > 0) {
+    }
+    if (have_row) {
+      const UnveilDiagnostics& d = servo.task().diagnostics();
+      row.n_ooi = d.n;
+      row.n_obstacle = d.m;
+      row.active_pairs = d.active_pairs;
+      row.min_r_hat = d.min_r_hat;
+      row.theta = d.theta;
+      row.twist = servo.task().twist();
+      row.v_c1 = servo.task().v_c1();
+      row.v_c2 = servo.task().v_c2();
+      row.status = servo.task().status();
+    }
+  }
+  flush_row();
+  summary.bad_events = servo.counters().bad_clouds + servo.counters().bad_states;
+  summary.twists_replayed = static_cast<long long>(sink.twists.size());
+  for (const twist_t& t : sink.twists) {
+    const auto found = logged.find(t.utime);
+    if (found == logged.end()) continue;
+    ++summary.twists_compared;
+    double worst = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max({worst, std::abs(t.v[i] - found->second.v[i]), std::abs(t.w[i] - found->second.w[i])});
+    }
+    summary.max_difference = std::max(summary.max_difference, worst);
+    if (worst > 1e-12) ++summary.twists_differing;
+  }
+  return summary;
+}
+
+}  // namespace unveil

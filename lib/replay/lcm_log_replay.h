@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// Offline replay of an LCM log of a run (lcm-logger): the recorded clouds
+/// and robot states go, in log order, through a ServoNode on an in-process
+/// bus, as fast as possible; the twists it computes are compared with the
+/// twists the run published (the log's UNVEIL_TWIST, matched by utime), and
+/// one CSV row per cloud is written in the format of ReplayCsvHeader().
+
+#include <iosfwd>
+#include <string>
+
+#include "lib/servo/servo_node.h"
+
+namespace unveil {
+
+struct LogReplaySummary {
+  long long clouds{0}, states{0}, twists_replayed{0};
+  long long twists_compared{0};  ///< replayed twists with a logged one of the same utime
+  long long twists_differing{0}; ///< of which not equal to 1e-12
+  double max_difference{0.0};    ///< largest |Δ| over the compared components
+  long long bad_events{0};       ///< events the servo refused
+};
+
+/// Throws InputError for an unreadable log.
+LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& config, std::ostream* csv);
+
+}  // namespace unveil
