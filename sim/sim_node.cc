@@ -11,7 +11,7 @@ namespace unveil {
 SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
     : bus_(bus), config_(config), robot_(RobotOf(config.scene)),
       camera_(std::make_unique<RaycastCamera>(config.scene.primitives, config.scene.camera)),
-      q_(config.scene.start_joints) {
+      q_(config.scene.start_joints), fault_rng_(config.fault_seed) {
   subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
 }
 
@@ -39,8 +39,17 @@ void SimNode::Publish() {
     cloud.intrinsics = last_.frame.intrinsics;
     cloud.width = last_.frame.bgr.cols;
     cloud.height = last_.frame.bgr.rows;
-    const labelled_cloud_t message = ToCloudMessage(cloud);
-    bus_->publish(kCloudChannel, &message);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    if (uniform(fault_rng_) < config_.cloud_loss) {
+      ++counters_.clouds_lost;
+    } else {
+      delayed_.emplace_back(time() + config_.cloud_delay, ToCloudMessage(cloud));
+    }
+  }
+  while (!delayed_.empty() && delayed_.front().first <= time() + 1e-9) {
+    bus_->publish(kCloudChannel, &delayed_.front().second);
+    ++counters_.clouds_published;
+    delayed_.pop_front();
   }
   RobotState state;
   state.utime = utime();

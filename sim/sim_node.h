@@ -10,11 +10,16 @@
 /// step, unveil-sim paces it in real time.
 
 #include <cstdint>
+#include <deque>
+#include <random>
+#include <utility>
 #include <string>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/controller/types.h"
+#include <unveil/labelled_cloud_t.hpp>
+
 #include "sim/closed_loop.h"
 
 namespace unveil {
@@ -25,10 +30,15 @@ struct SimNodeConfig {
   double camera_rate{15.0};      ///< Hz
   double control_rate{500.0};    ///< Hz
   double command_timeout{0.1};   ///< s without a valid command: stop
+  // Fault injection, for tests of the servo: clouds lost or late on the way.
+  double cloud_loss{0.0};        ///< probability that a cloud is not published
+  double cloud_delay{0.0};       ///< s between a frame's capture and its publication
+  unsigned fault_seed{1};
 };
 
 struct SimNodeCounters {
   long long frames{0}, states{0}, twists{0}, bad_twists{0}, stopped_steps{0};
+  long long clouds_lost{0}, clouds_published{0};
   std::string last_error;
 };
 
@@ -69,6 +79,8 @@ class SimNode {
   bool stopped_{true};
   ObservedFrame first_, last_;
   SimNodeCounters counters_;
+  std::deque<std::pair<double, labelled_cloud_t>> delayed_;  // (publication time, message)
+  std::mt19937 fault_rng_;
 };
 
 }  // namespace unveil

@@ -111,6 +111,32 @@ TEST_F(LcmLoop, BadMessagesAreCountedAndIgnored) {
   EXPECT_TRUE(sim_->q().allFinite());
 }
 
+// Clouds lost (30 %) and late (200 ms) on the way: the servo keeps its
+// limits, commands zero while its cloud is stale, and still unveils.
+TEST_F(LcmLoop, LostAndLateCloudsAreSurvived) {
+  sim_config_.cloud_loss = 0.3;
+  sim_config_.cloud_delay = 0.2;
+  servo_.reset();
+  sim_ = std::make_unique<SimNode>(&bus_, sim_config_);
+  servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
+  double max_v = 0.0, max_w = 0.0;
+  int stale = 0;
+  for (int i = 0; i < 4000; ++i) {
+    Run(1);
+    const ServoStatus& s = servo_->status();
+    max_v = std::max(max_v, servo_->task().twist().head<3>().norm());
+    max_w = std::max(max_w, servo_->task().twist().tail<3>().norm());
+    stale += s.reason == TaskStatus::kNoCloud ? 1 : 0;
+  }
+  std::printf("lost %lld of %lld clouds, %d stale cycles, stalk points %d -> %d\n", sim_->counters().clouds_lost,
+              sim_->counters().frames, stale, sim_->first_frame().n_ooi, sim_->last_frame().n_ooi);
+  EXPECT_GT(sim_->counters().clouds_lost, sim_->counters().frames / 5);
+  EXPECT_LE(max_v, servo_config_.task.max_linear_speed + 1e-12);
+  EXPECT_LE(max_w, servo_config_.task.max_angular_speed + 1e-12);
+  EXPECT_GT(stale, 0);  // the first 200 ms at least: no cloud yet
+  EXPECT_GE(sim_->last_frame().n_ooi, 4 * std::max(1, sim_->first_frame().n_ooi));
+}
+
 // A complete log of a run (every message, in the order the nodes exchanged
 // them) replays offline to exactly the twists the run published.
 TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
