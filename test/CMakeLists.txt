@@ -62,6 +62,9 @@ if(UNVEIL_BUILD_BENCHMARKS)
   add_executable(unveil-camera-benchmark camera_benchmark.cc)
   target_link_libraries(unveil-camera-benchmark PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
   target_compile_definitions(unveil-camera-benchmark PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_executable(unveil-lcm-benchmark lcm_latency_benchmark.cc)
+  target_link_libraries(unveil-lcm-benchmark PRIVATE unveil_sim unveil_servo benchmark::benchmark unveil_warnings)
+  target_compile_definitions(unveil-lcm-benchmark PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
 # LCM's Java library decodes our messages (the types jar lcm-spy loads).

@@ -1,0 +1,81 @@
+// The servo's latency: from the publication of a camera cloud (and the robot
+// state of that instant) to the twist that answers it, at the paper's
+// 256x144 resolution (the vine scene's start frame), over an in-process bus.
+// Baseline, measured in the same run: UnveilTask::setPoints on the same
+// points alone (the v_c2 computation, which dominates).
+//   build/bin/unveil-lcm-benchmark
+// Goal: under 10 ms. The counters give each channel's message size.
+
+#include <benchmark/benchmark.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "lib/lcm/channels.h"
+#include "lib/lcm/translators.h"
+#include "lib/lcm/twist_translator.h"
+#include "lib/servo/servo_node.h"
+#include "sim/closed_loop.h"
+
+namespace {
+
+struct Fixture {
+  unveil::SceneDescription scene;
+  unveil::StampedCloud cloud;
+  unveil::RobotState state;
+  Fixture() {
+    scene = unveil::LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+    unveil::RaycastCamera camera(scene.primitives, scene.camera);
+    const Eigen::Isometry3d X = unveil::CameraPose(unveil::RobotOf(scene), scene.start_joints);
+    const unveil::ObservedFrame o = unveil::ObserveScene(&camera, X, unveil::ClosedLoopConfig().segmentation, 0.0,
+                                                         &cloud.points.ooi_C, &cloud.points.obstacle_C);
+    cloud.X_WC = X;
+    cloud.intrinsics = o.frame.intrinsics;
+    cloud.width = o.frame.bgr.cols;
+    cloud.height = o.frame.bgr.rows;
+    state.q = scene.start_joints;
+    state.X_WC = X;
+  }
+};
+
+const Fixture& Data() {
+  static const Fixture fixture;
+  return fixture;
+}
+
+void BM_Baseline_SetPoints(benchmark::State& s) {
+  unveil::UnveilTask task(unveil::UnveilTaskParams::PaperExperiment());
+  for (auto _ : s) task.setPoints(Data().cloud.points.ooi_C, Data().cloud.points.obstacle_C);
+}
+BENCHMARK(BM_Baseline_SetPoints)->Unit(benchmark::kMillisecond);
+
+struct TwistInbox {
+  long long got{0};
+  void Handle(const lcm::ReceiveBuffer*, const std::string&, const unveil::twist_t*) { ++got; }
+};
+
+void BM_CloudToTwist(benchmark::State& s) {
+  lcm::LCM bus("memq://");
+  unveil::ServoNodeConfig config;
+  config.roi_center_W = Data().scene.roi_center_W;
+  unveil::ServoNode servo(&bus, config);
+  TwistInbox inbox;
+  bus.subscribe(unveil::kTwistChannel, &TwistInbox::Handle, &inbox);
+  const unveil::labelled_cloud_t cloud = unveil::ToCloudMessage(Data().cloud);
+  unveil::robot_state_t state = unveil::ToRobotStateMessage(Data().state);
+  for (auto _ : s) {
+    const long long before = inbox.got;
+    bus.publish(unveil::kCloudChannel, &cloud);  // encode, queue
+    bus.publish(unveil::kRobotStateChannel, &state);
+    while (inbox.got == before) bus.handle();  // decode, v_c2, v_c1, twist, decode
+    ++state.utime;
+  }
+  s.counters["cloud_bytes"] = cloud.getEncodedSize();
+  s.counters["state_bytes"] = state.getEncodedSize();
+  s.counters["twist_bytes"] = unveil::ToTwistMessage(unveil::Twist::Zero(), 0).getEncodedSize();
+  s.counters["status_bytes"] = unveil::ToStatusMessage(unveil::ServoStatus()).getEncodedSize();
+  s.counters["points"] = cloud.num_points;
+}
+BENCHMARK(BM_CloudToTwist)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
