@@ -71,7 +71,7 @@ endif()
 add_executable(lcm_log_writer lcm_log_writer.cc)
 target_link_libraries(lcm_log_writer PRIVATE unveil_lcm unveil_warnings)
 set_target_properties(lcm_log_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-add_jar(decode_log_jar SOURCES java/DecodeLog.java INCLUDE_JARS ${LCM_JAR} unveil_lcm_types_jar
+add_jar(decode_log_jar SOURCES java/DecodeLog.java java/Listen.java INCLUDE_JARS ${LCM_JAR} unveil_lcm_types_jar
         OUTPUT_NAME decode_log OUTPUT_DIR ${CMAKE_BINARY_DIR}/test)
 get_target_property(UNVEIL_TYPES_JAR unveil_lcm_types_jar JAR_FILE)
 get_target_property(UNVEIL_DECODE_JAR decode_log_jar JAR_FILE)
@@ -82,5 +82,6 @@ add_test(NAME lcm_java_decodes_our_messages COMMAND ${CMAKE_COMMAND}
 
 # The two LCM processes over udpm on this host.
 add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_processes_test.sh
-         ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml ${CMAKE_BINARY_DIR}/test/lcm_processes)
+         ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml ${CMAKE_BINARY_DIR}/test/lcm_processes
+         "${Java_JAVA_EXECUTABLE} -Djava.net.preferIPv4Stack=true -cp ${LCM_JAR}:${UNVEIL_TYPES_JAR}:${UNVEIL_DECODE_JAR}")
 set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

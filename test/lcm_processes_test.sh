@@ -2,9 +2,10 @@
 # unveil-sim and unveil-servo as two processes over real LCM (udpm on this
 # host, a port of its own): the stalk is unveiled; kill -9 of the servo stops
 # the arm within 100 ms while the simulator stays up; a restarted servo takes
-# over. Usage: lcm_processes_test.sh BIN_DIR SCENE WORK_DIR
+# over; a live Java LCM client decodes what the servo publishes.
+# Usage: lcm_processes_test.sh BIN_DIR SCENE WORK_DIR "JAVA -cp CLASSPATH"
 set -euo pipefail
-bin=$1 scene=$2 work=$3
+bin=$1 scene=$2 work=$3 java=$4
 url='udpm://239.255.76.67:7671?ttl=0&recv_buf_size=4194304'
 mkdir -p "$work"
 cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
@@ -15,10 +16,18 @@ lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
 logger=$!
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 > "$work/servo1.out" 2> "$work/servo1.err" &
 servo=$!
+$java Listen "$url" 4 > "$work/java.out" 2> "$work/java.err" &
+listener=$!
 sleep 0.5
 "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err"
 kill -INT "$servo"; wait "$servo" || true
 sleep 0.3; kill -INT "$logger"; wait "$logger" || true
+wait "$listener" || true
+cat "$work/java.out"
+twists=$(sed -n 's/.*twists \([0-9]*\) status.*/\1/p' "$work/java.out")
+undecodable=$(sed -n 's/.*undecodable \([0-9]*\) .*/\1/p' "$work/java.out")
+[ -n "$twists" ] && [ "$twists" -ge 1000 ] && [ "$undecodable" -eq 0 ] ||
+  { echo "FAIL: the Java client got '$twists' twists, '$undecodable' undecodable"; cat "$work/java.err"; exit 1; }
 cat "$work/sim1.out"
 start=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\1/p' "$work/sim1.out")
 end=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\2/p' "$work/sim1.out")
