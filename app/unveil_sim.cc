@@ -8,6 +8,8 @@
 /// (after --t-max, or SIGINT/SIGTERM).
 
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -18,6 +20,8 @@
 
 #include "app/cli.h"
 #include "app/lcm_process.h"
+#include "lib/lcm/channels.h"
+#include "lib/lcm/translators.h"
 #include "sim/sim_node.h"
 
 namespace {
@@ -26,6 +30,19 @@ struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
   double t_max{30.0};
   double speed{1.0};
+  std::optional<std::string> out;
+  bool stop_when_settled{false};
+};
+
+// Watches the servo's status, as a monitor on the bus would.
+struct StatusMonitor {
+  std::optional<unveil::ServoStatus> last;
+  void Handle(const lcm::ReceiveBuffer* buffer, const std::string&) {
+    unveil::servo_status_t m;
+    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
+    std::string why;
+    if (auto s = unveil::FromStatusMessage(m, &why)) last = *s;
+  }
 };
 
 int Run(const Flags& flags) {
@@ -35,15 +52,45 @@ int Run(const Flags& flags) {
   config.scene = unveil::LoadSceneFile(flags.scene);
   auto bus = unveil::OpenBus(flags.lcm_url);
   unveil::SimNode sim(bus.get(), config);
+  StatusMonitor monitor;
+  bus->subscribe(unveil::kServoStatusChannel, &StatusMonitor::Handle, &monitor);
+  std::unique_ptr<unveil::RunWriter> writer;
+  if (flags.out) writer = std::make_unique<unveil::RunWriter>(*flags.out);
   unveil::InstallStopHandlers();
+  const auto wall_start = std::chrono::steady_clock::now();
   const auto period = std::chrono::duration<double>(1.0 / (config.control_rate * flags.speed));
-  auto next = std::chrono::steady_clock::now();
+  auto next = wall_start;
   int last_second = -1;
+  double settled_at = -1.0;  // when the servo first said "settled"
   while (!unveil::g_stop && sim.time() < flags.t_max) {
     sim.Publish();
     while (bus->handleTimeout(0) > 0) {
     }
+    unveil::RunRow row;
+    row.t = sim.time();
+    row.q = sim.q();
+    row.X_WC = sim.X_WC();
+    row.dist_roi = (row.X_WC.inverse() * config.scene.roi_center_W).norm();
+    row.n_ooi = sim.last_frame().n_ooi;
+    row.n_obstacle = sim.last_frame().n_obstacle;
+    row.new_frame = sim.published_frame();
+    if (monitor.last) {
+      row.theta = monitor.last->theta;
+      row.active_pairs = monitor.last->active_pairs;
+      row.min_r_hat = monitor.last->min_r_hat;
+      row.status = unveil::ToString(monitor.last->reason);
+    }
+    const bool settled = monitor.last && monitor.last->state == unveil::ServoState::kSettled;
+    if (settled && settled_at < 0.0) settled_at = sim.time();
+    if (flags.stop_when_settled && settled) break;
     sim.Advance();
+    if (writer) {
+      row.twist = sim.executed_twist();
+      row.joints = sim.last_joints();
+      row.visible_ooi_px = cv::countNonZero(sim.last_frame().frame.ooi_mask);
+      row.segmented_ooi_px = cv::countNonZero(sim.last_frame().segmentation);
+      writer->Row(row);
+    }
     if (static_cast<int>(sim.time()) != last_second) {
       last_second = static_cast<int>(sim.time());
       const auto& c = sim.counters();
@@ -53,15 +100,40 @@ int Run(const Flags& flags) {
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
-  const Eigen::Vector3d p_r_C = sim.X_WC().inverse() * config.scene.roi_center_W;
+  const Eigen::Isometry3d X_WC = sim.X_WC();
+  const Eigen::Vector3d p_r_C = X_WC.inverse() * config.scene.roi_center_W;
+  const double theta = std::atan2(std::hypot(p_r_C.x(), p_r_C.y()), p_r_C.z());
   std::printf("unveil-sim: %s, %.1f s simulated%s\n", flags.scene.c_str(), sim.time(),
               unveil::g_stop ? " (stopped by a signal)" : "");
   std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", sim.first_frame().n_ooi,
               sim.last_frame().n_ooi, cv::countNonZero(sim.first_frame().frame.ooi_mask),
               cv::countNonZero(sim.last_frame().frame.ooi_mask));
   std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", p_r_C.norm(), config.scene.roi_radius);
+  std::printf("  final theta            %.4f rad\n", theta);
+  if (settled_at >= 0.0) {
+    std::printf("  settled                at %.2f s (the servo's status)\n", settled_at);
+  } else {
+    std::printf("  settled                no (by --t-max)\n");
+  }
   std::printf("  commands received      %lld (%lld refused), arm stopped for %lld of %lld steps\n",
               sim.counters().twists, sim.counters().bad_twists, sim.counters().stopped_steps, sim.counters().states);
+  if (writer) {
+    unveil::ClosedLoopConfig loop;
+    loop.scene = config.scene;
+    loop.segmentation = config.segmentation;
+    unveil::ClosedLoopResult result;
+    result.first = sim.first_frame();
+    result.last = sim.last_frame();
+    result.settled = settled_at >= 0.0;
+    result.duration = result.settled ? settled_at - loop.settle_hold : flags.t_max;
+    result.final_dist_roi = p_r_C.norm();
+    result.final_theta = theta;
+    result.frames = static_cast<int>(sim.counters().frames);
+    result.steps = static_cast<int>(sim.counters().states);
+    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    writer->Finish(loop, result);
+    std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out->c_str());
+  }
   return 0;
 }
 
@@ -74,5 +146,7 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
   app.add_option("--t-max", flags.t_max, "stop after this much simulated time (s, default 30)");
   app.add_option("--speed", flags.speed, "simulated seconds per wall-clock second (default 1: real time)");
+  app.add_option("--out", flags.out, "write run.csv, run.json, initial.png and final.png here");
+  app.add_flag("--stop-when-settled", flags.stop_when_settled, "stop when the servo's status says settled");
   return unveil::RunCli("unveil-sim", app, argc, argv, [&flags]() { return Run(flags); });
 }

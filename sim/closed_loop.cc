@@ -127,24 +127,44 @@ RunWriter::RunWriter(const std::string& dir) : impl_(std::make_unique<Impl>()) {
 
 RunWriter::~RunWriter() = default;
 
-void RunWriter::Row(const ClosedLoopStep& s) {
+RunRow RowOf(const ClosedLoopStep& s) {
+  const UnveilDiagnostics& d = s.task.diagnostics();
+  RunRow row;
+  row.t = s.t;
+  row.q = s.q;
+  row.X_WC = s.X_WC;
+  row.n_ooi = d.n;
+  row.n_obstacle = d.m;
+  row.active_pairs = d.active_pairs;
+  row.dist_roi = s.dist_roi;
+  row.theta = d.theta;
+  row.min_r_hat = d.min_r_hat;
+  row.twist = s.task.twist();
+  row.visible_ooi_px = s.visible_ooi_px;
+  row.segmented_ooi_px = s.segmented_ooi_px;
+  row.new_frame = s.new_frame;
+  row.status = ToString(d.status);
+  row.joints = s.joints;
+  return row;
+}
+
+void RunWriter::Row(const RunRow& s) {
   std::ostream& out = impl_->csv;
   const Eigen::Vector3d p = s.X_WC.translation();
   const Eigen::Quaterniond r(s.X_WC.linear());
-  const UnveilDiagnostics& d = s.task.diagnostics();
   out << s.t;
   for (int i = 0; i < 6; ++i) out << ',' << s.q[i];
   out << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << r.w() << ',' << r.x() << ',' << r.y()
-      << ',' << r.z() << ',' << d.n << ',' << d.m << ',' << s.dist_roi << ',' << d.theta;
-  for (int i = 0; i < 6; ++i) out << ',' << s.task.twist()[i];
-  out << ',' << d.active_pairs << ',';
-  if (std::isfinite(d.min_r_hat)) {
-    out << d.min_r_hat;
+      << ',' << r.z() << ',' << s.n_ooi << ',' << s.n_obstacle << ',' << s.dist_roi << ',' << s.theta;
+  for (int i = 0; i < 6; ++i) out << ',' << s.twist[i];
+  out << ',' << s.active_pairs << ',';
+  if (std::isfinite(s.min_r_hat)) {
+    out << s.min_r_hat;
   } else {
     out << "inf";
   }
   out << ',' << s.visible_ooi_px << ',' << s.segmented_ooi_px << ',' << (s.new_frame ? 1 : 0) << ','
-      << ToString(d.status) << ',' << s.joints.sigma_min << ',' << s.joints.speed_scale << ','
+      << s.status << ',' << s.joints.sigma_min << ',' << s.joints.speed_scale << ','
       << (s.joints.at_position_limit ? 1 : 0) << '\n';
 }
 

@@ -74,6 +74,22 @@ struct ClosedLoopResult {
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const ClosedLoopStep&)>& on_step = {});
 
+/// One row of run.csv, from whichever loop ran (in-process or over LCM).
+struct RunRow {
+  double t{0.0};
+  Joints q{Joints::Zero()};
+  Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};
+  int n_ooi{0}, n_obstacle{0}, active_pairs{0};
+  double dist_roi{0.0}, theta{0.0};
+  double min_r_hat{0.0};  ///< +∞: no ray near an obstacle
+  Twist twist{Twist::Zero()};
+  int visible_ooi_px{0}, segmented_ooi_px{0};
+  bool new_frame{false};
+  std::string status{"ok"};
+  JointCommand joints;
+};
+RunRow RowOf(const ClosedLoopStep& step);
+
 /// The run's outputs in `dir`: run.csv (one row per control step), run.json
 /// (parameters, scene, mount, summary), initial.png and final.png (the camera
 /// images with the segmented OOI drawn over them).
@@ -81,7 +97,8 @@ class RunWriter {
  public:
   explicit RunWriter(const std::string& dir);
   ~RunWriter();
-  void Row(const ClosedLoopStep& step);
+  void Row(const ClosedLoopStep& step) { Row(RowOf(step)); }
+  void Row(const RunRow& row);
   void Finish(const ClosedLoopConfig& config, const ClosedLoopResult& result);
 
  private:

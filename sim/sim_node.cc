@@ -25,10 +25,12 @@ Eigen::Isometry3d SimNode::X_WC() const { return CameraPose(robot_, q_); }
 
 void SimNode::Publish() {
   const Eigen::Isometry3d X = X_WC();
+  published_frame_ = false;
   auto frame_of = [&](long long step) {
     return static_cast<long long>(std::floor(step * config_.camera_rate / config_.control_rate + 1e-9));
   };
   if (step_ == 0 || frame_of(step_) != frame_of(step_ - 1)) {
+    published_frame_ = true;
     StampedCloud cloud;
     last_ = ObserveScene(camera_.get(), X, config_.segmentation, time(), &cloud.points.ooi_C,
                          &cloud.points.obstacle_C);
@@ -80,11 +82,11 @@ void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {
 void SimNode::Advance() {
   const double dt = 1.0 / config_.control_rate;
   stopped_ = command_time_ < 0.0 || time() - command_time_ > config_.command_timeout + 1e-9;
-  const Twist V_C = stopped_ ? Twist::Zero() : command_;
+  executed_ = stopped_ ? Twist::Zero() : command_;
   if (stopped_) ++counters_.stopped_steps;
-  const JointCommand joints = ComputeJointVelocity(robot_, q_, V_C);
-  qdot_ = joints.qdot;
-  ApplyJointCommand(robot_, joints, dt, &q_);
+  joints_ = ComputeJointVelocity(robot_, q_, executed_);
+  qdot_ = joints_.qdot;
+  ApplyJointCommand(robot_, joints_, dt, &q_);
   ++step_;
 }
 

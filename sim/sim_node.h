@@ -60,6 +60,12 @@ class SimNode {
   const Joints& q() const { return q_; }
   Eigen::Isometry3d X_WC() const;
   bool stopped() const { return stopped_; }
+  /// The twist executed in the last Advance() (zero when stopped) and what
+  /// the arm made of it.
+  const Twist& executed_twist() const { return executed_; }
+  const JointCommand& last_joints() const { return joints_; }
+  /// True when the last Publish() sent a new camera frame.
+  bool published_frame() const { return published_frame_; }
   const ObservedFrame& first_frame() const { return first_; }
   const ObservedFrame& last_frame() const { return last_; }
   const SimNodeCounters& counters() const { return counters_; }
@@ -75,6 +81,9 @@ class SimNode {
   Joints q_, qdot_{Joints::Zero()};
   long long step_{0};
   Twist command_{Twist::Zero()};
+  Twist executed_{Twist::Zero()};
+  JointCommand joints_;
+  bool published_frame_{false};
   double command_time_{-1.0};  // sim time of the last valid command, < 0: none
   bool stopped_{true};
   ObservedFrame first_, last_;
