@@ -8,6 +8,7 @@
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>
+#include <memory>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -24,7 +25,7 @@ namespace {
 
 struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
-  std::optional<std::string> params;
+  std::optional<std::string> params, log;
   double t_max{0.0};
 };
 
@@ -46,7 +47,24 @@ int Run(const Flags& flags) {
   config.task.reaching.roi_radius = scene.roi_radius;
   config.roi_center_W = scene.roi_center_W;
   auto bus = unveil::OpenBus(flags.lcm_url);
-  unveil::ServoNode servo(bus.get(), config);
+  // The servo's own log: every message it handled and published, in order.
+  std::unique_ptr<lcm::LogFile> log;
+  unveil::ServoNode::Recorder recorder;
+  if (flags.log) {
+    log = std::make_unique<lcm::LogFile>(*flags.log, "w");
+    UNVEIL_THROW_UNLESS(log->good(), "--log " << *flags.log << ": cannot open for writing");
+    recorder = [&log](const std::string& channel, const void* data, int size) {
+      lcm::LogEvent event;
+      event.eventnum = 0;
+      event.timestamp = std::chrono::duration_cast<std::chrono::microseconds>(
+                            std::chrono::system_clock::now().time_since_epoch()).count();
+      event.channel = channel;
+      event.datalen = size;
+      event.data = const_cast<void*>(data);
+      log->writeEvent(&event);
+    };
+  }
+  unveil::ServoNode servo(bus.get(), config, recorder);
   unveil::InstallStopHandlers();
   const auto start = std::chrono::steady_clock::now();
   auto next_line = start;
@@ -78,6 +96,9 @@ int main(int argc, char** argv) {
   app.add_option("--scene", flags.scene, "scene file (for the ROI)")->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
+  app.add_option("--log", flags.log,
+                 "record every message the servo handled and published to this LCM log (complete, in "
+                 "order: unveil-replay --input FILE replays it exactly)");
   app.add_option("--t-max", flags.t_max, "stop after this many wall-clock seconds (0: run until a signal)");
   return unveil::RunCli("unveil-servo", app, argc, argv, [&flags]() { return Run(flags); });
 }

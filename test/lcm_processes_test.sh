@@ -14,7 +14,7 @@ trap cleanup EXIT
 # 1. A whole run: 4 s of simulated time, recorded by lcm-logger.
 lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
 logger=$!
-"$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 > "$work/servo1.out" 2> "$work/servo1.err" &
+"$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 --log "$work/servo.lcm" > "$work/servo1.out" 2> "$work/servo1.err" &
 servo=$!
 $java Listen "$url" 4 > "$work/java.out" 2> "$work/java.err" &
 listener=$!
@@ -43,6 +43,13 @@ grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop 
 # LcmLoop.ReplayOfACompleteLogIsExact. Here: the log replays and is compared.)
 compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay.out")
 [ "$compared" -ge 1000 ] || { echo "FAIL: the replay compared only $compared twists"; exit 1; }
+# The servo's own log (--log) is complete: it replays to exactly the twists the run published.
+"$bin/unveil-replay" --input "$work/servo.lcm" --scene "$scene" --out "$work/replay_servo.csv" | tee "$work/replay_servo.out"
+compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_servo.out")
+differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_servo.out")
+handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
+[ "$compared" -eq "$handled" ] && [ "$differing" -eq 0 ] ||
+  { echo "FAIL: the servo's log replayed $compared of $handled twists, $differing differing"; exit 1; }
 
 # 2. kill -9 of the servo mid-run, then a new servo.
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err" &

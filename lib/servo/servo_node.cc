@@ -7,8 +7,8 @@
 
 namespace unveil {
 
-ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config)
-    : bus_(bus), config_(config), task_(config.task) {
+ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder recorder)
+    : bus_(bus), recorder_(std::move(recorder)), config_(config), task_(config.task) {
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
 }
@@ -17,7 +17,18 @@ ServoNode::~ServoNode() {
   for (lcm::Subscription* s : subscriptions_) bus_->unsubscribe(s);
 }
 
-void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string&) {
+template <typename Message>
+void ServoNode::Publish(const char* channel, const Message& message) {
+  bus_->publish(channel, &message);
+  if (recorder_) {
+    std::vector<char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
+    message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    recorder_(channel, bytes.data(), static_cast<int>(bytes.size()));
+  }
+}
+
+void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+  if (recorder_) recorder_(channel, buffer->data, static_cast<int>(buffer->data_size));
   labelled_cloud_t message;
   std::string why = "does not decode as labelled_cloud_t (wrong type or truncated)";
   const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
@@ -31,7 +42,8 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string&) {
   task_.setPoints(cloud->points.ooi_C, cloud->points.obstacle_C);
 }
 
-void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string&) {
+void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+  if (recorder_) recorder_(channel, buffer->data, static_cast<int>(buffer->data_size));
   robot_state_t message;
   std::string why = "does not decode as robot_state_t (wrong type or truncated)";
   const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
@@ -50,12 +62,10 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   quiet_cycles_ = task_.status() == TaskStatus::kOk && task_.twist().norm() < config_.settle_threshold
                       ? quiet_cycles_ + 1
                       : 0;
-  const twist_t twist = ToTwistMessage(task_.twist(), state->utime);
-  bus_->publish(kTwistChannel, &twist);
+  Publish(kTwistChannel, ToTwistMessage(task_.twist(), state->utime));
   ++counters_.twists;
   status_ = MakeServoStatus(task_, p_r_C.norm(), quiet_cycles_ >= std::max(1, hold), ever_ok_, state->utime);
-  const servo_status_t status = ToStatusMessage(status_);
-  bus_->publish(kServoStatusChannel, &status);
+  Publish(kServoStatusChannel, ToStatusMessage(status_));
 }
 
 }  // namespace unveil

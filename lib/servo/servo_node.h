@@ -8,6 +8,7 @@
 /// carry NaN are counted and ignored, never thrown through LCM's callback.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,12 @@ struct ServoNodeCounters {
 
 class ServoNode {
  public:
-  ServoNode(lcm::LCM* bus, const ServoNodeConfig& config);
+  /// Sees every message the node handled (its input, as received) and
+  /// published (its twists and statuses), in order: a complete record of the
+  /// run for exact offline replay, which a logger on a lossy bus is not.
+  using Recorder = std::function<void(const std::string& channel, const void* data, int size)>;
+
+  ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder recorder = {});
   ~ServoNode();  ///< unsubscribes: the bus may outlive the node
   ServoNode(const ServoNode&) = delete;
   ServoNode& operator=(const ServoNode&) = delete;
@@ -46,7 +52,11 @@ class ServoNode {
   void OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel);
 
+  template <typename Message>
+  void Publish(const char* channel, const Message& message);
+
   lcm::LCM* bus_;
+  Recorder recorder_;
   std::vector<lcm::Subscription*> subscriptions_;
   ServoNodeConfig config_;
   UnveilTask task_;
