@@ -28,6 +28,13 @@ void ClosedLoopConfig::Validate() const {
   segmentation.Validate();
 }
 
+bool IsFrameStep(long long step, double camera_rate, double control_rate) {
+  auto frame_of = [&](long long s) {
+    return static_cast<long long>(std::floor(s * camera_rate / control_rate + 1e-9));
+  };
+  return step == 0 || frame_of(step) != frame_of(step - 1);
+}
+
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
                            const RedSegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles) {
@@ -61,12 +68,6 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   UnveilTask task(params);
 
   const double dt = params.control_period;
-  // Frame k is taken at the first step at or after k / camera_rate, so the
-  // frames come at the camera rate on average (15 Hz at 500 Hz: every 33 or
-  // 34 steps).
-  auto frame_of = [&](int step) {
-    return static_cast<long long>(std::floor(step * config.camera_rate / config.control_rate + 1e-9));
-  };
   const int max_steps = static_cast<int>(std::floor(config.t_max / dt + 1e-9));
   SettleDetector settle(config.settle_threshold, static_cast<int>(std::llround(config.settle_hold / dt)));
 
@@ -77,7 +78,7 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   for (;; ++step) {
     const double t = step * dt;
     const Eigen::Isometry3d X_WC = CameraPose(robot, q);
-    const bool new_frame = step == 0 || frame_of(step) != frame_of(step - 1);
+    const bool new_frame = IsFrameStep(step, config.camera_rate, config.control_rate);
     if (new_frame) {
       result.last = ObserveScene(&camera, X_WC, config.segmentation, t, &ooi, &obstacles);
       if (step == 0) result.first = result.last;

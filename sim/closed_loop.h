@@ -56,6 +56,11 @@ struct ObservedFrame {
   int n_ooi{0}, n_obstacle{0};
 };
 
+/// True when control step `step` takes a camera frame: frame k is taken at the
+/// first step at or after k / camera_rate, so frames come at the camera rate
+/// on average (15 Hz at 500 Hz: every 33 or 34 steps).
+bool IsFrameStep(long long step, double camera_rate, double control_rate);
+
 /// Renders the view from X_WC, segments it and converts it to the two point
 /// sets (camera frame) of the servo task.
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,

@@ -26,10 +26,7 @@ Eigen::Isometry3d SimNode::X_WC() const { return CameraPose(robot_, q_); }
 void SimNode::Publish() {
   const Eigen::Isometry3d X = X_WC();
   published_frame_ = false;
-  auto frame_of = [&](long long step) {
-    return static_cast<long long>(std::floor(step * config_.camera_rate / config_.control_rate + 1e-9));
-  };
-  if (step_ == 0 || frame_of(step_) != frame_of(step_ - 1)) {
+  if (IsFrameStep(step_, config_.camera_rate, config_.control_rate)) {
     published_frame_ = true;
     StampedCloud cloud;
     last_ = ObserveScene(camera_.get(), X, config_.segmentation, time(), &cloud.points.ooi_C,

@@ -190,6 +190,14 @@ Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
   return observation;
 }
 
+void AccumulateStep(const UnveilTask& task, SceneResult* result) {
+  const UnveilDiagnostics& d = task.diagnostics();
+  if (std::isfinite(d.min_r_hat)) result->min_r_hat = std::min(result->min_r_hat, d.min_r_hat);
+  if (d.saturation_scale < 1.0) ++result->saturated_steps;
+  result->max_linear_speed = std::max(result->max_linear_speed, task.twist().head<3>().norm());
+  result->max_angular_speed = std::max(result->max_angular_speed, task.twist().tail<3>().norm());
+}
+
 SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
                      const std::function<void(const StudyStep&)>& on_step) {
   SceneWorld world;
@@ -224,11 +232,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
     const Twist& V_C = task.twist();
     if (on_step) on_step(StudyStep{t, X_WC, observation, task});
 
-    const UnveilDiagnostics& d = task.diagnostics();
-    if (std::isfinite(d.min_r_hat)) result.min_r_hat = std::min(result.min_r_hat, d.min_r_hat);
-    if (d.saturation_scale < 1.0) ++result.saturated_steps;
-    result.max_linear_speed = std::max(result.max_linear_speed, V_C.head<3>().norm());
-    result.max_angular_speed = std::max(result.max_angular_speed, V_C.tail<3>().norm());
+    AccumulateStep(task, &result);
     if (settle.Update(step, V_C.norm())) break;
     IntegrateBodyTwist(V_C, config.dt, &X_WC);
   }

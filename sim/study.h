@@ -141,6 +141,10 @@ struct StudyStep {
   const UnveilTask& task;
 };
 
+/// Adds one control step to a scene's running figures: smallest r̂,
+/// saturated steps, largest commanded speeds.
+void AccumulateStep(const UnveilTask& task, SceneResult* result);
+
 /// Runs one scene to settling or t_max. `on_step` (optional) sees each step.
 SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
                      const std::function<void(const StudyStep&)>& on_step = {});

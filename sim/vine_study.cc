@@ -62,13 +62,8 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   SceneResult result;
   result.seed = seed;
   result.min_r_hat = std::numeric_limits<double>::infinity();
-  const ClosedLoopResult r = RunClosedLoop(loop, [&](const ClosedLoopStep& s) {
-    const UnveilDiagnostics& d = s.task.diagnostics();
-    if (std::isfinite(d.min_r_hat)) result.min_r_hat = std::min(result.min_r_hat, d.min_r_hat);
-    if (d.saturation_scale < 1.0) ++result.saturated_steps;
-    result.max_linear_speed = std::max(result.max_linear_speed, s.task.twist().head<3>().norm());
-    result.max_angular_speed = std::max(result.max_angular_speed, s.task.twist().tail<3>().norm());
-  });
+  const ClosedLoopResult r =
+      RunClosedLoop(loop, [&](const ClosedLoopStep& s) { AccumulateStep(s.task, &result); });
   const int unoccluded_first = UnoccludedOoiPixels(loop.scene, r.first.X_WC);
   const int unoccluded_last = UnoccludedOoiPixels(loop.scene, r.last.X_WC);
   const int seen_first = cv::countNonZero(r.first.frame.ooi_mask);
