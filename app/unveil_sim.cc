@@ -50,6 +50,7 @@ int Run(const Flags& flags) {
   UNVEIL_THROW_UNLESS(flags.speed > 0.0 && flags.speed <= 100.0, "--speed must be in (0, 100], got " << flags.speed);
   unveil::SimNodeConfig config;
   config.scene = unveil::LoadSceneFile(flags.scene);
+  config.async_camera = true;  // the states keep their 500 Hz while a frame renders
   auto bus = unveil::OpenBus(flags.lcm_url);
   unveil::SimNode sim(bus.get(), config);
   StatusMonitor monitor;
@@ -117,6 +118,8 @@ int Run(const Flags& flags) {
   }
   std::printf("  commands received      %lld (%lld refused), arm stopped for %lld of %lld steps\n",
               sim.counters().twists, sim.counters().bad_twists, sim.counters().stopped_steps, sim.counters().states);
+  std::printf("  camera frames          %lld taken, %lld skipped (due while one was rendering), %lld published\n",
+              sim.counters().frames, sim.counters().frames_skipped, sim.counters().clouds_published);
   if (writer) {
     unveil::ClosedLoopConfig loop;
     loop.scene = config.scene;

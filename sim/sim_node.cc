@@ -1,5 +1,6 @@
 #include "sim/sim_node.h"
 
+#include <chrono>
 #include <cmath>
 
 #include "lib/lcm/channels.h"
@@ -15,7 +16,10 @@ SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
   subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
 }
 
-SimNode::~SimNode() { bus_->unsubscribe(subscription_); }
+SimNode::~SimNode() {
+  if (rendering_.valid()) rendering_.wait();  // it uses camera_
+  bus_->unsubscribe(subscription_);
+}
 
 std::int64_t SimNode::utime() const {
   return static_cast<std::int64_t>(std::llround(time() * 1e6));
@@ -23,27 +27,47 @@ std::int64_t SimNode::utime() const {
 
 Eigen::Isometry3d SimNode::X_WC() const { return CameraPose(robot_, q_); }
 
+SimNode::Capture SimNode::Take(const Eigen::Isometry3d& X_WC, double t, std::int64_t utime, long long frame) {
+  Capture capture;
+  StampedCloud cloud;
+  capture.observed = ObserveScene(camera_.get(), X_WC, config_.segmentation, t, &cloud.points.ooi_C,
+                                  &cloud.points.obstacle_C);
+  cloud.utime = utime;  // the exposure's time and pose, not the delivery's
+  cloud.frame = frame;
+  cloud.X_WC = X_WC;
+  cloud.intrinsics = capture.observed.frame.intrinsics;
+  cloud.width = capture.observed.frame.bgr.cols;
+  cloud.height = capture.observed.frame.bgr.rows;
+  capture.message = ToCloudMessage(cloud);
+  return capture;
+}
+
+void SimNode::Deliver(Capture capture) {
+  published_frame_ = true;
+  if (capture.message.frame == 0) first_ = capture.observed;
+  last_ = std::move(capture.observed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  if (uniform(fault_rng_) < config_.cloud_loss) {
+    ++counters_.clouds_lost;
+  } else {
+    delayed_.emplace_back(last_.t + config_.cloud_delay, std::move(capture.message));
+  }
+}
+
 void SimNode::Publish() {
   const Eigen::Isometry3d X = X_WC();
   published_frame_ = false;
   if (IsFrameStep(step_, config_.camera_rate, config_.control_rate)) {
-    published_frame_ = true;
-    StampedCloud cloud;
-    last_ = ObserveScene(camera_.get(), X, config_.segmentation, time(), &cloud.points.ooi_C,
-                         &cloud.points.obstacle_C);
-    if (step_ == 0) first_ = last_;
-    cloud.utime = utime();
-    cloud.frame = counters_.frames++;
-    cloud.X_WC = X;
-    cloud.intrinsics = last_.frame.intrinsics;
-    cloud.width = last_.frame.bgr.cols;
-    cloud.height = last_.frame.bgr.rows;
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    if (uniform(fault_rng_) < config_.cloud_loss) {
-      ++counters_.clouds_lost;
+    if (!config_.async_camera) {
+      Deliver(Take(X, time(), utime(), counters_.frames++));
+    } else if (rendering_.valid()) {
+      ++counters_.frames_skipped;
     } else {
-      delayed_.emplace_back(time() + config_.cloud_delay, ToCloudMessage(cloud));
+      rendering_ = std::async(std::launch::async, &SimNode::Take, this, X, time(), utime(), counters_.frames++);
     }
+  }
+  if (rendering_.valid() && rendering_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    Deliver(rendering_.get());
   }
   while (!delayed_.empty() && delayed_.front().first <= time() + 1e-9) {
     bus_->publish(kCloudChannel, &delayed_.front().second);

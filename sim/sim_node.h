@@ -8,9 +8,20 @@
 /// arrived for command_timeout and resumes when commands come again.
 /// Simulated time advances only by Advance(): a test can run it in lock
 /// step, unveil-sim paces it in real time.
+///
+/// With async_camera, a frame is rendered on a worker thread from the pose at
+/// its capture step while the control loop keeps publishing states at its
+/// rate, as a real camera's frames arrive some time after their exposure,
+/// stamped with it. Rendering in the control thread would stall the states for
+/// the render time (30-60 ms here) and then send a burst of 30 of them, which
+/// overflows LCM's default 30-message subscription queues (lcm-logger's among
+/// them) and drops messages. A frame that falls due while the previous one is
+/// still rendering is skipped and counted, as a camera driver drops frames.
 
 #include <cstdint>
 #include <deque>
+#include <future>
+#include <memory>
 #include <random>
 #include <utility>
 #include <string>
@@ -34,11 +45,13 @@ struct SimNodeConfig {
   double cloud_loss{0.0};        ///< probability that a cloud is not published
   double cloud_delay{0.0};       ///< s between a frame's capture and its publication
   unsigned fault_seed{1};
+  bool async_camera{false};      ///< render on a worker thread (see above)
 };
 
 struct SimNodeCounters {
   long long frames{0}, states{0}, twists{0}, bad_twists{0}, stopped_steps{0};
   long long clouds_lost{0}, clouds_published{0};
+  long long frames_skipped{0};  ///< async_camera: due while the last one was rendering
   std::string last_error;
 };
 
@@ -64,7 +77,8 @@ class SimNode {
   /// the arm made of it.
   const Twist& executed_twist() const { return executed_; }
   const JointCommand& last_joints() const { return joints_; }
-  /// True when the last Publish() sent a new camera frame.
+  /// True when the last Publish() took a new camera frame (with
+  /// async_camera: collected a finished one).
   bool published_frame() const { return published_frame_; }
   const ObservedFrame& first_frame() const { return first_; }
   const ObservedFrame& last_frame() const { return last_; }
@@ -72,6 +86,13 @@ class SimNode {
 
  private:
   void OnTwist(const lcm::ReceiveBuffer* buffer, const std::string& channel);
+  // A frame as the camera delivers it: what it saw and the cloud message.
+  struct Capture {
+    ObservedFrame observed;
+    labelled_cloud_t message;
+  };
+  Capture Take(const Eigen::Isometry3d& X_WC, double t, std::int64_t utime, long long frame);
+  void Deliver(Capture capture);
 
   lcm::LCM* bus_;
   lcm::Subscription* subscription_{nullptr};
@@ -90,6 +111,7 @@ class SimNode {
   SimNodeCounters counters_;
   std::deque<std::pair<double, labelled_cloud_t>> delayed_;  // (publication time, message)
   std::mt19937 fault_rng_;
+  std::future<Capture> rendering_;  // async_camera: the frame being rendered (uses camera_)
 };
 
 }  // namespace unveil

@@ -1,4 +1,7 @@
 #include <algorithm>
+#include <chrono>
+#include <map>
+#include <thread>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -7,6 +10,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/lcm/channels.h"
+#include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/servo/servo_node.h"
@@ -135,6 +139,61 @@ TEST_F(LcmLoop, LostAndLateCloudsAreSurvived) {
   EXPECT_LE(max_w, servo_config_.task.max_angular_speed + 1e-12);
   EXPECT_GT(stale, 0);  // the first 200 ms at least: no cloud yet
   EXPECT_GE(sim_->last_frame().n_ooi, 4 * std::max(1, sim_->first_frame().n_ooi));
+}
+
+// With the camera on a worker thread (unveil-sim's mode), a frame arrives
+// after its exposure step, stamped with that step's time and camera pose; the
+// states go on meanwhile; a frame due while one is rendering is skipped.
+TEST_F(LcmLoop, AsyncCameraStampsFramesWithTheirExposure) {
+  sim_config_.async_camera = true;
+  servo_.reset();
+  sim_ = std::make_unique<SimNode>(&bus_, sim_config_);
+  servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
+  struct Watcher {
+    std::map<std::int64_t, Eigen::Isometry3d> states;  // utime -> X_WC
+    int clouds{0}, mismatched{0}, before_their_state{0};
+    std::int64_t last_lag{0}, max_lag{0};  // utime of the latest state minus the cloud's
+    void State(const lcm::ReceiveBuffer* b, const std::string&) {
+      robot_state_t m;
+      ASSERT_GE(m.decode(b->data, 0, static_cast<int>(b->data_size)), 0);
+      states[m.utime] = FromRobotStateMessage(m, nullptr)->X_WC;
+    }
+    void Cloud(const lcm::ReceiveBuffer* b, const std::string&) {
+      labelled_cloud_t m;
+      ASSERT_GE(m.decode(b->data, 0, static_cast<int>(b->data_size)), 0);
+      ++clouds;
+      const auto cloud = FromCloudMessage(m, nullptr);
+      const auto state = states.find(m.utime);
+      if (state == states.end()) {
+        ++before_their_state;
+        return;
+      }
+      if (!cloud->X_WC.isApprox(state->second, 1e-12)) ++mismatched;
+      max_lag = std::max(max_lag, states.rbegin()->first - m.utime);
+    }
+  } watcher;
+  lcm::Subscription* a = bus_.subscribe(kRobotStateChannel, &Watcher::State, &watcher);
+  lcm::Subscription* b = bus_.subscribe(kCloudChannel, &Watcher::Cloud, &watcher);
+  long long due = 0;
+  for (int i = 0; i < 5000 && sim_->counters().clouds_published < 4; ++i) {
+    due += IsFrameStep(i, sim_config_.camera_rate, sim_config_.control_rate) ? 1 : 0;
+    Run(1);
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  bus_.unsubscribe(a);
+  bus_.unsubscribe(b);
+  const SimNodeCounters& c = sim_->counters();
+  std::printf("async camera: %lld frames due, %lld taken, %lld skipped, %lld published; latest lag %.1f ms\n", due,
+              c.frames, c.frames_skipped, c.clouds_published, watcher.max_lag * 1e-3);
+  EXPECT_GE(c.clouds_published, 4);
+  EXPECT_EQ(watcher.clouds, c.clouds_published);
+  EXPECT_EQ(c.frames + c.frames_skipped, due);
+  EXPECT_LE(c.clouds_published, c.frames);
+  EXPECT_GE(c.clouds_published, c.frames - 1);  // at most one still rendering
+  EXPECT_EQ(watcher.before_their_state, 0);
+  EXPECT_EQ(watcher.mismatched, 0);
+  EXPECT_GT(watcher.max_lag, 0);  // delivered after its exposure, with states in between
+  EXPECT_EQ(servo_->counters().clouds, c.clouds_published);
 }
 
 // A complete log of a run (every message, in the order the nodes exchanged

@@ -11,7 +11,7 @@ mkdir -p "$work"
 cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
 trap cleanup EXIT
 
-# 1. A whole run: 4 s of simulated time, recorded by lcm-logger.
+# 1. A whole run: 4 s of simulated time, recorded by lcm-logger and by the servo.
 lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
 logger=$!
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 --log "$work/servo.lcm" > "$work/servo1.out" 2> "$work/servo1.err" &
@@ -35,21 +35,18 @@ received=$(sed -n 's/.*commands received *\([0-9]*\) .*/\1/p' "$work/sim1.out")
 [ -n "$end" ] && [ "$end" -ge $((4 * start)) ] || { echo "FAIL: stalk points $start -> $end"; exit 1; }
 [ "$received" -ge 1500 ] || { echo "FAIL: only $received commands reached the simulator"; exit 1; }
 grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop cleanly on SIGINT"; exit 1; }
-# The log replays offline to the twists the run published.
-"$bin/unveil-replay" --input "$work/run.lcm" --scene "$scene" --out "$work/replay.csv" | tee "$work/replay.out"
-# (lcm-logger over udpm misses some messages on this machine, so the replayed
-# servo sees a shorter input than the live one and its twists drift from the
-# published ones; the exact replay of a complete log is checked in-process by
-# LcmLoop.ReplayOfACompleteLogIsExact. Here: the log replays and is compared.)
-compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay.out")
-[ "$compared" -ge 1000 ] || { echo "FAIL: the replay compared only $compared twists"; exit 1; }
-# The servo's own log (--log) is complete: it replays to exactly the twists the run published.
-"$bin/unveil-replay" --input "$work/servo.lcm" --scene "$scene" --out "$work/replay_servo.csv" | tee "$work/replay_servo.out"
-compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_servo.out")
-differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_servo.out")
+# Both logs replay offline to exactly the twists the run published: lcm-logger's
+# and the servo's own (--log). (lcm-logger keeps LCM's default queue of 30
+# messages: it records everything only while the states come steadily, which
+# is why unveil-sim renders its camera off the control thread.)
 handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
-[ "$compared" -eq "$handled" ] && [ "$differing" -eq 0 ] ||
-  { echo "FAIL: the servo's log replayed $compared of $handled twists, $differing differing"; exit 1; }
+for log in run servo; do
+  "$bin/unveil-replay" --input "$work/$log.lcm" --scene "$scene" --out "$work/replay_$log.csv" | tee "$work/replay_$log.out"
+  compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_$log.out")
+  differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_$log.out")
+  [ "$compared" -eq "$handled" ] && [ "$differing" -eq 0 ] ||
+    { echo "FAIL: $log.lcm replayed $compared of the $handled twists published, $differing differing"; exit 1; }
+done
 
 # 2. kill -9 of the servo mid-run, then a new servo.
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err" &
