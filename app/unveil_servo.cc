@@ -3,8 +3,9 @@
 ///   unveil-servo --scene data/scenes/vine.yaml [--params FILE] [--lcm-url URL]
 ///
 /// Subscribes UNVEIL_CLOUD and UNVEIL_ROBOT_STATE, answers each robot state
-/// with UNVEIL_TWIST and UNVEIL_SERVO_STATUS (zero, with the reason, when its
-/// input is stale, invalid or missing). The ROI comes from the scene file.
+/// with UNVEIL_TWIST (zero, with the reason in the status, when its input is
+/// stale, invalid or missing) and publishes UNVEIL_SERVO_STATUS at
+/// --status-rate and at once on a change of state or reason. The ROI comes from the scene file.
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>
@@ -27,6 +28,7 @@ struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
   std::optional<std::string> params, log;
   double t_max{0.0};
+  double status_rate{50.0};
 };
 
 const char* StateName(unveil::ServoState s) {
@@ -46,6 +48,9 @@ int Run(const Flags& flags) {
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   config.task.reaching.roi_radius = scene.roi_radius;
   config.roi_center_W = scene.roi_center_W;
+  UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
+                      "--status-rate must be in [10, 1000] Hz, got " << flags.status_rate);
+  config.status_period = 1.0 / flags.status_rate;
   auto bus = unveil::OpenBus(flags.lcm_url);
   // The servo's own log: every message it handled and published, in order.
   std::unique_ptr<lcm::LogFile> log;
@@ -82,8 +87,9 @@ int Run(const Flags& flags) {
     }
   }
   const auto& c = servo.counters();
-  std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds; refused %lld clouds, %lld states%s\n",
-              c.twists, c.states, c.clouds, c.bad_clouds, c.bad_states,
+  std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds, %lld statuses; refused %lld clouds, "
+              "%lld states%s\n",
+              c.twists, c.states, c.clouds, c.statuses, c.bad_clouds, c.bad_states,
               c.last_error.empty() ? "" : (" (last: " + c.last_error + ")").c_str());
   return 0;
 }
@@ -99,6 +105,8 @@ int main(int argc, char** argv) {
   app.add_option("--log", flags.log,
                  "record every message the servo handled and published to this LCM log (complete, in "
                  "order: unveil-replay --input FILE replays it exactly)");
+  app.add_option("--status-rate", flags.status_rate,
+                 "status messages per second (default 50; at once on a change of state)");
   app.add_option("--t-max", flags.t_max, "stop after this many wall-clock seconds (0: run until a signal)");
   return unveil::RunCli("unveil-servo", app, argc, argv, [&flags]() { return Run(flags); });
 }

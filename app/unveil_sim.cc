@@ -63,6 +63,7 @@ int Run(const Flags& flags) {
   auto next = wall_start;
   int last_second = -1;
   double settled_at = -1.0;  // when the servo first said "settled"
+  long long late_steps = 0;  // steps that started over a period behind the wall clock
   while (!unveil::g_stop && sim.time() < flags.t_max) {
     sim.Publish();
     while (bus->handleTimeout(0) > 0) {
@@ -98,7 +99,17 @@ int Run(const Flags& flags) {
       std::fprintf(stderr, "unveil-sim: t %5.1f s  %s  OOI points %3d  twists %lld  bad %lld  frames %lld\n", sim.time(),
                    sim.stopped() ? "stopped" : "moving ", sim.last_frame().n_ooi, c.twists, c.bad_twists, c.frames);
     }
-    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    // More than a period late (the machine was busy): slip the schedule
+    // rather than catch up with a burst of states, which no real robot sends
+    // and which overflows the subscribers' queues. Simulated time then lags
+    // the wall clock; a shorter delay is made up within the next step.
+    const auto step = std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    next += step;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - next > step) {
+      next = now;
+      ++late_steps;
+    }
     std::this_thread::sleep_until(next);
   }
   const Eigen::Isometry3d X_WC = sim.X_WC();
@@ -118,6 +129,9 @@ int Run(const Flags& flags) {
   }
   std::printf("  commands received      %lld (%lld refused), arm stopped for %lld of %lld steps\n",
               sim.counters().twists, sim.counters().bad_twists, sim.counters().stopped_steps, sim.counters().states);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::printf("  real time              %.1f s wall for %.1f s simulated (x%.2f), %lld steps over a period late\n", wall, sim.time(),
+              sim.time() / wall, late_steps);
   std::printf("  camera frames          %lld taken, %lld skipped (due while one was rendering), %lld published\n",
               sim.counters().frames, sim.counters().frames_skipped, sim.counters().clouds_published);
   if (writer) {
@@ -133,7 +147,7 @@ int Run(const Flags& flags) {
     result.final_theta = theta;
     result.frames = static_cast<int>(sim.counters().frames);
     result.steps = static_cast<int>(sim.counters().states);
-    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    result.wall_time_s = wall;
     writer->Finish(loop, result);
     std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out->c_str());
   }

@@ -25,10 +25,15 @@ struct ServoNodeConfig {
   Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
   double settle_threshold{2e-3};  ///< ‖twist‖ below this ...
   double settle_hold{1.0};        ///< ... for this long (s): state "settled"
+  /// Time between status messages (s; default 50 Hz, enough for lcm-spy's
+  /// charts); a change of state or reason is published at once. The status
+  /// is computed every cycle (status()); publishing it every cycle would
+  /// add 500 messages/s to a bus whose subscribers queue 30 messages each.
+  double status_period{0.02};
 };
 
 struct ServoNodeCounters {
-  long long clouds{0}, states{0}, twists{0};
+  long long clouds{0}, states{0}, twists{0}, statuses{0};
   long long bad_clouds{0}, bad_states{0};  ///< undecodable or invalid, ignored
   std::string last_error;
 };
@@ -64,6 +69,7 @@ class ServoNode {
   ServoNodeCounters counters_;
   bool ever_ok_{false};
   int quiet_cycles_{0};
+  std::int64_t status_utime_{-1};  // utime of the last status published, < 0: none
 };
 
 }  // namespace unveil
