@@ -3,8 +3,12 @@
 ///   unveil-replay --input PATH --roi X,Y,Z --roi-radius R --out twists.csv
 ///
 /// PATH: a .pcd file, or a folder of .pcd files or of RGB-D frames
-/// (NAME_color.png, NAME_depth.png, NAME_intrinsics.yaml), in name order.
+/// (NAME_color.png, NAME_depth.png, NAME_intrinsics.yaml), in name order;
+/// or an LCM log of a run (.lcm, with --scene for the ROI).
+/// As fast as possible, or with --realtime at the pace of the recording (an
+/// LCM log's timestamps; files: --frame-rate).
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +17,7 @@
 #include <optional>
 #include <regex>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -33,6 +38,7 @@ struct Flags {
   std::optional<std::string> params, segmentation, write_clouds;
   bool skip_bad{false};
   bool quiet{false};
+  bool realtime{false};
 };
 
 Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
@@ -93,7 +99,9 @@ int RunLog(const Flags& flags) {
   config.roi_center_W = scene.roi_center_W;
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
-  const unveil::LogReplaySummary s = unveil::ReplayLcmLog(flags.input, config, &csv);
+  unveil::LogReplayOptions options;
+  options.realtime = flags.realtime;
+  const unveil::LogReplaySummary s = unveil::ReplayLcmLog(flags.input, config, &csv, options);
   std::printf("unveil-replay: %s: %lld clouds, %lld robot states -> %s\n", flags.input.c_str(), s.clouds, s.states,
               flags.out.c_str());
   std::printf("  twists: %lld replayed, %lld compared with the run's, %lld differing (max difference %.3g), "
@@ -110,7 +118,12 @@ int Run(const Flags& flags) {
   auto on_error = [](const std::string& message) {
     std::fprintf(stderr, "unveil-replay: skipped: %s\n", message.c_str());
   };
+  const auto start = std::chrono::steady_clock::now();
+  int rows = 0;
   auto on_row = [&](const unveil::ReplayRow& row) {
+    if (flags.realtime) {  // the next frame comes one camera period after this one
+      std::this_thread::sleep_until(start + std::chrono::duration<double>(++rows / config.frame_rate));
+    }
     if (flags.quiet) return;
     std::printf("  %4d %-24s n_ooi %6d  n_obstacle %7d  active %7d  |v| %.3g m/s  |w| %.3g rad/s  %s\n",
                 row.frame, row.file.c_str(), row.n_ooi, row.n_obstacle, row.active_pairs,
@@ -147,6 +160,8 @@ int main(int argc, char** argv) {
   app.add_option("--write-clouds", flags.write_clouds,
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
+  app.add_flag("--realtime", flags.realtime,
+               "at the pace of the recording: an LCM log's timestamps, files at --frame-rate (default: as fast as possible)");
   app.add_flag("--quiet", flags.quiet, "no per-frame lines");
   return unveil::RunCli("unveil-replay", app, argc, argv, [&flags]() { return Run(flags); });
 }

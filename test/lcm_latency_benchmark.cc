@@ -1,10 +1,16 @@
 // The servo's latency: from the publication of a camera cloud (and the robot
 // state of that instant) to the twist that answers it, at the paper's
-// 256x144 resolution (the vine scene's start frame), over an in-process bus.
+// 256x144 resolution (the vine scene's start frame), over an in-process bus
+// (memq) and over the real transport (udpm on this host, its own port: the
+// servo node handles its bus on its own thread, as in unveil-servo, and the
+// 392 KB cloud goes through LCM's fragmentation and the kernel).
 // Baseline, measured in the same run: UnveilTask::setPoints on the same
 // points alone (the v_c2 computation, which dominates).
 //   build/bin/unveil-lcm-benchmark
 // Goal: under 10 ms. The counters give each channel's message size.
+
+#include <atomic>
+#include <thread>
 
 #include <benchmark/benchmark.h>
 #include <lcm/lcm-cpp.hpp>
@@ -75,6 +81,43 @@ void BM_CloudToTwist(benchmark::State& s) {
   s.counters["points"] = cloud.num_points;
 }
 BENCHMARK(BM_CloudToTwist)->Unit(benchmark::kMillisecond);
+
+void BM_CloudToTwist_Udpm(benchmark::State& s) {
+  const char* url = "udpm://239.255.76.67:7673?ttl=0&recv_buf_size=4194304";
+  lcm::LCM servo_bus(url), camera_bus(url);
+  if (!servo_bus.good() || !camera_bus.good()) {
+    s.SkipWithError("udpm does not open here (no multicast route? see the README)");
+    return;
+  }
+  unveil::ServoNodeConfig config;
+  config.roi_center_W = Data().scene.roi_center_W;
+  unveil::ServoNode servo(&servo_bus, config);
+  std::atomic<bool> stop{false};
+  std::thread servo_thread([&]() {
+    while (!stop) servo_bus.handleTimeout(10);
+  });
+  TwistInbox inbox;
+  camera_bus.subscribe(unveil::kTwistChannel, &TwistInbox::Handle, &inbox);
+  const unveil::labelled_cloud_t cloud = unveil::ToCloudMessage(Data().cloud);
+  unveil::robot_state_t state = unveil::ToRobotStateMessage(Data().state);
+  long long lost = 0;
+  for (auto _ : s) {
+    const long long before = inbox.got;
+    camera_bus.publish(unveil::kCloudChannel, &cloud);
+    camera_bus.publish(unveil::kRobotStateChannel, &state);
+    while (inbox.got == before) {
+      if (camera_bus.handleTimeout(1000) == 0) {  // a message lost on the way: count, go on
+        ++lost;
+        break;
+      }
+    }
+    ++state.utime;
+  }
+  stop = true;
+  servo_thread.join();
+  s.counters["lost"] = static_cast<double>(lost);
+}
+BENCHMARK(BM_CloudToTwist_Udpm)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <map>
 #include <thread>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <sstream>
 
@@ -64,6 +65,34 @@ TEST_F(LcmLoop, UnveilsThroughMessages) {
   EXPECT_EQ(sim_->counters().twists, 3000);
   EXPECT_EQ(servo_->counters().clouds, sim_->counters().frames);
   EXPECT_EQ(sim_->counters().stopped_steps, 0);  // the first command arrives before the first step
+}
+
+// The status goes out at its rate (50 Hz) and at once when the servo's state
+// or reason changes, so a monitor never misses a transition.
+TEST_F(LcmLoop, StatusAtItsRateAndAtOnceOnAChange) {
+  struct Watcher {
+    std::vector<servo_status_t> got;
+    void Handle(const lcm::ReceiveBuffer*, const std::string&, const servo_status_t* m) { got.push_back(*m); }
+  } watcher;
+  lcm::Subscription* sub = bus_.subscribe(kServoStatusChannel, &Watcher::Handle, &watcher);
+  int changes = 0, missed = 0;
+  ServoStatus previous;
+  for (int i = 0; i < 1000; ++i) {  // 2 s
+    Run(1);
+    const ServoStatus& now = servo_->status();
+    if (i > 0 && (now.state != previous.state || now.reason != previous.reason)) {
+      ++changes;
+      if (watcher.got.empty() || watcher.got.back().utime != now.utime) ++missed;
+    }
+    previous = now;
+  }
+  bus_.unsubscribe(sub);
+  std::printf("%zu statuses in 2 s, %d changes of state\n", watcher.got.size(), changes);
+  EXPECT_GT(changes, 0);  // waiting -> reaching at least
+  EXPECT_EQ(missed, 0);
+  EXPECT_GE(static_cast<int>(watcher.got.size()), 100);  // 50 Hz for 2 s
+  EXPECT_LE(static_cast<int>(watcher.got.size()), 100 + changes + 1);
+  EXPECT_EQ(static_cast<long long>(watcher.got.size()), servo_->counters().statuses);
 }
 
 // The servo dies mid-run: the arm stops within the command timeout (100 ms)
@@ -196,30 +225,39 @@ TEST_F(LcmLoop, AsyncCameraStampsFramesWithTheirExposure) {
   EXPECT_EQ(servo_->counters().clouds, c.clouds_published);
 }
 
+// Records every message of `steps` lock-step steps, as lcm-logger would;
+// returns the span of the receive timestamps (us).
+std::int64_t RecordRun(lcm::LCM* bus, const std::string& path, int steps,
+                       const std::function<void(int)>& run) {
+  struct Recorder {
+    lcm::LogFile* log;
+    std::int64_t first{-1}, last{-1};
+    void Handle(const lcm::ReceiveBuffer* b, const std::string& channel) {
+      lcm::LogEvent e;
+      e.eventnum = 0;
+      e.timestamp = b->recv_utime;
+      e.channel = channel;
+      e.datalen = static_cast<int32_t>(b->data_size);
+      e.data = b->data;
+      log->writeEvent(&e);
+      if (first < 0) first = e.timestamp;
+      last = e.timestamp;
+    }
+  };
+  lcm::LogFile log(path, "w");
+  EXPECT_TRUE(log.good());
+  Recorder recorder{&log};
+  lcm::Subscription* all = bus->subscribe(".*", &Recorder::Handle, &recorder);
+  run(steps);
+  bus->unsubscribe(all);
+  return recorder.last - recorder.first;
+}
+
 // A complete log of a run (every message, in the order the nodes exchanged
 // them) replays offline to exactly the twists the run published.
 TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
   const std::string path = ::testing::TempDir() + "unveil_loop_test.lcm";
-  {
-    struct Recorder {
-      lcm::LogFile* log;
-      void Handle(const lcm::ReceiveBuffer* b, const std::string& channel) {
-        lcm::LogEvent e;
-        e.eventnum = 0;
-        e.timestamp = b->recv_utime;
-        e.channel = channel;
-        e.datalen = static_cast<int32_t>(b->data_size);
-        e.data = b->data;
-        log->writeEvent(&e);
-      }
-    };
-    lcm::LogFile log(path, "w");
-    ASSERT_TRUE(log.good());
-    Recorder recorder{&log};
-    lcm::Subscription* all = bus_.subscribe(".*", &Recorder::Handle, &recorder);
-    Run(1500);  // 3 s
-    bus_.unsubscribe(all);
-  }
+  RecordRun(&bus_, path, 1500, [this](int n) { Run(n); });  // 3 s
   std::ostringstream csv;
   const LogReplaySummary s = ReplayLcmLog(path, servo_config_, &csv);
   EXPECT_EQ(s.states, 1500);
@@ -229,6 +267,33 @@ TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
   EXPECT_EQ(s.max_difference, 0.0);  // bit for bit
   const std::string text = csv.str();
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), s.clouds + 1);
+  std::remove(path.c_str());
+}
+
+// --realtime: the events come at the pace of their recorded timestamps, with
+// the same results as the replay as fast as possible.
+TEST_F(LcmLoop, RealtimeReplayFollowsTheRecordedClockWithTheSameResults) {
+  const std::string path = ::testing::TempDir() + "unveil_loop_realtime_test.lcm";
+  const std::int64_t span_us = RecordRun(&bus_, path, 100, [this](int n) {
+    for (int i = 0; i < n; ++i) {
+      Run(1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // a recording that took >= 0.2 s
+    }
+  });
+  std::ostringstream fast_csv, realtime_csv;
+  const LogReplaySummary fast = ReplayLcmLog(path, servo_config_, &fast_csv);
+  LogReplayOptions options;
+  options.realtime = true;
+  const auto start = std::chrono::steady_clock::now();
+  const LogReplaySummary realtime = ReplayLcmLog(path, servo_config_, &realtime_csv, options);
+  const auto elapsed_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(span_us, 200000);
+  EXPECT_GE(elapsed_us, span_us);  // paced: never ahead of the recording (no upper bound: a busy machine)
+  EXPECT_EQ(realtime.twists_compared, 100);
+  EXPECT_EQ(realtime.twists_differing, 0);
+  EXPECT_EQ(fast.twists_compared, 100);
+  EXPECT_EQ(realtime_csv.str(), fast_csv.str());
   std::remove(path.c_str());
 }
 

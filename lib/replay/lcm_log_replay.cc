@@ -1,9 +1,11 @@
 #include "lib/replay/lcm_log_replay.h"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <ostream>
+#include <thread>
 
 #include "lib/common/check.h"
 #include "lib/lcm/channels.h"
@@ -21,7 +23,8 @@ struct TwistSink {
 
 }  // namespace
 
-LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& config, std::ostream* csv) {
+LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& config, std::ostream* csv,
+                              const LogReplayOptions& options) {
   UNVEIL_THROW_UNLESS(std::filesystem::is_regular_file(path), path << ": cannot open: no such file");
   lcm::LogFile log(path, "r");
   UNVEIL_THROW_UNLESS(log.good(), path << ": not an LCM log");
@@ -39,7 +42,13 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
   auto flush_row = [&]() {
     if (have_row) *csv << FormatReplayRow(row) << '\n';
   };
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::int64_t first_timestamp = -1;
   while (const lcm::LogEvent* event = log.readNextEvent()) {
+    if (first_timestamp < 0) first_timestamp = event->timestamp;
+    if (options.realtime) {
+      std::this_thread::sleep_until(wall_start + std::chrono::microseconds(event->timestamp - first_timestamp));
+    }
     if (event->channel == kTwistChannel) {
       twist_t m;
       if (m.decode(event->data, 0, event->datalen) >= 0) logged[m.utime] = m;

@@ -2,7 +2,7 @@
 /// @file
 /// Offline replay of an LCM log of a run (lcm-logger): the recorded clouds
 /// and robot states go, in log order, through a ServoNode on an in-process
-/// bus, as fast as possible; the twists it computes are compared with the
+/// bus, as fast as possible or (realtime) paced by the log's timestamps; the twists it computes are compared with the
 /// twists the run published (the log's UNVEIL_TWIST, matched by utime), and
 /// one CSV row per cloud is written in the format of ReplayCsvHeader().
 
@@ -21,7 +21,15 @@ struct LogReplaySummary {
   long long bad_events{0};       ///< events the servo refused
 };
 
+struct LogReplayOptions {
+  /// Hand each event to the servo when its recorded receive time comes, as
+  /// the run did (the results do not change: the servo's clock is the
+  /// messages' utime); false: as fast as possible.
+  bool realtime{false};
+};
+
 /// Throws InputError for an unreadable log.
-LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& config, std::ostream* csv);
+LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& config, std::ostream* csv,
+                              const LogReplayOptions& options = {});
 
 }  // namespace unveil
