@@ -28,6 +28,17 @@ list(LENGTH rows n)
 if(NOT n EQUAL 4)
   message(FATAL_ERROR "t.csv has ${n} lines, expected header + 3")
 endif()
+# --realtime gives the same CSV as the replay as fast as possible (its pacing
+# is checked on LCM logs by LcmLoop.RealtimeReplayFollowsTheRecordedClock...).
+execute_process(COMMAND ${REPLAY} --input ${SAMPLES}/frames --roi 0,0.01,0.45 --realtime --frame-rate 5
+                --roi-radius 0.5 --out ${OUT}/t_realtime.csv RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${OUT}/t_realtime.csv realtime_csv)
+execute_process(COMMAND ${REPLAY} --input ${SAMPLES}/frames --roi 0,0.01,0.45 --frame-rate 5
+                --roi-radius 0.5 --out ${OUT}/t_fast5.csv)
+file(READ ${OUT}/t_fast5.csv fast5_csv)
+if(NOT rc EQUAL 0 OR NOT realtime_csv STREQUAL fast5_csv)
+  message(FATAL_ERROR "--realtime: rc=${rc} out=${out} err=${err}, or its CSV differs")
+endif()
 file(COPY ${SAMPLES}/pcd/vine_000.pcd DESTINATION ${OUT}/mixed)
 file(WRITE ${OUT}/mixed/vine_001.pcd "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 1 0\n")
 execute_process(COMMAND ${REPLAY} --input ${OUT}/mixed --roi 0,0.01,0.45 --skip-bad ${common}
