@@ -161,7 +161,8 @@ int main(int argc, char** argv) {
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
   app.add_flag("--realtime", flags.realtime,
-               "at the pace of the recording: an LCM log's timestamps, files at --frame-rate (default: as fast as possible)");
+               "at the pace of the recording: an LCM log's timestamps, files at --frame-rate "
+               "(default: as fast as possible)");
   app.add_flag("--quiet", flags.quiet, "no per-frame lines");
   return unveil::RunCli("unveil-replay", app, argc, argv, [&flags]() { return Run(flags); });
 }

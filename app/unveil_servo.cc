@@ -5,7 +5,8 @@
 /// Subscribes UNVEIL_CLOUD and UNVEIL_ROBOT_STATE, answers each robot state
 /// with UNVEIL_TWIST (zero, with the reason in the status, when its input is
 /// stale, invalid or missing) and publishes UNVEIL_SERVO_STATUS at
-/// --status-rate and at once on a change of state or reason. The ROI comes from the scene file.
+/// --status-rate and at once on a change of state or reason. The ROI comes
+/// from the scene file.
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>

@@ -130,8 +130,8 @@ int Run(const Flags& flags) {
   std::printf("  commands received      %lld (%lld refused), arm stopped for %lld of %lld steps\n",
               sim.counters().twists, sim.counters().bad_twists, sim.counters().stopped_steps, sim.counters().states);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::printf("  real time              %.1f s wall for %.1f s simulated (x%.2f), %lld steps over a period late\n", wall, sim.time(),
-              sim.time() / wall, late_steps);
+  std::printf("  real time              %.1f s wall for %.1f s simulated (x%.2f), %lld steps over a period late\n",
+              wall, sim.time(), sim.time() / wall, late_steps);
   std::printf("  camera frames          %lld taken, %lld skipped (due while one was rendering), %lld published\n",
               sim.counters().frames, sim.counters().frames_skipped, sim.counters().clouds_published);
   if (writer) {
