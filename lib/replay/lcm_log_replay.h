@@ -3,8 +3,9 @@
 /// Offline replay of an LCM log of a run (lcm-logger): the recorded clouds
 /// and robot states go, in log order, through a ServoNode on an in-process
 /// bus, as fast as possible or (realtime) paced by the log's timestamps; the
-/// twists it computes are compared with the twists the run published (the log's UNVEIL_TWIST, matched by utime), and
-/// one CSV row per cloud is written in the format of ReplayCsvHeader().
+/// twists it computes are compared with the twists the run published (the
+/// log's UNVEIL_TWIST, matched by utime), and one CSV row per cloud is
+/// written in the format of ReplayCsvHeader().
 
 #include <iosfwd>
 #include <string>
