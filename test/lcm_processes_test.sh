@@ -12,6 +12,8 @@ cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
 trap cleanup EXIT
 
 # 1. A whole run: 4 s of simulated time, recorded by lcm-logger and by the servo.
+# Returns 3 when lcm-logger's log lacks messages the run sent (see below).
+whole_run() {
 lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
 logger=$!
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 --log "$work/servo.lcm" > "$work/servo1.out" 2> "$work/servo1.err" &
@@ -40,13 +42,26 @@ grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop 
 # messages: it records everything only while the states come steadily, which
 # is why unveil-sim renders its camera off the control thread.)
 handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
-for log in run servo; do
+states=$(sed -n 's/.*arm stopped for [0-9]* of \([0-9]*\) steps.*/\1/p' "$work/sim1.out")
+clouds=$(sed -n 's/.*camera frames .* \([0-9]*\) published.*/\1/p' "$work/sim1.out")
+for log in servo run; do
   "$bin/unveil-replay" --input "$work/$log.lcm" --scene "$scene" --out "$work/replay_$log.csv" | tee "$work/replay_$log.out"
   compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_$log.out")
   differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_$log.out")
+  got=$(sed -n 's/.*: \([0-9]*\) clouds, \([0-9]*\) robot states.*/\1 \2/p' "$work/replay_$log.out")
+  if [ "$log" = run ] && { [ "$compared" -lt "$handled" ] || [ "$got" != "$clouds $states" ]; }; then
+    echo "lcm-logger's log is incomplete: clouds and robot states logged ${got/ /, } of $clouds, $states sent; twists $compared of $handled"
+    return 3
+  fi
   [ "$compared" -eq "$handled" ] && [ "$differing" -eq 0 ] ||
     { echo "FAIL: $log.lcm replayed $compared of the $handled twists published, $differing differing"; exit 1; }
 done
+}
+# An incomplete lcm-logger log (the logger itself descheduled for longer than
+# its 30-message queue lasts, ~30 ms, on a busy machine) is reported and the
+# run repeated once; a complete log that does not replay exactly fails at once.
+whole_run || { [ $? -eq 3 ] && echo "repeating the whole run once" && whole_run; } ||
+  { echo "FAIL: lcm-logger's log was incomplete twice"; exit 1; }
 
 # 2. kill -9 of the servo mid-run, then a new servo.
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err" &
