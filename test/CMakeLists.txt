@@ -35,7 +35,13 @@ target_compile_definitions(scene_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SO
 unveil_test(closed_loop_test unveil_sim)
 unveil_test(vine_study_test unveil_sim)
 target_compile_definitions(vine_study_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-unveil_test(lcm_loop_test unveil_sim unveil_servo unveil_replay)
+# The fault tests' bad messages, for the in-process loop and the two processes.
+add_library(unveil_bad_messages STATIC bad_messages.cc)
+target_link_libraries(unveil_bad_messages PUBLIC unveil_lcm PRIVATE unveil_warnings)
+add_executable(lcm_bad_messages lcm_bad_messages.cc)
+target_link_libraries(lcm_bad_messages PRIVATE unveil_bad_messages unveil_warnings)
+set_target_properties(lcm_bad_messages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+unveil_test(lcm_loop_test unveil_sim unveil_servo unveil_replay unveil_bad_messages)
 target_compile_definitions(lcm_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_definitions(closed_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(scene_world_test unveil_sim)
@@ -85,6 +91,7 @@ add_test(NAME lcm_java_decodes_our_messages COMMAND ${CMAKE_COMMAND}
 # The two LCM processes over udpm on this host.
 add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_processes_test.sh
          ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml ${CMAKE_BINARY_DIR}/test/lcm_processes
+         $<TARGET_FILE:lcm_bad_messages>
          "${Java_JAVA_EXECUTABLE} -Djava.net.preferIPv4Stack=true -cp ${LCM_JAR}:${UNVEIL_TYPES_JAR}:${UNVEIL_DECODE_JAR}")
 set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 

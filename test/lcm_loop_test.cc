@@ -16,6 +16,7 @@
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/servo/servo_node.h"
 #include "sim/sim_node.h"
+#include "test/bad_messages.h"
 
 namespace unveil {
 namespace {
@@ -121,38 +122,11 @@ TEST_F(LcmLoop, ServoLossStopsTheArmAndANewServoTakesOver) {
 // fields. Each is counted and ignored; nothing crashes, and the loop goes on.
 TEST_F(LcmLoop, BadMessagesAreCountedAndIgnored) {
   Run(10);
-  // On every channel a node consumes: a message of another type (wrong
-  // fingerprint), the right type cut in half, and the right type with a NaN.
-  auto truncated = [this](const char* channel, const auto& message) {
-    std::vector<char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
-    message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-    bus_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size() / 2));
-  };
-  const servo_status_t other = ToStatusMessage(ServoStatus());
-  StampedCloud cloud;
-  cloud.points.ooi_C = Eigen::Matrix3Xd::Constant(3, 2, 0.5);
-  cloud.points.obstacle_C = Eigen::Matrix3Xd::Constant(3, 3, 1.0);
-  labelled_cloud_t cloud_message = ToCloudMessage(cloud);
-  RobotState state;
-  state.q = sim_config_.scene.start_joints;
-  robot_state_t state_message = ToRobotStateMessage(state);
-  const twist_t twist_message = ToTwistMessage(Twist::Constant(0.01), 0);
-  for (const char* channel : {kCloudChannel, kRobotStateChannel, kTwistChannel}) bus_.publish(channel, &other);
-  truncated(kCloudChannel, cloud_message);
-  truncated(kRobotStateChannel, state_message);
-  truncated(kTwistChannel, twist_message);
-  cloud_message.y[3] = std::nanf("");
-  bus_.publish(kCloudChannel, &cloud_message);
-  state_message.qdot[4] = std::nan("");
-  bus_.publish(kRobotStateChannel, &state_message);
-  Twist nan_twist = Twist::Zero();
-  nan_twist[2] = std::nan("");
-  const twist_t bad_twist = ToTwistMessage(nan_twist, 0);
-  bus_.publish(kTwistChannel, &bad_twist);
+  PublishBadMessages(&bus_, sim_config_.scene.start_joints);
   Drain();
-  EXPECT_EQ(servo_->counters().bad_clouds, 3);
-  EXPECT_EQ(servo_->counters().bad_states, 3);
-  EXPECT_EQ(sim_->counters().bad_twists, 3);
+  EXPECT_EQ(servo_->counters().bad_clouds, kBadMessagesPerChannel);
+  EXPECT_EQ(servo_->counters().bad_states, kBadMessagesPerChannel);
+  EXPECT_EQ(sim_->counters().bad_twists, kBadMessagesPerChannel);
   EXPECT_NE(sim_->counters().last_error.find("not finite"), std::string::npos);
   EXPECT_EQ(servo_->counters().states, 10);  // none of them was taken for a state
   Run(10);

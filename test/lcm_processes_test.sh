@@ -2,10 +2,12 @@
 # unveil-sim and unveil-servo as two processes over real LCM (udpm on this
 # host, a port of its own): the stalk is unveiled; kill -9 of the servo stops
 # the arm within 100 ms while the simulator stays up; a restarted servo takes
-# over; a live Java LCM client decodes what the servo publishes.
-# Usage: lcm_processes_test.sh BIN_DIR SCENE WORK_DIR "JAVA -cp CLASSPATH"
+# over; bad messages on every channel are counted and ignored by both; a live
+# Java LCM client decodes what the servo publishes; lcm-logger's log and the
+# servo's own replay to exactly the twists published.
+# Usage: lcm_processes_test.sh BIN_DIR SCENE WORK_DIR BAD_MESSAGES "JAVA -cp CLASSPATH"
 set -euo pipefail
-bin=$1 scene=$2 work=$3 java=$4
+bin=$1 scene=$2 work=$3 bad_messages=$4 java=$5
 url='udpm://239.255.76.67:7671?ttl=0&recv_buf_size=4194304'
 mkdir -p "$work"
 cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
@@ -75,11 +77,17 @@ sleep 1.5
 kill -0 "$sim" || { echo "FAIL: the simulator died with the servo"; exit 1; }
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo3.out" 2> "$work/servo3.err" &
 servo=$!
+sleep 1
+# 3. Bad messages (another type, truncated, NaN) on every channel, to the live processes.
+"$bad_messages" "$url"
 wait "$sim"
 kill -INT "$servo"; wait "$servo" || true
-cat "$work/sim2.err"
+cat "$work/sim2.err" "$work/sim2.out" "$work/servo3.out"
 # The per-second lines: moving, then stopped (servo killed), then moving again.
 grep -q "stopped" "$work/sim2.err" || { echo "FAIL: the arm never stopped after kill -9"; exit 1; }
 last=$(grep "unveil-sim: t" "$work/sim2.err" | tail -1)
 echo "$last" | grep -q "moving" || { echo "FAIL: the arm did not move again with a new servo: $last"; exit 1; }
+grep -q "(3 refused)" "$work/sim2.out" || { echo "FAIL: the simulator did not refuse the 3 bad twists"; exit 1; }
+grep -q "refused 3 clouds, 3 states" "$work/servo3.out" ||
+  { echo "FAIL: the servo did not refuse the 3 bad clouds and 3 bad states"; exit 1; }
 echo "1 passed, 0 failed"
