@@ -119,16 +119,15 @@ int Run(const Flags& flags) {
     std::fprintf(stderr, "unveil-replay: skipped: %s\n", message.c_str());
   };
   const auto start = std::chrono::steady_clock::now();
-  int rows = 0;
   auto on_row = [&](const unveil::ReplayRow& row) {
-    if (flags.realtime) {  // the next frame comes one camera period after this one
-      std::this_thread::sleep_until(start + std::chrono::duration<double>(++rows / config.frame_rate));
+    if (!flags.quiet) {
+      std::printf("  %4d %-24s n_ooi %6d  n_obstacle %7d  active %7d  |v| %.3g m/s  |w| %.3g rad/s  %s\n",
+                  row.frame, row.file.c_str(), row.n_ooi, row.n_obstacle, row.active_pairs,
+                  row.twist.head<3>().norm(), row.twist.tail<3>().norm(), unveil::ToString(row.status).c_str());
     }
-    if (flags.quiet) return;
-    std::printf("  %4d %-24s n_ooi %6d  n_obstacle %7d  active %7d  |v| %.3g m/s  |w| %.3g rad/s  %s\n",
-                row.frame, row.file.c_str(), row.n_ooi, row.n_obstacle, row.active_pairs,
-                row.twist.head<3>().norm(), row.twist.tail<3>().norm(),
-                unveil::ToString(row.status).c_str());
+    if (flags.realtime) {  // input k is handed over at k / frame_rate (skipped ones keep their slot)
+      std::this_thread::sleep_until(start + std::chrono::duration<double>((row.frame + 1) / config.frame_rate));
+    }
   };
   const unveil::ReplaySummary summary = unveil::RunReplay(config, &csv, on_error, on_row);
   std::printf("unveil-replay: %d frames replayed, %d skipped -> %s\n", summary.frames,

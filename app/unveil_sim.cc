@@ -112,6 +112,7 @@ int Run(const Flags& flags) {
     }
     std::this_thread::sleep_until(next);
   }
+  sim.FinishFrame();  // the frame still rendering, if any, is the last one seen
   const Eigen::Isometry3d X_WC = sim.X_WC();
   const Eigen::Vector3d p_r_C = X_WC.inverse() * config.scene.roi_center_W;
   const double theta = std::atan2(std::hypot(p_r_C.x(), p_r_C.y()), p_r_C.z());

@@ -57,6 +57,9 @@ void SimNode::Deliver(Capture capture) {
 void SimNode::Publish() {
   const Eigen::Isometry3d X = X_WC();
   published_frame_ = false;
+  if (rendering_.valid() && rendering_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    Deliver(rendering_.get());  // first, so that a frame finished by now does not make the next one skip
+  }
   if (IsFrameStep(step_, config_.camera_rate, config_.control_rate)) {
     if (!config_.async_camera) {
       Deliver(Take(X, time(), utime(), counters_.frames++));
@@ -65,9 +68,6 @@ void SimNode::Publish() {
     } else {
       rendering_ = std::async(std::launch::async, &SimNode::Take, this, X, time(), utime(), counters_.frames++);
     }
-  }
-  if (rendering_.valid() && rendering_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-    Deliver(rendering_.get());
   }
   while (!delayed_.empty() && delayed_.front().first <= time() + 1e-9) {
     bus_->publish(kCloudChannel, &delayed_.front().second);
@@ -83,6 +83,10 @@ void SimNode::Publish() {
   const robot_state_t message = ToRobotStateMessage(state);
   bus_->publish(kRobotStateChannel, &message);
   ++counters_.states;
+}
+
+void SimNode::FinishFrame() {
+  if (rendering_.valid()) Deliver(rendering_.get());
 }
 
 void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {

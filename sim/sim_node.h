@@ -67,6 +67,9 @@ class SimNode {
   void Publish();
   /// One control period with the latest valid command (zero after the timeout).
   void Advance();
+  /// async_camera, at the end of a run: waits for the frame being rendered and
+  /// takes it as the last frame (it is not published).
+  void FinishFrame();
 
   double time() const { return step_ / config_.control_rate; }
   std::int64_t utime() const;

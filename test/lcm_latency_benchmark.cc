@@ -10,6 +10,7 @@
 // Goal: under 10 ms. The counters give each channel's message size.
 
 #include <atomic>
+#include <cstdint>
 #include <thread>
 
 #include <benchmark/benchmark.h>
@@ -55,7 +56,11 @@ BENCHMARK(BM_Baseline_SetPoints)->Unit(benchmark::kMillisecond);
 
 struct TwistInbox {
   long long got{0};
-  void Handle(const lcm::ReceiveBuffer*, const std::string&, const unveil::twist_t*) { ++got; }
+  std::int64_t last_utime{-1};
+  void Handle(const lcm::ReceiveBuffer*, const std::string&, const unveil::twist_t* m) {
+    ++got;
+    last_utime = m->utime;
+  }
 };
 
 void BM_CloudToTwist(benchmark::State& s) {
@@ -102,11 +107,12 @@ void BM_CloudToTwist_Udpm(benchmark::State& s) {
   unveil::robot_state_t state = unveil::ToRobotStateMessage(Data().state);
   long long lost = 0;
   for (auto _ : s) {
-    const long long before = inbox.got;
     camera_bus.publish(unveil::kCloudChannel, &cloud);
     camera_bus.publish(unveil::kRobotStateChannel, &state);
-    while (inbox.got == before) {
-      if (camera_bus.handleTimeout(1000) == 0) {  // a message lost on the way: count, go on
+    // The twist that answers this state (a late one from an earlier, lost
+    // round does not count); a second without it: lost, counted.
+    while (inbox.last_utime != state.utime) {
+      if (camera_bus.handleTimeout(1000) <= 0) {
         ++lost;
         break;
       }

@@ -172,7 +172,7 @@ TEST_F(LcmLoop, AsyncCameraStampsFramesWithTheirExposure) {
   struct Watcher {
     std::map<std::int64_t, Eigen::Isometry3d> states;  // utime -> X_WC
     int clouds{0}, mismatched{0}, before_their_state{0};
-    std::int64_t last_lag{0}, max_lag{0};  // utime of the latest state minus the cloud's
+    std::int64_t max_lag{0};  // utime of the latest state minus the cloud's, at its arrival
     void State(const lcm::ReceiveBuffer* b, const std::string&) {
       robot_state_t m;
       ASSERT_GE(m.decode(b->data, 0, static_cast<int>(b->data_size)), 0);
@@ -203,7 +203,7 @@ TEST_F(LcmLoop, AsyncCameraStampsFramesWithTheirExposure) {
   bus_.unsubscribe(a);
   bus_.unsubscribe(b);
   const SimNodeCounters& c = sim_->counters();
-  std::printf("async camera: %lld frames due, %lld taken, %lld skipped, %lld published; latest lag %.1f ms\n", due,
+  std::printf("async camera: %lld frames due, %lld taken, %lld skipped, %lld published; largest lag %.1f ms\n", due,
               c.frames, c.frames_skipped, c.clouds_published, watcher.max_lag * 1e-3);
   EXPECT_GE(c.clouds_published, 4);
   EXPECT_EQ(watcher.clouds, c.clouds_published);
@@ -279,7 +279,7 @@ TEST_F(LcmLoop, RealtimeReplayFollowsTheRecordedClockWithTheSameResults) {
   const LogReplaySummary realtime = ReplayLcmLog(path, servo_config_, &realtime_csv, options);
   const auto elapsed_us =
       std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_GE(span_us, 200000);
+  EXPECT_GE(span_us, 198000);  // 99 sleeps of 2 ms between the first message and the last
   EXPECT_GE(elapsed_us, span_us);  // paced: never ahead of the recording (no upper bound: a busy machine)
   EXPECT_EQ(realtime.twists_compared, 100);
   EXPECT_EQ(realtime.twists_differing, 0);

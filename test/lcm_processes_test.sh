@@ -14,7 +14,10 @@ cleanup() { kill -9 "${servo:-}" "${sim:-}" 2>/dev/null || true; }
 trap cleanup EXIT
 
 # 1. A whole run: 4 s of simulated time, recorded by lcm-logger and by the servo.
-# Returns 3 when lcm-logger's log lacks messages the run sent (see below).
+# Returns 3 when lcm-logger or the servo missed messages the run sent (see
+# below). (set -e does not hold inside a function called left of ||: every
+# step is checked explicitly.)
+number() { [[ "$1" =~ ^[0-9]+$ ]]; }
 whole_run() {
 lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
 logger=$!
@@ -23,10 +26,12 @@ servo=$!
 $java Listen "$url" 4 > "$work/java.out" 2> "$work/java.err" &
 listener=$!
 sleep 0.5
-"$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err"
+"$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err" ||
+  { echo "FAIL: unveil-sim failed"; cat "$work/sim1.err"; exit 1; }
 kill -INT "$servo"; wait "$servo" || true
 sleep 0.3; kill -INT "$logger"; wait "$logger" || true
 wait "$listener" || true
+[ -s "$work/run.lcm" ] || { echo "FAIL: lcm-logger wrote no log"; exit 1; }
 cat "$work/java.out"
 twists=$(sed -n 's/.*twists \([0-9]*\) status.*/\1/p' "$work/java.out")
 undecodable=$(sed -n 's/.*undecodable \([0-9]*\) .*/\1/p' "$work/java.out")
@@ -44,13 +49,23 @@ grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop 
 # messages: it records everything only while the states come steadily, which
 # is why unveil-sim renders its camera off the control thread.)
 handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
+seen=$(sed -n 's/.* twists for \([0-9]*\) robot states, \([0-9]*\) clouds.*/\2 \1/p' "$work/servo1.out")
 states=$(sed -n 's/.*arm stopped for [0-9]* of \([0-9]*\) steps.*/\1/p' "$work/sim1.out")
 clouds=$(sed -n 's/.*camera frames .* \([0-9]*\) published.*/\1/p' "$work/sim1.out")
+number "$handled" && number "$states" && number "$clouds" || { echo "FAIL: unreadable summaries"; exit 1; }
+# The servo has the same 30-message queue: had it missed input, the replay
+# (which sees all of it) would differ for that reason alone.
+if [ "$seen" != "$clouds $states" ]; then
+  echo "the servo missed input: clouds and robot states handled ${seen/ /, } of $clouds, $states sent"
+  return 3
+fi
 for log in servo run; do
-  "$bin/unveil-replay" --input "$work/$log.lcm" --scene "$scene" --out "$work/replay_$log.csv" | tee "$work/replay_$log.out"
+  "$bin/unveil-replay" --input "$work/$log.lcm" --scene "$scene" --out "$work/replay_$log.csv" | tee "$work/replay_$log.out" ||
+    { echo "FAIL: unveil-replay failed on $log.lcm"; exit 1; }
   compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_$log.out")
   differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_$log.out")
   got=$(sed -n 's/.*: \([0-9]*\) clouds, \([0-9]*\) robot states.*/\1 \2/p' "$work/replay_$log.out")
+  number "$compared" && number "$differing" || { echo "FAIL: unreadable replay summary for $log.lcm"; exit 1; }
   if [ "$log" = run ] && { [ "$compared" -lt "$handled" ] || [ "$got" != "$clouds $states" ]; }; then
     echo "lcm-logger's log is incomplete: clouds and robot states logged ${got/ /, } of $clouds, $states sent; twists $compared of $handled"
     return 3
@@ -59,11 +74,12 @@ for log in servo run; do
     { echo "FAIL: $log.lcm replayed $compared of the $handled twists published, $differing differing"; exit 1; }
 done
 }
-# An incomplete lcm-logger log (the logger itself descheduled for longer than
-# its 30-message queue lasts, ~30 ms, on a busy machine) is reported and the
-# run repeated once; a complete log that does not replay exactly fails at once.
+# An incomplete lcm-logger log or servo input (the process descheduled for
+# longer than its 30-message queue lasts, ~30 ms, on a busy machine) is
+# reported and the run repeated once; a complete log that does not replay
+# exactly fails at once.
 whole_run || { [ $? -eq 3 ] && echo "repeating the whole run once" && whole_run; } ||
-  { echo "FAIL: lcm-logger's log was incomplete twice"; exit 1; }
+  { echo "FAIL: messages were missed in both runs"; exit 1; }
 
 # 2. kill -9 of the servo mid-run, then a new servo.
 "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err" &

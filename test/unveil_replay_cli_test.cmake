@@ -34,9 +34,9 @@ execute_process(COMMAND ${REPLAY} --input ${SAMPLES}/frames --roi 0,0.01,0.45 --
                 --roi-radius 0.5 --out ${OUT}/t_realtime.csv RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 file(READ ${OUT}/t_realtime.csv realtime_csv)
 execute_process(COMMAND ${REPLAY} --input ${SAMPLES}/frames --roi 0,0.01,0.45 --frame-rate 5
-                --roi-radius 0.5 --out ${OUT}/t_fast5.csv)
+                --roi-radius 0.5 --out ${OUT}/t_fast5.csv RESULT_VARIABLE rc_fast)
 file(READ ${OUT}/t_fast5.csv fast5_csv)
-if(NOT rc EQUAL 0 OR NOT realtime_csv STREQUAL fast5_csv)
+if(NOT rc EQUAL 0 OR NOT rc_fast EQUAL 0 OR NOT realtime_csv STREQUAL fast5_csv)
   message(FATAL_ERROR "--realtime: rc=${rc} out=${out} err=${err}, or its CSV differs")
 endif()
 file(COPY ${SAMPLES}/pcd/vine_000.pcd DESTINATION ${OUT}/mixed)

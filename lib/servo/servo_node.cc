@@ -67,8 +67,9 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   const ServoStatus previous = status_;
   status_ = MakeServoStatus(task_, p_r_C.norm(), quiet_cycles_ >= std::max(1, hold), ever_ok_, state->utime);
   const bool changed = status_.state != previous.state || status_.reason != previous.reason;
-  const bool due = status_utime_ < 0 || static_cast<double>(state->utime - status_utime_) >=
-                                            config_.status_period * 1e6 - 0.5;
+  // (A clock that went back, a restarted robot, starts the period again.)
+  const bool due = status_utime_ < 0 || state->utime < status_utime_ ||
+                   static_cast<double>(state->utime - status_utime_) >= config_.status_period * 1e6 - 0.5;
   if (changed || due) {
     Publish(kServoStatusChannel, ToStatusMessage(status_));
     ++counters_.statuses;

@@ -2,8 +2,9 @@
 /// @file
 /// The servo as an LCM node: it takes the classified cloud (UNVEIL_CLOUD)
 /// and the robot state (UNVEIL_ROBOT_STATE), runs the unveiling task, and
-/// answers each robot state with a twist (UNVEIL_TWIST) and a status
-/// (UNVEIL_SERVO_STATUS). The bus is injected (memq:// in tests, udpm:// in
+/// answers each robot state with a twist (UNVEIL_TWIST); its status
+/// (UNVEIL_SERVO_STATUS) goes out at status_period and on every change of
+/// state or reason. The bus is injected (memq:// in tests, udpm:// in
 /// unveil-servo). Messages that do not decode (wrong type or truncated) or
 /// carry NaN are counted and ignored, never thrown through LCM's callback.
 
