@@ -32,6 +32,7 @@ struct Flags {
   double speed{1.0};
   std::optional<std::string> out;
   bool stop_when_settled{false};
+  int camera_threads{0};
 };
 
 // Watches the servo's status, as a monitor on the bus would.
@@ -51,6 +52,12 @@ int Run(const Flags& flags) {
   unveil::SimNodeConfig config;
   config.scene = unveil::LoadSceneFile(flags.scene);
   config.async_camera = true;  // the states keep their 500 Hz while a frame renders
+  // One thread per core by default. Measured on 2 cores (4 s runs): 2 threads
+  // take 58 of 60 frames with 15-17 steps over a period late; 1 thread leaves
+  // a core to the control loop (5-6 late steps) but skips 11-14 frames (the
+  // render takes longer than the 67 ms period): the camera rate matters more.
+  UNVEIL_THROW_UNLESS(flags.camera_threads >= 0, "--camera-threads must be >= 0, got " << flags.camera_threads);
+  if (flags.camera_threads > 0) config.scene.camera.threads = flags.camera_threads;
   auto bus = unveil::OpenBus(flags.lcm_url);
   unveil::SimNode sim(bus.get(), config);
   StatusMonitor monitor;
@@ -165,6 +172,8 @@ int main(int argc, char** argv) {
   app.add_option("--t-max", flags.t_max, "stop after this much simulated time (s, default 30)");
   app.add_option("--speed", flags.speed, "simulated seconds per wall-clock second (default 1: real time)");
   app.add_option("--out", flags.out, "write run.csv, run.json, initial.png and final.png here");
+  app.add_option("--camera-threads", flags.camera_threads,
+                 "threads rendering the camera (default: the scene's, 0 = one per core)");
   app.add_flag("--stop-when-settled", flags.stop_when_settled, "stop when the servo's status says settled");
   return unveil::RunCli("unveil-sim", app, argc, argv, [&flags]() { return Run(flags); });
 }
