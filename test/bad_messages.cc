@@ -12,8 +12,7 @@ namespace {
 
 template <typename Message>
 void PublishTruncated(lcm::LCM* bus, const char* channel, const Message& message) {
-  std::vector<char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
-  message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  const std::vector<char> bytes = Encode(message);
   bus->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size() / 2));
 }
 

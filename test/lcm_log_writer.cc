@@ -13,8 +13,7 @@ namespace {
 
 template <typename Message>
 void Write(lcm::LogFile* log, const char* channel, const Message& message, long long utime) {
-  std::vector<char> buffer(static_cast<std::size_t>(message.getEncodedSize()));
-  message.encode(buffer.data(), 0, static_cast<int>(buffer.size()));
+  std::vector<char> buffer = unveil::Encode(message);
   lcm::LogEvent event;
   event.eventnum = 0;
   event.timestamp = utime;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <unveil/labelled_cloud_t.hpp>
@@ -22,6 +23,14 @@
 #include "lib/perception/labelled_cloud.h"
 
 namespace unveil {
+
+/// A message's LCM encoding: the bytes that go on the bus and into a log.
+template <typename Message>
+std::vector<char> Encode(const Message& message) {
+  std::vector<char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
+  message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
+}
 
 /// A classified cloud with where and how it was taken.
 struct StampedCloud {

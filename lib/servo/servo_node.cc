@@ -19,12 +19,9 @@ ServoNode::~ServoNode() {
 
 template <typename Message>
 void ServoNode::Publish(const char* channel, const Message& message) {
-  bus_->publish(channel, &message);
-  if (recorder_) {
-    std::vector<char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
-    message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-    recorder_(channel, bytes.data(), static_cast<int>(bytes.size()));
-  }
+  const std::vector<char> bytes = Encode(message);  // once, for the bus and the recorder
+  bus_->publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  if (recorder_) recorder_(channel, bytes.data(), static_cast<int>(bytes.size()));
 }
 
 void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
