@@ -20,6 +20,7 @@
 #include "app/cli.h"
 #include "app/lcm_process.h"
 #include "lib/controller/task_params_file.h"
+#include "lib/lcm/log_event.h"
 #include "lib/servo/servo_node.h"
 #include "sim/scene_file.h"
 
@@ -60,14 +61,9 @@ int Run(const Flags& flags) {
     log = std::make_unique<lcm::LogFile>(*flags.log, "w");
     UNVEIL_THROW_UNLESS(log->good(), "--log " << *flags.log << ": cannot open for writing");
     recorder = [&log](const std::string& channel, const void* data, int size) {
-      lcm::LogEvent event;
-      event.eventnum = 0;
-      event.timestamp = std::chrono::duration_cast<std::chrono::microseconds>(
-                            std::chrono::system_clock::now().time_since_epoch()).count();
-      event.channel = channel;
-      event.datalen = size;
-      event.data = const_cast<void*>(data);
-      log->writeEvent(&event);
+      unveil::WriteLogEvent(log.get(), channel, data, size,
+                            std::chrono::duration_cast<std::chrono::microseconds>(
+                                std::chrono::system_clock::now().time_since_epoch()).count());
     };
   }
   unveil::ServoNode servo(bus.get(), config, recorder);

@@ -6,6 +6,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/lcm/channels.h"
+#include "lib/lcm/log_event.h"
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 
@@ -13,14 +14,8 @@ namespace {
 
 template <typename Message>
 void Write(lcm::LogFile* log, const char* channel, const Message& message, long long utime) {
-  std::vector<char> buffer = unveil::Encode(message);
-  lcm::LogEvent event;
-  event.eventnum = 0;
-  event.timestamp = utime;
-  event.channel = channel;
-  event.datalen = static_cast<int32_t>(buffer.size());
-  event.data = buffer.data();
-  log->writeEvent(&event);
+  const std::vector<char> buffer = unveil::Encode(message);
+  unveil::WriteLogEvent(log, channel, buffer.data(), static_cast<int>(buffer.size()), utime);
 }
 
 }  // namespace

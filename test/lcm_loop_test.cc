@@ -11,6 +11,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/lcm/channels.h"
+#include "lib/lcm/log_event.h"
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 #include "lib/replay/lcm_log_replay.h"
@@ -224,15 +225,9 @@ std::int64_t RecordRun(lcm::LCM* bus, const std::string& path, int steps,
     lcm::LogFile* log;
     std::int64_t first{-1}, last{-1};
     void Handle(const lcm::ReceiveBuffer* b, const std::string& channel) {
-      lcm::LogEvent e;
-      e.eventnum = 0;
-      e.timestamp = b->recv_utime;
-      e.channel = channel;
-      e.datalen = static_cast<int32_t>(b->data_size);
-      e.data = b->data;
-      log->writeEvent(&e);
-      if (first < 0) first = e.timestamp;
-      last = e.timestamp;
+      WriteLogEvent(log, channel, b->data, static_cast<int>(b->data_size), b->recv_utime);
+      if (first < 0) first = b->recv_utime;
+      last = b->recv_utime;
     }
   };
   lcm::LogFile log(path, "w");
