@@ -19,60 +19,60 @@ trap cleanup EXIT
 # step is checked explicitly.)
 number() { [[ "$1" =~ ^[0-9]+$ ]]; }
 whole_run() {
-lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
-logger=$!
-"$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 --log "$work/servo.lcm" > "$work/servo1.out" 2> "$work/servo1.err" &
-servo=$!
-$java Listen "$url" 4 > "$work/java.out" 2> "$work/java.err" &
-listener=$!
-sleep 0.5
-"$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err" ||
-  { echo "FAIL: unveil-sim failed"; cat "$work/sim1.err"; exit 1; }
-kill -INT "$servo"; wait "$servo" || true
-sleep 0.3; kill -INT "$logger"; wait "$logger" || true
-wait "$listener" || true
-[ -s "$work/run.lcm" ] || { echo "FAIL: lcm-logger wrote no log"; exit 1; }
-cat "$work/java.out"
-twists=$(sed -n 's/.*twists \([0-9]*\) status.*/\1/p' "$work/java.out")
-undecodable=$(sed -n 's/.*undecodable \([0-9]*\) .*/\1/p' "$work/java.out")
-[ -n "$twists" ] && [ "$twists" -ge 1000 ] && [ "$undecodable" -eq 0 ] ||
-  { echo "FAIL: the Java client got '$twists' twists, '$undecodable' undecodable"; cat "$work/java.err"; exit 1; }
-cat "$work/sim1.out"
-start=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\1/p' "$work/sim1.out")
-end=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\2/p' "$work/sim1.out")
-received=$(sed -n 's/.*commands received *\([0-9]*\) .*/\1/p' "$work/sim1.out")
-[ -n "$end" ] && [ "$end" -ge $((4 * start)) ] || { echo "FAIL: stalk points $start -> $end"; exit 1; }
-[ "$received" -ge 1500 ] || { echo "FAIL: only $received commands reached the simulator"; exit 1; }
-grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop cleanly on SIGINT"; exit 1; }
-# Both logs replay offline to exactly the twists the run published: lcm-logger's
-# and the servo's own (--log). (lcm-logger keeps LCM's default queue of 30
-# messages: it records everything only while the states come steadily, which
-# is why unveil-sim renders its camera off the control thread.)
-handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
-seen=$(sed -n 's/.* twists for \([0-9]*\) robot states, \([0-9]*\) clouds.*/\2 \1/p' "$work/servo1.out")
-states=$(sed -n 's/.*arm stopped for [0-9]* of \([0-9]*\) steps.*/\1/p' "$work/sim1.out")
-clouds=$(sed -n 's/.*camera frames .* \([0-9]*\) published.*/\1/p' "$work/sim1.out")
-number "$handled" && number "$states" && number "$clouds" || { echo "FAIL: unreadable summaries"; exit 1; }
-# The servo has the same 30-message queue: had it missed input, the replay
-# (which sees all of it) would differ for that reason alone.
-if [ "$seen" != "$clouds $states" ]; then
-  echo "the servo missed input: clouds and robot states handled ${seen/ /, } of $clouds, $states sent"
-  return 3
-fi
-for log in servo run; do
-  "$bin/unveil-replay" --input "$work/$log.lcm" --scene "$scene" --out "$work/replay_$log.csv" | tee "$work/replay_$log.out" ||
-    { echo "FAIL: unveil-replay failed on $log.lcm"; exit 1; }
-  compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_$log.out")
-  differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_$log.out")
-  got=$(sed -n 's/.*: \([0-9]*\) clouds, \([0-9]*\) robot states.*/\1 \2/p' "$work/replay_$log.out")
-  number "$compared" && number "$differing" || { echo "FAIL: unreadable replay summary for $log.lcm"; exit 1; }
-  if [ "$log" = run ] && { [ "$compared" -lt "$handled" ] || [ "$got" != "$clouds $states" ]; }; then
-    echo "lcm-logger's log is incomplete: clouds and robot states logged ${got/ /, } of $clouds, $states sent; twists $compared of $handled"
+  lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1 &
+  logger=$!
+  "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 --log "$work/servo.lcm" > "$work/servo1.out" 2> "$work/servo1.err" &
+  servo=$!
+  $java Listen "$url" 4 > "$work/java.out" 2> "$work/java.err" &
+  listener=$!
+  sleep 0.5
+  "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 > "$work/sim1.out" 2> "$work/sim1.err" ||
+    { echo "FAIL: unveil-sim failed"; cat "$work/sim1.err"; exit 1; }
+  kill -INT "$servo"; wait "$servo" || true
+  sleep 0.3; kill -INT "$logger"; wait "$logger" || true
+  wait "$listener" || true
+  [ -s "$work/run.lcm" ] || { echo "FAIL: lcm-logger wrote no log"; exit 1; }
+  cat "$work/java.out"
+  twists=$(sed -n 's/.*twists \([0-9]*\) status.*/\1/p' "$work/java.out")
+  undecodable=$(sed -n 's/.*undecodable \([0-9]*\) .*/\1/p' "$work/java.out")
+  [ -n "$twists" ] && [ "$twists" -ge 1000 ] && [ "$undecodable" -eq 0 ] ||
+    { echo "FAIL: the Java client got '$twists' twists, '$undecodable' undecodable"; cat "$work/java.err"; exit 1; }
+  cat "$work/sim1.out"
+  start=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\1/p' "$work/sim1.out")
+  end=$(sed -n 's/.*visible stalk points *\([0-9]*\) at start, \([0-9]*\) at the end.*/\2/p' "$work/sim1.out")
+  received=$(sed -n 's/.*commands received *\([0-9]*\) .*/\1/p' "$work/sim1.out")
+  [ -n "$end" ] && [ "$end" -ge $((4 * start)) ] || { echo "FAIL: stalk points $start -> $end"; exit 1; }
+  [ "$received" -ge 1500 ] || { echo "FAIL: only $received commands reached the simulator"; exit 1; }
+  grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop cleanly on SIGINT"; exit 1; }
+  # Both logs replay offline to exactly the twists the run published: lcm-logger's
+  # and the servo's own (--log). (lcm-logger keeps LCM's default queue of 30
+  # messages: it records everything only while the states come steadily, which
+  # is why unveil-sim renders its camera off the control thread.)
+  handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
+  seen=$(sed -n 's/.* twists for \([0-9]*\) robot states, \([0-9]*\) clouds.*/\2 \1/p' "$work/servo1.out")
+  states=$(sed -n 's/.*arm stopped for [0-9]* of \([0-9]*\) steps.*/\1/p' "$work/sim1.out")
+  clouds=$(sed -n 's/.*camera frames .* \([0-9]*\) published.*/\1/p' "$work/sim1.out")
+  number "$handled" && number "$states" && number "$clouds" || { echo "FAIL: unreadable summaries"; exit 1; }
+  # The servo has the same 30-message queue: had it missed input, the replay
+  # (which sees all of it) would differ for that reason alone.
+  if [ "$seen" != "$clouds $states" ]; then
+    echo "the servo missed input: clouds and robot states handled ${seen/ /, } of $clouds, $states sent"
     return 3
   fi
-  [ "$compared" -eq "$handled" ] && [ "$differing" -eq 0 ] ||
-    { echo "FAIL: $log.lcm replayed $compared of the $handled twists published, $differing differing"; exit 1; }
-done
+  for log in servo run; do
+    "$bin/unveil-replay" --input "$work/$log.lcm" --scene "$scene" --out "$work/replay_$log.csv" | tee "$work/replay_$log.out" ||
+      { echo "FAIL: unveil-replay failed on $log.lcm"; exit 1; }
+    compared=$(sed -n 's/.* \([0-9]*\) compared.*/\1/p' "$work/replay_$log.out")
+    differing=$(sed -n 's/.* \([0-9]*\) differing.*/\1/p' "$work/replay_$log.out")
+    got=$(sed -n 's/.*: \([0-9]*\) clouds, \([0-9]*\) robot states.*/\1 \2/p' "$work/replay_$log.out")
+    number "$compared" && number "$differing" || { echo "FAIL: unreadable replay summary for $log.lcm"; exit 1; }
+    if [ "$log" = run ] && { [ "$compared" -lt "$handled" ] || [ "$got" != "$clouds $states" ]; }; then
+      echo "lcm-logger's log is incomplete: clouds and robot states logged ${got/ /, } of $clouds, $states sent; twists $compared of $handled"
+      return 3
+    fi
+    [ "$compared" -eq "$handled" ] && [ "$differing" -eq 0 ] ||
+      { echo "FAIL: $log.lcm replayed $compared of the $handled twists published, $differing differing"; exit 1; }
+  done
 }
 # An incomplete lcm-logger log or servo input (the process descheduled for
 # longer than its 30-message queue lasts, ~30 ms, on a busy machine) is
