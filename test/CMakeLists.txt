@@ -96,6 +96,6 @@ add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_process
 set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
 # README command (1): the LCM demo script writes the experiment's files and figures.
-add_test(NAME lcm_demo_script COMMAND bash -c
-         "bash ${PROJECT_SOURCE_DIR}/scripts/run_lcm_demo.sh ${CMAKE_BINARY_DIR}/test/lcm_demo && for f in run.csv run.json initial.png final.png path.png visible.png roi.png; do test -s ${CMAKE_BINARY_DIR}/test/lcm_demo/$f || { echo missing $f; exit 1; }; done && grep -q '\"settled\": true' ${CMAKE_BINARY_DIR}/test/lcm_demo/run.json")
+add_test(NAME lcm_demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_demo_script_test.sh
+         ${CMAKE_BINARY_DIR}/test/lcm_demo)
 set_tests_properties(lcm_demo_script PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

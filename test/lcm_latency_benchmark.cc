@@ -9,7 +9,11 @@
 //   build/bin/unveil-lcm-benchmark
 // Goal: under 10 ms. The counters give each channel's message size.
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdlib>
+#include <string>
 #include <cstdint>
 #include <thread>
 
@@ -88,7 +92,12 @@ void BM_CloudToTwist(benchmark::State& s) {
 BENCHMARK(BM_CloudToTwist)->Unit(benchmark::kMillisecond);
 
 void BM_CloudToTwist_Udpm(benchmark::State& s) {
-  const char* url = "udpm://239.255.76.67:7673?ttl=0&recv_buf_size=4194304";
+  // A port of this process's own (UNVEIL_LCM_URL overrides it), so that no
+  // other run's traffic on this host mixes with the measured messages.
+  const char* given = std::getenv("UNVEIL_LCM_URL");
+  const std::string url = given ? std::string(given)
+                                : "udpm://239.255.76.67:" + std::to_string(10000 + getpid() % 22768) +
+                                      "?ttl=0&recv_buf_size=4194304";
   lcm::LCM servo_bus(url), camera_bus(url);
   if (!servo_bus.good() || !camera_bus.good()) {
     s.SkipWithError("udpm does not open here (no multicast route? see the README)");

@@ -1,0 +1,71 @@
+# Sourced by the scripts and tests that run LCM processes (bash):
+#   unveil_private_lcm_url    prints a udpm URL of this run's own
+#   unveil_start VAR CMD...   starts CMD in the background, its PID in VAR
+#   unveil_stop PID NAME [S]  stops it with SIGINT, or fails in S seconds
+#
+# Why: a background job of a non-interactive bash may start with SIGINT
+# ignored (bash's rule for asynchronous commands without job control), and a
+# program that installs no handler of its own then never stops on SIGINT: the
+# caller hangs in `wait`. unveil_start resets SIGINT and SIGTERM to their
+# defaults before the program starts (coreutils' env --default-signal), so the
+# signal works whatever the caller inherited; unveil_stop never waits forever.
+
+# A udpm URL on this host (ttl=0) that no other run is using: two test runs
+# on one machine (two checkouts, CI beside a developer, a robot's live bus on
+# the default 239.255.76.67:7667) must never see each other's messages. Linux
+# delivers a multicast datagram to every socket bound to its port, whatever
+# group the socket joined, so the port is what must differ: a random one in
+# 10000-32767 (below the kernel's ephemeral range) that no UDP socket has bound
+# (/proc/net/udp*), with a random group to match. The 4 MB receive buffer lets
+# the ~0.5 MB clouds through (udpm drops larger messages silently otherwise).
+unveil_private_lcm_url() {
+  local port group hex tries=0
+  while :; do
+    port=$((10000 + (RANDOM * 32768 + RANDOM + $$) % 22768))
+    hex=$(printf '%04X' "$port")
+    if ! grep -qE "^ *[0-9]+: [0-9A-F]+:$hex " /proc/net/udp /proc/net/udp6 2>/dev/null; then
+      break
+    fi
+    tries=$((tries + 1))
+    if [ "$tries" -ge 100 ]; then
+      echo "unveil_private_lcm_url: no free UDP port found in 100 tries" >&2
+      return 1
+    fi
+  done
+  group="239.255.$((RANDOM % 256)).$((1 + RANDOM % 254))"
+  echo "udpm://$group:$port?ttl=0&recv_buf_size=4194304"
+}
+
+# unveil_start VAR CMD [ARGS...]: CMD in the background with SIGINT and
+# SIGTERM at their defaults; its PID goes to the variable named VAR. Redirect
+# by wrapping: unveil_start pid sh -c 'exec cmd > out'. (The caller's own
+# redirections of this function apply to CMD as well.)
+unveil_start() {
+  local var=$1
+  shift
+  env --default-signal=INT,TERM "$@" &
+  printf -v "$var" '%s' "$!"
+}
+
+# unveil_stop PID NAME [SECONDS]: SIGINT (repeated each second), and up to
+# SECONDS (default 10) for the process to exit; if it has not, one line naming it, SIGKILL, and
+# return 1. The process's exit status is not checked (a program without a
+# handler of its own dies of the signal, which is how it is asked to stop).
+unveil_stop() {
+  local pid=$1 name=$2 seconds=${3:-10} i
+  kill -INT "$pid" 2>/dev/null || { wait "$pid" 2>/dev/null; return 0; }
+  for ((i = 1; i <= seconds * 10; i++)); do
+    # Again each second: a signal that came before the program reset its
+    # disposition (right after the fork) was ignored.
+    ((i % 10 == 0)) && kill -INT "$pid" 2>/dev/null
+    if ! kill -0 "$pid" 2>/dev/null; then
+      wait "$pid" 2>/dev/null
+      return 0
+    fi
+    sleep 0.1
+  done
+  echo "FAIL: $name (pid $pid) did not stop within ${seconds} s of SIGINT; killed" >&2
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  return 1
+}
