@@ -57,6 +57,8 @@ find_package(CLI11 QUIET CONFIG)
 unveil_require(CLI11_FOUND "CLI11" libcli11-dev)
 find_package(yaml-cpp QUIET)
 unveil_require(yaml-cpp_FOUND "yaml-cpp" libyaml-cpp-dev)
+find_package(nlohmann_json 3.10 QUIET)
+unveil_require(nlohmann_json_FOUND "nlohmann-json 3.10+" nlohmann-json3-dev)
 find_package(Threads REQUIRED)
 message(STATUS "unveil: ViSP ${VISP_VERSION}, OpenCV ${OpenCV_VERSION}, PCL ${PCL_VERSION}, "
                "Bullet, LCM ${LCM_VERSION}, Eigen ${Eigen3_VERSION}")

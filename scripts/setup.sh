@@ -10,7 +10,7 @@ packages=(
   libvisp-dev libopencv-dev libeigen3-dev libpcl-dev libbullet-dev
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java default-jdk-headless libjchart2d-java
   libgtest-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   python3 python3-matplotlib
 )
 

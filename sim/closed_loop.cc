@@ -120,7 +120,7 @@ RunWriter::RunWriter(const std::string& dir) : impl_(std::make_unique<Impl>()) {
   std::filesystem::create_directories(dir);
   impl_->csv.open(dir + "/run.csv");
   UNVEIL_THROW_UNLESS(impl_->csv.good(), dir << "/run.csv: cannot open for writing");
-  impl_->csv << std::setprecision(10)
+  impl_->csv << std::setprecision(17)
              << "t,q1,q2,q3,q4,q5,q6,px,py,pz,qw,qx,qy,qz,n_ooi,n_obstacle,dist_roi,theta,"
                 "vx,vy,vz,wx,wy,wz,active_pairs,min_r_hat,visible_ooi_px,segmented_ooi_px,"
                 "new_frame,status,sigma_min,joint_speed_scale,at_position_limit\n";
@@ -200,7 +200,7 @@ void RunWriter::Finish(const ClosedLoopConfig& config, const ClosedLoopResult& r
   const RaycastCameraParams& c = config.scene.camera;
   const RedSegmentationParams& g = config.segmentation;
   std::ofstream json(impl_->dir + "/run.json");
-  json << std::setprecision(10) << "{\n"
+  json << std::setprecision(17) << "{\n"
        << "  \"scene\": " << JsonString(config.scene.path) << ",\n"
        << "  \"camera_mount\": {\"position\": [" << X.translation().x() << ", " << X.translation().y()
        << ", " << X.translation().z() << "], \"quaternion_wxyz\": [" << q.w() << ", " << q.x() << ", "

@@ -23,14 +23,14 @@ constexpr double kDegToRad = M_PI / 180.0;
 std::string JsonNumber(double value) {
   if (!std::isfinite(value)) return "null";  // JSON has no infinity
   std::ostringstream out;
-  out << std::setprecision(10) << value;
+  out << std::setprecision(17) << value;
   return out.str();
 }
 
 std::ofstream OpenForWriting(const std::string& path) {
   std::ofstream out(path);
   UNVEIL_THROW_UNLESS(out.good(), path << ": cannot open for writing");
-  out << std::setprecision(10);
+  out << std::setprecision(17);
   return out;
 }
 
@@ -438,7 +438,7 @@ std::string TaskParametersJson(const UnveilTaskParams& p) {
 void WriteSummaryJson(const std::string& path, const StudyConfig& config,
                       const StudySummary& s) {
   std::ostringstream out;
-  out << std::setprecision(10)
+  out << std::setprecision(17)
       << "    \"protocol\": \"" << config.protocol << "\",\n"
       << "    \"params_file\": " << JsonString(config.params_file) << ",\n"
       << "    \"seed\": " << config.seed << ",\n"

@@ -62,6 +62,14 @@ add_test(NAME unveil_replay_cli COMMAND ${CMAKE_COMMAND}
          -DSAMPLES=${PROJECT_SOURCE_DIR}/data/samples
          -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_replay_cli_test.cmake)
 
+# The golden outputs recorded before the loops were made one (test/golden/golden.sh).
+add_executable(golden_compare golden_compare.cc)
+target_link_libraries(golden_compare PRIVATE nlohmann_json::nlohmann_json unveil_warnings)
+set_target_properties(golden_compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+add_test(NAME golden_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.sh check
+         ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/golden $<TARGET_FILE:golden_compare>)
+set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
+
 # Benchmarks: built, not run by ctest (a time is never asserted in a test).
 if(UNVEIL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
