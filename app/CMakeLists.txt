@@ -3,7 +3,7 @@ target_link_libraries(unveil-study PRIVATE unveil_sim CLI11::CLI11 unveil_warnin
 target_compile_definitions(unveil-study PRIVATE UNVEIL_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml")
 
 add_executable(unveil-replay unveil_replay.cc)
-target_link_libraries(unveil-replay PRIVATE unveil_replay unveil_sim CLI11::CLI11 unveil_warnings)
+target_link_libraries(unveil-replay PRIVATE unveil_replay unveil_log_replay CLI11::CLI11 unveil_warnings)
 
 add_executable(unveil-make-samples unveil_make_samples.cc)
 target_link_libraries(unveil-make-samples PRIVATE unveil_sim unveil_warnings)
@@ -14,4 +14,4 @@ target_link_libraries(unveil-experiment PRIVATE unveil_sim CLI11::CLI11 unveil_w
 add_executable(unveil-sim unveil_sim.cc)
 target_link_libraries(unveil-sim PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
 add_executable(unveil-servo unveil_servo.cc)
-target_link_libraries(unveil-servo PRIVATE unveil_servo unveil_sim CLI11::CLI11 unveil_warnings)
+target_link_libraries(unveil-servo PRIVATE unveil_servo CLI11::CLI11 unveil_warnings)

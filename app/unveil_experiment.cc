@@ -18,6 +18,7 @@
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
 #include "sim/closed_loop.h"
+#include "sim/run_files.h"
 
 namespace {
 
@@ -38,21 +39,21 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
   config.Validate();
 
-  unveil::RunWriter writer(flags.out);
+  unveil::RunRecordWriter writer(flags.out);
   int last_second = -1;
-  const unveil::ClosedLoopResult r = unveil::RunClosedLoop(config, [&](const unveil::ClosedLoopStep& s) {
+  const unveil::ClosedLoopResult r = unveil::RunClosedLoop(config, [&](const unveil::StepRecord& s) {
     writer.Row(s);
     if (static_cast<int>(s.t) != last_second) {
       last_second = static_cast<int>(s.t);
       std::fprintf(stderr, "  t %5.1f s  OOI points %4d  distance to ROI %.3f m  theta %.3f rad  |v| %.4f m/s\n",
-                   s.t, s.task.diagnostics().n, s.dist_roi, s.task.diagnostics().theta,
-                   s.task.twist().head<3>().norm());
+                   s.t, s.diagnostics.n, s.dist_roi, s.diagnostics.theta, s.twist.head<3>().norm());
     }
   });
-  writer.Finish(config, r);
+  writer.Finish(unveil::ExperimentSetupJson(config.scene, config.segmentation),
+                unveil::ClosedLoopParametersJson(config), unveil::SummarizeRun(r), r.first, r.last);
   std::printf("unveil-experiment: %s\n", flags.scene.c_str());
   std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", r.first.n_ooi,
-              r.last.n_ooi, cv::countNonZero(r.first.frame.ooi_mask), cv::countNonZero(r.last.frame.ooi_mask));
+              r.last.n_ooi, r.first.visible_ooi_px, r.last.visible_ooi_px);
   std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", r.final_dist_roi, config.scene.roi_radius);
   std::printf("  final theta            %.4f rad\n", r.final_theta);
   std::printf("  duration               %.2f s (%s)\n", r.duration,

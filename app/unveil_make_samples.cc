@@ -11,7 +11,8 @@
 #include <string>
 
 #include "lib/common/check.h"
-#include "lib/perception/cloud_io.h"
+#include "lib/perception/pcd_file.h"
+#include "lib/perception/rgbd_frame_file.h"
 #include "lib/perception/red_segmenter.h"
 #include "lib/perception/rgbd_to_cloud.h"
 #include "sim/synthetic_frames.h"

@@ -26,7 +26,7 @@
 #include "lib/controller/task_params_file.h"
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/replay/replay.h"
-#include "sim/scene_file.h"
+#include "lib/loop/roi_file.h"
 
 namespace {
 
@@ -92,11 +92,11 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
 // its twists compared with the ones replayed.
 int RunLog(const Flags& flags) {
   UNVEIL_THROW_UNLESS(flags.scene.has_value(), "--scene is required with an LCM log (the ROI is in the world)");
-  const unveil::SceneDescription scene = unveil::LoadSceneFile(*flags.scene);
+  const unveil::RoiDescription roi = unveil::LoadRoiFile(*flags.scene);
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
-  config.task.reaching.roi_radius = flags.roi_radius.value_or(scene.roi_radius);
-  config.roi_center_W = scene.roi_center_W;
+  config.task.reaching.roi_radius = flags.roi_radius.value_or(roi.radius);
+  config.roi_center_W = roi.center_W;
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
   unveil::LogReplayOptions options;
@@ -119,14 +119,16 @@ int Run(const Flags& flags) {
     std::fprintf(stderr, "unveil-replay: skipped: %s\n", message.c_str());
   };
   const auto start = std::chrono::steady_clock::now();
-  auto on_row = [&](const unveil::ReplayRow& row) {
+  auto on_row = [&](const unveil::StepRecord& row) {
+    const unveil::UnveilDiagnostics& d = row.diagnostics;
+    const int frame = row.frame.value_or(0);
     if (!flags.quiet) {
-      std::printf("  %4d %-24s n_ooi %6d  n_obstacle %7d  active %7d  |v| %.3g m/s  |w| %.3g rad/s  %s\n",
-                  row.frame, row.file.c_str(), row.n_ooi, row.n_obstacle, row.active_pairs,
-                  row.twist.head<3>().norm(), row.twist.tail<3>().norm(), unveil::ToString(row.status).c_str());
+      std::printf("  %4d %-24s n_ooi %6d  n_obstacle %7d  active %7d  |v| %.3g m/s  |w| %.3g rad/s  %s\n", frame,
+                  row.file.value_or("").c_str(), d.n, d.m, d.active_pairs, row.twist.head<3>().norm(),
+                  row.twist.tail<3>().norm(), unveil::ToString(d.status).c_str());
     }
     if (flags.realtime) {  // input k is handed over at k / frame_rate (skipped ones keep their slot)
-      std::this_thread::sleep_until(start + std::chrono::duration<double>((row.frame + 1) / config.frame_rate));
+      std::this_thread::sleep_until(start + std::chrono::duration<double>((frame + 1) / config.frame_rate));
     }
   };
   const unveil::ReplaySummary summary = unveil::RunReplay(config, &csv, on_error, on_row);
@@ -143,7 +145,7 @@ int main(int argc, char** argv) {
   app.add_option("--input", flags.input, "a .pcd file, or a folder of .pcd files or RGB-D frames")
       ->required();
   app.add_option("--roi", flags.roi, "ROI centre X,Y,Z in the camera frame (m); for PCD and RGB-D input");
-  app.add_option("--scene", flags.scene, "scene file giving the ROI in the world; for an LCM log (.lcm)");
+  app.add_option("--scene", flags.scene, "scene (or experiment) file giving the ROI in the world (its roi: map); for an LCM log (.lcm)");
   app.add_option("--out", flags.out, "the CSV to write, one row per frame")->required();
   app.add_option("--roi-radius", flags.roi_radius, "ROI radius r (m; default the params' 0.5)");
   app.add_option("--params", flags.params,

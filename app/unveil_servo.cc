@@ -22,7 +22,7 @@
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/log_event.h"
 #include "lib/servo/servo_node.h"
-#include "sim/scene_file.h"
+#include "lib/loop/roi_file.h"
 
 namespace {
 
@@ -45,11 +45,11 @@ const char* StateName(unveil::ServoState s) {
 }
 
 int Run(const Flags& flags) {
-  const unveil::SceneDescription scene = unveil::LoadSceneFile(flags.scene);
+  const unveil::RoiDescription roi = unveil::LoadRoiFile(flags.scene);
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
-  config.task.reaching.roi_radius = scene.roi_radius;
-  config.roi_center_W = scene.roi_center_W;
+  config.task.reaching.roi_radius = roi.radius;
+  config.roi_center_W = roi.center_W;
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
                       "--status-rate must be in [10, 1000] Hz, got " << flags.status_rate);
   config.status_period = 1.0 / flags.status_rate;
@@ -79,7 +79,8 @@ int Run(const Flags& flags) {
       const auto& c = servo.counters();
       const auto& s = servo.status();
       std::fprintf(stderr, "unveil-servo: %-9s (%s)  n %4d  active pairs %5d  twists %lld  clouds %lld  bad %lld\n",
-                   StateName(s.state), unveil::ToString(s.reason).c_str(), s.n, s.active_pairs, c.twists, c.clouds,
+                   StateName(s.state), unveil::ToString(s.diagnostics.status).c_str(), s.diagnostics.n,
+                   s.diagnostics.active_pairs, c.twists, c.clouds,
                    c.bad_clouds + c.bad_states);
     }
   }
@@ -96,7 +97,7 @@ int Run(const Flags& flags) {
 int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
-  app.add_option("--scene", flags.scene, "scene file (for the ROI)")->required();
+  app.add_option("--scene", flags.scene, "scene (or experiment) file: its roi: {center, radius} in the world (nothing else of it is read)")->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
   app.add_option("--log", flags.log,

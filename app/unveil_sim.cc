@@ -22,6 +22,7 @@
 #include "app/lcm_process.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
+#include "sim/run_files.h"
 #include "sim/sim_node.h"
 
 namespace {
@@ -35,14 +36,21 @@ struct Flags {
   int camera_threads{0};
 };
 
-// Watches the servo's status, as a monitor on the bus would.
-struct StatusMonitor {
+// Watches the servo's status and parameters, as a monitor on the bus would.
+struct ServoMonitor {
   std::optional<unveil::ServoStatus> last;
-  void Handle(const lcm::ReceiveBuffer* buffer, const std::string&) {
+  std::optional<unveil::ServoParams> params;
+  void HandleStatus(const lcm::ReceiveBuffer* buffer, const std::string&) {
     unveil::servo_status_t m;
     if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
     std::string why;
     if (auto s = unveil::FromStatusMessage(m, &why)) last = *s;
+  }
+  void HandleParams(const lcm::ReceiveBuffer* buffer, const std::string&) {
+    unveil::servo_params_t m;
+    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
+    std::string why;
+    if (auto p = unveil::FromParamsMessage(m, &why)) params = *p;
   }
 };
 
@@ -60,44 +68,48 @@ int Run(const Flags& flags) {
   if (flags.camera_threads > 0) config.scene.camera.threads = flags.camera_threads;
   auto bus = unveil::OpenBus(flags.lcm_url);
   unveil::SimNode sim(bus.get(), config);
-  StatusMonitor monitor;
-  bus->subscribe(unveil::kServoStatusChannel, &StatusMonitor::Handle, &monitor);
-  std::unique_ptr<unveil::RunWriter> writer;
-  if (flags.out) writer = std::make_unique<unveil::RunWriter>(*flags.out);
+  ServoMonitor monitor;
+  bus->subscribe(unveil::kServoStatusChannel, &ServoMonitor::HandleStatus, &monitor);
+  bus->subscribe(unveil::kServoParamsChannel, &ServoMonitor::HandleParams, &monitor);
+  std::unique_ptr<unveil::RunRecordWriter> writer;
+  if (flags.out) writer = std::make_unique<unveil::RunRecordWriter>(*flags.out);
   unveil::InstallStopHandlers();
   const auto wall_start = std::chrono::steady_clock::now();
   const auto period = std::chrono::duration<double>(1.0 / (config.control_rate * flags.speed));
   auto next = wall_start;
   int last_second = -1;
   double settled_at = -1.0;  // when the servo first said "settled"
+  double quiet_since = -1.0; // ... and since when, by its settle detector (s)
   long long late_steps = 0;  // steps that started over a period behind the wall clock
   while (!unveil::g_stop && sim.time() < flags.t_max) {
     sim.Publish();
     while (bus->handleTimeout(0) > 0) {
     }
-    unveil::RunRow row;
+    // The run's record: the arm and camera from here, the controller's
+    // figures from the servo's last status (the cloud sizes from the frame).
+    unveil::StepRecord row;
+    row.step = sim.counters().states - 1;
     row.t = sim.time();
-    row.q = sim.q();
     row.X_WC = sim.X_WC();
     row.dist_roi = (row.X_WC.inverse() * config.scene.roi_center_W).norm();
-    row.n_ooi = sim.last_frame().n_ooi;
-    row.n_obstacle = sim.last_frame().n_obstacle;
     row.new_frame = sim.published_frame();
-    if (monitor.last) {
-      row.theta = monitor.last->theta;
-      row.active_pairs = monitor.last->active_pairs;
-      row.min_r_hat = monitor.last->min_r_hat;
-      row.status = unveil::ToString(monitor.last->reason);
-    }
+    if (monitor.last) row.diagnostics = monitor.last->diagnostics;
+    row.diagnostics.n = sim.last_frame().n_ooi;
+    row.diagnostics.m = sim.last_frame().n_obstacle;
+    row.visible_ooi_px = sim.last_frame().visible_ooi_px;
+    row.segmented_ooi_px = sim.last_frame().segmented_ooi_px;
     const bool settled = monitor.last && monitor.last->state == unveil::ServoState::kSettled;
-    if (settled && settled_at < 0.0) settled_at = sim.time();
+    if (settled && settled_at < 0.0) {
+      settled_at = sim.time();
+      quiet_since = monitor.last->quiet_since_utime * 1e-6;
+    }
     if (flags.stop_when_settled && settled) break;
+    const unveil::Joints q = sim.q();
     sim.Advance();
     if (writer) {
-      row.twist = sim.executed_twist();
-      row.joints = sim.last_joints();
-      row.visible_ooi_px = cv::countNonZero(sim.last_frame().frame.ooi_mask);
-      row.segmented_ooi_px = cv::countNonZero(sim.last_frame().segmentation);
+      row.twist = sim.executed_twist();  // what the arm executed at this step
+      sim.arm().Record(&row);
+      row.arm->q = q;  // the joints at the step, before it moved
       writer->Row(row);
     }
     if (static_cast<int>(sim.time()) != last_second) {
@@ -120,18 +132,16 @@ int Run(const Flags& flags) {
     std::this_thread::sleep_until(next);
   }
   sim.FinishFrame();  // the frame still rendering, if any, is the last one seen
-  const Eigen::Isometry3d X_WC = sim.X_WC();
-  const Eigen::Vector3d p_r_C = X_WC.inverse() * config.scene.roi_center_W;
-  const double theta = std::atan2(std::hypot(p_r_C.x(), p_r_C.y()), p_r_C.z());
+  const unveil::FinalPose final_pose = unveil::ComputeFinalPose(sim.X_WC(), config.scene.roi_center_W);
   std::printf("unveil-sim: %s, %.1f s simulated%s\n", flags.scene.c_str(), sim.time(),
               unveil::g_stop ? " (stopped by a signal)" : "");
   std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", sim.first_frame().n_ooi,
-              sim.last_frame().n_ooi, cv::countNonZero(sim.first_frame().frame.ooi_mask),
-              cv::countNonZero(sim.last_frame().frame.ooi_mask));
-  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", p_r_C.norm(), config.scene.roi_radius);
-  std::printf("  final theta            %.4f rad\n", theta);
+              sim.last_frame().n_ooi, sim.first_frame().visible_ooi_px, sim.last_frame().visible_ooi_px);
+  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", final_pose.dist_roi, config.scene.roi_radius);
+  std::printf("  final theta            %.4f rad\n", final_pose.theta);
   if (settled_at >= 0.0) {
-    std::printf("  settled                at %.2f s (the servo's status)\n", settled_at);
+    std::printf("  settled                at %.2f s (the servo's status; quiet since %.2f s)\n", settled_at,
+                quiet_since);
   } else {
     std::printf("  settled                no (by --t-max)\n");
   }
@@ -143,20 +153,31 @@ int Run(const Flags& flags) {
   std::printf("  camera frames          %lld taken, %lld skipped (due while one was rendering), %lld published\n",
               sim.counters().frames, sim.counters().frames_skipped, sim.counters().clouds_published);
   if (writer) {
-    unveil::ClosedLoopConfig loop;
-    loop.scene = config.scene;
-    loop.segmentation = config.segmentation;
-    unveil::ClosedLoopResult result;
-    result.first = sim.first_frame();
-    result.last = sim.last_frame();
-    result.settled = settled_at >= 0.0;
-    result.duration = result.settled ? settled_at - loop.settle_hold : flags.t_max;
-    result.final_dist_roi = p_r_C.norm();
-    result.final_theta = theta;
-    result.frames = static_cast<int>(sim.counters().frames);
-    result.steps = static_cast<int>(sim.counters().states);
-    result.wall_time_s = wall;
-    writer->Finish(loop, result);
+    unveil::RunSummary summary;
+    summary.ooi_points_start = sim.first_frame().n_ooi;
+    summary.ooi_points_end = sim.last_frame().n_ooi;
+    summary.ooi_pixels_start = sim.first_frame().visible_ooi_px;
+    summary.ooi_pixels_end = sim.last_frame().visible_ooi_px;
+    summary.final_distance_roi = final_pose.dist_roi;
+    summary.final_theta = final_pose.theta;
+    summary.settled = settled_at >= 0.0;
+    summary.duration_s = summary.settled ? quiet_since : flags.t_max;
+    summary.frames = sim.counters().frames;
+    summary.steps = sim.counters().states;
+    summary.wall_time_s = wall;
+    // The parameters the servo ran with, as it published them; the rates are the simulator's.
+    nlohmann::ordered_json parameters = {{"camera_rate", config.camera_rate},
+                                         {"control_rate", config.control_rate},
+                                         {"t_max", flags.t_max}};
+    if (monitor.params) {
+      parameters["controller"] = monitor.params->controller;
+      parameters.update(nlohmann::ordered_json::parse(monitor.params->parameters_json));
+    } else {
+      std::fprintf(stderr, "unveil-sim: no UNVEIL_SERVO_PARAMS received: run.json has no servo parameters\n");
+      parameters["controller"] = nullptr;
+    }
+    writer->Finish(unveil::ExperimentSetupJson(config.scene, config.segmentation), parameters, summary,
+                   sim.first_frame(), sim.last_frame());
     std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out->c_str());
   }
   return 0;

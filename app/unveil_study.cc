@@ -22,7 +22,9 @@
 #include "app/cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
-#include "sim/study.h"
+#include "sim/paper_study.h"
+#include "sim/study_files.h"
+#include "sim/run_files.h"
 #include "sim/vine_study.h"
 
 namespace {
@@ -173,20 +175,15 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   const unveil::StudySummary s = unveil::Summarize(results, wall);
   const std::string dir = flags.out + "/";
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
-  std::ostringstream params;
-  params << "    \"protocol\": \"vine\",\n    \"perception\": \"camera\",\n"
-         << "    \"scene\": " << unveil::JsonString(config.scene_path) << ",\n"
-         << "    \"seed\": " << config.seed << ",\n"
-         << "    \"leaf_jitter\": " << config.leaf_jitter << ",\n"
-         << "    \"leaf_yaw_jitter_deg\": " << config.leaf_yaw_jitter << ",\n"
-         << "    \"success_ratio\": " << config.success_ratio << ",\n"
-         << "    \"t_max\": " << config.loop.t_max << ",\n"
-         << "    \"settle_threshold\": " << config.loop.settle_threshold << ",\n"
-         << "    \"settle_hold\": " << config.loop.settle_hold << ",\n"
-         << "    \"camera_rate\": " << config.loop.camera_rate << ",\n"
-         << "    \"control_rate\": " << config.loop.control_rate << ",\n"
-         << unveil::TaskParametersJson(config.loop.task);
-  unveil::WriteSummaryJson(dir + "summary.json", s, params.str());
+  nlohmann::ordered_json params = {{"protocol", "vine"},
+                                    {"perception", "camera"},
+                                    {"scene", config.scene_path},
+                                    {"seed", config.seed},
+                                    {"leaf_jitter", config.leaf_jitter},
+                                    {"leaf_yaw_jitter_deg", config.leaf_yaw_jitter},
+                                    {"success_ratio", config.success_ratio}};
+  params.update(unveil::ClosedLoopParametersJson(config.loop));
+  unveil::WriteSummaryJson(dir + "summary.json", s, params);
   std::printf("unveil-study: protocol vine (camera perception), %d scenes (seeds %llu..%llu), %s\n", s.scenes,
               static_cast<unsigned long long>(config.seed),
               static_cast<unsigned long long>(config.seed + config.scenes - 1), config.scene_path.c_str());
@@ -215,7 +212,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   const unveil::StudySummary s = unveil::Summarize(results, wall);
   const std::string dir = flags.out + "/";
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
-  unveil::WriteSummaryJson(dir + "summary.json", config, s);
+  unveil::WriteSummaryJson(dir + "summary.json", s, unveil::StudyParametersJson(config));
 
   std::printf("unveil-study: protocol %s, %d scenes (seeds %llu..%llu), obstacle radius %g m, "
               "fov %s, obstacle points %s\n",

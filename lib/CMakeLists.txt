@@ -1,13 +1,23 @@
+# libunveil: the controller, the servo loop and its seams, the one record
+# writer, parameter files.
 add_library(unveil
   controller/region_reaching.cc
   controller/occlusion_field.cc
   controller/unveil_task.cc
   controller/task_params_file.cc
   common/yaml_fields.cc
+  common/yaml_reader.cc
+  common/field_table.cc
+  loop/settle_detector.cc
+  loop/run_metrics.cc
+  loop/step_record.cc
+  loop/servo_loop.cc
+  loop/roi_file.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
-target_link_libraries(unveil PUBLIC Eigen3::Eigen ${VISP_LIBRARIES} PRIVATE yaml-cpp unveil_warnings)
+target_link_libraries(unveil PUBLIC Eigen3::Eigen ${VISP_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp
+                      PRIVATE unveil_warnings)
 
 # LCM translators: messages <-> library structs (no transport inside).
 add_library(unveil_lcm
@@ -16,13 +26,16 @@ add_library(unveil_lcm
 )
 target_link_libraries(unveil_lcm PUBLIC unveil unveil_lcm_types PRIVATE unveil_warnings)
 
-# Perception: OpenCV red segmentation, PCL labelled clouds and cloud files.
-# The only library that compiles PCL headers (its public headers do not).
+# Perception: OpenCV red segmentation, PCL labelled clouds, PCD files, RGB-D
+# frame files. The only library that compiles PCL headers (its public headers
+# do not).
 add_library(unveil_perception
   perception/intrinsics.cc
   perception/red_segmenter.cc
   perception/rgbd_to_cloud.cc
-  perception/cloud_io.cc
+  perception/pcd_file.cc
+  perception/rgbd_frame_file.cc
+  perception/replay_inputs.cc
 )
 target_include_directories(unveil_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(unveil_perception PRIVATE ${PCL_DEFINITIONS})
@@ -30,12 +43,15 @@ target_link_libraries(unveil_perception
   PUBLIC unveil opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE pcl_common pcl_io pcl_filters unveil_warnings)
 
-# Offline replay of recorded frames through perception and the servo task.
-add_library(unveil_replay replay/replay.cc)
+# Offline replay of recorded frames through perception and the servo loop
+# (no LCM, no simulator).
+add_library(unveil_replay replay/replay.cc replay/recorded_frames.cc)
 target_link_libraries(unveil_replay PUBLIC unveil_perception PRIVATE unveil_warnings)
 
 # The servo as an LCM node (unveil-servo): clouds and robot state in, twists and status out.
 add_library(unveil_servo servo/servo_node.cc)
 target_link_libraries(unveil_servo PUBLIC unveil_lcm PRIVATE unveil_warnings)
-target_sources(unveil_replay PRIVATE replay/lcm_log_replay.cc)
-target_link_libraries(unveil_replay PUBLIC unveil_servo)
+
+# Offline replay of an LCM log of a run through the servo node.
+add_library(unveil_log_replay replay/lcm_log_replay.cc)
+target_link_libraries(unveil_log_replay PUBLIC unveil_servo PRIVATE unveil_warnings)

@@ -1,14 +1,26 @@
+# libunveil_sim: the simulators (scenes, ray-cast camera, UR5e, free camera),
+# the robot and sensor implementations the servo loop drives in simulation,
+# the paper's study and the vine experiment, and the simulated robot as an
+# LCM node.
 add_library(unveil_sim
   se3.cc
   primitive.cc
   scene_world.cc
   paper_scenes.cc
-  study.cc
+  paper_sensor.cc
+  free_camera.cc
+  study_config.cc
+  scene_result.cc
+  paper_study.cc
+  study_files.cc
   synthetic_frames.cc
   ur5e.cc
+  ur5e_robot.cc
   raycast_camera.cc
+  camera_sensor.cc
   scene_file.cc
   closed_loop.cc
+  run_files.cc
   vine_study.cc
   sim_node.cc
 )

@@ -7,97 +7,35 @@
 #include <yaml-cpp/yaml.h>
 
 #include "lib/common/check.h"
+#include "lib/common/yaml_reader.h"
+#include "lib/loop/roi_file.h"
 
 namespace unveil {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Reading context: the file and a node's line, for every error.
-struct Reader {
-  std::string path;
-  std::string At(const YAML::Node& node) const {
-    return path + ":" + std::to_string(node.Mark().line + 1);
+using Reader = YamlReader;
+
+Eigen::Isometry3d PoseOf(const YamlReader& reader, const YAML::Node& map, const std::string& where);
+
+Eigen::Isometry3d Pose(const YamlReader& reader, const YAML::Node& map, const std::string& where) {
+  reader.Map(map, where);
+  reader.OnlyKeys(map, {"position", "rpy"}, where);
+  return PoseOf(reader, map, where);
+}
+// The position and rpy of a map that may hold other fields too.
+Eigen::Isometry3d PoseOf(const YamlReader& reader, const YAML::Node& map, const std::string& where) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (map["position"].IsDefined()) {
+    X.translation() = reader.Vector<3>(map["position"], where + ": position");
+    UNVEIL_THROW_UNLESS(X.translation().cwiseAbs().maxCoeff() <= 1000.0,
+                        reader.At(map["position"]) << ": " << where << ": position must be within 1 km, got "
+                                            << X.translation().transpose());
   }
-  void Map(const YAML::Node& node, const std::string& where) const {
-    UNVEIL_THROW_UNLESS(node.IsMap(), At(node) << ": " << where << ": expected a map of fields");
-  }
-  YAML::Node Required(const YAML::Node& map, const std::string& key, const std::string& where) const {
-    Map(map, where);
-    const YAML::Node node = map[key];
-    UNVEIL_THROW_UNLESS(node.IsDefined() && !node.IsNull(),
-                        At(map) << ": " << where << ": missing field '" << key << "'");
-    return node;
-  }
-  double Number(const YAML::Node& node, const std::string& field) const {
-    UNVEIL_THROW_UNLESS(node.IsScalar(), At(node) << ": " << field << ": expected a number");
-    try {
-      const double value = node.as<double>();
-      UNVEIL_THROW_UNLESS(std::isfinite(value), At(node) << ": " << field << ": must be finite, got "
-                                                         << node.Scalar());
-      return value;
-    } catch (const YAML::Exception&) {
-      UNVEIL_THROW_UNLESS(false, At(node) << ": " << field << ": expected a number, got '"
-                                          << node.Scalar() << "'");
-    }
-    return 0.0;
-  }
-  double Number(const YAML::Node& map, const std::string& key, const std::string& where,
-                double fallback) const {
-    const YAML::Node node = map[key];
-    if (!node.IsDefined()) return fallback;
-    return Number(node, where + ": " + key);
-  }
-  // An integer field in [lo, hi], or `fallback` when absent.
-  int Integer(const YAML::Node& map, const std::string& key, const std::string& where, int fallback,
-              int lo, int hi) const {
-    const YAML::Node node = map[key];
-    if (!node.IsDefined()) return fallback;
-    const double value = Number(node, where + ": " + key);
-    UNVEIL_THROW_UNLESS(value == std::floor(value) && value >= lo && value <= hi,
-                        At(node) << ": " << where << ": " << key << " must be an integer in [" << lo << ", "
-                                 << hi << "], got " << node.Scalar());
-    return static_cast<int>(value);
-  }
-  std::string Text(const YAML::Node& node, const std::string& field) const {
-    UNVEIL_THROW_UNLESS(node.IsScalar(), At(node) << ": " << field << ": expected a name");
-    return node.Scalar();
-  }
-  template <int N>
-  Eigen::Matrix<double, N, 1> Vector(const YAML::Node& node, const std::string& field) const {
-    UNVEIL_THROW_UNLESS(node.IsSequence() && static_cast<int>(node.size()) == N,
-                        At(node) << ": " << field << ": expected a list of " << N << " numbers");
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) v[i] = Number(node[i], field);
-    return v;
-  }
-  Eigen::Isometry3d Pose(const YAML::Node& map, const std::string& where) const {
-    Map(map, where);
-    OnlyKeys(map, {"position", "rpy"}, where);
-    return PoseOf(map, where);
-  }
-  // The position and rpy of a map that may hold other fields too.
-  Eigen::Isometry3d PoseOf(const YAML::Node& map, const std::string& where) const {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    if (map["position"].IsDefined()) {
-      X.translation() = Vector<3>(map["position"], where + ": position");
-      UNVEIL_THROW_UNLESS(X.translation().cwiseAbs().maxCoeff() <= 1000.0,
-                          At(map["position"]) << ": " << where << ": position must be within 1 km, got "
-                                              << X.translation().transpose());
-    }
-    if (map["rpy"].IsDefined()) X.linear() = RotationFromRpyDegrees(Vector<3>(map["rpy"], where + ": rpy"));
-    return X;
-  }
-  void OnlyKeys(const YAML::Node& map, const std::vector<std::string>& keys, const std::string& where) const {
-    Map(map, where);
-    for (const auto& entry : map) {
-      const std::string key = Text(entry.first, where);
-      bool known = false;
-      for (const auto& k : keys) known = known || k == key;
-      UNVEIL_THROW_UNLESS(known, At(entry.first) << ": " << where << ": unknown field '" << key << "'");
-    }
-  }
-};
+  if (map["rpy"].IsDefined()) X.linear() = RotationFromRpyDegrees(reader.Vector<3>(map["rpy"], where + ": rpy"));
+  return X;
+}
 
 PrimitiveShape ShapeOf(const Reader& reader, const YAML::Node& node, const std::string& where) {
   const std::string s = node.IsScalar() ? node.Scalar() : "";
@@ -121,7 +59,7 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
   reader.OnlyKeys(node, {"name", "shape", "position", "rpy", "radius", "half_extents", "half_length",
                          "semi_axes", "color", "ooi"}, where);
   p.shape = ShapeOf(reader, reader.Required(node, "shape", where), where);
-  p.X_WP = reader.PoseOf(node, where);
+  p.X_WP = PoseOf(reader, node, where);
   switch (p.shape) {
     case PrimitiveShape::kSphere:
       p.size = Eigen::Vector3d(reader.Number(reader.Required(node, "radius", where), where + ": radius"), 0, 0);
@@ -170,29 +108,19 @@ Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
 
 SceneDescription LoadSceneFile(const std::string& path) {
   Reader reader{path};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    UNVEIL_THROW_UNLESS(false, path << ": cannot open the scene file");
-  } catch (const YAML::Exception& e) {
-    UNVEIL_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg);
-  }
+  const YAML::Node root = LoadYamlFile(path, "scene file");
   UNVEIL_THROW_UNLESS(root.IsMap(), path << ": expected a map with roi, robot, camera and primitives");
   reader.OnlyKeys(root, {"roi", "robot", "camera", "primitives"}, "scene");
   SceneDescription scene;
   scene.path = path;
 
-  const YAML::Node roi = reader.Required(root, "roi", "scene");
-  reader.OnlyKeys(roi, {"center", "radius"}, "roi");
-  scene.roi_center_W = reader.Vector<3>(reader.Required(roi, "center", "roi"), "roi: center");
-  scene.roi_radius = reader.Number(reader.Required(roi, "radius", "roi"), "roi: radius");
-  UNVEIL_THROW_UNLESS(scene.roi_radius > 0.0, reader.At(roi["radius"]) << ": roi: radius must be > 0, got "
-                                                                       << scene.roi_radius);
+  const RoiDescription roi = ReadRoi(reader, root);
+  scene.roi_center_W = roi.center_W;
+  scene.roi_radius = roi.radius;
 
   const YAML::Node robot = reader.Required(root, "robot", "scene");
   reader.OnlyKeys(robot, {"base", "start_joints"}, "robot");
-  if (robot["base"].IsDefined()) scene.X_WB = reader.Pose(robot["base"], "robot: base");
+  if (robot["base"].IsDefined()) scene.X_WB = Pose(reader, robot["base"], "robot: base");
   const Eigen::Matrix<double, 6, 1> q_deg =
       reader.Vector<6>(reader.Required(robot, "start_joints", "robot"), "robot: start_joints");
   scene.start_joints = q_deg * kDeg;
@@ -206,7 +134,7 @@ SceneDescription LoadSceneFile(const std::string& path) {
   const YAML::Node camera = reader.Required(root, "camera", "scene");
   reader.OnlyKeys(camera, {"mount", "width", "height", "fx", "fy", "cx", "cy", "stride", "depth_noise",
                            "color_noise", "seed", "min_depth", "max_depth"}, "camera");
-  if (camera["mount"].IsDefined()) scene.X_EC = reader.Pose(camera["mount"], "camera: mount");
+  if (camera["mount"].IsDefined()) scene.X_EC = Pose(reader, camera["mount"], "camera: mount");
   RaycastCameraParams& c = scene.camera;
   c.width = reader.Integer(camera, "width", "camera", c.width, 1, 8192);
   c.height = reader.Integer(camera, "height", "camera", c.height, 1, 8192);

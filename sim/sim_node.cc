@@ -10,9 +10,9 @@
 namespace unveil {
 
 SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
-    : bus_(bus), config_(config), robot_(RobotOf(config.scene)),
+    : bus_(bus), config_(config), arm_(RobotOf(config.scene), config.scene.start_joints),
       camera_(std::make_unique<RaycastCamera>(config.scene.primitives, config.scene.camera)),
-      q_(config.scene.start_joints), fault_rng_(config.fault_seed) {
+      fault_rng_(config.fault_seed) {
   subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
 }
 
@@ -25,7 +25,7 @@ std::int64_t SimNode::utime() const {
   return static_cast<std::int64_t>(std::llround(time() * 1e6));
 }
 
-Eigen::Isometry3d SimNode::X_WC() const { return CameraPose(robot_, q_); }
+Eigen::Isometry3d SimNode::X_WC() const { return arm_.X_WC(); }
 
 SimNode::Capture SimNode::Take(const Eigen::Isometry3d& X_WC, double t, std::int64_t utime, long long frame) {
   Capture capture;
@@ -76,7 +76,7 @@ void SimNode::Publish() {
   }
   RobotState state;
   state.utime = utime();
-  state.q = q_;
+  state.q = arm_.q();
   state.qdot = qdot_;
   state.X_WC = X;
   state.stopped = stopped_;
@@ -109,9 +109,9 @@ void SimNode::Advance() {
   stopped_ = command_time_ < 0.0 || time() - command_time_ > config_.command_timeout + 1e-9;
   executed_ = stopped_ ? Twist::Zero() : command_;
   if (stopped_) ++counters_.stopped_steps;
-  joints_ = ComputeJointVelocity(robot_, q_, executed_);
-  qdot_ = joints_.qdot;
-  ApplyJointCommand(robot_, joints_, dt, &q_);
+  arm_.SetVelocity(executed_);
+  qdot_ = arm_.command().qdot;
+  arm_.Advance(dt);
   ++step_;
 }
 

@@ -31,7 +31,10 @@
 #include "lib/controller/types.h"
 #include <unveil/labelled_cloud_t.hpp>
 
-#include "sim/closed_loop.h"
+#include "lib/loop/servo_loop.h"
+#include "sim/camera_sensor.h"
+#include "sim/scene_file.h"
+#include "sim/ur5e_robot.h"
 
 namespace unveil {
 
@@ -73,13 +76,15 @@ class SimNode {
 
   double time() const { return step_ / config_.control_rate; }
   std::int64_t utime() const;
-  const Joints& q() const { return q_; }
+  const Joints& q() const { return arm_.q(); }
   Eigen::Isometry3d X_WC() const;
   bool stopped() const { return stopped_; }
   /// The twist executed in the last Advance() (zero when stopped) and what
   /// the arm made of it.
   const Twist& executed_twist() const { return executed_; }
-  const JointCommand& last_joints() const { return joints_; }
+  const JointCommand& last_joints() const { return arm_.command(); }
+  /// The arm (for the run record: StepRecord::arm).
+  const SimulatedUr5e& arm() const { return arm_; }
   /// True when the last Publish() took a new camera frame (with
   /// async_camera: collected a finished one).
   bool published_frame() const { return published_frame_; }
@@ -100,13 +105,12 @@ class SimNode {
   lcm::LCM* bus_;
   lcm::Subscription* subscription_{nullptr};
   SimNodeConfig config_;
-  Ur5eModel robot_;
+  SimulatedUr5e arm_;  // the same arm as the in-process experiment's
   std::unique_ptr<RaycastCamera> camera_;
-  Joints q_, qdot_{Joints::Zero()};
+  Joints qdot_{Joints::Zero()};
   long long step_{0};
   Twist command_{Twist::Zero()};
   Twist executed_{Twist::Zero()};
-  JointCommand joints_;
   bool published_frame_{false};
   double command_time_{-1.0};  // sim time of the last valid command, < 0: none
   bool stopped_{true};

@@ -61,21 +61,15 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   loop.scene = JitterLeaves(base, seed, config.leaf_jitter, config.leaf_yaw_jitter);
   SceneResult result;
   result.seed = seed;
-  result.min_r_hat = std::numeric_limits<double>::infinity();
-  const ClosedLoopResult r =
-      RunClosedLoop(loop, [&](const ClosedLoopStep& s) { AccumulateStep(s.task, &result); });
+  const ClosedLoopResult r = RunClosedLoop(loop);
   const int unoccluded_first = UnoccludedOoiPixels(loop.scene, r.first.X_WC);
   const int unoccluded_last = UnoccludedOoiPixels(loop.scene, r.last.X_WC);
-  const int seen_first = cv::countNonZero(r.first.frame.ooi_mask);
-  const int seen_last = cv::countNonZero(r.last.frame.ooi_mask);
+  const int seen_first = r.first.visible_ooi_px;
+  const int seen_last = r.last.visible_ooi_px;
   result.initial_visible = Fraction(seen_first, unoccluded_first);
   result.final_visible = Fraction(seen_last, unoccluded_last);
   result.success = unoccluded_last > 0 && seen_last >= config.success_ratio * unoccluded_last;
-  result.steps = r.steps;
-  result.settled = r.settled;
-  result.duration = r.duration;
-  result.final_distance_roi = r.final_dist_roi;
-  result.final_theta = r.final_theta;
+  FillFromLoop(r.loop, &result);
   return result;
 }
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "sim/closed_loop.h"
-#include "sim/study.h"
+#include "sim/scene_result.h"
 
 namespace unveil {
 

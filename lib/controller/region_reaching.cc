@@ -31,4 +31,10 @@ RegionReachingResult ComputeRegionReaching(const RegionReachingParams& params,
   return result;
 }
 
+double AngleToRoi(const Eigen::Vector3d& p_r_C) {
+  if (p_r_C.norm() == 0.0) return 0.0;
+  const Eigen::Vector3d z_cross_p(-p_r_C.y(), p_r_C.x(), 0.0);  // as in ComputeRegionReaching
+  return std::atan2(z_cross_p.norm(), p_r_C.z());
+}
+
 }  // namespace unveil

@@ -46,4 +46,8 @@ struct RegionReachingResult {
 RegionReachingResult ComputeRegionReaching(const RegionReachingParams& params,
                                            const Eigen::Vector3d& p_r_C);
 
+/// θ of ComputeRegionReaching() alone (0 at p_r = 0): the angle between the
+/// optical axis and the ROI centre, for monitors and final metrics.
+double AngleToRoi(const Eigen::Vector3d& p_r_C);
+
 }  // namespace unveil

@@ -2,6 +2,9 @@
 
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "lib/common/field_table.h"
 #include "lib/common/yaml_fields.h"
 
 namespace unveil {
@@ -37,6 +40,18 @@ UnveilTaskParams LoadTaskParams(const std::string& path, const UnveilTaskParams&
 void SaveTaskParams(const std::string& path, const UnveilTaskParams& params) {
   UnveilTaskParams copy = params;
   WriteYamlFields(path, Fields(&copy));
+}
+
+nlohmann::ordered_json TaskParamsJson(const UnveilTaskParams& params) {
+  UnveilTaskParams copy = params;
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  for (const YamlField& field : Fields(&copy)) {
+    const FieldValue value = std::holds_alternative<double*>(field.target)
+                                 ? FieldValue(*std::get<double*>(field.target))
+                                 : FieldValue(static_cast<long long>(*std::get<int*>(field.target)));
+    json[field.name] = ToJson(value, 0);
+  }
+  return json;
 }
 
 }  // namespace unveil

@@ -14,6 +14,8 @@
 
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "lib/controller/unveil_task.h"
 
 namespace unveil {
@@ -23,5 +25,9 @@ UnveilTaskParams LoadTaskParams(const std::string& path, const UnveilTaskParams&
 
 /// Writes every field to `path` (the format LoadTaskParams reads).
 void SaveTaskParams(const std::string& path, const UnveilTaskParams& params);
+
+/// Every field as a JSON object (the file's names; ±inf spelled as every
+/// table of unveil spells it: lib/common/field_table.h), for run records.
+nlohmann::ordered_json TaskParamsJson(const UnveilTaskParams& params);
 
 }  // namespace unveil

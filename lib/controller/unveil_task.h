@@ -31,6 +31,7 @@
 
 #include "lib/controller/occlusion_field.h"
 #include "lib/controller/region_reaching.h"
+#include "lib/controller/servo_controller.h"
 #include "lib/controller/types.h"
 
 namespace unveil {
@@ -86,28 +87,29 @@ struct UnveilDiagnostics {
   double cloud_age{0.0};           ///< age of the held v_c2 (s)
 };
 
-class UnveilTask {
+/// The paper controller (`paper`): v_c1 + v_c2.
+class UnveilTask final : public ServoController {
  public:
   explicit UnveilTask(const UnveilTaskParams& params);
 
   const UnveilTaskParams& params() const { return params_; }
 
   /// Sets the ROI centre p_r in the camera frame; call every control cycle.
-  void setRoiCenter(const Eigen::Vector3d& p_r_C);
+  void setRoiCenter(const Eigen::Vector3d& p_r_C) override;
   /// Sets the current classified cloud (camera frame, one point per column)
   /// and recomputes v_c2, which is then held until the next call.
-  void setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C);
+  void setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) override;
 
   /// Advances one control period and returns the camera-frame twist [v; ω].
-  vpColVector computeControlLaw();
+  vpColVector computeControlLaw() override;
 
   /// The same twist as an Eigen vector (the last computeControlLaw()).
-  const Twist& twist() const { return output_; }
-  const Twist& v_c1() const { return v_c1_; }
-  const Twist& v_c2() const { return v_c2_; }
+  const Twist& twist() const override { return output_; }
+  const Twist& v_c1() const override { return v_c1_; }
+  const Twist& v_c2() const override { return v_c2_; }
   /// u_c = v_c1 + v_c2 before saturation and filtering.
   const Twist& u_c() const { return u_c_; }
-  const UnveilDiagnostics& diagnostics() const { return diagnostics_; }
+  const UnveilDiagnostics& diagnostics() const override { return diagnostics_; }
   TaskStatus status() const { return diagnostics_.status; }
 
   /// Forgets every input and the filter state.

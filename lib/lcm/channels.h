@@ -13,5 +13,7 @@ inline constexpr const char* kCloudChannel = "UNVEIL_CLOUD";
 inline constexpr const char* kRobotStateChannel = "UNVEIL_ROBOT_STATE";
 /// unveil::servo_status_t — small, at the control rate, for lcm-spy charts.
 inline constexpr const char* kServoStatusChannel = "UNVEIL_SERVO_STATUS";
+/// unveil::servo_params_t — what the servo runs with, at start and every second.
+inline constexpr const char* kServoParamsChannel = "UNVEIL_SERVO_PARAMS";
 
 }  // namespace unveil

@@ -1,5 +1,7 @@
 #include "lib/lcm/translators.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 
@@ -144,12 +146,11 @@ std::optional<RobotState> FromRobotStateMessage(const robot_state_t& m, std::str
   return s;
 }
 
-ServoStatus MakeServoStatus(const UnveilTask& task, double dist_roi, bool settled, bool ever_ok,
-                            std::int64_t utime) {
-  const UnveilDiagnostics& d = task.diagnostics();
+ServoStatus MakeServoStatus(const ServoController& controller, double dist_roi, bool settled, bool ever_ok,
+                            std::int64_t utime, std::int64_t quiet_since_utime) {
+  const UnveilDiagnostics& d = controller.diagnostics();
   ServoStatus s;
   s.utime = utime;
-  s.reason = d.status;
   if (d.status != TaskStatus::kOk) {
     s.state = ever_ok ? ServoState::kStopped : ServoState::kWaiting;
   } else if (settled) {
@@ -159,37 +160,34 @@ ServoStatus MakeServoStatus(const UnveilTask& task, double dist_roi, bool settle
   } else {
     s.state = ServoState::kReaching;
   }
-  s.n = d.n;
-  s.m = d.m;
-  s.active_pairs = d.active_pairs;
-  s.min_r_hat = d.min_r_hat;
-  s.theta = d.theta;
-  s.f = d.f;
+  s.diagnostics = d;
   s.dist_roi = dist_roi;
-  s.v_c1_norm = task.v_c1().norm();
-  s.v_c2_norm = task.v_c2().norm();
-  s.twist_norm = task.twist().norm();
-  s.cloud_age = d.cloud_age;
+  s.v_c1_norm = controller.v_c1().norm();
+  s.v_c2_norm = controller.v_c2().norm();
+  s.twist_norm = controller.twist().norm();
+  s.quiet_since_utime = quiet_since_utime;
   return s;
 }
 
 servo_status_t ToStatusMessage(const ServoStatus& s) {
+  const UnveilDiagnostics& d = s.diagnostics;
   servo_status_t m;
   m.utime = s.utime;
   m.state = static_cast<std::int8_t>(s.state);
-  m.reason = static_cast<std::int8_t>(s.reason);
-  m.n = s.n;
-  m.m = s.m;
-  m.active_pairs = s.active_pairs;
-  m.has_min_r_hat = std::isfinite(s.min_r_hat) ? 1 : 0;
-  m.min_r_hat = std::isfinite(s.min_r_hat) ? s.min_r_hat : 0.0;
-  m.theta = s.theta;
-  m.f = s.f;
+  m.reason = static_cast<std::int8_t>(d.status);
+  m.n = d.n;
+  m.m = d.m;
+  m.active_pairs = d.active_pairs;
+  m.has_min_r_hat = std::isfinite(d.min_r_hat) ? 1 : 0;
+  m.min_r_hat = std::isfinite(d.min_r_hat) ? d.min_r_hat : 0.0;
+  m.theta = d.theta;
+  m.f = d.f;
   m.dist_roi = s.dist_roi;
   m.v_c1_norm = s.v_c1_norm;
   m.v_c2_norm = s.v_c2_norm;
   m.twist_norm = s.twist_norm;
-  m.cloud_age = s.cloud_age;
+  m.cloud_age = d.cloud_age;
+  m.quiet_since_utime = s.quiet_since_utime;
   return m;
 }
 
@@ -204,21 +202,44 @@ std::optional<ServoStatus> FromStatusMessage(const servo_status_t& m, std::strin
     return std::nullopt;
   }
   ServoStatus s;
+  UnveilDiagnostics& d = s.diagnostics;
   s.utime = m.utime;
   s.state = static_cast<ServoState>(m.state);
-  s.reason = static_cast<TaskStatus>(m.reason);
-  s.n = m.n;
-  s.m = m.m;
-  s.active_pairs = m.active_pairs;
-  s.min_r_hat = m.has_min_r_hat ? m.min_r_hat : std::numeric_limits<double>::infinity();
-  s.theta = m.theta;
-  s.f = m.f;
+  d.status = static_cast<TaskStatus>(m.reason);
+  d.n = m.n;
+  d.m = m.m;
+  d.active_pairs = m.active_pairs;
+  d.min_r_hat = m.has_min_r_hat ? m.min_r_hat : std::numeric_limits<double>::infinity();
+  d.theta = m.theta;
+  d.f = m.f;
+  d.cloud_age = m.cloud_age;
   s.dist_roi = m.dist_roi;
   s.v_c1_norm = m.v_c1_norm;
   s.v_c2_norm = m.v_c2_norm;
   s.twist_norm = m.twist_norm;
-  s.cloud_age = m.cloud_age;
+  s.quiet_since_utime = m.quiet_since_utime;
   return s;
+}
+
+servo_params_t ToParamsMessage(const ServoParams& p) {
+  servo_params_t m;
+  m.utime = p.utime;
+  m.controller = p.controller;
+  m.parameters_json = p.parameters_json;
+  return m;
+}
+
+std::optional<ServoParams> FromParamsMessage(const servo_params_t& m, std::string* why) {
+  const nlohmann::json parsed = nlohmann::json::parse(m.parameters_json, nullptr, /*allow_exceptions=*/false);
+  if (!parsed.is_object()) {
+    if (why) *why = "parameters_json is not a JSON object";
+    return std::nullopt;
+  }
+  ServoParams p;
+  p.utime = m.utime;
+  p.controller = m.controller;
+  p.parameters_json = m.parameters_json;
+  return p;
 }
 
 }  // namespace unveil

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <unveil/labelled_cloud_t.hpp>
 #include <unveil/robot_state_t.hpp>
+#include <unveil/servo_params_t.hpp>
 #include <unveil/servo_status_t.hpp>
 
 #include "lib/controller/unveil_task.h"
@@ -56,24 +57,35 @@ std::optional<RobotState> FromRobotStateMessage(const robot_state_t& message, st
 
 enum class ServoState { kWaiting, kReaching, kUnveiling, kSettled, kStopped };
 
+/// What the servo is doing: its state and the controller's diagnostics (the
+/// message carries the fields a monitor charts: status (the reason), n, m,
+/// active_pairs, min_r_hat, θ, f, cloud_age).
 struct ServoStatus {
   std::int64_t utime{0};
   ServoState state{ServoState::kWaiting};
-  TaskStatus reason{TaskStatus::kNoRoi};
-  int n{0}, m{0}, active_pairs{0};
-  double min_r_hat{0.0};  ///< +∞ when no ray passes an obstacle
-  double theta{0.0}, f{0.0}, dist_roi{0.0};
+  UnveilDiagnostics diagnostics;
+  double dist_roi{0.0};
   double v_c1_norm{0.0}, v_c2_norm{0.0}, twist_norm{0.0};
-  double cloud_age{0.0};
+  std::int64_t quiet_since_utime{-1};  ///< start of the current quiet stretch, -1: moving
 };
 
-/// The status of `task` after its last computeControlLaw(): stopped (or
-/// waiting, before any valid input) when it commands zero for a reason,
+/// The status of `controller` after its last computeControlLaw(): stopped
+/// (or waiting, before any valid input) when it commands zero for a reason,
 /// settled when `settled`, unveiling when some (i, j) pair is active,
 /// reaching otherwise.
-ServoStatus MakeServoStatus(const UnveilTask& task, double dist_roi, bool settled, bool ever_ok,
-                            std::int64_t utime);
+ServoStatus MakeServoStatus(const ServoController& controller, double dist_roi, bool settled, bool ever_ok,
+                            std::int64_t utime, std::int64_t quiet_since_utime);
 servo_status_t ToStatusMessage(const ServoStatus& status);
 std::optional<ServoStatus> FromStatusMessage(const servo_status_t& message, std::string* why);
+
+/// What the servo runs with: its controller's name and every parameter.
+struct ServoParams {
+  std::int64_t utime{0};
+  std::string controller{"paper"};
+  std::string parameters_json{"{}"};  ///< a JSON object
+};
+servo_params_t ToParamsMessage(const ServoParams& params);
+/// Refuses parameters that are not a JSON object.
+std::optional<ServoParams> FromParamsMessage(const servo_params_t& message, std::string* why);
 
 }  // namespace unveil

@@ -10,7 +10,7 @@
 #include "lib/common/check.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/twist_translator.h"
-#include "lib/replay/replay.h"
+#include "lib/loop/step_record.h"
 
 namespace unveil {
 namespace {
@@ -36,11 +36,11 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
 
   LogReplaySummary summary;
   std::map<std::int64_t, twist_t> logged;  // the run's twists, by utime
-  *csv << ReplayCsvHeader() << '\n';
-  ReplayRow row;
+  CsvTableWriter<StepRecord> writer(csv, SelectFields(StepFields(), ReplayCsvColumns()), "the CSV");
+  StepRecord row;
   bool have_row = false;
   auto flush_row = [&]() {
-    if (have_row) *csv << FormatReplayRow(row) << '\n';
+    if (have_row) writer.Write(row);
   };
   const auto wall_start = std::chrono::steady_clock::now();
   std::int64_t first_timestamp = -1;
@@ -58,7 +58,8 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
     const bool is_cloud = event->channel == kCloudChannel;
     if (is_cloud) {
       flush_row();
-      row = ReplayRow();
+      row = StepRecord();
+      row.new_frame = true;
       row.frame = static_cast<int>(summary.clouds);
       row.file = path;
       have_row = true;
@@ -70,18 +71,7 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
     bus.publish(event->channel, event->data, static_cast<unsigned>(event->datalen));
     while (bus.handleTimeout(0) > 0) {
     }
-    if (have_row) {
-      const UnveilDiagnostics& d = servo.task().diagnostics();
-      row.n_ooi = d.n;
-      row.n_obstacle = d.m;
-      row.active_pairs = d.active_pairs;
-      row.min_r_hat = d.min_r_hat;
-      row.theta = d.theta;
-      row.twist = servo.task().twist();
-      row.v_c1 = servo.task().v_c1();
-      row.v_c2 = servo.task().v_c2();
-      row.status = servo.task().status();
-    }
+    if (have_row) RecordController(servo.task(), &row);
   }
   flush_row();
   summary.bad_events = servo.counters().bad_clouds + servo.counters().bad_states;

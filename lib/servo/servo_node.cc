@@ -1,16 +1,40 @@
 #include "lib/servo/servo_node.h"
 
 #include <cmath>
+#include <limits>
 
 #include "lib/lcm/channels.h"
+#include "lib/controller/task_params_file.h"
 #include "lib/lcm/twist_translator.h"
 
 namespace unveil {
 
+nlohmann::ordered_json ServoNodeConfig::ParametersJson() const {
+  nlohmann::ordered_json json = TaskParamsJson(task);
+  json["roi_center_W"] = {roi_center_W.x(), roi_center_W.y(), roi_center_W.z()};
+  json["settle_threshold"] = settle_threshold;
+  json["settle_hold"] = settle_hold;
+  json["status_period"] = status_period;
+  return json;
+}
+
 ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder recorder)
-    : bus_(bus), recorder_(std::move(recorder)), config_(config), task_(config.task) {
+    : bus_(bus), recorder_(std::move(recorder)), config_(config), task_(config.task),
+      settle_(SettleDetector::ForDuration(config.settle_threshold, config.settle_hold, config.task.control_period)),
+      params_json_(config.ParametersJson().dump()) {
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
+  PublishParams(0);
+}
+
+void ServoNode::PublishParams(std::int64_t utime) {
+  ServoParams params;
+  params.utime = utime;
+  params.controller = "paper";
+  params.parameters_json = params_json_;
+  Publish(kServoParamsChannel, ToParamsMessage(params));
+  ++counters_.params;
+  params_utime_ = utime;
 }
 
 ServoNode::~ServoNode() {
@@ -54,16 +78,23 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   const Eigen::Vector3d p_r_C = state->X_WC.inverse() * config_.roi_center_W;
   task_.setRoiCenter(p_r_C);
   task_.computeControlLaw();
-  ever_ok_ = ever_ok_ || task_.status() == TaskStatus::kOk;
-  const int hold = static_cast<int>(std::llround(config_.settle_hold / config_.task.control_period));
-  quiet_cycles_ = task_.status() == TaskStatus::kOk && task_.twist().norm() < config_.settle_threshold
-                      ? quiet_cycles_ + 1
-                      : 0;
+  const bool ok = task_.status() == TaskStatus::kOk;
+  ever_ok_ = ever_ok_ || ok;
+  // A cycle that commands zero for a reason is not a settled motion.
+  const long long cycle = cycle_++;
+  const bool settled = settle_.Update(cycle, ok ? task_.twist().norm() : std::numeric_limits<double>::infinity());
+  // The utime of the quiet stretch's first cycle (that state's own).
+  if (settle_.quiet_since() < 0) {
+    quiet_since_utime_ = -1;
+  } else if (settle_.quiet_since() == cycle) {
+    quiet_since_utime_ = state->utime;
+  }
   Publish(kTwistChannel, ToTwistMessage(task_.twist(), state->utime));
   ++counters_.twists;
   const ServoStatus previous = status_;
-  status_ = MakeServoStatus(task_, p_r_C.norm(), quiet_cycles_ >= std::max(1, hold), ever_ok_, state->utime);
-  const bool changed = status_.state != previous.state || status_.reason != previous.reason;
+  status_ = MakeServoStatus(task_, p_r_C.norm(), settled, ever_ok_, state->utime, quiet_since_utime_);
+  const bool changed =
+      status_.state != previous.state || status_.diagnostics.status != previous.diagnostics.status;
   // (A clock that went back, a restarted robot, starts the period again.)
   const bool due = status_utime_ < 0 || state->utime < status_utime_ ||
                    static_cast<double>(state->utime - status_utime_) >= config_.status_period * 1e6 - 0.5;
@@ -71,6 +102,10 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
     Publish(kServoStatusChannel, ToStatusMessage(status_));
     ++counters_.statuses;
     status_utime_ = state->utime;
+  }
+  if (state->utime < params_utime_ ||
+      static_cast<double>(state->utime - params_utime_) >= config_.params_period * 1e6 - 0.5) {
+    PublishParams(state->utime);
   }
 }
 

@@ -4,7 +4,11 @@
 /// and the robot state (UNVEIL_ROBOT_STATE), runs the unveiling task, and
 /// answers each robot state with a twist (UNVEIL_TWIST); its status
 /// (UNVEIL_SERVO_STATUS) goes out at status_period and on every change of
-/// state or reason. The bus is injected (memq:// in tests, udpm:// in
+/// state or reason; its parameters (UNVEIL_SERVO_PARAMS) at start and every
+/// second, so that a run's record says what the servo ran with. The settle
+/// detector is the servo loop's (lib/loop/settle_detector.h): "settled"
+/// while the commanded twist has stayed under settle_threshold for
+/// settle_hold, and the status says since when. The bus is injected (memq:// in tests, udpm:// in
 /// unveil-servo). Messages that do not decode (wrong type or truncated) or
 /// carry NaN are counted and ignored, never thrown through LCM's callback.
 
@@ -14,10 +18,12 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/controller/unveil_task.h"
 #include "lib/lcm/translators.h"
+#include "lib/loop/settle_detector.h"
 
 namespace unveil {
 
@@ -31,10 +37,13 @@ struct ServoNodeConfig {
   /// is computed every cycle (status()); publishing it every cycle would
   /// add 500 messages/s to a bus whose subscribers queue 30 messages each.
   double status_period{0.02};
+  double params_period{1.0};  ///< s between parameter messages (and one at start)
+  /// Every parameter, as published on UNVEIL_SERVO_PARAMS and recorded in run.json.
+  nlohmann::ordered_json ParametersJson() const;
 };
 
 struct ServoNodeCounters {
-  long long clouds{0}, states{0}, twists{0}, statuses{0};
+  long long clouds{0}, states{0}, twists{0}, statuses{0}, params{0};
   long long bad_clouds{0}, bad_states{0};  ///< undecodable or invalid, ignored
   std::string last_error;
 };
@@ -60,6 +69,7 @@ class ServoNode {
 
   template <typename Message>
   void Publish(const char* channel, const Message& message);
+  void PublishParams(std::int64_t utime);
 
   lcm::LCM* bus_;
   Recorder recorder_;
@@ -69,8 +79,12 @@ class ServoNode {
   ServoStatus status_;
   ServoNodeCounters counters_;
   bool ever_ok_{false};
-  int quiet_cycles_{0};
+  SettleDetector settle_;
+  long long cycle_{0};
+  std::int64_t quiet_since_utime_{-1};
   std::int64_t status_utime_{-1};  // utime of the last status published, < 0: none
+  std::int64_t params_utime_{-1};  // utime of the last parameters published
+  std::string params_json_;        // ParametersJson(), dumped once
 };
 
 }  // namespace unveil

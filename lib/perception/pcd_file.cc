@@ -1,18 +1,10 @@
-#include "lib/perception/cloud_io.h"
+#include "lib/perception/pcd_file.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 
-#include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -24,13 +16,10 @@ namespace unveil {
 namespace fs = std::filesystem;
 namespace {
 
-// PCL and OpenCV print their own warnings; our errors say it in one line.
-void SilenceLibraries() {
+// PCL prints its own warnings; our errors say it in one line.
+void SilencePcl() {
   static std::once_flag once;
-  std::call_once(once, []() {
-    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  });
+  std::call_once(once, []() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
 }
 
 std::string FieldList(const pcl::PCLPointCloud2& header) {
@@ -130,52 +119,10 @@ void CheckData(const std::string& path, const pcl::PCLPointCloud2& header, int d
   }
 }
 
-// libpng prints its own errors on stderr: quiet it while OpenCV decodes, so
-// that our error is the only line.
-class QuietStderr {
- public:
-  QuietStderr() : saved_(::dup(STDERR_FILENO)) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
-    if (null >= 0) ::close(null);
-  }
-  ~QuietStderr() {
-    if (saved_ >= 0) {
-      ::dup2(saved_, STDERR_FILENO);
-      ::close(saved_);
-    }
-  }
-  QuietStderr(const QuietStderr&) = delete;
-  QuietStderr& operator=(const QuietStderr&) = delete;
-
- private:
-  int saved_;
-};
-
-std::string TypeName(const cv::Mat& image) {
-  const int depth = image.depth();
-  const char* bits = depth == CV_8U ? "8-bit" : depth == CV_16U ? "16-bit" : depth == CV_32F ? "32-bit float" : "other-depth";
-  return std::string(bits) + " " + std::to_string(image.channels()) + "-channel";
-}
-
-cv::Mat ReadImage(const std::string& path, int flags) {
-  UNVEIL_THROW_UNLESS(fs::is_regular_file(path), path << ": cannot open: no such file");
-  UNVEIL_THROW_UNLESS(cv::haveImageReader(path), path << ": not an image (unknown format)");
-  cv::Mat image;
-  try {
-    const QuietStderr quiet;
-    image = cv::imread(path, flags);
-  } catch (const cv::Exception&) {
-    image.release();
-  }
-  UNVEIL_THROW_UNLESS(!image.empty(), path << ": not a readable image (truncated or corrupt)");
-  return image;
-}
-
 }  // namespace
 
 LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
-  SilenceLibraries();
+  SilencePcl();
   UNVEIL_THROW_UNLESS(fs::is_regular_file(path), path << ": cannot open: no such file");
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
@@ -220,7 +167,7 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
 }
 
 void SaveLabelledPcd(const std::string& path, const LabelledCloud& cloud, PcdFormat format) {
-  SilenceLibraries();
+  SilencePcl();
   pcl::PCDWriter writer;
   int status = -1;
   try {
@@ -229,86 +176,6 @@ void SaveLabelledPcd(const std::string& path, const LabelledCloud& cloud, PcdFor
     status = -1;
   }
   UNVEIL_THROW_UNLESS(status == 0, path << ": cannot write the PCD file");
-}
-
-RgbdFrame LoadRgbdFrame(const RgbdFramePaths& paths) {
-  SilenceLibraries();
-  RgbdFrame frame;
-  frame.bgr = ReadImage(paths.color, cv::IMREAD_COLOR);
-  frame.depth = ReadImage(paths.depth, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  UNVEIL_THROW_UNLESS(frame.depth.type() == CV_16UC1,
-                      paths.depth << ": the depth image must be 16-bit single-channel, got "
-                                  << TypeName(frame.depth));
-  UNVEIL_THROW_UNLESS(frame.depth.size() == frame.bgr.size(),
-                      paths.depth << ": the depth image is " << frame.depth.cols << "x"
-                                  << frame.depth.rows << " but the colour image " << paths.color
-                                  << " is " << frame.bgr.cols << "x" << frame.bgr.rows);
-  frame.intrinsics = LoadIntrinsics(paths.intrinsics);
-  const CameraIntrinsics& k = frame.intrinsics;
-  UNVEIL_THROW_UNLESS(k.cx >= 0 && k.cx <= frame.bgr.cols && k.cy >= 0 && k.cy <= frame.bgr.rows,
-                      paths.intrinsics << ": the principal point (" << k.cx << ", " << k.cy
-                                       << ") is outside the " << frame.bgr.cols << "x" << frame.bgr.rows
-                                       << " image");
-  return frame;
-}
-
-void SaveRgbdFrame(const RgbdFramePaths& paths, const RgbdFrame& frame) {
-  SilenceLibraries();
-  UNVEIL_THROW_UNLESS(frame.depth.type() == CV_16UC1, paths.depth << ": depth must be 16-bit");
-  UNVEIL_THROW_UNLESS(cv::imwrite(paths.color, frame.bgr), paths.color << ": cannot write");
-  UNVEIL_THROW_UNLESS(cv::imwrite(paths.depth, frame.depth), paths.depth << ": cannot write");
-  SaveIntrinsics(paths.intrinsics, frame.intrinsics);
-}
-
-std::vector<ReplayInput> ListReplayInputs(const std::string& path) {
-  UNVEIL_THROW_UNLESS(fs::exists(path), path << ": no such file or folder");
-  auto stem_of = [](const fs::path& p) { return p.stem().string(); };
-  std::vector<ReplayInput> inputs;
-  if (fs::is_regular_file(path)) {
-    UNVEIL_THROW_UNLESS(fs::path(path).extension() == ".pcd",
-                        path << ": expected a .pcd file or a folder of frames");
-    ReplayInput input;
-    input.name = stem_of(path);
-    input.is_pcd = true;
-    input.pcd = path;
-    inputs.push_back(input);
-    return inputs;
-  }
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(path)) {
-    if (entry.is_regular_file()) files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  const std::string color_suffix = "_color.png";
-  int pcd_count = 0, frame_count = 0;
-  for (const fs::path& file : files) {
-    const std::string name = file.filename().string();
-    if (file.extension() == ".pcd") {
-      ReplayInput input;
-      input.name = stem_of(file);
-      input.is_pcd = true;
-      input.pcd = file.string();
-      inputs.push_back(input);
-      ++pcd_count;
-    } else if (name.size() > color_suffix.size() &&
-               name.compare(name.size() - color_suffix.size(), color_suffix.size(), color_suffix) == 0) {
-      const std::string stem = name.substr(0, name.size() - color_suffix.size());
-      const fs::path folder = file.parent_path();
-      ReplayInput input;
-      input.name = stem;
-      input.rgbd.color = file.string();
-      input.rgbd.depth = (folder / (stem + "_depth.png")).string();
-      const fs::path own = folder / (stem + "_intrinsics.yaml");
-      input.rgbd.intrinsics = fs::exists(own) ? own.string() : (folder / "intrinsics.yaml").string();
-      inputs.push_back(input);
-      ++frame_count;
-    }
-  }
-  UNVEIL_THROW_UNLESS(!inputs.empty(),
-                      path << ": no .pcd files and no RGB-D frames (*_color.png) in this folder");
-  UNVEIL_THROW_UNLESS(pcd_count == 0 || frame_count == 0,
-                      path << ": holds both .pcd files and RGB-D frames; give a folder of one kind");
-  return inputs;
 }
 
 }  // namespace unveil

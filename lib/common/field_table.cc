@@ -1,0 +1,78 @@
+#include "lib/common/field_table.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+
+std::string FormatNumber(double value, int precision) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  if (precision <= 0) {
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);  // shortest round-trip
+    return std::string(buffer, result.ptr);
+  }
+  std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+  return buffer;
+}
+
+std::string FormatCsvCell(const FieldValue& value, int precision) {
+  struct Visitor {
+    int precision;
+    std::string operator()(std::monostate) const { return ""; }
+    std::string operator()(bool b) const { return b ? "1" : "0"; }
+    std::string operator()(long long i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return FormatNumber(d, precision); }
+    std::string operator()(const std::string& s) const {
+      if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+      std::string quoted = "\"";
+      for (char c : s) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return quoted + "\"";
+    }
+  };
+  return std::visit(Visitor{precision}, value);
+}
+
+nlohmann::ordered_json ToJson(const FieldValue& value, int precision) {
+  struct Visitor {
+    int precision;
+    nlohmann::ordered_json operator()(std::monostate) const { return nullptr; }
+    nlohmann::ordered_json operator()(bool b) const { return b; }
+    nlohmann::ordered_json operator()(long long i) const { return i; }
+    nlohmann::ordered_json operator()(double d) const {
+      if (!std::isfinite(d)) return FormatNumber(d, 0);
+      // nlohmann writes the shortest round-trip text; a set precision rounds first.
+      return precision > 0 ? std::stod(FormatNumber(d, precision)) : d;
+    }
+    nlohmann::ordered_json operator()(const std::string& s) const { return s; }
+  };
+  return std::visit(Visitor{precision}, value);
+}
+
+std::ofstream OpenOutputFile(const std::string& path) {
+  std::ofstream out(path);
+  UNVEIL_THROW_UNLESS(out.good(), path << ": cannot open for writing");
+  return out;
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::ordered_json& json) {
+  std::ofstream out = OpenOutputFile(path);
+  out << json.dump(2) << '\n';
+  out.flush();
+  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed (disk full?)");
+}
+
+namespace internal {
+
+void WriteCsvLine(std::ostream* out, const std::string& line, const std::string& name) {
+  *out << line << '\n' << std::flush;
+  UNVEIL_THROW_UNLESS(out->good(), name << ": writing the CSV failed (disk full?)");
+}
+
+}  // namespace internal
+}  // namespace unveil

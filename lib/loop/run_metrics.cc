@@ -1,0 +1,28 @@
+#include "lib/loop/run_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "lib/controller/region_reaching.h"
+#include "lib/loop/step_record.h"
+
+namespace unveil {
+
+RunMetrics::RunMetrics() : min_r_hat(std::numeric_limits<double>::infinity()) {}
+
+void RunMetrics::Add(const StepRecord& s) {
+  ++steps;
+  const UnveilDiagnostics& d = s.diagnostics;
+  if (std::isfinite(d.min_r_hat)) min_r_hat = std::min(min_r_hat, d.min_r_hat);
+  if (d.saturation_scale < 1.0) ++saturated_steps;
+  max_linear_speed = std::max(max_linear_speed, s.twist.head<3>().norm());
+  max_angular_speed = std::max(max_angular_speed, s.twist.tail<3>().norm());
+}
+
+FinalPose ComputeFinalPose(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& roi_center_W) {
+  const Eigen::Vector3d p_r_C = X_WC.inverse() * roi_center_W;
+  return {p_r_C.norm(), AngleToRoi(p_r_C)};
+}
+
+}  // namespace unveil

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// The one servo loop: every closed-loop run of unveil (the paper's study,
+/// the vine experiment, the replay of recorded frames) is this function with
+/// one robot, one sensor and one controller (lib/loop/robot.h, sensor.h,
+/// lib/controller/servo_controller.h).
+///
+/// Each control step k (t = k · control_period, counted in whole steps so
+/// that nothing drifts):
+///   1. X_WC from the robot;
+///   2. at a frame step (IsFrameStep: frames at camera_rate on average), the
+///      sensor's cloud from X_WC goes to the controller (setPoints: v_c2 is
+///      computed and held until the next frame); no cloud = the end of a
+///      recording: the run stops before this step;
+///   3. the ROI centre in the camera frame, p_r = X_CW p_r,W, and
+///      computeControlLaw(); the twist is commanded to the robot;
+///   4. the step's record (StepRecord) to the metrics and to on_step;
+///   5. stop at t_max or once settled (the twist's norm below
+///      settle_threshold for settle_hold), the last command not executed;
+///      otherwise the robot moves for one control period.
+/// The run's duration is when the final quiet stretch began (t_max when it
+/// did not settle).
+
+#include <functional>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+#include "lib/controller/servo_controller.h"
+#include "lib/loop/robot.h"
+#include "lib/loop/run_metrics.h"
+#include "lib/loop/sensor.h"
+#include "lib/loop/step_record.h"
+
+namespace unveil {
+
+struct ServoLoopConfig {
+  double control_period{0.002};  ///< s: robot and v_c1 (500 Hz)
+  /// Hz: clouds; at or above the control rate (+inf), one every step.
+  double camera_rate{15.0};
+  double t_max{30.0};          ///< s; +inf: until the sensor's recording ends
+  double settle_threshold{2e-3};  ///< ‖V_C‖ below this (m/s and rad/s in one 6-vector) ...
+  double settle_hold{1.0};        ///< ... for this long (s): settled
+  bool stop_when_settled{true};   ///< false: run to t_max or the end of the input
+  Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
+  /// Throws InputError naming the first invalid field.
+  void Validate() const;
+};
+
+struct ServoLoopResult {
+  long long steps{0};   ///< the step the loop stopped at (its record was the last one)
+  long long frames{0};  ///< clouds given to the controller
+  bool settled{false};
+  bool input_ended{false};  ///< the sensor's recording ended
+  double duration{0.0};     ///< s: when the final quiet stretch began; t_max (or the time run) otherwise
+  Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};  ///< the final camera pose
+  FinalPose final_pose;
+  RunMetrics metrics;
+  double wall_time_s{0.0};
+};
+
+/// True when control step `step` takes a camera frame: frame k is taken at the
+/// first step at or after k / camera_rate, so frames come at the camera rate
+/// on average (15 Hz at 500 Hz: every 33 or 34 steps); every step when
+/// camera_rate >= control_rate.
+bool IsFrameStep(long long step, double camera_rate, double control_rate);
+
+ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor* sensor,
+                             ServoController* controller,
+                             const std::function<void(const StepRecord&)>& on_step = {});
+
+}  // namespace unveil

@@ -1,0 +1,120 @@
+#include "sim/run_files.h"
+
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "lib/common/check.h"
+#include "lib/controller/task_params_file.h"
+
+namespace unveil {
+namespace {
+
+// The camera image, 4x larger, with the segmented OOI outlined in yellow.
+void WriteOverlay(const std::string& path, const ObservedFrame& o) {
+  cv::Mat big, mask;
+  cv::resize(o.frame.bgr, big, cv::Size(), 4, 4, cv::INTER_NEAREST);
+  cv::resize(o.segmentation, mask, cv::Size(), 4, 4, cv::INTER_NEAREST);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(big, contours, -1, cv::Scalar(0, 255, 255), 2);
+  const std::string label = "t = " + std::to_string(o.t).substr(0, 5) + " s, OOI points " +
+                            std::to_string(o.n_ooi);
+  cv::putText(big, label, cv::Point(12, 32), cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(0, 0, 0), 4);
+  cv::putText(big, label, cv::Point(12, 32), cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar(255, 255, 255), 2);
+  UNVEIL_THROW_UNLESS(cv::imwrite(path, big), path << ": cannot write");
+}
+
+}  // namespace
+
+const FieldTable<RunSummary>& RunSummaryFields() {
+  using S = RunSummary;
+  static const FieldTable<RunSummary> table = {
+      {"ooi_points_start", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.ooi_points_start); }},
+      {"ooi_points_end", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.ooi_points_end); }},
+      {"ooi_pixels_start", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.ooi_pixels_start); }},
+      {"ooi_pixels_end", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.ooi_pixels_end); }},
+      {"final_distance_roi", "m", 0, [](const S& s) -> FieldValue { return s.final_distance_roi; }},
+      {"final_theta", "rad", 0, [](const S& s) -> FieldValue { return s.final_theta; }},
+      {"duration_s", "s", 0, [](const S& s) -> FieldValue { return s.duration_s; }},
+      {"settled", "", 0, [](const S& s) -> FieldValue { return s.settled; }},
+      {"frames", "", 0, [](const S& s) -> FieldValue { return s.frames; }},
+      {"steps", "", 0, [](const S& s) -> FieldValue { return s.steps; }},
+      {"wall_time_s", "s", 0, [](const S& s) -> FieldValue { return s.wall_time_s; }},
+  };
+  return table;
+}
+
+RunSummary SummarizeRun(const ClosedLoopResult& r) {
+  RunSummary s;
+  s.ooi_points_start = r.first.n_ooi;
+  s.ooi_points_end = r.last.n_ooi;
+  s.ooi_pixels_start = r.first.visible_ooi_px;
+  s.ooi_pixels_end = r.last.visible_ooi_px;
+  s.final_distance_roi = r.final_dist_roi;
+  s.final_theta = r.final_theta;
+  s.duration_s = r.duration;
+  s.settled = r.settled;
+  s.frames = r.frames;
+  s.steps = r.steps;
+  s.wall_time_s = r.wall_time_s;
+  return s;
+}
+
+nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const RedSegmentationParams& g) {
+  const Eigen::Isometry3d& X = scene.X_EC;
+  const Eigen::Quaterniond q(X.linear());
+  const RaycastCameraParams& c = scene.camera;
+  nlohmann::ordered_json json;
+  json["scene"] = scene.path;
+  json["camera_mount"] = {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
+                          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  json["camera"] = {{"width", c.width},
+                    {"height", c.height},
+                    {"fx", c.intrinsics.fx},
+                    {"fy", c.intrinsics.fy},
+                    {"cx", c.intrinsics.cx},
+                    {"cy", c.intrinsics.cy},
+                    {"stride", c.stride},
+                    {"min_depth", c.min_depth},
+                    {"max_depth", c.max_depth},
+                    {"depth_noise", c.depth_noise},
+                    {"color_noise", c.color_noise},
+                    {"seed", c.seed}};
+  json["segmentation"] = {{"hue_low_max", g.hue_low_max},   {"hue_high_min", g.hue_high_min},
+                          {"saturation_min", g.saturation_min}, {"value_min", g.value_min},
+                          {"open_kernel", g.open_kernel},   {"close_kernel", g.close_kernel},
+                          {"min_blob_area", g.min_blob_area}};
+  return json;
+}
+
+nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) {
+  nlohmann::ordered_json p;
+  p["camera_rate"] = config.camera_rate;
+  p["control_rate"] = config.control_rate;
+  p["t_max"] = config.t_max;
+  p["settle_threshold"] = config.settle_threshold;
+  p["settle_hold"] = config.settle_hold;
+  p.update(TaskParamsJson(config.TaskParams()));
+  return p;
+}
+
+RunRecordWriter::RunRecordWriter(const std::string& dir) : dir_(dir) {
+  std::filesystem::create_directories(dir);
+  file_ = OpenOutputFile(dir + "/run.csv");
+  csv_ = std::make_unique<CsvTableWriter<StepRecord>>(&file_, SelectFields(StepFields(), RunCsvColumns()),
+                                                      dir + "/run.csv");
+}
+
+void RunRecordWriter::Finish(nlohmann::ordered_json setup, const nlohmann::ordered_json& parameters,
+                             const RunSummary& summary, const ObservedFrame& first, const ObservedFrame& last) {
+  WriteOverlay(dir_ + "/initial.png", first);
+  WriteOverlay(dir_ + "/final.png", last);
+  setup["parameters"] = parameters;
+  setup["summary"] = ToJsonObject(summary, RunSummaryFields());
+  setup["units"] = {{"summary", DescribeFields(RunSummaryFields())}, {"run_csv", DescribeFields(csv_->fields())}};
+  WriteJsonFile(dir_ + "/run.json", setup);
+}
+
+}  // namespace unveil

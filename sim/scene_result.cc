@@ -1,0 +1,112 @@
+#include "sim/scene_result.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace unveil {
+
+void FillFromLoop(const ServoLoopResult& loop, SceneResult* r) {
+  r->steps = static_cast<int>(loop.steps);
+  r->settled = loop.settled;
+  r->duration = loop.duration;
+  r->final_distance_roi = loop.final_pose.dist_roi;
+  r->final_theta = loop.final_pose.theta;
+  r->min_r_hat = loop.metrics.min_r_hat;
+  r->saturated_steps = static_cast<int>(loop.metrics.saturated_steps);
+  r->max_linear_speed = loop.metrics.max_linear_speed;
+  r->max_angular_speed = loop.metrics.max_angular_speed;
+}
+
+const FieldTable<SceneResult>& SceneResultFields() {
+  using R = SceneResult;
+  static const FieldTable<SceneResult> table = {
+      {"seed", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.seed); }},
+      {"initial_visible", "", 0, [](const R& r) -> FieldValue { return r.initial_visible; }},
+      {"final_visible", "", 0, [](const R& r) -> FieldValue { return r.final_visible; }},
+      {"duration_s", "s", 0, [](const R& r) -> FieldValue { return r.duration; }},
+      {"settled", "", 0, [](const R& r) -> FieldValue { return r.settled; }},
+      {"success", "", 0, [](const R& r) -> FieldValue { return r.success; }},
+      {"min_r_hat", "m", 0, [](const R& r) -> FieldValue { return r.min_r_hat; }},
+      {"final_distance_roi", "m", 0, [](const R& r) -> FieldValue { return r.final_distance_roi; }},
+      {"final_theta", "rad", 0, [](const R& r) -> FieldValue { return r.final_theta; }},
+      {"max_linear_speed", "m/s", 0, [](const R& r) -> FieldValue { return r.max_linear_speed; }},
+      {"max_angular_speed", "rad/s", 0, [](const R& r) -> FieldValue { return r.max_angular_speed; }},
+      {"saturated_steps", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.saturated_steps); }},
+      {"steps", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.steps); }},
+  };
+  return table;
+}
+
+StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s) {
+  StudySummary summary;
+  summary.scenes = static_cast<int>(results.size());
+  summary.wall_time_s = wall_time_s;
+  summary.min_r_hat = std::numeric_limits<double>::infinity();
+  if (results.empty()) return summary;
+  std::vector<double> durations;
+  double settled_sum = 0.0;
+  int successes = 0;
+  long long saturated = 0, steps = 0;
+  for (const SceneResult& r : results) {
+    successes += r.success ? 1 : 0;
+    summary.initial_visible_mean += r.initial_visible;
+    summary.final_visible_mean += r.final_visible;
+    durations.push_back(r.duration);
+    if (r.settled) {
+      settled_sum += r.duration;
+    } else {
+      ++summary.unsettled;
+    }
+    summary.min_r_hat = std::min(summary.min_r_hat, r.min_r_hat);
+    if (r.min_r_hat <= 0.0) ++summary.scenes_r_hat_nonpositive;
+    if (r.saturated_steps > 0) ++summary.scenes_saturated;
+    saturated += r.saturated_steps;
+    steps += r.steps;
+  }
+  const double count = static_cast<double>(results.size());
+  summary.success_rate = successes / count;
+  summary.saturated_step_fraction = steps > 0 ? static_cast<double>(saturated) / steps : 0.0;
+  summary.initial_visible_mean /= count;
+  summary.final_visible_mean /= count;
+  std::sort(durations.begin(), durations.end());
+  double sum = 0.0;
+  for (double d : durations) sum += d;
+  summary.duration_mean_s = sum / count;
+  const std::size_t mid = durations.size() / 2;
+  summary.duration_median_s = durations.size() % 2 == 1
+                                  ? durations[mid]
+                                  : 0.5 * (durations[mid - 1] + durations[mid]);
+  summary.duration_max_s = durations.back();
+  const int settled = summary.scenes - summary.unsettled;
+  summary.duration_mean_settled_s =
+      settled > 0 ? settled_sum / settled : std::numeric_limits<double>::quiet_NaN();
+  return summary;
+}
+
+const FieldTable<StudySummary>& StudySummaryFields() {
+  using S = StudySummary;
+  // A mean over no settled scene is missing (written null), not a number.
+  static const FieldTable<StudySummary> table = {
+      {"scenes", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.scenes); }},
+      {"success_rate", "", 0, [](const S& s) -> FieldValue { return s.success_rate; }},
+      {"initial_visible_mean", "", 0, [](const S& s) -> FieldValue { return s.initial_visible_mean; }},
+      {"final_visible_mean", "", 0, [](const S& s) -> FieldValue { return s.final_visible_mean; }},
+      {"duration_mean_s", "s", 0, [](const S& s) -> FieldValue { return s.duration_mean_s; }},
+      {"duration_median_s", "s", 0, [](const S& s) -> FieldValue { return s.duration_median_s; }},
+      {"duration_max_s", "s", 0, [](const S& s) -> FieldValue { return s.duration_max_s; }},
+      {"duration_mean_settled_s", "s", 0, [](const S& s) -> FieldValue {
+         return std::isnan(s.duration_mean_settled_s) ? FieldValue(kMissing) : FieldValue(s.duration_mean_settled_s);
+       }},
+      {"unsettled", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.unsettled); }},
+      {"min_r_hat", "m", 0, [](const S& s) -> FieldValue { return s.min_r_hat; }},
+      {"scenes_r_hat_nonpositive", "", 0,
+       [](const S& s) -> FieldValue { return static_cast<long long>(s.scenes_r_hat_nonpositive); }},
+      {"scenes_saturated", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.scenes_saturated); }},
+      {"saturated_step_fraction", "", 0, [](const S& s) -> FieldValue { return s.saturated_step_fraction; }},
+      {"wall_time_s", "s", 0, [](const S& s) -> FieldValue { return s.wall_time_s; }},
+  };
+  return table;
+}
+
+}  // namespace unveil

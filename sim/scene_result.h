@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// The outcome of one study scene (a row of scenes.csv) and of a whole study
+/// (summary.json), with their field tables: the same writer and spellings
+/// as every other table (lib/common/field_table.h).
+
+#include <cstdint>
+#include <vector>
+
+#include "lib/common/field_table.h"
+#include "lib/loop/servo_loop.h"
+
+namespace unveil {
+
+/// The outcome of one scene.
+struct SceneResult {
+  std::uint64_t seed{0};
+  double initial_visible{0.0};  ///< fraction of OOI samples visible at t = 0
+  double final_visible{0.0};    ///< ... at the end
+  double duration{0.0};         ///< s; t_max when not settled
+  bool settled{false};
+  bool success{false};          ///< every OOI sample visible at the end
+  double min_r_hat{0.0};        ///< smallest r̂ over the run (m), +∞ if none
+  double final_distance_roi{0.0};  ///< ‖p_r‖ at the end (m)
+  double final_theta{0.0};         ///< θ at the end (rad)
+  double max_linear_speed{0.0};    ///< largest ‖v‖ commanded (m/s)
+  double max_angular_speed{0.0};   ///< largest ‖ω‖ commanded (rad/s)
+  int saturated_steps{0};          ///< control steps where a velocity limit acted
+  int steps{0};                    ///< control steps run
+};
+
+/// Fills the loop's figures of a scene: steps, settled, duration, the final
+/// pose and the accumulated metrics (the visibility is the protocol's).
+void FillFromLoop(const ServoLoopResult& loop, SceneResult* result);
+
+/// scenes.csv's columns: seed, initial_visible, final_visible, duration_s
+/// (s), settled, success, min_r_hat (m), final_distance_roi (m), final_theta
+/// (rad), max_linear_speed (m/s), max_angular_speed (rad/s),
+/// saturated_steps, steps.
+const FieldTable<SceneResult>& SceneResultFields();
+
+struct StudySummary {
+  int scenes{0};
+  double success_rate{0.0};
+  double initial_visible_mean{0.0};
+  double final_visible_mean{0.0};
+  /// Over all scenes, an unsettled one counting as t_max (a lower bound).
+  double duration_mean_s{0.0};
+  double duration_median_s{0.0};
+  double duration_max_s{0.0};
+  double duration_mean_settled_s{0.0};  ///< over settled scenes only
+  int unsettled{0};
+  double min_r_hat{0.0};        ///< smallest r̂ over every scene
+  int scenes_r_hat_nonpositive{0};  ///< scenes where a ray entered a d_c sphere
+  int scenes_saturated{0};          ///< scenes where a velocity limit acted at least once
+  double saturated_step_fraction{0.0};  ///< of all control steps, those saturated
+  double wall_time_s{0.0};
+};
+
+StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s);
+
+/// summary.json's members, in order.
+const FieldTable<StudySummary>& StudySummaryFields();
+
+}  // namespace unveil
