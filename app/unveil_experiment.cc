@@ -49,8 +49,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
                    s.t, s.diagnostics.n, s.dist_roi, s.diagnostics.theta, s.twist.head<3>().norm());
     }
   });
-  writer.Finish(unveil::ExperimentSetupJson(config.scene, config.segmentation),
-                unveil::ClosedLoopParametersJson(config), unveil::SummarizeRun(r), r.first, r.last);
+  writer.Finish(config, r);
   std::printf("unveil-experiment: %s\n", flags.scene.c_str());
   std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", r.first.n_ooi,
               r.last.n_ooi, r.first.visible_ooi_px, r.last.visible_ooi_px);

@@ -117,4 +117,9 @@ void RunRecordWriter::Finish(nlohmann::ordered_json setup, const nlohmann::order
   WriteJsonFile(dir_ + "/run.json", setup);
 }
 
+void RunRecordWriter::Finish(const ClosedLoopConfig& config, const ClosedLoopResult& r) {
+  Finish(ExperimentSetupJson(config.scene, config.segmentation), ClosedLoopParametersJson(config), SummarizeRun(r),
+         r.first, r.last);
+}
+
 }  // namespace unveil

@@ -44,6 +44,8 @@ class RunRecordWriter {
   /// run.json: `setup` with "parameters" and "summary" added; the images.
   void Finish(nlohmann::ordered_json setup, const nlohmann::ordered_json& parameters, const RunSummary& summary,
               const ObservedFrame& first, const ObservedFrame& last);
+  /// The same for an in-process experiment.
+  void Finish(const ClosedLoopConfig& config, const ClosedLoopResult& result);
 
  private:
   std::string dir_;

@@ -12,6 +12,9 @@ unveil_test(region_reaching_test unveil)
 unveil_test(occlusion_field_test unveil)
 unveil_test(unveil_task_test unveil)
 unveil_test(task_params_file_test unveil)
+unveil_test(settle_detector_test unveil)
+unveil_test(servo_loop_test unveil)
+unveil_test(field_table_test unveil)
 target_compile_definitions(task_params_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(twist_translator_test unveil_lcm)
 unveil_test(translators_test unveil_lcm)
@@ -24,7 +27,7 @@ function(unveil_pcl_test name)
   target_compile_definitions(${name} PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endfunction()
 unveil_pcl_test(rgbd_to_cloud_test unveil_perception)
-unveil_pcl_test(cloud_io_test unveil_perception)
+unveil_pcl_test(perception_files_test unveil_perception)
 unveil_test(replay_test unveil_replay)
 target_compile_definitions(replay_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(se3_test unveil_sim)
@@ -41,7 +44,7 @@ target_link_libraries(unveil_bad_messages PUBLIC unveil_lcm PRIVATE unveil_warni
 add_executable(lcm_bad_messages lcm_bad_messages.cc)
 target_link_libraries(lcm_bad_messages PRIVATE unveil_bad_messages unveil_warnings)
 set_target_properties(lcm_bad_messages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-unveil_test(lcm_loop_test unveil_sim unveil_servo unveil_replay unveil_bad_messages)
+unveil_test(lcm_loop_test unveil_sim unveil_servo unveil_log_replay unveil_bad_messages)
 target_compile_definitions(lcm_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_definitions(closed_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(scene_world_test unveil_sim)
@@ -69,6 +72,10 @@ set_target_properties(golden_compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 add_test(NAME golden_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.sh check
          ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/golden $<TARGET_FILE:golden_compare>)
 set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
+
+# The servo and the replay link no simulator (no Bullet).
+add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_simulator_test.sh
+         $<TARGET_FILE:unveil-servo> $<TARGET_FILE:unveil-replay>)
 
 # Benchmarks: built, not run by ctest (a time is never asserted in a test).
 if(UNVEIL_BUILD_BENCHMARKS)

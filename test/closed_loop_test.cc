@@ -1,4 +1,5 @@
 #include "sim/closed_loop.h"
+#include "sim/run_files.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,18 +30,18 @@ TEST(ClosedLoop, VineIsUnveiled) {
   // commanded linear velocity (in the world), where it is not tiny.
   std::vector<double> angles_deg;
   Eigen::Vector3d last_p = Eigen::Vector3d::Zero(), last_v_W = Eigen::Vector3d::Zero();
-  const ClosedLoopResult r = RunClosedLoop(config, [&](const ClosedLoopStep& s) {
+  const ClosedLoopResult r = RunClosedLoop(config, [&](const StepRecord& s) {
     const Eigen::Vector3d p = s.X_WC.translation();
     if (s.t > 0 && last_v_W.norm() > 1e-2) {
       const Eigen::Vector3d moved = p - last_p;
       angles_deg.push_back(std::acos(std::clamp(moved.normalized().dot(last_v_W.normalized()), -1.0, 1.0)) * 180 / M_PI);
     }
     last_p = p;
-    last_v_W = s.X_WC.linear() * s.task.twist().head<3>();
-    max_v = std::max(max_v, s.task.twist().head<3>().norm());
-    max_w = std::max(max_w, s.task.twist().tail<3>().norm());
-    if (s.t > previous_t) max_qdot = std::max(max_qdot, ((s.q - previous) / (s.t - previous_t)).cwiseAbs().maxCoeff());
-    previous = s.q;
+    last_v_W = s.X_WC.linear() * s.twist.head<3>();
+    max_v = std::max(max_v, s.twist.head<3>().norm());
+    max_w = std::max(max_w, s.twist.tail<3>().norm());
+    if (s.t > previous_t) max_qdot = std::max(max_qdot, ((s.arm->q - previous) / (s.t - previous_t)).cwiseAbs().maxCoeff());
+    previous = s.arm->q;
     previous_t = s.t;
   });
   std::printf("stalk points %d -> %d, OOI pixels %d -> %d, distance %.3f m, theta %.4f, %s at %.2f s\n",
@@ -74,8 +75,8 @@ TEST(ClosedLoop, SummaryMatchesTheCsv) {
   const std::string dir = ::testing::TempDir() + "unveil_run_test";
   ClosedLoopResult r;
   {
-    RunWriter writer(dir);
-    r = RunClosedLoop(config, [&](const ClosedLoopStep& s) { writer.Row(s); });
+    RunRecordWriter writer(dir);
+    r = RunClosedLoop(config, [&](const StepRecord& s) { writer.Row(s); });
     writer.Finish(config, r);
   }
   std::ifstream csv(dir + "/run.csv");

@@ -13,8 +13,9 @@ foreach(expected
     "twist utime=1000 v=0.100,-0.200,0.300 w=-0.400,0.500,-0.600"
     "cloud frame=7 points=5 ooi=2 fx=182.0 z0=0.500"
     "robot q1=0.250 q6=-1.500 stopped=1"
-    "status state=2 reason=0 n=12 active_pairs=34 theta=0.0125"
-    "decoded 4 messages")
+    "status state=2 reason=0 n=12 active_pairs=34 theta=0.0125 quiet_since=3500"
+    "params controller=paper json={\"d_0\": 0.01}"
+    "decoded 5 messages")
   string(FIND "${out}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "DecodeLog output lacks '${expected}':\n${out}")

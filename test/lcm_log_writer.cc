@@ -39,10 +39,15 @@ int main(int argc, char** argv) {
   Write(&log, unveil::kRobotStateChannel, unveil::ToRobotStateMessage(s), 3000);
   unveil::ServoStatus status;
   status.state = unveil::ServoState::kUnveiling;
-  status.reason = unveil::TaskStatus::kOk;
-  status.n = 12;
-  status.active_pairs = 34;
-  status.theta = 0.0125;
+  status.diagnostics.status = unveil::TaskStatus::kOk;
+  status.diagnostics.n = 12;
+  status.diagnostics.active_pairs = 34;
+  status.diagnostics.theta = 0.0125;
+  status.quiet_since_utime = 3500;
   Write(&log, unveil::kServoStatusChannel, unveil::ToStatusMessage(status), 4000);
+  unveil::ServoParams params;
+  params.utime = 4500;
+  params.parameters_json = R"({"d_0": 0.01})";
+  Write(&log, unveil::kServoParamsChannel, unveil::ToParamsMessage(params), 5000);
   return 0;
 }

@@ -82,7 +82,7 @@ TEST_F(LcmLoop, StatusAtItsRateAndAtOnceOnAChange) {
   for (int i = 0; i < 1000; ++i) {  // 2 s
     Run(1);
     const ServoStatus& now = servo_->status();
-    if (i > 0 && (now.state != previous.state || now.reason != previous.reason)) {
+    if (i > 0 && (now.state != previous.state || now.diagnostics.status != previous.diagnostics.status)) {
       ++changes;
       if (watcher.got.empty() || watcher.got.back().utime != now.utime) ++missed;
     }
@@ -151,7 +151,7 @@ TEST_F(LcmLoop, LostAndLateCloudsAreSurvived) {
     const ServoStatus& s = servo_->status();
     max_v = std::max(max_v, servo_->task().twist().head<3>().norm());
     max_w = std::max(max_w, servo_->task().twist().tail<3>().norm());
-    stale += s.reason == TaskStatus::kNoCloud ? 1 : 0;
+    stale += s.diagnostics.status == TaskStatus::kNoCloud ? 1 : 0;
   }
   std::printf("lost %lld of %lld clouds, %d stale cycles, stalk points %d -> %d\n", sim_->counters().clouds_lost,
               sim_->counters().frames, stale, sim_->first_frame().n_ooi, sim_->last_frame().n_ooi);

@@ -10,7 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "lib/common/check.h"
-#include "lib/perception/cloud_io.h"
+#include "lib/perception/pcd_file.h"
+#include "lib/perception/rgbd_frame_file.h"
 
 namespace unveil {
 namespace {
@@ -26,10 +27,10 @@ ReplayConfig SampleConfig(const std::string& input) {
   return config;
 }
 
-std::vector<ReplayRow> Replay(const ReplayConfig& config, std::string* csv_text = nullptr) {
+std::vector<StepRecord> Replay(const ReplayConfig& config, std::string* csv_text = nullptr) {
   std::ostringstream csv;
-  std::vector<ReplayRow> rows;
-  RunReplay(config, &csv, {}, [&](const ReplayRow& row) { rows.push_back(row); });
+  std::vector<StepRecord> rows;
+  RunReplay(config, &csv, {}, [&](const StepRecord& row) { rows.push_back(row); });
   if (csv_text != nullptr) *csv_text = csv.str();
   return rows;
 }
@@ -40,10 +41,10 @@ std::vector<ReplayRow> Replay(const ReplayConfig& config, std::string* csv_text 
 TEST(Replay, AgreesWithTheTaskCalledDirectly) {
   const ReplayConfig config = SampleConfig(kFrames);
   std::string csv;
-  const std::vector<ReplayRow> rows = Replay(config, &csv);
+  const std::vector<StepRecord> rows = Replay(config, &csv);
   ASSERT_EQ(rows.size(), 3u);
 
-  // The CSV rows, column by column (written with 17 digits: exact).
+  // The CSV rows, column by column (written exactly: the shortest text that reads back).
   std::vector<std::vector<std::string>> table;
   {
     std::istringstream lines(csv);
@@ -76,8 +77,8 @@ TEST(Replay, AgreesWithTheTaskCalledDirectly) {
       task.setRoiCenter(config.roi_center_C);
       task.computeControlLaw();
     }
-    EXPECT_EQ(rows[i].n_ooi, points.ooi_C.cols());
-    EXPECT_EQ(rows[i].n_obstacle, points.obstacle_C.cols());
+    EXPECT_EQ(rows[i].diagnostics.n, points.ooi_C.cols());
+    EXPECT_EQ(rows[i].diagnostics.m, points.obstacle_C.cols());
     EXPECT_EQ(rows[i].twist, task.twist()) << "frame " << i;
     EXPECT_EQ(rows[i].v_c2, task.v_c2()) << "frame " << i;
     EXPECT_EQ(rows[i].file, "vine_00" + std::to_string(i));
@@ -99,9 +100,9 @@ TEST(Replay, AgreesWithTheTaskCalledDirectly) {
     EXPECT_EQ(r[25], ToString(task.status()));
   }
   // The leaf moves aside over the three frames: more of the tube is seen.
-  EXPECT_LT(rows[0].n_ooi, rows[1].n_ooi);
-  EXPECT_LT(rows[1].n_ooi, rows[2].n_ooi);
-  EXPECT_GT(rows[0].active_pairs, 0);
+  EXPECT_LT(rows[0].diagnostics.n, rows[1].diagnostics.n);
+  EXPECT_LT(rows[1].diagnostics.n, rows[2].diagnostics.n);
+  EXPECT_GT(rows[0].diagnostics.active_pairs, 0);
 }
 
 // The shipped PCD files are the same frames' clouds: the binary ones replay
@@ -113,7 +114,7 @@ TEST(Replay, PcdFilesReplayLikeTheirFrames) {
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(from_pcd[i].twist, from_frames[i].twist) << i;
   }
-  EXPECT_EQ(from_pcd[2].n_ooi, from_frames[2].n_ooi);
+  EXPECT_EQ(from_pcd[2].diagnostics.n, from_frames[2].diagnostics.n);
   EXPECT_TRUE(from_pcd[2].twist.isApprox(from_frames[2].twist, 1e-4));
 }
 

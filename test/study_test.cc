@@ -1,4 +1,4 @@
-#include "sim/study.h"
+#include "sim/paper_study.h"
 
 #include <algorithm>
 #include <cmath>
@@ -164,23 +164,6 @@ TEST(Study, UnveilingIncreasesVisibility) {
   const double without = mean_final(RunStudy(config));
   std::printf("mean final visible: %.3f with v_c2, %.3f without\n", with_v_c2, without);
   EXPECT_GT(with_v_c2, without + 0.1);
-}
-
-// Settling: the quiet stretch must last hold_steps steps in a row; a loud
-// step restarts it; the duration is where the final stretch began.
-TEST(Study, SettleDetector) {
-  SettleDetector settle(1e-2, 3);
-  const double norms[] = {1.0, 0.005, 0.005, 0.5, 0.001, 0.002, 0.003, 0.0};
-  bool settled_at[8];
-  for (int step = 0; step < 8; ++step) settled_at[step] = settle.Update(step, norms[step]);
-  for (int step = 0; step < 6; ++step) EXPECT_FALSE(settled_at[step]) << step;
-  EXPECT_TRUE(settled_at[6]);
-  EXPECT_TRUE(settled_at[7]);  // stays settled
-  EXPECT_EQ(settle.quiet_since(), 4);
-  SettleDetector immediate(1e-2, 0);  // a zero hold still needs one quiet step
-  EXPECT_FALSE(immediate.Update(0, 0.5));
-  EXPECT_TRUE(immediate.Update(1, 0.0));
-  EXPECT_EQ(immediate.quiet_since(), 1);
 }
 
 // Results do not depend on the number of threads, and follow scene order.

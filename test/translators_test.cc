@@ -105,34 +105,35 @@ TEST(Translators, StatusFromTheTask) {
   UnveilTaskParams params = UnveilTaskParams::PaperSimulation();
   UnveilTask task(params);
   task.computeControlLaw();
-  EXPECT_EQ(MakeServoStatus(task, 0.0, false, false, 1).state, ServoState::kWaiting);
+  EXPECT_EQ(MakeServoStatus(task, 0.0, false, false, 1, -1).state, ServoState::kWaiting);
   task.setPoints(Eigen::Matrix3Xd(Eigen::Vector3d(0, 0, 2)), Eigen::Matrix3Xd(Eigen::Vector3d(0.15, 0, 1)));
   task.setRoiCenter(Eigen::Vector3d(0.2, 0, 3));
   task.computeControlLaw();
-  ServoStatus s = MakeServoStatus(task, 3.0, false, true, 2);
+  ServoStatus s = MakeServoStatus(task, 3.0, false, true, 2, 1);
   EXPECT_EQ(s.state, ServoState::kUnveiling);
-  EXPECT_EQ(s.reason, TaskStatus::kOk);
-  EXPECT_EQ(s.n, 1);
-  EXPECT_EQ(s.active_pairs, 1);
+  EXPECT_EQ(s.diagnostics.status, TaskStatus::kOk);
+  EXPECT_EQ(s.diagnostics.n, 1);
+  EXPECT_EQ(s.diagnostics.active_pairs, 1);
   const servo_status_t m = ToStatusMessage(s);
   EXPECT_LT(m.getEncodedSize(), 1024);
   std::string why;
   const auto back = FromStatusMessage(ThroughLcm(kServoStatusChannel, m), &why);
   ASSERT_TRUE(back.has_value()) << why;
   EXPECT_EQ(back->state, ServoState::kUnveiling);
-  EXPECT_DOUBLE_EQ(back->min_r_hat, s.min_r_hat);
+  EXPECT_DOUBLE_EQ(back->diagnostics.min_r_hat, s.diagnostics.min_r_hat);
+  EXPECT_EQ(back->quiet_since_utime, 1);
   EXPECT_DOUBLE_EQ(back->twist_norm, task.twist().norm());
   // No ray near an obstacle: min r̂ is +∞ in the library, a flag on the wire.
   task.setPoints(Eigen::Matrix3Xd(Eigen::Vector3d(0, 0, 2)), Eigen::Matrix3Xd(3, 0));
   task.setRoiCenter(Eigen::Vector3d(0.2, 0, 3));
   task.computeControlLaw();
-  s = MakeServoStatus(task, 3.0, false, true, 3);
+  s = MakeServoStatus(task, 3.0, false, true, 3, -1);
   EXPECT_EQ(s.state, ServoState::kReaching);
   EXPECT_EQ(ToStatusMessage(s).has_min_r_hat, 0);
-  EXPECT_TRUE(std::isinf(FromStatusMessage(ToStatusMessage(s), &why)->min_r_hat));
+  EXPECT_TRUE(std::isinf(FromStatusMessage(ToStatusMessage(s), &why)->diagnostics.min_r_hat));
   // Stale input after it had been fine: stopped, with the reason.
   for (int i = 0; i < 200; ++i) task.computeControlLaw();
-  s = MakeServoStatus(task, 3.0, false, true, 4);
+  s = MakeServoStatus(task, 3.0, false, true, 4, -1);
   EXPECT_EQ(s.state, ServoState::kStopped);
   EXPECT_EQ(ToStatusMessage(s).reason, int{servo_status_t::REASON_NO_ROI});  // (a copy: lcm-gen constants have no definition)
   servo_status_t bad = ToStatusMessage(s);

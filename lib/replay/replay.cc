@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <optional>
 #include <ostream>
 
 #include "lib/common/check.h"
@@ -52,17 +51,15 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
 
   CsvTableWriter<StepRecord> writer(csv, SelectFields(StepFields(), ReplayCsvColumns()), config.csv_name);
   ReplaySummary summary;
-  std::optional<StepRecord> pending;  // the last cycle so far of the current frame's period
-  auto emit = [&]() {
-    writer.Write(*pending);
-    ++summary.frames;
-    if (on_row) on_row(*pending);
-  };
+  const double control_rate = 1.0 / loop.control_period;  // as the loop reckons it
   RunServoLoop(loop, &camera, &frames, &task, [&](const StepRecord& step) {
-    if (step.new_frame && pending) emit();  // the previous frame's period is over
-    pending = step;
+    // The last cycle of a frame's period: its row, written before the next
+    // frame is read (so that a bad next frame leaves this row complete).
+    if (!IsFrameStep(step.step + 1, loop.camera_rate, control_rate)) return;
+    writer.Write(step);
+    ++summary.frames;
+    if (on_row) on_row(step);
   });
-  if (pending) emit();
   summary.skipped = frames.skipped();
   summary.first_error = frames.first_error();
   UNVEIL_THROW_UNLESS(summary.frames > 0, config.input << ": no frame could be replayed ("

@@ -39,8 +39,13 @@ public class DecodeLog {
         }
         case "UNVEIL_SERVO_STATUS": {
           unveil.servo_status_t m = new unveil.servo_status_t(event.data);
-          line = String.format("status state=%d reason=%d n=%d active_pairs=%d theta=%.4f", m.state, m.reason, m.n,
-                               m.active_pairs, m.theta);
+          line = String.format("status state=%d reason=%d n=%d active_pairs=%d theta=%.4f quiet_since=%d", m.state,
+                               m.reason, m.n, m.active_pairs, m.theta, m.quiet_since_utime);
+          break;
+        }
+        case "UNVEIL_SERVO_PARAMS": {
+          unveil.servo_params_t m = new unveil.servo_params_t(event.data);
+          line = String.format("params controller=%s json=%s", m.controller, m.parameters_json);
           break;
         }
         default:

@@ -1,4 +1,8 @@
-#include "lib/perception/cloud_io.h"
+// The perception stage's files: PCD clouds (pcd_file), RGB-D frames
+// (rgbd_frame_file) and the listing of a replay's inputs (replay_inputs).
+#include "lib/perception/pcd_file.h"
+#include "lib/perception/replay_inputs.h"
+#include "lib/perception/rgbd_frame_file.h"
 
 #include <cmath>
 #include <cstring>

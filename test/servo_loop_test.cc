@@ -1,0 +1,157 @@
+#include "lib/loop/servo_loop.h"
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+// A robot that moves its camera along x by the commanded v_x, and counts.
+class LineRobot final : public Robot {
+ public:
+  Eigen::Isometry3d X_WC() const override { return X_WC_; }
+  void SetVelocity(const Twist& V_C) override { V_C_ = V_C; }
+  void Advance(double dt) override {
+    X_WC_.translation().x() += V_C_[0] * dt;
+    ++advances;
+  }
+  int advances{0};
+
+ private:
+  Eigen::Isometry3d X_WC_{Eigen::Isometry3d::Identity()};
+  Twist V_C_{Twist::Zero()};
+};
+
+// A sensor that records when it was asked; `frames` clouds, then the end.
+class CountingSensor final : public Sensor {
+ public:
+  explicit CountingSensor(int frames) : frames_(frames) {}
+  std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override {
+    if (static_cast<int>(times.size()) == frames_) return std::nullopt;
+    times.push_back(t);
+    ClassifiedCloud cloud;
+    cloud.t = t;
+    cloud.X_WC = X_WC;
+    return cloud;
+  }
+  std::vector<double> times;
+
+ private:
+  int frames_;
+};
+
+// A controller that commands v_x = gain · (x of the ROI centre in the camera
+// frame): the camera converges on the ROI exponentially.
+class ProportionalController final : public ServoController {
+ public:
+  void setRoiCenter(const Eigen::Vector3d& p_r_C) override { p_r_C_ = p_r_C; }
+  void setPoints(const Points3&, const Points3&) override { ++clouds; }
+  vpColVector computeControlLaw() override {
+    twist_.setZero();
+    twist_[0] = 2.0 * p_r_C_.x();
+    diagnostics_.status = TaskStatus::kOk;
+    ++cycles;
+    vpColVector V(6);
+    for (int i = 0; i < 6; ++i) V[i] = twist_[i];
+    return V;
+  }
+  const Twist& twist() const override { return twist_; }
+  const Twist& v_c1() const override { return twist_; }
+  const Twist& v_c2() const override { return zero_; }
+  const UnveilDiagnostics& diagnostics() const override { return diagnostics_; }
+  int clouds{0}, cycles{0};
+
+ private:
+  Eigen::Vector3d p_r_C_{Eigen::Vector3d::Zero()};
+  Twist twist_{Twist::Zero()}, zero_{Twist::Zero()};
+  UnveilDiagnostics diagnostics_;
+};
+
+ServoLoopConfig Config() {
+  ServoLoopConfig config;
+  config.control_period = 0.01;
+  config.camera_rate = 15.0;
+  config.t_max = 10.0;
+  config.settle_threshold = 1e-3;
+  config.settle_hold = 0.1;
+  config.roi_center_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+  return config;
+}
+
+// Frames come at the camera rate from the step at or after k / rate; the
+// controller gets each; the run stops once settled (10 quiet steps), the
+// last command not executed; the duration is where the quiet stretch began.
+TEST(ServoLoop, FramesAtTheirRateAndSettling) {
+  LineRobot robot;
+  CountingSensor sensor(1000);
+  ProportionalController controller;
+  std::vector<StepRecord> steps;
+  const ServoLoopResult r =
+      RunServoLoop(Config(), &robot, &sensor, &controller, [&](const StepRecord& s) { steps.push_back(s); });
+  ASSERT_TRUE(r.settled);
+  EXPECT_FALSE(r.input_ended);
+  EXPECT_EQ(static_cast<long long>(steps.size()), r.steps + 1);
+  EXPECT_EQ(robot.advances, r.steps);  // the last step's command is not executed
+  EXPECT_EQ(controller.clouds, r.frames);
+  EXPECT_EQ(static_cast<long long>(sensor.times.size()), r.frames);
+  for (std::size_t k = 0; k < sensor.times.size(); ++k) {
+    // frame k at the first step at or after k / 15 s
+    EXPECT_NEAR(sensor.times[k], std::ceil(k / 15.0 / 0.01 - 1e-9) * 0.01, 1e-12) << k;
+  }
+  // |v| = 2 (1 − x) = 2 · 0.98^k: quiet (< 1e-3) from step 377 on; settled 10 quiet steps later.
+  EXPECT_EQ(r.steps, 386);
+  long long first_quiet = -1;
+  for (const StepRecord& s : steps) {
+    if (s.twist.norm() < 1e-3 && first_quiet < 0) first_quiet = s.step;
+    if (s.twist.norm() >= 1e-3) first_quiet = -1;
+  }
+  EXPECT_EQ(r.steps - first_quiet + 1, 10);
+  EXPECT_DOUBLE_EQ(r.duration, first_quiet * 0.01);
+  EXPECT_NEAR(r.final_pose.dist_roi, std::abs(1.0 - robot.X_WC().translation().x()), 1e-15);
+  EXPECT_EQ(r.metrics.steps, r.steps + 1);
+}
+
+// Without settling the run ends at t_max (a record at t = t_max, not moved);
+// a recording's end stops it before the step that finds no cloud.
+TEST(ServoLoop, TimeLimitAndEndOfInput) {
+  ServoLoopConfig config = Config();
+  config.settle_threshold = 1e-300;
+  config.t_max = 0.5;
+  LineRobot robot;
+  CountingSensor many(1000);
+  ProportionalController controller;
+  std::vector<double> times;
+  ServoLoopResult r = RunServoLoop(config, &robot, &many, &controller, [&](const StepRecord& s) { times.push_back(s.t); });
+  EXPECT_FALSE(r.settled);
+  EXPECT_EQ(r.steps, 50);
+  EXPECT_DOUBLE_EQ(times.back(), 0.5);
+  EXPECT_DOUBLE_EQ(r.duration, 0.5);
+  EXPECT_EQ(robot.advances, 50);
+
+  config.t_max = std::numeric_limits<double>::infinity();
+  config.stop_when_settled = false;
+  LineRobot robot2;
+  CountingSensor three(3);
+  ProportionalController controller2;
+  r = RunServoLoop(config, &robot2, &three, &controller2);
+  EXPECT_TRUE(r.input_ended);
+  EXPECT_EQ(r.frames, 3);
+  // The 4th frame would be due at step ceil(3 / 15 / 0.01) = 20: steps 0..19 ran.
+  EXPECT_EQ(controller2.cycles, 20);
+  EXPECT_EQ(r.steps, 20);
+}
+
+TEST(ServoLoop, ConfigValidation) {
+  ServoLoopConfig config = Config();
+  config.control_period = 0.0;
+  EXPECT_THROW(config.Validate(), InputError);
+  config = Config();
+  config.roi_center_W.x() = std::nan("");
+  EXPECT_THROW(config.Validate(), InputError);
+}
+
+}  // namespace
+}  // namespace unveil
