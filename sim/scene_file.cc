@@ -90,9 +90,8 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
     ValidatePrimitive(p);
   } catch (const InputError& e) {
     // "primitive 'x': field ..." -> "file:line: primitives[i] 'x': field ..."
-    const std::string message = e.what();
-    const std::size_t colon = message.find(": ");
-    UNVEIL_THROW_UNLESS(false, reader.At(node) << ": " << where << ": " << message.substr(colon + 2));
+    const std::string& message = e.message();
+    RethrowWithContext(e, reader.At(node) + ": " + where + ": ", message.substr(message.find(": ") + 2));
   }
   return p;
 }
@@ -152,7 +151,7 @@ SceneDescription LoadSceneFile(const std::string& path) {
   try {
     c.Validate();
   } catch (const InputError& e) {
-    UNVEIL_THROW_UNLESS(false, reader.At(camera) << ": " << e.what());
+    RethrowWithContext(e, reader.At(camera) + ": ");
   }
 
   const YAML::Node primitives = reader.Required(root, "primitives", "scene");

@@ -37,7 +37,7 @@ class CloudIo : public ::testing::Test {
     try {
       f();
     } catch (const InputError& e) {
-      return e.what();
+      return e.message();
     }
     return "no error";
   }

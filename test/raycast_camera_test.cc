@@ -188,7 +188,7 @@ TEST(RaycastCamera, BadPrimitiveIsNamed) {
     RaycastCamera camera({bad}, SmallCamera());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "primitive 'leaf3': half extent y must be > 0, got -0.2");
+    EXPECT_EQ(e.message(), "primitive 'leaf3': half extent y must be > 0, got -0.2");
   }
 }
 

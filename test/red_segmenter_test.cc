@@ -149,7 +149,7 @@ TEST(RedSegmentationParamsTest, ValidationNamesTheField) {
     p.Validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "open_kernel must be odd in [1, 31], got 4");
+    EXPECT_EQ(e.message(), "open_kernel must be odd in [1, 31], got 4");
   }
   EXPECT_THROW(SegmentRed(cv::Mat(10, 10, CV_8UC1), RedSegmentationParams()), InputError);
   const RedSegmentationParams shipped =

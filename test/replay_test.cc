@@ -141,7 +141,7 @@ TEST_F(ReplayBadInput, StopsAtTheBadFrame) {
     RunReplay(SampleConfig(dir_.string()), &csv);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
+    EXPECT_EQ(e.message(),
               (dir_ / "b.pcd").string() + ": truncated or corrupt data (the header declares 9216 points)");
   }
   const std::string text = csv.str();
@@ -164,7 +164,7 @@ TEST_F(ReplayBadInput, WriteFailureIsNotABadFrame) {
     config.Validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--write-clouds: '" + (dir_ / "a.pcd").string() +
+    EXPECT_EQ(e.message(), "--write-clouds: '" + (dir_ / "a.pcd").string() +
                                          "' exists and is not a folder");
   }
 }

@@ -99,7 +99,7 @@ TEST(RgbdToCloud, SizeMismatchIsAnError) {
     RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), CloudOptions());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "the depth image is 320x180 but the colour image is 640x360");
+    EXPECT_EQ(e.message(), "the depth image is 320x180 but the colour image is 640x360");
   }
   CloudOptions bad;
   bad.stride = 0;

@@ -45,7 +45,7 @@ class BadScene : public ::testing::Test {
     try {
       LoadSceneFile(path_);
     } catch (const InputError& e) {
-      return e.what();
+      return e.message();
     }
     return "no error";
   }

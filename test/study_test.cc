@@ -219,7 +219,7 @@ TEST(Study, ConfigValidation) {
     config.Validate();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--obstacle-radius must be > 0, got -1");
+    EXPECT_EQ(e.message(), "--obstacle-radius must be > 0, got -1");
   }
   config = StudyConfig::ForProtocol("paper");
   config.dt = 0;

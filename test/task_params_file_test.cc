@@ -38,7 +38,7 @@ class TaskParamsFile : public ::testing::Test {
     try {
       LoadTaskParams(Write(text), UnveilTaskParams::PaperSimulation());
     } catch (const InputError& e) {
-      return e.what();
+      return e.message();
     }
     return "no error";
   }
@@ -83,7 +83,7 @@ TEST_F(TaskParamsFile, BadInputNamesFileLineFieldAndValue) {
     LoadTaskParams("/nonexistent/params.yaml", UnveilTaskParams());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/params.yaml: cannot open the parameter file");
+    EXPECT_EQ(e.message(), "/nonexistent/params.yaml: cannot open the parameter file");
   }
 }
 

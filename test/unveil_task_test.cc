@@ -251,7 +251,7 @@ TEST(UnveilTask, ValidateNamesTheField) {
     UnveilTask task(p);
     FAIL() << "no throw";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "d_0 must be a finite number > 0, got -0.3");
+    EXPECT_EQ(e.message(), "d_0 must be a finite number > 0, got -0.3");
   }
   p = UnveilTaskParams::PaperSimulation();
   p.filter_pole = 2.5;

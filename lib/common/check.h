@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// A throwing precondition check that prints the failed condition and the
-/// caller's message, in the spirit of Drake's DRAKE_THROW_UNLESS.
+/// caller's message (which names the field and its value), in the spirit of
+/// Drake's DRAKE_THROW_UNLESS.
 
 #include <sstream>
 #include <stdexcept>
@@ -10,28 +11,50 @@
 namespace unveil {
 
 /// Thrown for invalid input: a bad parameter, a malformed file, a bad flag.
-/// Its what() is one line that names the field and the offending value.
+/// Its what() is one line: the message, which names the file, the field and
+/// the offending value, then the check that failed:
+///   "vine.yaml:24: roi: radius must be > 0, got -1 [check failed: roi.radius > 0.0]"
+/// message() is the first part alone.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& message, const std::string& check = "")
+      : std::runtime_error(check.empty() ? message : message + " [check failed: " + check + "]"),
+        message_(message), check_(check) {}
+  const std::string& message() const { return message_; }
+  /// The condition that failed, as written in the code ("" when none).
+  const std::string& check() const { return check_; }
+
+ private:
+  std::string message_, check_;
 };
 
+/// Throws `e` again with `context` before its message ("file:line: "),
+/// keeping its check.
+[[noreturn]] inline void RethrowWithContext(const InputError& e, const std::string& context,
+                                           const std::string& message) {
+  throw InputError(context + message, e.check());
+}
+[[noreturn]] inline void RethrowWithContext(const InputError& e, const std::string& context) {
+  RethrowWithContext(e, context, e.message());
+}
+
 namespace internal {
-[[noreturn]] inline void ThrowInputError(const std::string& message) {
-  throw InputError(message);
+[[noreturn]] inline void ThrowInputError(const std::string& message, const char* condition) {
+  // UNVEIL_THROW_UNLESS(false, ...) states a refusal: there is no condition to print.
+  throw InputError(message, std::string(condition) == "false" ? std::string() : std::string(condition));
 }
 }  // namespace internal
 
 }  // namespace unveil
 
-/// Throws unveil::InputError with the streamed message unless `condition`
-/// holds. Usage:
+/// Throws unveil::InputError with the streamed message and the failed
+/// condition unless `condition` holds. Usage:
 ///   UNVEIL_THROW_UNLESS(d_0 > 0, "d_0 must be > 0, got " << d_0);
-#define UNVEIL_THROW_UNLESS(condition, message)                    \
-  do {                                                             \
-    if (!(condition)) {                                            \
-      std::ostringstream unveil_check_stream_;                     \
-      unveil_check_stream_ << message;                             \
-      ::unveil::internal::ThrowInputError(unveil_check_stream_.str()); \
-    }                                                              \
+#define UNVEIL_THROW_UNLESS(condition, message)                              \
+  do {                                                                       \
+    if (!(condition)) {                                                      \
+      std::ostringstream unveil_check_stream_;                               \
+      unveil_check_stream_ << message;                                       \
+      ::unveil::internal::ThrowInputError(unveil_check_stream_.str(), #condition); \
+    }                                                                        \
   } while (false)

@@ -60,14 +60,13 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
     try {
       validate();
     } catch (const InputError& e) {
-      const std::string message = e.what();
-      UNVEIL_THROW_UNLESS(message.rfind(key + " ", 0) != 0, Where(path, value) << ": " << message);
+      if (e.message().rfind(key + " ", 0) == 0) RethrowWithContext(e, Where(path, value) + ": ");
     }
   }
   try {
     validate();
   } catch (const InputError& e) {
-    UNVEIL_THROW_UNLESS(false, path << ": " << e.what());
+    RethrowWithContext(e, path + ": ");
   }
 }
 
