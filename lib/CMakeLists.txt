@@ -49,7 +49,7 @@ add_library(unveil_replay replay/replay.cc replay/recorded_frames.cc)
 target_link_libraries(unveil_replay PUBLIC unveil_perception PRIVATE unveil_warnings)
 
 # The servo as an LCM node (unveil-servo): clouds and robot state in, twists and status out.
-add_library(unveil_servo servo/servo_node.cc)
+add_library(unveil_servo servo/servo_node.cc servo/lcm_cloud_sensor.cc)
 target_link_libraries(unveil_servo PUBLIC unveil_lcm PRIVATE unveil_warnings)
 
 # Offline replay of an LCM log of a run through the servo node.

@@ -50,17 +50,16 @@ void ServoNode::Publish(const char* channel, const Message& message) {
 
 void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
   if (recorder_) recorder_(channel, buffer->data, static_cast<int>(buffer->data_size));
-  labelled_cloud_t message;
-  std::string why = "does not decode as labelled_cloud_t (wrong type or truncated)";
-  const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
-  const auto cloud = decoded ? FromCloudMessage(message, &why) : std::nullopt;
-  if (!cloud) {
+  std::string why;
+  if (!clouds_.Receive(*buffer, &why)) {
     ++counters_.bad_clouds;
     counters_.last_error = std::string(kCloudChannel) + ": " + why;
     return;
   }
   ++counters_.clouds;
-  task_.setPoints(cloud->points.ooi_C, cloud->points.obstacle_C);
+  // The message carries its own capture time and pose: the arguments are unused.
+  const std::optional<ClassifiedCloud> cloud = clouds_.Observe(Eigen::Isometry3d::Identity(), 0.0);
+  task_.setPoints(cloud->ooi_C, cloud->obstacle_C);
 }
 
 void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {

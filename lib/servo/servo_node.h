@@ -24,6 +24,7 @@
 #include "lib/controller/unveil_task.h"
 #include "lib/lcm/translators.h"
 #include "lib/loop/settle_detector.h"
+#include "lib/servo/lcm_cloud_sensor.h"
 
 namespace unveil {
 
@@ -75,6 +76,7 @@ class ServoNode {
   Recorder recorder_;
   std::vector<lcm::Subscription*> subscriptions_;
   ServoNodeConfig config_;
+  LcmCloudSensor clouds_;  // the sensor: clouds as they arrive
   UnveilTask task_;
   ServoStatus status_;
   ServoNodeCounters counters_;

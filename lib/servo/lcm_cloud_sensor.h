@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// Clouds arriving over LCM (UNVEIL_CLOUD) behind the sensor interface: the
+/// servo node hands each message to Receive(), which decodes and checks it,
+/// and takes the cloud with Observe(), as the servo loop takes a camera's.
+/// What a cloud says of itself (its capture time and pose) is kept.
+
+#include <optional>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "lib/lcm/translators.h"
+#include "lib/loop/sensor.h"
+
+namespace unveil {
+
+class LcmCloudSensor final : public Sensor {
+ public:
+  /// Decodes a received UNVEIL_CLOUD message; false (and why) for one that
+  /// does not decode or is refused (NaN, bad intrinsics): nothing changes then.
+  bool Receive(const lcm::ReceiveBuffer& buffer, std::string* why);
+  /// The last cloud received (its own capture time and pose: the arguments
+  /// are those of the robot now, which the message knows better), or an
+  /// empty cloud before any.
+  std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
+  /// The last cloud message as received.
+  const std::optional<StampedCloud>& last() const { return last_; }
+
+ private:
+  std::optional<StampedCloud> last_;
+};
+
+}  // namespace unveil
