@@ -30,9 +30,7 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
 }
 
 std::optional<ClassifiedCloud> CameraSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
-  ClassifiedCloud cloud;
-  cloud.t = t;
-  cloud.X_WC = X_WC;
+  ClassifiedCloud cloud(t, X_WC, Points3(3, 0), Points3(3, 0));
   last_ = ObserveScene(&camera_, X_WC, segmentation_, t, &cloud.ooi_C, &cloud.obstacle_C);
   if (!have_first_) {
     first_ = last_;

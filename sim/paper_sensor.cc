@@ -106,12 +106,7 @@ Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
 std::optional<ClassifiedCloud> PaperVisibilitySensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
   Observation o = unveil::Observe(scene_, cloud_, world_, fov_, X_WC);
   visible_ = o.visible;
-  ClassifiedCloud cloud;
-  cloud.t = t;
-  cloud.X_WC = X_WC;
-  cloud.ooi_C = std::move(o.p_ooi_C);
-  cloud.obstacle_C = std::move(o.p_obstacle_C);
-  return cloud;
+  return ClassifiedCloud(t, X_WC, std::move(o.p_ooi_C), std::move(o.p_obstacle_C));
 }
 
 void PaperVisibilitySensor::Record(StepRecord* record) const { record->visible = visible_; }

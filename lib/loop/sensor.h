@@ -8,6 +8,7 @@
 /// over LCM reach the servo node as messages.
 
 #include <optional>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -19,6 +20,9 @@ struct StepRecord;
 
 /// A classified cloud with where and when it was taken.
 struct ClassifiedCloud {
+  ClassifiedCloud() = default;
+  ClassifiedCloud(double t_in, const Eigen::Isometry3d& X_WC_in, Points3 ooi, Points3 obstacle)
+      : t(t_in), X_WC(X_WC_in), ooi_C(std::move(ooi)), obstacle_C(std::move(obstacle)) {}
   double t{0.0};  ///< capture time (s)
   Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};
   Points3 ooi_C{3, 0};

@@ -49,12 +49,7 @@ std::optional<ClassifiedCloud> RecordedFrames::Observe(const Eigen::Isometry3d& 
     }
     ClassifiedPoints points = SplitByLabel(*cloud);
     current_ = static_cast<int>(next_++);
-    ClassifiedCloud result;
-    result.t = t;
-    result.X_WC = X_WC;
-    result.ooi_C = std::move(points.ooi_C);
-    result.obstacle_C = std::move(points.obstacle_C);
-    return result;
+    return ClassifiedCloud(t, X_WC, std::move(points.ooi_C), std::move(points.obstacle_C));
   }
   return std::nullopt;
 }

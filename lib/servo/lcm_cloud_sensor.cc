@@ -15,15 +15,9 @@ bool LcmCloudSensor::Receive(const lcm::ReceiveBuffer& buffer, std::string* why)
 }
 
 std::optional<ClassifiedCloud> LcmCloudSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
-  ClassifiedCloud cloud;
-  cloud.t = t;
-  cloud.X_WC = X_WC;
-  if (!last_) return cloud;
-  cloud.t = static_cast<double>(last_->utime) * 1e-6;
-  cloud.X_WC = last_->X_WC;
-  cloud.ooi_C = last_->points.ooi_C;
-  cloud.obstacle_C = last_->points.obstacle_C;
-  return cloud;
+  if (!last_) return ClassifiedCloud(t, X_WC, Points3(3, 0), Points3(3, 0));
+  return ClassifiedCloud(static_cast<double>(last_->utime) * 1e-6, last_->X_WC, last_->points.ooi_C,
+                         last_->points.obstacle_C);
 }
 
 }  // namespace unveil
