@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "test/temp_path.h"
 #include <opencv2/core.hpp>
 
 namespace unveil {
@@ -72,7 +74,7 @@ TEST(ClosedLoop, SummaryMatchesTheCsv) {
   ClosedLoopConfig config;
   config.scene = LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
   config.t_max = 1.0;
-  const std::string dir = ::testing::TempDir() + "unveil_run_test";
+  const std::string dir = TempPath("unveil_run_test");
   ClosedLoopResult r;
   {
     RunRecordWriter writer(dir);

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "test/temp_path.h"
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/lcm/channels.h"
@@ -242,7 +244,7 @@ std::int64_t RecordRun(lcm::LCM* bus, const std::string& path, int steps,
 // A complete log of a run (every message, in the order the nodes exchanged
 // them) replays offline to exactly the twists the run published.
 TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
-  const std::string path = ::testing::TempDir() + "unveil_loop_test.lcm";
+  const std::string path = TempPath("unveil_loop_test", ".lcm");
   RecordRun(&bus_, path, 1500, [this](int n) { Run(n); });  // 3 s
   std::ostringstream csv;
   const LogReplaySummary s = ReplayLcmLog(path, servo_config_, &csv);
@@ -259,7 +261,7 @@ TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
 // --realtime: the events come at the pace of their recorded timestamps, with
 // the same results as the replay as fast as possible.
 TEST_F(LcmLoop, RealtimeReplayFollowsTheRecordedClockWithTheSameResults) {
-  const std::string path = ::testing::TempDir() + "unveil_loop_realtime_test.lcm";
+  const std::string path = TempPath("unveil_loop_realtime_test", ".lcm");
   const std::int64_t span_us = RecordRun(&bus_, path, 100, [this](int n) {
     for (int i = 0; i < n; ++i) {
       Run(1);

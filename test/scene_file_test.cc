@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/temp_path.h"
+
 #include "lib/common/check.h"
 
 namespace unveil {
@@ -55,7 +57,7 @@ class BadScene : public ::testing::Test {
       "robot: {start_joints: [0, -90, 90, -90, -90, 0]}\n"
       "camera: {stride: 5}\n"
       "primitives:\n";
-  std::string path_ = ::testing::TempDir() + "unveil_bad_scene.yaml";
+  std::string path_ = TempPath("unveil_bad_scene", ".yaml");
 };
 
 TEST_F(BadScene, ErrorsNameFileLineAndField) {

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/temp_path.h"
+
 #include "lib/common/check.h"
 
 namespace unveil {
@@ -43,7 +45,7 @@ class TaskParamsFile : public ::testing::Test {
     return "no error";
   }
   void TearDown() override { std::remove(path_.c_str()); }
-  std::string path_ = ::testing::TempDir() + "unveil_params_test.yaml";
+  std::string path_ = TempPath("unveil_params_test", ".yaml");
 };
 
 // The shipped files are the presets, field for field.
