@@ -14,6 +14,8 @@ unveil_test(unveil_task_test unveil)
 unveil_test(task_params_file_test unveil)
 unveil_test(settle_detector_test unveil)
 unveil_test(check_test unveil)
+unveil_test(roi_file_test unveil)
+target_compile_definitions(roi_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(servo_loop_test unveil)
 unveil_test(field_table_test unveil)
 target_compile_definitions(task_params_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -51,6 +53,7 @@ target_compile_definitions(closed_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_S
 unveil_test(scene_world_test unveil_sim)
 unveil_test(paper_scenes_test unveil_sim)
 unveil_test(study_test unveil_sim)
+unveil_test(paper_sensor_test unveil_sim)
 
 # The executable's command line: bad flags give one error line.
 add_test(NAME unveil_study_cli COMMAND ${CMAKE_COMMAND}

@@ -15,4 +15,7 @@ for f in run.csv run.json initial.png final.png path.png visible.png roi.png; do
   [ -s "$out/$f" ] || { echo "FAIL: $out/$f is missing or empty"; exit 1; }
 done
 grep -q '"settled": true' "$out/run.json" || { echo "FAIL: run.json does not say settled"; exit 1; }
+# run.json records the parameters the servo published (UNVEIL_SERVO_PARAMS), not defaults.
+grep -q '"controller": "paper"' "$out/run.json" && grep -q '"settle_threshold": ' "$out/run.json" &&
+  grep -q '"d_0": 0.01' "$out/run.json" || { echo "FAIL: run.json lacks the servo's parameters"; exit 1; }
 echo "1 passed, 0 failed"

@@ -11,6 +11,7 @@
 
 #include "test/temp_path.h"
 #include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
 
 #include "lib/lcm/channels.h"
 #include "lib/lcm/log_event.h"
@@ -69,6 +70,50 @@ TEST_F(LcmLoop, UnveilsThroughMessages) {
   EXPECT_EQ(sim_->counters().twists, 3000);
   EXPECT_EQ(servo_->counters().clouds, sim_->counters().frames);
   EXPECT_EQ(sim_->counters().stopped_steps, 0);  // the first command arrives before the first step
+}
+
+// The servo publishes what it runs with at start and every second; its
+// "settled" is the loop's settle detector (the twist under the threshold
+// for settle_hold), and the status says since when the twist is quiet.
+TEST_F(LcmLoop, ParametersPublishedAndSettledSinceTheQuietStretch) {
+  struct Watcher {
+    std::vector<servo_params_t> params;
+    std::vector<servo_status_t> statuses;
+    void Params(const lcm::ReceiveBuffer*, const std::string&, const servo_params_t* m) { params.push_back(*m); }
+    void Status(const lcm::ReceiveBuffer*, const std::string&, const servo_status_t* m) { statuses.push_back(*m); }
+  } watcher;
+  lcm::Subscription* a = bus_.subscribe(kServoParamsChannel, &Watcher::Params, &watcher);
+  lcm::Subscription* b = bus_.subscribe(kServoStatusChannel, &Watcher::Status, &watcher);
+  servo_.reset();
+  servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);  // its first parameters go to the watcher
+  int steps = 0;
+  while (servo_->status().state != ServoState::kSettled && steps < 10000) {
+    Run(1);
+    ++steps;
+  }
+  bus_.unsubscribe(a);
+  bus_.unsubscribe(b);
+  ASSERT_EQ(servo_->status().state, ServoState::kSettled) << "not settled in 20 s";
+  // At start, then at utime 1 s, 2 s, ... of the robot states handled.
+  const long long seconds = (steps - 1) / 500;
+  EXPECT_EQ(static_cast<long long>(watcher.params.size()), 1 + seconds);
+  EXPECT_EQ(watcher.params.front().utime, 0);
+  std::string why;
+  const auto params = FromParamsMessage(watcher.params.back(), &why);
+  ASSERT_TRUE(params.has_value()) << why;
+  const nlohmann::json json = nlohmann::json::parse(params->parameters_json);
+  EXPECT_EQ(params->controller, "paper");
+  EXPECT_EQ(json.at("d_0").get<double>(), servo_config_.task.occlusion.d_0);
+  EXPECT_EQ(json.at("roi_radius").get<double>(), servo_config_.task.reaching.roi_radius);
+  EXPECT_EQ(json.at("settle_threshold").get<double>(), servo_config_.settle_threshold);
+  EXPECT_EQ(json.at("settle_hold").get<double>(), servo_config_.settle_hold);
+  // The first settled status: 500 quiet cycles (1 s at 2 ms), counted from the stretch's first state.
+  const servo_status_t& settled = watcher.statuses.back();
+  ASSERT_EQ(settled.state, int{servo_status_t::STATE_SETTLED});  // (a copy: lcm-gen constants have no definition)
+  ASSERT_GE(settled.quiet_since_utime, 0);
+  EXPECT_EQ(settled.utime - settled.quiet_since_utime, 499 * 2000);
+  std::printf("settled at %.3f s, quiet since %.3f s; %zu parameter messages\n", settled.utime * 1e-6,
+              settled.quiet_since_utime * 1e-6, watcher.params.size());
 }
 
 // The status goes out at its rate (50 Hz) and at once when the servo's state
