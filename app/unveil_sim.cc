@@ -166,9 +166,9 @@ int Run(const Flags& flags) {
     summary.steps = sim.counters().states;
     summary.wall_time_s = wall;
     // The parameters the servo ran with, as it published them; the rates are the simulator's.
-    nlohmann::ordered_json parameters = {{"camera_rate", config.camera_rate},
-                                         {"control_rate", config.control_rate},
-                                         {"t_max", flags.t_max}};
+    nlohmann::ordered_json parameters = {{"camera_rate", unveil::JsonNumber(config.camera_rate)},
+                                         {"control_rate", unveil::JsonNumber(config.control_rate)},
+                                         {"t_max", unveil::JsonNumber(flags.t_max)}};
     if (monitor.params) {
       parameters["controller"] = monitor.params->controller;
       parameters.update(nlohmann::ordered_json::parse(monitor.params->parameters_json));

@@ -179,9 +179,9 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
                                     {"perception", "camera"},
                                     {"scene", config.scene_path},
                                     {"seed", config.seed},
-                                    {"leaf_jitter", config.leaf_jitter},
-                                    {"leaf_yaw_jitter_deg", config.leaf_yaw_jitter},
-                                    {"success_ratio", config.success_ratio}};
+                                    {"leaf_jitter", unveil::JsonNumber(config.leaf_jitter)},
+                                    {"leaf_yaw_jitter_deg", unveil::JsonNumber(config.leaf_yaw_jitter)},
+                                    {"success_ratio", unveil::JsonNumber(config.success_ratio)}};
   params.update(unveil::ClosedLoopParametersJson(config.loop));
   unveil::WriteSummaryJson(dir + "summary.json", s, params);
   std::printf("unveil-study: protocol vine (camera perception), %d scenes (seeds %llu..%llu), %s\n", s.scenes,

@@ -2,6 +2,7 @@
 #   unveil_private_lcm_url    prints a udpm URL of this run's own
 #   unveil_start VAR CMD...   starts CMD in the background, its PID in VAR
 #   unveil_stop PID NAME [S]  stops it with SIGINT, or fails in S seconds
+#   unveil_wait PID NAME S    waits at most S seconds for it to end by itself
 #
 # Why: a background job of a non-interactive bash may start with SIGINT
 # ignored (bash's rule for asynchronous commands without job control), and a
@@ -43,6 +44,10 @@ unveil_private_lcm_url() {
 unveil_start() {
   local var=$1
   shift
+  if ! env --default-signal=INT true 2> /dev/null; then
+    echo "unveil_start: this env has no --default-signal (coreutils 8.31 or later needed)" >&2
+    return 1
+  fi
   env --default-signal=INT,TERM "$@" &
   printf -v "$var" '%s' "$!"
 }
@@ -52,6 +57,8 @@ unveil_start() {
 # return 1. The process's exit status is not checked (a program without a
 # handler of its own dies of the signal, which is how it is asked to stop).
 unveil_stop() {
+  local - # set +e for this function only: its kill and wait may fail, that is the point
+  set +e
   local pid=$1 name=$2 seconds=${3:-10} i
   kill -INT "$pid" 2>/dev/null || { wait "$pid" 2>/dev/null; return 0; }
   for ((i = 1; i <= seconds * 10; i++)); do
@@ -65,6 +72,26 @@ unveil_stop() {
     sleep 0.1
   done
   echo "FAIL: $name (pid $pid) did not stop within ${seconds} s of SIGINT; killed" >&2
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  return 1
+}
+
+# unveil_wait PID NAME SECONDS: waits for a process that ends by itself, at
+# most SECONDS; if it has not ended by then, one line, SIGKILL, return 1.
+# Otherwise returns the process's exit status.
+unveil_wait() {
+  local -
+  set +e
+  local pid=$1 name=$2 seconds=$3 i
+  for ((i = 0; i < seconds * 10; i++)); do
+    if ! kill -0 "$pid" 2>/dev/null; then
+      wait "$pid"
+      return
+    fi
+    sleep 0.1
+  done
+  echo "FAIL: $name (pid $pid) still running after ${seconds} s; killed" >&2
   kill -9 "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
   return 1

@@ -28,6 +28,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   loop.t_max = config.t_max;
   loop.settle_threshold = config.settle_threshold;
   loop.settle_hold = config.settle_hold;
+  loop.command_at_t_max = false;  // the protocol: observe at t_max, command nothing more
   loop.roi_center_W = scene.roi_center_W;
 
   SceneResult result;

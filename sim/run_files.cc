@@ -68,19 +68,20 @@ nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const 
   const RaycastCameraParams& c = scene.camera;
   nlohmann::ordered_json json;
   json["scene"] = scene.path;
-  json["camera_mount"] = {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
-                          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  json["camera_mount"] = {
+      {"position", {JsonNumber(X.translation().x()), JsonNumber(X.translation().y()), JsonNumber(X.translation().z())}},
+      {"quaternion_wxyz", {JsonNumber(q.w()), JsonNumber(q.x()), JsonNumber(q.y()), JsonNumber(q.z())}}};
   json["camera"] = {{"width", c.width},
                     {"height", c.height},
-                    {"fx", c.intrinsics.fx},
-                    {"fy", c.intrinsics.fy},
-                    {"cx", c.intrinsics.cx},
-                    {"cy", c.intrinsics.cy},
+                    {"fx", JsonNumber(c.intrinsics.fx)},
+                    {"fy", JsonNumber(c.intrinsics.fy)},
+                    {"cx", JsonNumber(c.intrinsics.cx)},
+                    {"cy", JsonNumber(c.intrinsics.cy)},
                     {"stride", c.stride},
-                    {"min_depth", c.min_depth},
-                    {"max_depth", c.max_depth},
-                    {"depth_noise", c.depth_noise},
-                    {"color_noise", c.color_noise},
+                    {"min_depth", JsonNumber(c.min_depth)},
+                    {"max_depth", JsonNumber(c.max_depth)},
+                    {"depth_noise", JsonNumber(c.depth_noise)},
+                    {"color_noise", JsonNumber(c.color_noise)},
                     {"seed", c.seed}};
   json["segmentation"] = {{"hue_low_max", g.hue_low_max},   {"hue_high_min", g.hue_high_min},
                           {"saturation_min", g.saturation_min}, {"value_min", g.value_min},
@@ -91,11 +92,11 @@ nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const 
 
 nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) {
   nlohmann::ordered_json p;
-  p["camera_rate"] = config.camera_rate;
-  p["control_rate"] = config.control_rate;
-  p["t_max"] = config.t_max;
-  p["settle_threshold"] = config.settle_threshold;
-  p["settle_hold"] = config.settle_hold;
+  p["camera_rate"] = JsonNumber(config.camera_rate);
+  p["control_rate"] = JsonNumber(config.control_rate);
+  p["t_max"] = JsonNumber(config.t_max);
+  p["settle_threshold"] = JsonNumber(config.settle_threshold);
+  p["settle_hold"] = JsonNumber(config.settle_hold);
   p.update(TaskParamsJson(config.TaskParams()));
   return p;
 }

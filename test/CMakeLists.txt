@@ -116,5 +116,5 @@ set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
 # README command (1): the LCM demo script writes the experiment's files and figures.
 add_test(NAME lcm_demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_demo_script_test.sh
-         ${CMAKE_BINARY_DIR}/test/lcm_demo)
+         ${CMAKE_BINARY_DIR}/test/lcm_demo ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(lcm_demo_script PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

@@ -10,6 +10,8 @@
 // else may); strings must be identical. Fields that measure the machine, not
 // the run (wall_time_s, threads), are not compared.
 //
+// Renamed columns (kRenamed) are looked for under their new names.
+//
 // Spellings: an infinite number is "inf" in every table the one writer
 // writes; before it, the study's scenes.csv wrote it "null" and JSON files
 // wrote it null: those read as +inf here. (Missing is an empty CSV cell.)
@@ -35,6 +37,10 @@ namespace {
 
 constexpr double kTolerance = 1e-12;
 const std::set<std::string> kNotCompared = {"wall_time_s", "threads"};
+// Columns renamed by the one record (one name per field everywhere): the
+// study's trajectories called the cloud sizes n and m, run.csv n_ooi and
+// n_obstacle.
+const std::map<std::string, std::string> kRenamed = {{"n", "n_ooi"}, {"m", "n_obstacle"}};
 
 struct Report {
   long long compared{0}, differing{0};
@@ -138,6 +144,8 @@ void CompareCsv(const std::string& golden_path, const std::string& new_path, con
   std::vector<int> column(golden.header.size());
   for (std::size_t c = 0; c < golden.header.size(); ++c) {
     column[c] = now.Column(golden.header[c]);
+    const auto renamed = kRenamed.find(golden.header[c]);
+    if (column[c] < 0 && renamed != kRenamed.end()) column[c] = now.Column(renamed->second);
     if (column[c] < 0) report->Differ("column " + golden.header[c], "present", "missing");
   }
   const int key_golden = key.empty() ? -1 : golden.Column(key);

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # README command (1): scripts/run_lcm_demo.sh writes the experiment's files and
 # figures and the servo reported the motion settled. On a bus of this run's own.
-# Usage: lcm_demo_script_test.sh OUT
+# Usage: lcm_demo_script_test.sh OUT BIN_DIR
 set -euo pipefail
 out=$1
+export UNVEIL_BIN_DIR=$2
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "$here/scripts/lcm_processes.sh"
 rm -rf "$out"

@@ -7,7 +7,8 @@
 # log and the servo's own replay to exactly the twists published.
 # Usage: lcm_processes_test.sh BIN_DIR SCENE WORK_DIR BAD_MESSAGES "JAVA -cp CLASSPATH"
 set -euo pipefail
-bin=$1 scene=$2 work=$3 bad_messages=$4 java=$5
+bin=$1 scene=$2 work=$3 bad_messages=$4
+read -r -a java <<< "$5"  # the Java command line, as words (no globbing of its classpath)
 source "$(dirname "${BASH_SOURCE[0]}")/../scripts/lcm_processes.sh"
 url=$(unveil_private_lcm_url)
 echo "LCM URL of this run: $url"
@@ -25,15 +26,18 @@ whole_run() {
   unveil_start logger lcm-logger --lcm-url="$url" -f "$work/run.lcm" > /dev/null 2>&1
   unveil_start servo "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 8 --log "$work/servo.lcm" \
     > "$work/servo1.out" 2> "$work/servo1.err"
-  unveil_start listener $java Listen "$url" 4 > "$work/java.out" 2> "$work/java.err"
+  unveil_start listener "${java[@]}" Listen "$url" 4 > "$work/java.out" 2> "$work/java.err"
   sleep 0.5
   "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 4 --out "$work/run1" > "$work/sim1.out" 2> "$work/sim1.err" ||
     { echo "FAIL: unveil-sim failed"; cat "$work/sim1.err"; exit 1; }
   unveil_stop "$servo" unveil-servo || exit 1
+  servo=
   # lcm-logger flushes its file every 100 ms: nothing is left unwritten by now.
   sleep 0.3
   unveil_stop "$logger" lcm-logger || exit 1
-  wait "$listener" || true
+  logger=
+  unveil_wait "$listener" "the Java listener" 20 || true
+  listener=
   [ -s "$work/run.lcm" ] || { echo "FAIL: lcm-logger wrote no log"; exit 1; }
   cat "$work/java.out"
   twists=$(sed -n 's/.*twists \([0-9]*\) status.*/\1/p' "$work/java.out")
@@ -111,8 +115,10 @@ unveil_start servo "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$wor
 sleep 1
 # 3. Bad messages (another type, truncated, NaN) on every channel, to the live processes.
 "$bad_messages" "$url"
-wait "$sim" || { echo "FAIL: unveil-sim failed"; cat "$work/sim2.err"; exit 1; }
+unveil_wait "$sim" unveil-sim 60 || { echo "FAIL: unveil-sim failed"; cat "$work/sim2.err"; exit 1; }
+sim=
 unveil_stop "$servo" unveil-servo || exit 1
+servo=
 cat "$work/sim2.err" "$work/sim2.out" "$work/servo3.out"
 # The per-second lines: moving, then stopped (servo killed), then moving again.
 grep -q "stopped" "$work/sim2.err" || { echo "FAIL: the arm never stopped after kill -9"; exit 1; }

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ostream>
 
 #include "lib/common/check.h"
@@ -47,7 +48,7 @@ nlohmann::ordered_json ToJson(const FieldValue& value, int precision) {
     nlohmann::ordered_json operator()(double d) const {
       if (!std::isfinite(d)) return FormatNumber(d, 0);
       // nlohmann writes the shortest round-trip text; a set precision rounds first.
-      return precision > 0 ? std::stod(FormatNumber(d, precision)) : d;
+      return precision > 0 ? std::strtod(FormatNumber(d, precision).c_str(), nullptr) : d;
     }
     nlohmann::ordered_json operator()(const std::string& s) const { return s; }
   };

@@ -49,6 +49,9 @@ using FieldTable = std::vector<Field<Record>>;
 std::string FormatCsvCell(const FieldValue& value, int precision);
 /// `value` as JSON.
 nlohmann::ordered_json ToJson(const FieldValue& value, int precision);
+/// A number as JSON, spelled as the tables spell it (±inf as strings): for
+/// JSON members written outside a field table (parameters).
+inline nlohmann::ordered_json JsonNumber(double value) { return ToJson(FieldValue(value), 0); }
 /// A number's text: the shortest that reads back to `value`, or `precision`
 /// significant digits; inf, -inf, nan.
 std::string FormatNumber(double value, int precision);

@@ -2,8 +2,8 @@
 /// @file
 /// Runs body(i) for i in [0, count) on `threads` threads (the caller's
 /// among them), each index once, in no particular order. The first
-/// exception stops the others taking new indices and is rethrown once all
-/// have returned. `on_done(done, count)` is called after each index,
+/// exception (of body or on_done) stops the others taking new indices and
+/// is rethrown once all have returned. `on_done(done, count)` is called after each index,
 /// serialised.
 
 #include <atomic>
@@ -25,15 +25,15 @@ inline void ParallelFor(int count, int threads, const std::function<void(int)>& 
     for (int i = next++; i < count; i = next++) {
       try {
         body(i);
-      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        if (on_done) on_done(done, count);
+      } catch (...) {  // body's or on_done's: never out of a std::thread
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
         next = count;
         return;
       }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      if (on_done) on_done(done, count);
     }
   };
   std::vector<std::thread> pool;

@@ -58,6 +58,7 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
       controller->setPoints(cloud->ooi_C, cloud->obstacle_C);
       ++result.frames;
     }
+    if (step == max_steps && !config.command_at_t_max) break;
     const Eigen::Vector3d p_r_C = record.X_WC.inverse() * config.roi_center_W;
     controller->setRoiCenter(p_r_C);
     controller->computeControlLaw();
@@ -70,16 +71,18 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
     result.metrics.Add(record);
     if (on_step) on_step(record);
 
-    if (step == max_steps ||
-        (config.stop_when_settled && settle.Update(step, controller->twist().norm()))) {
-      break;
-    }
+    // A step that commands zero for a reason (stale or invalid input) is
+    // not a settled motion.
+    const double quiet_norm = controller->diagnostics().status == TaskStatus::kOk
+                                  ? controller->twist().norm()
+                                  : std::numeric_limits<double>::infinity();
+    if (step == max_steps || (config.stop_when_settled && settle.Update(step, quiet_norm))) break;
     robot->Advance(dt);
   }
   result.steps = step;
   result.settled = settle.settled();
   result.duration = result.settled ? settle.quiet_since() * dt
-                                   : (std::isinf(config.t_max) ? step * dt : config.t_max);
+                                   : (result.input_ended || std::isinf(config.t_max) ? step * dt : config.t_max);
   result.X_WC = robot->X_WC();
   result.final_pose = ComputeFinalPose(result.X_WC, config.roi_center_W);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -16,10 +16,11 @@
 ///      computeControlLaw(); the twist is commanded to the robot;
 ///   4. the step's record (StepRecord) to the metrics and to on_step;
 ///   5. stop at t_max or once settled (the twist's norm below
-///      settle_threshold for settle_hold), the last command not executed;
-///      otherwise the robot moves for one control period.
-/// The run's duration is when the final quiet stretch began (t_max when it
-/// did not settle).
+///      settle_threshold for settle_hold, a step that commands zero for a
+///      reason never quiet: the servo node's detector too), the last command
+///      not executed; otherwise the robot moves for one control period.
+/// The run's duration is when the final quiet stretch began (when it did
+/// not settle: t_max, or the time run when the input ended first).
 
 #include <functional>
 #include <limits>
@@ -42,17 +43,24 @@ struct ServoLoopConfig {
   double settle_threshold{2e-3};  ///< ‖V_C‖ below this (m/s and rad/s in one 6-vector) ...
   double settle_hold{1.0};        ///< ... for this long (s): settled
   bool stop_when_settled{true};   ///< false: run to t_max or the end of the input
+  /// At t_max: true, the step is run as every other (its command computed
+  /// and recorded, not executed: the experiment); false, the loop only
+  /// observes at t_max and stops (the paper study's protocol: the final
+  /// view is seen, nothing more is commanded, the step is not recorded).
+  bool command_at_t_max{true};
   Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
   /// Throws InputError naming the first invalid field.
   void Validate() const;
 };
 
 struct ServoLoopResult {
-  long long steps{0};   ///< the step the loop stopped at (its record was the last one)
+  /// The step the loop stopped at: its record was the last one, except when
+  /// the input ended (no cloud for it) or at t_max without command_at_t_max.
+  long long steps{0};
   long long frames{0};  ///< clouds given to the controller
   bool settled{false};
   bool input_ended{false};  ///< the sensor's recording ended
-  double duration{0.0};     ///< s: when the final quiet stretch began; t_max (or the time run) otherwise
+  double duration{0.0};     ///< s: when the final quiet stretch began; else t_max, or the time run when the input ended
   Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};  ///< the final camera pose
   FinalPose final_pose;
   RunMetrics metrics;

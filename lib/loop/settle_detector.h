@@ -9,7 +9,7 @@ namespace unveil {
 class SettleDetector {
  public:
   /// `hold_steps` consecutive quiet steps (at least 1) make a settled motion.
-  SettleDetector(double threshold, int hold_steps);
+  SettleDetector(double threshold, long long hold_steps);
   /// The hold for `hold` seconds at `control_period`: llround(hold / period).
   static SettleDetector ForDuration(double threshold, double hold, double control_period);
   /// Feeds step `step`'s twist norm (an input that commands nothing for a
@@ -22,7 +22,7 @@ class SettleDetector {
 
  private:
   double threshold_;
-  int hold_steps_;
+  long long hold_steps_;
   long long quiet_since_{-1};
   bool settled_{false};
 };

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "lib/lcm/channels.h"
+#include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/twist_translator.h"
 
@@ -11,10 +12,10 @@ namespace unveil {
 
 nlohmann::ordered_json ServoNodeConfig::ParametersJson() const {
   nlohmann::ordered_json json = TaskParamsJson(task);
-  json["roi_center_W"] = {roi_center_W.x(), roi_center_W.y(), roi_center_W.z()};
-  json["settle_threshold"] = settle_threshold;
-  json["settle_hold"] = settle_hold;
-  json["status_period"] = status_period;
+  json["roi_center_W"] = {JsonNumber(roi_center_W.x()), JsonNumber(roi_center_W.y()), JsonNumber(roi_center_W.z())};
+  json["settle_threshold"] = JsonNumber(settle_threshold);
+  json["settle_hold"] = JsonNumber(settle_hold);
+  json["status_period"] = JsonNumber(status_period);
   return json;
 }
 

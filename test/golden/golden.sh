@@ -8,7 +8,9 @@
 # same relative paths as when recorded. The goldens were recorded at commit
 # "Golden outputs" (git log test/golden), before the loops were made one.
 # The vine experiment's run.csv (2,600 rows) is kept as every 25th row and
-# the last one; the comparison matches rows by t.
+# the last one; the comparison matches rows by t. The cases cut short by
+# their time limit (calibrated_tmax_*, vine_tmax_*) were added later,
+# recorded with the same binaries (built at that commit) as the others.
 set -euo pipefail
 mode=$1 bin=$2
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -22,6 +24,11 @@ run_cases() {  # run_cases DIR
   "$bin/unveil-study" --protocol paper --scenes 20 --seed 1 --out "$d/paper" --no-plots --quiet > "$d/paper.out"
   "$bin/unveil-study" --protocol calibrated --scenes 10 --seed 1 --out "$d/calibrated" --no-plots --quiet \
     > "$d/calibrated.out"
+  # Runs cut short by their time limit (the loops' last step differs there).
+  "$bin/unveil-study" --protocol calibrated --scenes 3 --seed 1 --t-max 0.5 --trajectories --out "$d/calibrated_tmax" \
+    --no-plots --quiet > "$d/calibrated_tmax.out"
+  "$bin/unveil-experiment" --scene data/scenes/vine.yaml --t-max 1 --out "$d/vine_tmax" --no-plots \
+    > "$d/vine_tmax.out" 2> /dev/null
   "$bin/unveil-experiment" --scene data/scenes/vine.yaml --out "$d/vine" --no-plots > "$d/vine.out" 2> /dev/null
   "$bin/unveil-replay" --input data/samples/frames --roi 0,0.01,0.45 --roi-radius 0.5 --out "$d/replay_frames.csv" \
     --quiet > /dev/null
@@ -35,6 +42,11 @@ pairs=(
   "paper_scenes.csv paper/scenes.csv"
   "calibrated_summary.json calibrated/summary.json"
   "calibrated_scenes.csv calibrated/scenes.csv"
+  "calibrated_tmax_summary.json calibrated_tmax/summary.json"
+  "calibrated_tmax_scenes.csv calibrated_tmax/scenes.csv"
+  "calibrated_tmax_trajectory_2.csv calibrated_tmax/trajectories/scene_2.csv"
+  "vine_tmax_run.json vine_tmax/run.json"
+  "vine_tmax_run_every25.csv vine_tmax/run.csv --key t"
   "vine_run.json vine/run.json"
   "vine_run_every25.csv vine/run.csv --key t"
   "replay_frames.csv replay_frames.csv"
