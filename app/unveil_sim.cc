@@ -7,23 +7,16 @@
 /// come for 100 ms. One line per second on stderr; a summary at the end
 /// (after --t-max, or SIGINT/SIGTERM).
 
-#include <chrono>
-#include <cmath>
-#include <memory>
 #include <cstdio>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include <CLI/CLI.hpp>
-#include <opencv2/core.hpp>
 
 #include "app/cli.h"
 #include "app/lcm_process.h"
-#include "lib/lcm/channels.h"
-#include "lib/lcm/translators.h"
-#include "sim/run_files.h"
 #include "sim/sim_node.h"
+#include "sim/sim_process.h"
 
 namespace {
 
@@ -34,24 +27,6 @@ struct Flags {
   std::optional<std::string> out;
   bool stop_when_settled{false};
   int camera_threads{0};
-};
-
-// Watches the servo's status and parameters, as a monitor on the bus would.
-struct ServoMonitor {
-  std::optional<unveil::ServoStatus> last;
-  std::optional<unveil::ServoParams> params;
-  void HandleStatus(const lcm::ReceiveBuffer* buffer, const std::string&) {
-    unveil::servo_status_t m;
-    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
-    std::string why;
-    if (auto s = unveil::FromStatusMessage(m, &why)) last = *s;
-  }
-  void HandleParams(const lcm::ReceiveBuffer* buffer, const std::string&) {
-    unveil::servo_params_t m;
-    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
-    std::string why;
-    if (auto p = unveil::FromParamsMessage(m, &why)) params = *p;
-  }
 };
 
 int Run(const Flags& flags) {
@@ -68,116 +43,42 @@ int Run(const Flags& flags) {
   if (flags.camera_threads > 0) config.scene.camera.threads = flags.camera_threads;
   auto bus = unveil::OpenBus(flags.lcm_url);
   unveil::SimNode sim(bus.get(), config);
-  ServoMonitor monitor;
-  bus->subscribe(unveil::kServoStatusChannel, &ServoMonitor::HandleStatus, &monitor);
-  bus->subscribe(unveil::kServoParamsChannel, &ServoMonitor::HandleParams, &monitor);
-  std::unique_ptr<unveil::RunRecordWriter> writer;
-  if (flags.out) writer = std::make_unique<unveil::RunRecordWriter>(*flags.out);
+  unveil::SimProcessOptions options;
+  options.t_max = flags.t_max;
+  options.speed = flags.speed;
+  options.out = flags.out;
+  options.stop_when_settled = flags.stop_when_settled;
   unveil::InstallStopHandlers();
-  const auto wall_start = std::chrono::steady_clock::now();
-  const auto period = std::chrono::duration<double>(1.0 / (config.control_rate * flags.speed));
-  auto next = wall_start;
-  int last_second = -1;
-  double settled_at = -1.0;  // when the servo first said "settled"
-  double quiet_since = -1.0; // ... and since when, by its settle detector (s)
-  long long late_steps = 0;  // steps that started over a period behind the wall clock
-  while (!unveil::g_stop && sim.time() < flags.t_max) {
-    sim.Publish();
-    while (bus->handleTimeout(0) > 0) {
-    }
-    // The run's record: the arm and camera from here, the controller's
-    // figures from the servo's last status (the cloud sizes from the frame).
-    unveil::StepRecord row;
-    row.step = sim.counters().states - 1;
-    row.t = sim.time();
-    row.X_WC = sim.X_WC();
-    row.dist_roi = (row.X_WC.inverse() * config.scene.roi_center_W).norm();
-    row.new_frame = sim.published_frame();
-    if (monitor.last) row.diagnostics = monitor.last->diagnostics;
-    row.diagnostics.n = sim.last_frame().n_ooi;
-    row.diagnostics.m = sim.last_frame().n_obstacle;
-    row.visible_ooi_px = sim.last_frame().visible_ooi_px;
-    row.segmented_ooi_px = sim.last_frame().segmented_ooi_px;
-    const bool settled = monitor.last && monitor.last->state == unveil::ServoState::kSettled;
-    if (settled && settled_at < 0.0) {
-      settled_at = sim.time();
-      quiet_since = monitor.last->quiet_since_utime * 1e-6;
-    }
-    if (flags.stop_when_settled && settled) break;
-    const unveil::Joints q = sim.q();
-    sim.Advance();
-    if (writer) {
-      row.twist = sim.executed_twist();  // what the arm executed at this step
-      sim.arm().Record(&row);
-      row.arm->q = q;  // the joints at the step, before it moved
-      writer->Row(row);
-    }
-    if (static_cast<int>(sim.time()) != last_second) {
-      last_second = static_cast<int>(sim.time());
-      const auto& c = sim.counters();
-      std::fprintf(stderr, "unveil-sim: t %5.1f s  %s  OOI points %3d  twists %lld  bad %lld  frames %lld\n", sim.time(),
-                   sim.stopped() ? "stopped" : "moving ", sim.last_frame().n_ooi, c.twists, c.bad_twists, c.frames);
-    }
-    // More than a period late (the machine was busy): slip the schedule
-    // rather than catch up with a burst of states, which no real robot sends
-    // and which overflows the subscribers' queues. Simulated time then lags
-    // the wall clock; a shorter delay is made up within the next step.
-    const auto step = std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    next += step;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - next > step) {
-      next = now;
-      ++late_steps;
-    }
-    std::this_thread::sleep_until(next);
-  }
-  sim.FinishFrame();  // the frame still rendering, if any, is the last one seen
-  const unveil::FinalPose final_pose = unveil::ComputeFinalPose(sim.X_WC(), config.scene.roi_center_W);
-  std::printf("unveil-sim: %s, %.1f s simulated%s\n", flags.scene.c_str(), sim.time(),
+  const unveil::SimProcessResult r = unveil::RunSimProcess(
+      bus.get(), &sim, config, options, []() { return unveil::g_stop != 0; },
+      [&sim]() {
+        const auto& c = sim.counters();
+        std::fprintf(stderr, "unveil-sim: t %5.1f s  %s  OOI points %3d  twists %lld  bad %lld  frames %lld\n",
+                     sim.time(), sim.stopped() ? "stopped" : "moving ", sim.last_frame().n_ooi, c.twists,
+                     c.bad_twists, c.frames);
+      });
+  std::printf("unveil-sim: %s, %.1f s simulated%s\n", flags.scene.c_str(), r.time,
               unveil::g_stop ? " (stopped by a signal)" : "");
   std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", sim.first_frame().n_ooi,
               sim.last_frame().n_ooi, sim.first_frame().visible_ooi_px, sim.last_frame().visible_ooi_px);
-  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", final_pose.dist_roi, config.scene.roi_radius);
-  std::printf("  final theta            %.4f rad\n", final_pose.theta);
-  if (settled_at >= 0.0) {
-    std::printf("  settled                at %.2f s (the servo's status; quiet since %.2f s)\n", settled_at,
-                quiet_since);
+  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", r.final_pose.dist_roi, config.scene.roi_radius);
+  std::printf("  final theta            %.4f rad\n", r.final_pose.theta);
+  if (r.settled_at >= 0.0) {
+    std::printf("  settled                at %.2f s (the servo's status; quiet since %.2f s)\n", r.settled_at,
+                r.quiet_since);
   } else {
     std::printf("  settled                no (by --t-max)\n");
   }
   std::printf("  commands received      %lld (%lld refused), arm stopped for %lld of %lld steps\n",
               sim.counters().twists, sim.counters().bad_twists, sim.counters().stopped_steps, sim.counters().states);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf("  real time              %.1f s wall for %.1f s simulated (x%.2f), %lld steps over a period late\n",
-              wall, sim.time(), sim.time() / wall, late_steps);
+              r.wall_time_s, r.time, r.time / r.wall_time_s, r.late_steps);
   std::printf("  camera frames          %lld taken, %lld skipped (due while one was rendering), %lld published\n",
               sim.counters().frames, sim.counters().frames_skipped, sim.counters().clouds_published);
-  if (writer) {
-    unveil::RunSummary summary;
-    summary.ooi_points_start = sim.first_frame().n_ooi;
-    summary.ooi_points_end = sim.last_frame().n_ooi;
-    summary.ooi_pixels_start = sim.first_frame().visible_ooi_px;
-    summary.ooi_pixels_end = sim.last_frame().visible_ooi_px;
-    summary.final_distance_roi = final_pose.dist_roi;
-    summary.final_theta = final_pose.theta;
-    summary.settled = settled_at >= 0.0;
-    summary.duration_s = summary.settled ? quiet_since : flags.t_max;
-    summary.frames = sim.counters().frames;
-    summary.steps = sim.counters().states;
-    summary.wall_time_s = wall;
-    // The parameters the servo ran with, as it published them; the rates are the simulator's.
-    nlohmann::ordered_json parameters = {{"camera_rate", unveil::JsonNumber(config.camera_rate)},
-                                         {"control_rate", unveil::JsonNumber(config.control_rate)},
-                                         {"t_max", unveil::JsonNumber(flags.t_max)}};
-    if (monitor.params) {
-      parameters["controller"] = monitor.params->controller;
-      parameters.update(nlohmann::ordered_json::parse(monitor.params->parameters_json));
-    } else {
+  if (flags.out) {
+    if (!r.have_servo_params) {
       std::fprintf(stderr, "unveil-sim: no UNVEIL_SERVO_PARAMS received: run.json has no servo parameters\n");
-      parameters["controller"] = nullptr;
     }
-    writer->Finish(unveil::ExperimentSetupJson(config.scene, config.segmentation), parameters, summary,
-                   sim.first_frame(), sim.last_frame());
     std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out->c_str());
   }
   return 0;

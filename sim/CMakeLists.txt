@@ -23,5 +23,6 @@ add_library(unveil_sim
   run_files.cc
   vine_study.cc
   sim_node.cc
+  sim_process.cc
 )
 target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_lcm unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)

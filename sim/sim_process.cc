@@ -1,0 +1,141 @@
+#include "sim/sim_process.h"
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "lib/lcm/channels.h"
+#include "lib/lcm/translators.h"
+#include "sim/run_files.h"
+
+namespace unveil {
+namespace {
+
+// Watches the servo's status and parameters, as a monitor on the bus would.
+struct ServoMonitor {
+  std::optional<ServoStatus> last;
+  std::optional<ServoParams> params;
+  void HandleStatus(const lcm::ReceiveBuffer* buffer, const std::string&) {
+    servo_status_t m;
+    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
+    std::string why;
+    if (auto s = FromStatusMessage(m, &why)) last = *s;
+  }
+  void HandleParams(const lcm::ReceiveBuffer* buffer, const std::string&) {
+    servo_params_t m;
+    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
+    std::string why;
+    if (auto p = FromParamsMessage(m, &why)) params = *p;
+  }
+};
+
+}  // namespace
+
+SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig& config,
+                               const SimProcessOptions& options, const std::function<bool()>& stop_requested,
+                               const std::function<void()>& each_second) {
+  ServoMonitor monitor;
+  lcm::Subscription* status_subscription =
+      bus->subscribe(kServoStatusChannel, &ServoMonitor::HandleStatus, &monitor);
+  lcm::Subscription* params_subscription =
+      bus->subscribe(kServoParamsChannel, &ServoMonitor::HandleParams, &monitor);
+  std::unique_ptr<RunRecordWriter> writer;
+  if (options.out) writer = std::make_unique<RunRecordWriter>(*options.out);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const auto period = std::chrono::duration<double>(1.0 / (config.control_rate * options.speed));
+  auto next = wall_start;
+  int last_second = -1;
+  double settled_at = -1.0;  // when the servo first said "settled"
+  double quiet_since = -1.0; // ... and since when, by its settle detector (s)
+  long long late_steps = 0;  // steps that started over a period behind the wall clock
+  while (!stop_requested() && sim->time() < options.t_max) {
+    sim->Publish();
+    while (bus->handleTimeout(0) > 0) {
+    }
+    // The run's record: the arm and camera from here, the controller's
+    // figures from the servo's last status (the cloud sizes from the frame).
+    StepRecord row;
+    row.step = sim->counters().states - 1;
+    row.t = sim->time();
+    row.X_WC = sim->X_WC();
+    row.dist_roi = (row.X_WC.inverse() * config.scene.roi_center_W).norm();
+    row.new_frame = sim->published_frame();
+    if (monitor.last) row.diagnostics = monitor.last->diagnostics;
+    row.diagnostics.n = sim->last_frame().n_ooi;
+    row.diagnostics.m = sim->last_frame().n_obstacle;
+    row.visible_ooi_px = sim->last_frame().visible_ooi_px;
+    row.segmented_ooi_px = sim->last_frame().segmented_ooi_px;
+    const bool settled = monitor.last && monitor.last->state == ServoState::kSettled;
+    if (settled && settled_at < 0.0) {
+      settled_at = sim->time();
+      quiet_since = monitor.last->quiet_since_utime * 1e-6;
+    }
+    if (options.stop_when_settled && settled) break;
+    const Joints q = sim->q();
+    sim->Advance();
+    if (writer) {
+      row.twist = sim->executed_twist();  // what the arm executed at this step
+      sim->arm().Record(&row);
+      row.arm->q = q;  // the joints at the step, before it moved
+      writer->Row(row);
+    }
+    if (static_cast<int>(sim->time()) != last_second) {
+      last_second = static_cast<int>(sim->time());
+      if (each_second) each_second();
+    }
+    // More than a period late (the machine was busy): slip the schedule
+    // rather than catch up with a burst of states, which no real robot sends
+    // and which overflows the subscribers' queues. Simulated time then lags
+    // the wall clock; a shorter delay is made up within the next step.
+    const auto step = std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    next += step;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - next > step) {
+      next = now;
+      ++late_steps;
+    }
+    std::this_thread::sleep_until(next);
+  }
+  sim->FinishFrame();  // the frame still rendering, if any, is the last one seen
+  bus->unsubscribe(status_subscription);
+  bus->unsubscribe(params_subscription);
+  SimProcessResult result;
+  result.time = sim->time();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.late_steps = late_steps;
+  result.settled_at = settled_at;
+  result.quiet_since = quiet_since;
+  result.have_servo_params = monitor.params.has_value();
+  result.final_pose = ComputeFinalPose(sim->X_WC(), config.scene.roi_center_W);
+  if (writer) {
+    RunSummary summary;
+    summary.ooi_points_start = sim->first_frame().n_ooi;
+    summary.ooi_points_end = sim->last_frame().n_ooi;
+    summary.ooi_pixels_start = sim->first_frame().visible_ooi_px;
+    summary.ooi_pixels_end = sim->last_frame().visible_ooi_px;
+    summary.final_distance_roi = result.final_pose.dist_roi;
+    summary.final_theta = result.final_pose.theta;
+    summary.settled = settled_at >= 0.0;
+    summary.duration_s = summary.settled ? quiet_since : options.t_max;
+    summary.frames = sim->counters().frames;
+    summary.steps = sim->counters().states;
+    summary.wall_time_s = result.wall_time_s;
+    // The parameters the servo ran with, as it published them; the rates are the simulator's.
+    nlohmann::ordered_json parameters = {{"camera_rate", JsonNumber(config.camera_rate)},
+                                         {"control_rate", JsonNumber(config.control_rate)},
+                                         {"t_max", JsonNumber(options.t_max)}};
+    if (monitor.params) {
+      parameters["controller"] = monitor.params->controller;
+      parameters.update(nlohmann::ordered_json::parse(monitor.params->parameters_json));
+    } else {
+      parameters["controller"] = nullptr;  // none received: run.json says so rather than guess
+    }
+    writer->Finish(ExperimentSetupJson(config.scene, config.segmentation), parameters, summary, sim->first_frame(),
+                   sim->last_frame());
+  }
+  return result;
+}
+
+}  // namespace unveil
