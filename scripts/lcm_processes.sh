@@ -53,28 +53,21 @@ unveil_start() {
 }
 
 # unveil_stop PID NAME [SECONDS]: SIGINT (repeated each second), and up to
-# SECONDS (default 10) for the process to exit; if it has not, one line naming it, SIGKILL, and
-# return 1. The process's exit status is not checked (a program without a
-# handler of its own dies of the signal, which is how it is asked to stop).
+# SECONDS (default 10) for the process to exit; if it has not, one line
+# naming it, SIGKILL, and return 1. The process's exit status is not checked
+# (a program without a handler of its own dies of the signal, which is how it
+# is asked to stop).
 unveil_stop() {
-  local - # set +e for this function only: its kill and wait may fail, that is the point
+  local -  # set +e for this function only: its kill and wait may fail, that is the point
   set +e
-  local pid=$1 name=$2 seconds=${3:-10} i
-  kill -INT "$pid" 2>/dev/null || { wait "$pid" 2>/dev/null; return 0; }
-  for ((i = 1; i <= seconds * 10; i++)); do
-    # Again each second: a signal that came before the program reset its
-    # disposition (right after the fork) was ignored.
-    ((i % 10 == 0)) && kill -INT "$pid" 2>/dev/null
-    if ! kill -0 "$pid" 2>/dev/null; then
-      wait "$pid" 2>/dev/null
-      return 0
-    fi
-    sleep 0.1
-  done
-  echo "FAIL: $name (pid $pid) did not stop within ${seconds} s of SIGINT; killed" >&2
-  kill -9 "$pid" 2>/dev/null
-  wait "$pid" 2>/dev/null
-  return 1
+  kill -INT "$1" 2>/dev/null || { wait "$1" 2>/dev/null; return 0; }
+  # Again each second: a signal that came before the program reset its
+  # disposition (right after the fork) was ignored.
+  _unveil_await "$1" "${3:-10}" INT || {
+    echo "FAIL: $2 (pid $1) did not stop within ${3:-10} s of SIGINT; killed" >&2
+    return 1
+  }
+  return 0
 }
 
 # unveil_wait PID NAME SECONDS: waits for a process that ends by itself, at
@@ -83,16 +76,20 @@ unveil_stop() {
 unveil_wait() {
   local -
   set +e
-  local pid=$1 name=$2 seconds=$3 i
-  for ((i = 0; i < seconds * 10; i++)); do
-    if ! kill -0 "$pid" 2>/dev/null; then
-      wait "$pid"
-      return
-    fi
+  _unveil_await "$1" "$3" || { echo "FAIL: $2 (pid $1) still running after $3 s; killed" >&2; return 1; }
+  wait "$1"
+}
+
+# _unveil_await PID SECONDS [SIGNAL]: true once PID has ended (not reaped),
+# sending SIGNAL each second meanwhile; after SECONDS, SIGKILL, reaped, false.
+_unveil_await() {
+  local i
+  for ((i = 1; i <= $2 * 10; i++)); do
+    kill -0 "$1" 2>/dev/null || return 0
+    [ -n "${3:-}" ] && ((i % 10 == 0)) && kill "-$3" "$1" 2>/dev/null
     sleep 0.1
   done
-  echo "FAIL: $name (pid $pid) still running after ${seconds} s; killed" >&2
-  kill -9 "$pid" 2>/dev/null
-  wait "$pid" 2>/dev/null
+  kill -9 "$1" 2>/dev/null
+  wait "$1" 2>/dev/null
   return 1
 }

@@ -9,14 +9,10 @@
 #include "lib/loop/step_record.h"
 #include "sim/study_config.h"
 
+#include "test/paper_test_scenes.h"
+
 namespace unveil {
 namespace {
-
-PaperScene SceneWithoutObstacles(int points) {
-  PaperScene scene = GeneratePaperScene(1, points);
-  scene.obstacle_centers_W.clear();
-  return scene;
-}
 
 // The field of view against angles worked out from the scene geometry: from
 // the start pose (looking along world +x, camera y = world z) a sample at

@@ -8,14 +8,10 @@
 
 #include "lib/common/check.h"
 
+#include "test/paper_test_scenes.h"
+
 namespace unveil {
 namespace {
-
-PaperScene SceneWithoutObstacles(int points) {
-  PaperScene scene = GeneratePaperScene(1, points);
-  scene.obstacle_centers_W.clear();
-  return scene;
-}
 
 // Without obstacles the OOI is all visible, the controller centres the ROI
 // (θ → 0) and the motion settles; the camera stays inside the ROI.
