@@ -8,9 +8,10 @@
 /// second, so that a run's record says what the servo ran with. The settle
 /// detector is the servo loop's (lib/loop/settle_detector.h): "settled"
 /// while the commanded twist has stayed under settle_threshold for
-/// settle_hold, and the status says since when. The bus is injected (memq:// in tests, udpm:// in
-/// unveil-servo). Messages that do not decode (wrong type or truncated) or
-/// carry NaN are counted and ignored, never thrown through LCM's callback.
+/// settle_hold, and the status says since when. The bus is injected
+/// (memq:// in tests, udpm:// in unveil-servo). Messages that do not decode
+/// (wrong type or truncated) or carry NaN are counted and ignored, never
+/// thrown through LCM's callback.
 
 #include <cstdint>
 #include <functional>
@@ -18,8 +19,8 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 #include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "lib/controller/unveil_task.h"
 #include "lib/lcm/translators.h"
