@@ -3,6 +3,7 @@
 add_library(unveil
   controller/region_reaching.cc
   controller/occlusion_field.cc
+  controller/occlusion_field_fast.cc
   controller/unveil_task.cc
   controller/task_params_file.cc
   common/yaml_fields.cc

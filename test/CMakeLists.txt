@@ -10,6 +10,8 @@ endfunction()
 
 unveil_test(region_reaching_test unveil)
 unveil_test(occlusion_field_test unveil)
+unveil_test(occlusion_field_fast_test unveil_perception)
+target_compile_definitions(occlusion_field_fast_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(unveil_task_test unveil)
 unveil_test(task_params_file_test unveil)
 unveil_test(settle_detector_test unveil)

@@ -43,6 +43,10 @@ struct OcclusionFieldParams {
   /// ‖u‖/(pivot_lever_ratio·‖p_i‖) and is continuous, with ω_ij → 0 as the
   /// lever → 0 (the paper's third case, p̂ = p_i, has ω_ij = 0).
   double pivot_lever_ratio{1e-3};
+  /// How v_c2 is evaluated: the plain O(n·m) sum (the reference), or the
+  /// grid-indexed one (occlusion_field_fast.h), equal to it bit for bit and
+  /// the default.
+  bool reference{false};
 };
 
 /// Which branch of eq. (nearest) a ray/obstacle pair is in.

@@ -113,7 +113,9 @@ void UnveilTask::setRoiCenter(const Eigen::Vector3d& p_r_C) {
 
 void UnveilTask::setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) {
   const OcclusionFieldResult field =
-      ComputeOcclusionField(params_.occlusion, p_ooi_C, p_obstacle_C);
+      params_.occlusion.reference
+          ? ComputeOcclusionField(params_.occlusion, p_ooi_C, p_obstacle_C)
+          : ComputeOcclusionFieldFast(params_.occlusion, p_ooi_C, p_obstacle_C, &occlusion_workspace_);
   // Every division in the field is guarded, so this cannot happen for finite
   // points; if it ever did, the cloud is refused rather than passed on.
   cloud_valid_ = field.v_c2.allFinite();

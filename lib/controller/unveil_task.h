@@ -30,6 +30,7 @@
 #include <visp3/core/vpColVector.h>
 
 #include "lib/controller/occlusion_field.h"
+#include "lib/controller/occlusion_field_fast.h"
 #include "lib/controller/region_reaching.h"
 #include "lib/controller/servo_controller.h"
 #include "lib/controller/types.h"
@@ -136,6 +137,7 @@ class UnveilTask final : public ServoController {
   Twist filtered_{Twist::Zero()};
   Twist output_{Twist::Zero()};
   UnveilDiagnostics diagnostics_;
+  OcclusionFieldWorkspace occlusion_workspace_;  // the fast v_c2's storage, reused per cloud
 };
 
 /// Scales `twist` by one factor s ∈ (0, 1] so that ‖v‖ ≤ max_linear and
