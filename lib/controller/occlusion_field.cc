@@ -97,18 +97,7 @@ OcclusionFieldResult ComputeOcclusionField(const OcclusionFieldParams& params,
       continue;
     }
     ++result.n;
-    Eigen::Vector3d omega_i = Eigen::Vector3d::Zero();  // eq. (omega_i)
-    for (const Eigen::Index j : obstacles) {
-      const RayObstaclePair pair =
-          ComputeRayObstaclePair(params, p_i, p_obstacle_C.col(j));
-      if (pair.nearest_case != NearestCase::kAlongRay) continue;
-      result.min_r_hat = std::min(result.min_r_hat, pair.r_hat);
-      if (!pair.omega.isZero(0.0)) {
-        ++result.active_pairs;
-        if (pair.inside) ++result.inside_pairs;
-        omega_i += pair.omega;
-      }
-    }
+    const Eigen::Vector3d omega_i = SumPivotRotation(params, p_i, p_obstacle_C, obstacles, &result);
     result.omega_norm.push_back(omega_i.norm());
     // eq. (v_c2): [S(p_i); I] ω_i.
     v_sum += Skew(p_i, omega_i);

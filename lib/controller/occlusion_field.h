@@ -94,6 +94,29 @@ struct OcclusionFieldResult {
   std::vector<double> omega_norm;
 };
 
+/// ω_i of pivot `p_i_C` (eq. (omega_i)) over the obstacle columns `columns`,
+/// in their order, adding each along-ray pair's r̂ to result->min_r_hat and
+/// each acting pair to the counts: the one sum of both evaluations (the
+/// reference passes every finite column; the fast one its candidates, in
+/// the same ascending order, hence the same result).
+template <typename Columns>
+Eigen::Vector3d SumPivotRotation(const OcclusionFieldParams& params, const Eigen::Vector3d& p_i_C,
+                                 const Points3& p_obstacle_C, const Columns& columns,
+                                 OcclusionFieldResult* result) {
+  Eigen::Vector3d omega_i = Eigen::Vector3d::Zero();
+  for (const auto j : columns) {
+    const RayObstaclePair pair = ComputeRayObstaclePair(params, p_i_C, p_obstacle_C.col(j));
+    if (pair.nearest_case != NearestCase::kAlongRay) continue;
+    if (pair.r_hat < result->min_r_hat) result->min_r_hat = pair.r_hat;
+    if (!pair.omega.isZero(0.0)) {
+      ++result->active_pairs;
+      if (pair.inside) ++result->inside_pairs;
+      omega_i += pair.omega;
+    }
+  }
+  return omega_i;
+}
+
 /// Evaluates v_c2, eqs. (nearest) to (v_c2). `p_ooi_C` are the visible OOI
 /// points p_i and `p_obstacle_C` the other points p_o,j, one per column, in
 /// the camera frame. Non-finite points and OOI points at the camera centre

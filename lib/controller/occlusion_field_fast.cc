@@ -145,17 +145,7 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
     }
     std::sort(ws->candidates_.begin(), ws->candidates_.end());  // the reference's order
 
-    Eigen::Vector3d omega_i = Eigen::Vector3d::Zero();  // eq. (omega_i)
-    for (const std::uint32_t j : ws->candidates_) {
-      const RayObstaclePair pair = ComputeRayObstaclePair(params, p_i, p_obstacle_C.col(j));
-      if (pair.nearest_case != NearestCase::kAlongRay) continue;
-      result.min_r_hat = std::min(result.min_r_hat, pair.r_hat);
-      if (!pair.omega.isZero(0.0)) {
-        ++result.active_pairs;
-        if (pair.inside) ++result.inside_pairs;
-        omega_i += pair.omega;
-      }
-    }
+    const Eigen::Vector3d omega_i = SumPivotRotation(params, p_i, p_obstacle_C, ws->candidates_, &result);
     result.omega_norm.push_back(omega_i.norm());
     v_sum += p_i.cross(omega_i);  // eq. (v_c2): [S(p_i); I] ω_i
     omega_sum += omega_i;
