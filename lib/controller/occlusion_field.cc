@@ -88,23 +88,9 @@ OcclusionFieldResult ComputeOcclusionField(const OcclusionFieldParams& params,
   }
   result.m = static_cast<int>(obstacles.size());
 
-  Eigen::Vector3d v_sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3d omega_sum = Eigen::Vector3d::Zero();
-  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
-    const Eigen::Vector3d p_i = p_ooi_C.col(i);
-    if (!p_i.allFinite() || p_i.squaredNorm() == 0.0) {
-      ++result.skipped_ooi;
-      continue;
-    }
-    ++result.n;
-    const Eigen::Vector3d omega_i = SumPivotRotation(params, p_i, p_obstacle_C, obstacles, &result);
-    result.omega_norm.push_back(omega_i.norm());
-    // eq. (v_c2): [S(p_i); I] ω_i.
-    v_sum += Skew(p_i, omega_i);
-    omega_sum += omega_i;
-  }
-  result.v_c2.head<3>() = params.k * v_sum;
-  result.v_c2.tail<3>() = params.k * omega_sum;
+  SumOverPivots(params, p_ooi_C, &result, [&](Eigen::Index, const Eigen::Vector3d& p_i) {
+    return SumPivotRotation(params, p_i, p_obstacle_C, obstacles, &result);
+  });
   return result;
 }
 

@@ -117,6 +117,30 @@ Eigen::Vector3d SumPivotRotation(const OcclusionFieldParams& params, const Eigen
   return omega_i;
 }
 
+/// eq. (v_c2), v_c2 = k Σ_i [S(p_i); I] ω_i, over the usable OOI points (a
+/// non-finite one or one at the camera centre is skipped and counted), with
+/// ω_i = omega_of(i, p_i): the one loop over the pivots of both evaluations.
+template <typename PivotRotation>
+void SumOverPivots(const OcclusionFieldParams& params, const Points3& p_ooi_C, OcclusionFieldResult* result,
+                   PivotRotation&& omega_of) {
+  Eigen::Vector3d v_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega_sum = Eigen::Vector3d::Zero();
+  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
+    const Eigen::Vector3d p_i = p_ooi_C.col(i);
+    if (!p_i.allFinite() || p_i.squaredNorm() == 0.0) {
+      ++result->skipped_ooi;
+      continue;
+    }
+    ++result->n;
+    const Eigen::Vector3d omega_i = omega_of(i, p_i);  // eq. (omega_i)
+    result->omega_norm.push_back(omega_i.norm());
+    v_sum += p_i.cross(omega_i);  // [S(p_i); I] ω_i
+    omega_sum += omega_i;
+  }
+  result->v_c2.template head<3>() = params.k * v_sum;
+  result->v_c2.template tail<3>() = params.k * omega_sum;
+}
+
 /// Evaluates v_c2, eqs. (nearest) to (v_c2). `p_ooi_C` are the visible OOI
 /// points p_i and `p_obstacle_C` the other points p_o,j, one per column, in
 /// the camera frame. Non-finite points and OOI points at the camera centre

@@ -96,15 +96,7 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
   };
 
   ws->used_ooi_.clear();  // for the min r̂ fallback
-  Eigen::Vector3d v_sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3d omega_sum = Eigen::Vector3d::Zero();
-  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
-    const Eigen::Vector3d p_i = p_ooi_C.col(i);
-    if (!p_i.allFinite() || p_i.squaredNorm() == 0.0) {
-      ++result.skipped_ooi;
-      continue;
-    }
-    ++result.n;
+  SumOverPivots(params, p_ooi_C, &result, [&](Eigen::Index i, const Eigen::Vector3d& p_i) {
     ws->used_ooi_.push_back(i);
     // The cells a ball of radius R + h/2 reaches around samples of the
     // segment h apart: every point within R of the segment is within
@@ -145,11 +137,8 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
     }
     std::sort(ws->candidates_.begin(), ws->candidates_.end());  // the reference's order
 
-    const Eigen::Vector3d omega_i = SumPivotRotation(params, p_i, p_obstacle_C, ws->candidates_, &result);
-    result.omega_norm.push_back(omega_i.norm());
-    v_sum += p_i.cross(omega_i);  // eq. (v_c2): [S(p_i); I] ω_i
-    omega_sum += omega_i;
-  }
+    return SumPivotRotation(params, p_i, p_obstacle_C, ws->candidates_, &result);
+  });
   // No candidate within d_0: the smallest r̂ may belong to a point outside
   // every capsule. Over all pairs, r̂ alone (the slow case).
   if (!(result.min_r_hat < params.d_0)) {
@@ -160,8 +149,6 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
       }
     }
   }
-  result.v_c2.head<3>() = params.k * v_sum;
-  result.v_c2.tail<3>() = params.k * omega_sum;
   return result;
 }
 
