@@ -1,5 +1,6 @@
 #include "lib/controller/occlusion_field_fast.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -104,6 +105,40 @@ TEST(OcclusionFieldFast, EqualsTheReferenceInTheDegenerateCases) {
   Points3 distant(3, 1);
   distant << Eigen::Vector3d(0, 0, 1e12);
   ExpectSame(params, distant, obstacles, &ws, "distant pivot");
+}
+
+// No obstacle point within d_0 of any ray: min r̂ comes from the search
+// beyond the capsules (blocks nearest first, pruned by the best so far),
+// over clouds spread on both sides of the camera, near and far.
+TEST(OcclusionFieldFast, MinRHatBeyondTheCapsulesEqualsTheReference) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const OcclusionFieldParams params = Experiment();
+  const double R = params.d_c + params.d_0;
+  OcclusionFieldWorkspace ws;
+  int searched = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % 5, m = 200 + 50 * (trial % 7);
+    const double spread = trial % 2 ? 0.5 : 3.0;
+    Points3 ooi(3, n), obstacles(3, m);
+    for (int i = 0; i < n; ++i) ooi.col(i) = Eigen::Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.5 + 0.4 * u(rng));
+    int kept = 0;
+    while (kept < m) {  // keep only points farther than R from every ray segment
+      const Eigen::Vector3d p = spread * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      bool near = false;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d d = ooi.col(i);
+        const double t = std::clamp(p.dot(d) / d.squaredNorm(), 0.0, 1.0);
+        near = near || (p - t * d).norm() <= 1.01 * R;
+      }
+      if (!near) obstacles.col(kept++) = p;
+    }
+    const OcclusionFieldResult r = ComputeOcclusionField(params, ooi, obstacles);
+    EXPECT_EQ(r.active_pairs, 0);
+    searched += std::isfinite(r.min_r_hat) ? 1 : 0;
+    ExpectSame(params, ooi, obstacles, &ws, "far trial " + std::to_string(trial));
+  }
+  EXPECT_GT(searched, 30);  // most trials have an along-ray pair to find
 }
 
 // The shipped clouds of data/samples (a tube behind a leaf, rendered by the

@@ -29,6 +29,27 @@ std::int64_t ClampedCell(double v, double inv_h) {
   return static_cast<std::int64_t>(std::max(-limit, std::min(limit, f)));
 }
 
+void Decode(std::int64_t key, std::int64_t c[3]) {
+  c[0] = ((key >> 42) & kMask) - kOffset;
+  c[1] = ((key >> 21) & kMask) - kOffset;
+  c[2] = (key & kMask) - kOffset;
+}
+
+std::int64_t FloorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+constexpr std::int64_t kBlock = 8;  // cells per block side, in the min r̂ search
+
+// A lower bound of the distance from the segment 0 -> p to any point of the
+// axis-aligned cube at `corner` of side `side`: the distance from its centre
+// less its half diagonal, with a margin for rounding.
+double LowerBound(const Eigen::Vector3d& p, double p_sq, const Eigen::Vector3d& corner, double side) {
+  const Eigen::Vector3d centre = corner + Eigen::Vector3d::Constant(0.5 * side);
+  const double t = std::max(0.0, std::min(1.0, centre.dot(p) / p_sq));
+  const double distance = (centre - t * p).norm();
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * side;
+  return distance - half_diagonal - 1e-9 * (distance + half_diagonal) - 1e-12;
+}
+
 // Beyond this many cells along a ray, the ray takes every point (the
 // reference's own loop): no sampling of an absurdly long segment.
 constexpr double kMaxSamples = 1e6;
@@ -140,14 +161,56 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
     return SumPivotRotation(params, p_i, p_obstacle_C, ws->candidates_, &result);
   });
   // No candidate within d_0: the smallest r̂ may belong to a point outside
-  // every capsule. Over all pairs, r̂ alone (the slow case).
-  if (!(result.min_r_hat < params.d_0)) {
+  // every capsule. Branch and bound over blocks of cells, nearest first.
+  if (!(result.min_r_hat < params.d_0) && !ws->used_ooi_.empty()) {
+    double best = result.min_r_hat;
+    for (const Eigen::Index i : ws->used_ooi_) {  // the points beyond the grid's keys: each
+      for (const std::uint32_t j : far) best = std::min(best, AlongRayRHat(params, p_ooi_C.col(i), p_obstacle_C.col(j)));
+    }
+    ws->coarse_binned_.clear();
+    for (std::size_t c = 0; c < ws->cells_.size(); ++c) {
+      std::int64_t xyz[3];
+      Decode(ws->cells_[c].key, xyz);
+      ws->coarse_binned_.emplace_back(Key(FloorDiv(xyz[0], kBlock), FloorDiv(xyz[1], kBlock), FloorDiv(xyz[2], kBlock)),
+                                      static_cast<std::uint32_t>(c));
+    }
+    std::sort(ws->coarse_binned_.begin(), ws->coarse_binned_.end());
+    ws->blocks_.clear();
+    for (std::size_t k = 0; k < ws->coarse_binned_.size(); ++k) {
+      if (ws->blocks_.empty() || k == 0 || ws->coarse_binned_[k - 1].first != ws->coarse_binned_[k].first) {
+        std::int64_t xyz[3];
+        Decode(ws->coarse_binned_[k].first, xyz);
+        ws->blocks_.push_back({xyz[0], xyz[1], xyz[2], static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k)});
+      }
+      ws->blocks_.back().end = static_cast<std::uint32_t>(k + 1);
+    }
+    const double block_side = kBlock * h;
     for (const Eigen::Index i : ws->used_ooi_) {
       const Eigen::Vector3d p_i = p_ooi_C.col(i);
-      for (const std::uint32_t j : ws->finite_) {
-        result.min_r_hat = std::min(result.min_r_hat, AlongRayRHat(params, p_i, p_obstacle_C.col(j)));
+      const double p_sq = p_i.squaredNorm();
+      ws->block_order_.clear();
+      for (std::size_t b = 0; b < ws->blocks_.size(); ++b) {
+        const auto& block = ws->blocks_[b];
+        const Eigen::Vector3d corner(block.x * block_side, block.y * block_side, block.z * block_side);
+        ws->block_order_.emplace_back(LowerBound(p_i, p_sq, corner, block_side), static_cast<std::uint32_t>(b));
+      }
+      std::sort(ws->block_order_.begin(), ws->block_order_.end());
+      for (const auto& [bound, b] : ws->block_order_) {
+        if (bound - params.d_c >= best) break;  // nor any block after it
+        const auto& block = ws->blocks_[b];
+        for (std::uint32_t k = block.begin; k < block.end; ++k) {
+          const auto& cell = ws->cells_[ws->coarse_binned_[k].second];
+          std::int64_t xyz[3];
+          Decode(cell.key, xyz);
+          const Eigen::Vector3d corner(xyz[0] * h, xyz[1] * h, xyz[2] * h);
+          if (LowerBound(p_i, p_sq, corner, h) - params.d_c >= best) continue;
+          for (std::uint32_t q = cell.begin; q < cell.end; ++q) {
+            best = std::min(best, AlongRayRHat(params, p_i, p_obstacle_C.col(ws->points_[q])));
+          }
+        }
       }
     }
+    result.min_r_hat = best;
   }
   return result;
 }

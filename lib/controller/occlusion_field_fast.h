@@ -14,8 +14,10 @@
 /// per-pivot norms are identical. min_r_hat is the smallest r̂ over every
 /// along-ray pair: exact from the candidates when it is below d_0 (no point
 /// outside the capsules can be nearer); otherwise (no ray within d_0 of any
-/// obstacle) it is computed over all pairs with the reference's arithmetic
-/// for r̂ alone, which is the slow case that remains.
+/// obstacle) by a branch-and-bound search with the reference's arithmetic
+/// for r̂: blocks of 8³ cells, nearest first by a lower bound of their
+/// distance to the ray, skipped (and their cells) once the bound cannot
+/// beat the best r̂ so far.
 ///
 /// Not thread-safe: one workspace per caller; its storage is reused from one
 /// cloud to the next.
@@ -40,6 +42,14 @@ class OcclusionFieldWorkspace {
   std::vector<std::uint32_t> cell_hits_, candidates_;             // per ray
   std::vector<std::uint32_t> far_, finite_;  // points beyond the grid's keys; every finite point
   std::vector<Eigen::Index> used_ooi_;
+  // The min r̂ search beyond the capsules: cells grouped in coarse blocks.
+  std::vector<std::pair<std::int64_t, std::uint32_t>> coarse_binned_;  // (block key, cell)
+  struct Block {
+    std::int64_t x, y, z;  // block coordinates
+    std::uint32_t begin, end;  // into coarse_binned_
+  };
+  std::vector<Block> blocks_;
+  std::vector<std::pair<double, std::uint32_t>> block_order_;  // (lower bound, block) per ray
 };
 
 OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& params, const Points3& p_ooi_C,
