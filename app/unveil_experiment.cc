@@ -53,11 +53,13 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   std::printf("unveil-experiment: %s\n", flags.scene.c_str());
   std::printf("  visible stalk points   %d at start, %d at the end (OOI pixels %d -> %d)\n", r.first.n_ooi,
               r.last.n_ooi, r.first.visible_ooi_px, r.last.visible_ooi_px);
-  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", r.final_dist_roi, config.scene.roi_radius);
-  std::printf("  final theta            %.4f rad\n", r.final_theta);
-  std::printf("  duration               %.2f s (%s)\n", r.duration,
-              r.settled ? "settled" : "not settled by --t-max");
-  std::printf("  wall time              %.1f s for %.1f s simulated\n", r.wall_time_s, r.steps / config.control_rate);
+  std::printf("  distance to ROI centre %.3f m (ROI radius %.3f m)\n", r.loop.final_pose.dist_roi,
+              config.scene.roi_radius);
+  std::printf("  final theta            %.4f rad\n", r.loop.final_pose.theta);
+  std::printf("  duration               %.2f s (%s)\n", r.loop.duration,
+              r.loop.settled ? "settled" : "not settled by --t-max");
+  std::printf("  wall time              %.1f s for %.1f s simulated\n", r.loop.wall_time_s,
+              r.loop.steps / config.control_rate);
   std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out.c_str());
   std::fflush(stdout);
   if (flags.no_plots) return 0;

@@ -44,20 +44,10 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
   CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation);
   UnveilTask task(config.TaskParams());
-  const ServoLoopResult r = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step);
   ClosedLoopResult result;
+  result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step);
   result.first = camera.first();
   result.last = camera.last();
-  result.duration = r.duration;
-  result.settled = r.settled;
-  // The summary is that of the last row: the last frame and the final pose
-  // (the loop stops before moving the joints again).
-  result.final_dist_roi = r.final_pose.dist_roi;
-  result.final_theta = r.final_pose.theta;
-  result.frames = static_cast<int>(r.frames);
-  result.steps = static_cast<int>(r.steps);
-  result.wall_time_s = r.wall_time_s;
-  result.loop = r;
   return result;
 }
 

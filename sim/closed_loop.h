@@ -39,12 +39,7 @@ struct ClosedLoopConfig {
 
 struct ClosedLoopResult {
   ObservedFrame first, last;  ///< the first and the last camera frame of the run
-  double duration{0.0};   ///< s; t_max when unsettled
-  bool settled{false};
-  double final_dist_roi{0.0}, final_theta{0.0};
-  int frames{0}, steps{0};
-  double wall_time_s{0.0};
-  ServoLoopResult loop;  ///< everything the loop reports (the fields above are its figures)
+  ServoLoopResult loop;       ///< what the loop reports: duration, settled, final pose, metrics
 };
 
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,

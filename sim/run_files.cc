@@ -46,20 +46,27 @@ const FieldTable<RunSummary>& RunSummaryFields() {
   return table;
 }
 
-RunSummary SummarizeRun(const ClosedLoopResult& r) {
+RunSummary SummarizeRun(const ObservedFrame& first, const ObservedFrame& last, const FinalPose& final_pose,
+                        bool settled, double duration, long long frames, long long steps, double wall_time_s) {
   RunSummary s;
-  s.ooi_points_start = r.first.n_ooi;
-  s.ooi_points_end = r.last.n_ooi;
-  s.ooi_pixels_start = r.first.visible_ooi_px;
-  s.ooi_pixels_end = r.last.visible_ooi_px;
-  s.final_distance_roi = r.final_dist_roi;
-  s.final_theta = r.final_theta;
-  s.duration_s = r.duration;
-  s.settled = r.settled;
-  s.frames = r.frames;
-  s.steps = r.steps;
-  s.wall_time_s = r.wall_time_s;
+  s.ooi_points_start = first.n_ooi;
+  s.ooi_points_end = last.n_ooi;
+  s.ooi_pixels_start = first.visible_ooi_px;
+  s.ooi_pixels_end = last.visible_ooi_px;
+  s.final_distance_roi = final_pose.dist_roi;
+  s.final_theta = final_pose.theta;
+  s.duration_s = duration;
+  s.settled = settled;
+  s.frames = frames;
+  s.steps = steps;
+  s.wall_time_s = wall_time_s;
   return s;
+}
+
+RunSummary SummarizeRun(const ClosedLoopResult& r) {
+  const ServoLoopResult& loop = r.loop;
+  return SummarizeRun(r.first, r.last, loop.final_pose, loop.settled, loop.duration, loop.frames, loop.steps,
+                      loop.wall_time_s);
 }
 
 nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const RedSegmentationParams& g) {

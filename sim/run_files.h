@@ -30,6 +30,11 @@ struct RunSummary {
   double wall_time_s{0.0};
 };
 const FieldTable<RunSummary>& RunSummaryFields();
+/// The summary of a run from its first and last frames and the loop's
+/// figures (the final pose is that of the last row: the loop stops before
+/// moving again).
+RunSummary SummarizeRun(const ObservedFrame& first, const ObservedFrame& last, const FinalPose& final_pose,
+                        bool settled, double duration, long long frames, long long steps, double wall_time_s);
 RunSummary SummarizeRun(const ClosedLoopResult& result);
 
 /// The scene, the camera mount, the camera and the segmentation of a run.

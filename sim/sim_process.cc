@@ -110,18 +110,11 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   result.have_servo_params = monitor.params.has_value();
   result.final_pose = ComputeFinalPose(sim->X_WC(), config.scene.roi_center_W);
   if (writer) {
-    RunSummary summary;
-    summary.ooi_points_start = sim->first_frame().n_ooi;
-    summary.ooi_points_end = sim->last_frame().n_ooi;
-    summary.ooi_pixels_start = sim->first_frame().visible_ooi_px;
-    summary.ooi_pixels_end = sim->last_frame().visible_ooi_px;
-    summary.final_distance_roi = result.final_pose.dist_roi;
-    summary.final_theta = result.final_pose.theta;
-    summary.settled = settled_at >= 0.0;
-    summary.duration_s = summary.settled ? quiet_since : options.t_max;
-    summary.frames = sim->counters().frames;
-    summary.steps = sim->counters().states;
-    summary.wall_time_s = result.wall_time_s;
+    const bool settled = settled_at >= 0.0;
+    const RunSummary summary =
+        SummarizeRun(sim->first_frame(), sim->last_frame(), result.final_pose, settled,
+                     settled ? quiet_since : options.t_max, sim->counters().frames, sim->counters().states,
+                     result.wall_time_s);
     // The parameters the servo ran with, as it published them; the rates are the simulator's.
     nlohmann::ordered_json parameters = {{"camera_rate", JsonNumber(config.camera_rate)},
                                          {"control_rate", JsonNumber(config.control_rate)},

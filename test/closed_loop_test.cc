@@ -48,12 +48,12 @@ TEST(ClosedLoop, VineIsUnveiled) {
   });
   std::printf("stalk points %d -> %d, OOI pixels %d -> %d, distance %.3f m, theta %.4f, %s at %.2f s\n",
               r.first.n_ooi, r.last.n_ooi, cv::countNonZero(r.first.frame.ooi_mask),
-              cv::countNonZero(r.last.frame.ooi_mask), r.final_dist_roi, r.final_theta,
-              r.settled ? "settled" : "unsettled", r.duration);
+              cv::countNonZero(r.last.frame.ooi_mask), r.loop.final_pose.dist_roi, r.loop.final_pose.theta,
+              r.loop.settled ? "settled" : "unsettled", r.loop.duration);
   EXPECT_LE(r.first.n_ooi, 5);                       // a few stalk points at the start
   EXPECT_GE(r.last.n_ooi, 4 * std::max(1, r.first.n_ooi));  // clearly more at the end
-  EXPECT_LE(r.final_dist_roi, config.scene.roi_radius + 0.01);
-  EXPECT_LT(r.final_theta, 0.02);
+  EXPECT_LE(r.loop.final_pose.dist_roi, config.scene.roi_radius + 0.01);
+  EXPECT_LT(r.loop.final_pose.theta, 0.02);
   EXPECT_LE(max_v, config.task.max_linear_speed + 1e-9);
   EXPECT_LE(max_w, config.task.max_angular_speed + 1e-9);
   EXPECT_LE(max_qdot, robot.max_joint_speed + 1e-6);
@@ -90,7 +90,7 @@ TEST(ClosedLoop, SummaryMatchesTheCsv) {
     last_row = line;
     ++rows;
   }
-  EXPECT_EQ(rows, r.steps + 1);
+  EXPECT_EQ(rows, r.loop.steps + 1);
   auto column = [&](const std::string& row, const std::string& name) {
     std::vector<std::string> names, cells;
     std::string cell;
@@ -112,7 +112,7 @@ TEST(ClosedLoop, SummaryMatchesTheCsv) {
   EXPECT_EQ(summary("ooi_points_end"), std::stod(column(last_row, "n_ooi")));
   EXPECT_NEAR(summary("final_distance_roi"), std::stod(column(last_row, "dist_roi")), 1e-9);
   EXPECT_NEAR(summary("final_theta"), std::stod(column(last_row, "theta")), 1e-9);
-  EXPECT_EQ(summary("steps"), r.steps);
+  EXPECT_EQ(summary("steps"), r.loop.steps);
   EXPECT_EQ(summary("duration_s"), config.t_max);  // 1 s is too short to settle
   EXPECT_NE(json.find("\"settled\": false"), std::string::npos);
   // Frames at 15 Hz: 15 or 16 new_frame rows in 1 s (t = 0 included).
@@ -121,7 +121,7 @@ TEST(ClosedLoop, SummaryMatchesTheCsv) {
   std::getline(again, line);
   while (std::getline(again, line)) frames += column(line, "new_frame") == "1";
   EXPECT_EQ(frames, 16);  // t = 0, 1/15, ..., 15/15 s
-  EXPECT_NEAR(std::stod(column(last_row, "t")), r.steps / config.control_rate, 1e-9);
+  EXPECT_NEAR(std::stod(column(last_row, "t")), r.loop.steps / config.control_rate, 1e-9);
   for (const char* image : {"/initial.png", "/final.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + image)) << image;
   }
