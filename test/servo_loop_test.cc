@@ -97,6 +97,10 @@ TEST(ServoLoop, FramesAtTheirRateAndSettling) {
   EXPECT_EQ(robot.advances, r.steps);  // the last step's command is not executed
   EXPECT_EQ(controller.clouds, r.frames);
   EXPECT_EQ(static_cast<long long>(sensor.times.size()), r.frames);
+  // Each step says whether it is the last on its cloud: the next one takes a frame.
+  for (std::size_t k = 0; k + 1 < steps.size(); ++k) {
+    EXPECT_EQ(steps[k].frame_period_ends, steps[k + 1].new_frame) << k;
+  }
   for (std::size_t k = 0; k < sensor.times.size(); ++k) {
     // frame k at the first step at or after k / 15 s
     EXPECT_NEAR(sensor.times[k], std::ceil(k / 15.0 / 0.01 - 1e-9) * 0.01, 1e-12) << k;

@@ -49,6 +49,7 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
     record.t = step * dt;
     record.X_WC = robot->X_WC();
     record.new_frame = IsFrameStep(step, config.camera_rate, control_rate);
+    record.frame_period_ends = IsFrameStep(step + 1, config.camera_rate, control_rate);
     if (record.new_frame) {
       std::optional<ClassifiedCloud> cloud = sensor->Observe(record.X_WC, record.t);
       if (!cloud) {

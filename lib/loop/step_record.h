@@ -36,6 +36,8 @@ struct StepRecord {
   Eigen::Isometry3d X_WC{Eigen::Isometry3d::Identity()};
   double dist_roi{0.0};  ///< ‖p_r‖ (m)
   bool new_frame{false};  ///< a cloud arrived at this step
+  /// The next step takes a new frame: the last cycle on this step's cloud.
+  bool frame_period_ends{false};
   // The controller: what it commanded and why.
   Twist twist{Twist::Zero()};
   Twist v_c1{Twist::Zero()}, v_c2{Twist::Zero()};

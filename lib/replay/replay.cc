@@ -51,11 +51,10 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
 
   CsvTableWriter<StepRecord> writer(csv, SelectFields(StepFields(), ReplayCsvColumns()), config.csv_name);
   ReplaySummary summary;
-  const double control_rate = 1.0 / loop.control_period;  // as the loop reckons it
   RunServoLoop(loop, &camera, &frames, &task, [&](const StepRecord& step) {
     // The last cycle of a frame's period: its row, written before the next
     // frame is read (so that a bad next frame leaves this row complete).
-    if (!IsFrameStep(step.step + 1, loop.camera_rate, control_rate)) return;
+    if (!step.frame_period_ends) return;
     writer.Write(step);
     ++summary.frames;
     if (on_row) on_row(step);
