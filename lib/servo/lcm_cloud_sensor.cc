@@ -1,5 +1,7 @@
 #include "lib/servo/lcm_cloud_sensor.h"
 
+#include <utility>
+
 namespace unveil {
 
 bool LcmCloudSensor::Receive(const lcm::ReceiveBuffer& buffer, std::string* why) {
@@ -16,8 +18,10 @@ bool LcmCloudSensor::Receive(const lcm::ReceiveBuffer& buffer, std::string* why)
 
 std::optional<ClassifiedCloud> LcmCloudSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
   if (!last_) return ClassifiedCloud(t, X_WC, Points3(3, 0), Points3(3, 0));
-  return ClassifiedCloud(static_cast<double>(last_->utime) * 1e-6, last_->X_WC, last_->points.ooi_C,
-                         last_->points.obstacle_C);
+  ClassifiedCloud cloud(static_cast<double>(last_->utime) * 1e-6, last_->X_WC, std::move(last_->points.ooi_C),
+                        std::move(last_->points.obstacle_C));
+  last_.reset();
+  return cloud;
 }
 
 }  // namespace unveil

@@ -20,12 +20,11 @@ class LcmCloudSensor final : public Sensor {
   /// Decodes a received UNVEIL_CLOUD message; false (and why) for one that
   /// does not decode or is refused (NaN, bad intrinsics): nothing changes then.
   bool Receive(const lcm::ReceiveBuffer& buffer, std::string* why);
-  /// The last cloud received (its own capture time and pose: the arguments
-  /// are those of the robot now, which the message knows better), or an
-  /// empty cloud before any.
+  /// Takes the cloud received last (its own capture time and pose: the
+  /// arguments are those of the robot now, which the message knows better;
+  /// its points are moved out, not copied), or an empty cloud when none has
+  /// come since the last Observe().
   std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
-  /// The last cloud message as received.
-  const std::optional<StampedCloud>& last() const { return last_; }
 
  private:
   std::optional<StampedCloud> last_;

@@ -91,10 +91,11 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   }
   Publish(kTwistChannel, ToTwistMessage(task_.twist(), state->utime));
   ++counters_.twists;
-  const ServoStatus previous = status_;
+  const ServoState previous_state = status_.state;
+  const TaskStatus previous_reason = status_.diagnostics.status;
   status_ = MakeServoStatus(task_, p_r_C.norm(), settled, ever_ok_, state->utime, quiet_since_utime_);
   const bool changed =
-      status_.state != previous.state || status_.diagnostics.status != previous.diagnostics.status;
+      status_.state != previous_state || status_.diagnostics.status != previous_reason;
   // (A clock that went back, a restarted robot, starts the period again.)
   const bool due = status_utime_ < 0 || state->utime < status_utime_ ||
                    static_cast<double>(state->utime - status_utime_) >= config_.status_period * 1e6 - 0.5;
