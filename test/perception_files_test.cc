@@ -14,6 +14,8 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+
+#include "test/error_message.h"
 #include <opencv2/imgcodecs.hpp>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -33,14 +35,7 @@ class CloudIo : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string ErrorOf(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.message();
-    }
-    return "no error";
-  }
+  std::string ErrorOf(const std::function<void()>& f) { return ErrorMessageOf(f); }
   fs::path dir_;
 };
 

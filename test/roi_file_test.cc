@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/error_message.h"
+
 #include "lib/common/check.h"
 #include "test/temp_path.h"
 
@@ -17,12 +19,7 @@ class RoiFile : public ::testing::Test {
     return path_;
   }
   std::string ErrorOf(const std::string& text) {
-    try {
-      LoadRoiFile(Write(text));
-    } catch (const InputError& e) {
-      return e.message();
-    }
-    return "no error";
+    return ErrorMessageOf([&] { LoadRoiFile(Write(text)); });
   }
   void TearDown() override { std::remove(path_.c_str()); }
   std::string path_ = TempPath("unveil_roi", ".yaml");

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/error_message.h"
+
 #include "test/temp_path.h"
 
 #include "lib/common/check.h"
@@ -44,12 +46,7 @@ class BadScene : public ::testing::Test {
  protected:
   std::string ErrorOf(const std::string& text) {
     std::ofstream(path_) << text;
-    try {
-      LoadSceneFile(path_);
-    } catch (const InputError& e) {
-      return e.message();
-    }
-    return "no error";
+    return ErrorMessageOf([&] { LoadSceneFile(path_); });
   }
   void TearDown() override { std::filesystem::remove(path_); }
   const std::string head_ =

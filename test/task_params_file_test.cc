@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/error_message.h"
+
 #include "test/temp_path.h"
 
 #include "lib/common/check.h"
@@ -37,12 +39,7 @@ class TaskParamsFile : public ::testing::Test {
     return path_;
   }
   std::string ErrorOf(const std::string& text) {
-    try {
-      LoadTaskParams(Write(text), UnveilTaskParams::PaperSimulation());
-    } catch (const InputError& e) {
-      return e.message();
-    }
-    return "no error";
+    return ErrorMessageOf([&] { LoadTaskParams(Write(text), UnveilTaskParams::PaperSimulation()); });
   }
   void TearDown() override { std::remove(path_.c_str()); }
   std::string path_ = TempPath("unveil_params_test", ".yaml");
