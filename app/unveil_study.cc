@@ -164,7 +164,9 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
-  config.loop.task.reaching.roi_radius = unveil::LoadSceneFile(config.scene_path).roi_radius;
+  // The base scene (each run jitters its leaves): its ROI radius is the task's, in summary.json too.
+  config.loop.scene = unveil::LoadSceneFile(config.scene_path);
+  config.loop.task.reaching.roi_radius = config.loop.scene.roi_radius;
   config.Validate();
   std::filesystem::create_directories(flags.out);
   const auto start = std::chrono::steady_clock::now();
