@@ -47,6 +47,9 @@ struct OcclusionFieldParams {
   /// grid-indexed one (occlusion_field_fast.h), equal to it bit for bit and
   /// the default.
   bool reference{false};
+  /// Threads of the fast evaluation for a large cloud (the caller's and, if
+  /// 2 or more, one helper); the result does not depend on it.
+  int threads{2};
 };
 
 /// Which branch of eq. (nearest) a ray/obstacle pair is in.
@@ -117,6 +120,9 @@ Eigen::Vector3d SumPivotRotation(const OcclusionFieldParams& params, const Eigen
   return omega_i;
 }
 
+/// Whether OOI point p_i has a ray: finite and not at the camera centre.
+inline bool UsablePivot(const Eigen::Vector3d& p_i_C) { return p_i_C.allFinite() && p_i_C.squaredNorm() != 0.0; }
+
 /// eq. (v_c2), v_c2 = k Σ_i [S(p_i); I] ω_i, over the usable OOI points (a
 /// non-finite one or one at the camera centre is skipped and counted), with
 /// ω_i = omega_of(i, p_i): the one loop over the pivots of both evaluations.
@@ -127,7 +133,7 @@ void SumOverPivots(const OcclusionFieldParams& params, const Points3& p_ooi_C, O
   Eigen::Vector3d omega_sum = Eigen::Vector3d::Zero();
   for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
     const Eigen::Vector3d p_i = p_ooi_C.col(i);
-    if (!p_i.allFinite() || p_i.squaredNorm() == 0.0) {
+    if (!UsablePivot(p_i)) {
       ++result->skipped_ooi;
       continue;
     }

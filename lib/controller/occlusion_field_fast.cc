@@ -4,214 +4,304 @@
 #include <cmath>
 #include <limits>
 
+#include "lib/common/helper_thread.h"
+
 namespace unveil {
+
+OcclusionFieldWorkspace::OcclusionFieldWorkspace() = default;
+OcclusionFieldWorkspace::~OcclusionFieldWorkspace() = default;
+OcclusionFieldWorkspace::OcclusionFieldWorkspace(OcclusionFieldWorkspace&&) noexcept = default;
+OcclusionFieldWorkspace& OcclusionFieldWorkspace::operator=(OcclusionFieldWorkspace&&) noexcept = default;
+
 namespace {
 
-// Cell coordinates packed in 21 bits each (offset by 2^20): ±2^20 cells of
-// side R (d_c + d_0 ≥ 1e-3 m in practice) cover far more than a camera sees.
-constexpr std::int64_t kOffset = 1 << 20;
-constexpr std::int64_t kMask = (std::int64_t{1} << 21) - 1;
+constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
+constexpr Eigen::Index kShareFrom = Eigen::Index{1} << 16;  // obstacle points from which two threads share
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool CellOf(const Eigen::Vector3d& p, double inv_h, std::int64_t c[3]) {
+// A dense grid of cubic cells over the finite obstacle points' bounding box,
+// x fastest. A point's cell is floor((q − origin)/side) on each axis: the
+// same rounding, monotone in q, as the cell ranges a capsule visits.
+struct Grid {
+  Eigen::Vector3d origin{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d extent{Eigen::Vector3d::Zero()};
+  double side{1.0}, inv_side{1.0};
+  std::int64_t dims[3]{1, 1, 1};
+  bool single{true};  // one cell holds every point (no point, or no representable extent)
+
+  std::int64_t Cells() const { return dims[0] * dims[1] * dims[2]; }
+  std::int64_t Index(std::int64_t x, std::int64_t y, std::int64_t z) const { return x + dims[0] * (y + dims[1] * z); }
+  double Coordinate(double v, int a) const { return std::floor((v - origin[a]) * inv_side); }
+  std::uint32_t CellOf(const double* q) const {
+    if (single) return 0;
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<std::int64_t>(Coordinate(q[a], a)));
+    return static_cast<std::uint32_t>(Index(c[0], c[1], c[2]));
+  }
+};
+
+// Cells of side at least `radius` (the capsule's), and at most about one
+// cell per point (at least 4096), so that the grid's memory and set-up
+// follow m whatever the cloud's extent.
+Grid MakeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double radius, Eigen::Index points) {
+  Grid g;
+  g.origin = lo;
+  g.extent = hi - lo;
+  if (points == 0 || !g.extent.allFinite()) return g;
+  const double cap = std::max(4096.0, static_cast<double>(points));
+  double side = std::max({radius, g.extent.maxCoeff() * 1e-7, std::numeric_limits<double>::min()});
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    double cells = 1.0;
+    for (int a = 0; a < 3; ++a) cells *= std::floor(g.extent[a] / side) + 1.0;
+    if (cells <= cap) break;
+    side *= std::max(1.05, std::cbrt(cells / cap));
+  }
+  g.side = side;
+  g.inv_side = 1.0 / side;
+  double cells = 1.0;
   for (int a = 0; a < 3; ++a) {
-    const double f = std::floor(p[a] * inv_h);
-    if (!(std::abs(f) < static_cast<double>(kOffset))) return false;
-    c[a] = static_cast<std::int64_t>(f);
+    const double d = std::floor(g.extent[a] * g.inv_side) + 1.0;
+    cells *= d;
+    g.dims[a] = static_cast<std::int64_t>(d);
+  }
+  g.single = !(cells <= 2.0 * cap);  // (not reached in practice: the loop above converges)
+  if (g.single) g.dims[0] = g.dims[1] = g.dims[2] = 1;
+  return g;
+}
+
+// Calls visit(begin, end) on ranges of the binned points that together hold
+// every point within `radius` of the segment 0 → p (and others near it),
+// each point at most once: for each slab of cells across p's dominant axis,
+// the box of cells the capsule's piece in the slab can reach.
+template <typename Visit>
+void VisitCapsule(const Grid& g, const std::vector<std::uint32_t>& cell_start, const Eigen::Vector3d& p, double radius,
+                  Visit&& visit) {
+  if (g.single) {
+    if (cell_start.back() > 0) visit(0u, cell_start.back());
+    return;
+  }
+  // A margin for the rounding of the cell coordinates and of the bounds.
+  const double scale = p.cwiseAbs().maxCoeff() + g.origin.cwiseAbs().maxCoeff() + g.extent.maxCoeff() + radius;
+  const double r = radius + 1e-9 * scale;
+  int a = 0;
+  p.cwiseAbs().maxCoeff(&a);
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+  const double k_lo = g.Coordinate(std::min(0.0, p[a]) - r, a), k_hi = g.Coordinate(std::max(0.0, p[a]) + r, a);
+  if (k_hi < 0.0 || k_lo > static_cast<double>(g.dims[a] - 1)) return;
+  const std::int64_t k0 = k_lo < 0.0 ? 0 : static_cast<std::int64_t>(k_lo);
+  const std::int64_t k1 = std::min(g.dims[a] - 1, static_cast<std::int64_t>(k_hi));
+  std::int64_t lo[3], hi[3];
+  for (std::int64_t k = k0; k <= k1; ++k) {
+    // The part t ∈ [t0, t1] of the segment t·p within r of the slab.
+    const double slab_lo = g.origin[a] + static_cast<double>(k) * g.side - r;
+    const double slab_hi = g.origin[a] + static_cast<double>(k + 1) * g.side + r;
+    double t0 = slab_lo / p[a], t1 = slab_hi / p[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t0 = std::max(t0, 0.0);
+    t1 = std::min(t1, 1.0);
+    if (t0 > t1) continue;
+    lo[a] = hi[a] = k;
+    bool empty = false;
+    for (const int x : {b, c}) {
+      const double s0 = t0 * p[x], s1 = t1 * p[x];
+      const double x_lo = g.Coordinate(std::min(s0, s1) - r, x), x_hi = g.Coordinate(std::max(s0, s1) + r, x);
+      if (x_hi < 0.0 || x_lo > static_cast<double>(g.dims[x] - 1)) {
+        empty = true;
+        break;
+      }
+      lo[x] = x_lo < 0.0 ? 0 : static_cast<std::int64_t>(x_lo);
+      hi[x] = std::min(g.dims[x] - 1, static_cast<std::int64_t>(x_hi));
+    }
+    if (empty) continue;
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {  // a row of cells: one contiguous range
+        const std::uint32_t begin = cell_start[static_cast<std::size_t>(g.Index(lo[0], y, z))];
+        const std::uint32_t end = cell_start[static_cast<std::size_t>(g.Index(hi[0], y, z) + 1)];
+        if (begin < end) visit(begin, end);
+      }
+    }
+  }
+}
+
+// Whether every point of the grid's box is within `radius` of the segment
+// 0 → p (the distance to a segment is convex: its largest is at a corner).
+bool CapsuleHoldsGrid(const Grid& g, const Eigen::Vector3d& p, double radius) {
+  if (g.single) return true;
+  const double p_sq = p.squaredNorm();
+  for (int corner = 0; corner < 8; ++corner) {
+    Eigen::Vector3d q = g.origin;
+    for (int a = 0; a < 3; ++a) q[a] += (corner >> a & 1) ? static_cast<double>(g.dims[a]) * g.side : 0.0;
+    const double t = std::max(0.0, std::min(1.0, q.dot(p) / p_sq));
+    if (!((q - t * p).norm() <= radius)) return false;
   }
   return true;
 }
 
-// The cell index of coordinate v, clamped to the grid's range (points beyond
-// it are in the overflow list).
-std::int64_t ClampedCell(double v, double inv_h) {
-  const double f = std::floor(v * inv_h);
-  const double limit = static_cast<double>(kOffset - 1);
-  return static_cast<std::int64_t>(std::max(-limit, std::min(limit, f)));
-}
-
-void Decode(std::int64_t key, std::int64_t c[3]) {
-  c[0] = ((key >> 42) & kMask) - kOffset;
-  c[1] = ((key >> 21) & kMask) - kOffset;
-  c[2] = (key & kMask) - kOffset;
-}
-
-std::int64_t FloorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-
-constexpr std::int64_t kBlock = 8;  // cells per block side, in the min r̂ search
-
-// A lower bound of the distance from the segment 0 -> p to any point of the
-// axis-aligned cube at `corner` of side `side`: the distance from its centre
-// less its half diagonal, with a margin for rounding.
-double LowerBound(const Eigen::Vector3d& p, double p_sq, const Eigen::Vector3d& corner, double side) {
-  const Eigen::Vector3d centre = corner + Eigen::Vector3d::Constant(0.5 * side);
-  const double t = std::max(0.0, std::min(1.0, centre.dot(p) / p_sq));
-  const double distance = (centre - t * p).norm();
-  const double half_diagonal = 0.5 * std::sqrt(3.0) * side;
-  return distance - half_diagonal - 1e-9 * (distance + half_diagonal) - 1e-12;
-}
-
-// Beyond this many cells along a ray, the ray takes every point (the
-// reference's own loop): no sampling of an absurdly long segment.
-constexpr double kMaxSamples = 1e6;
-
-std::int64_t Key(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return ((x + kOffset) & kMask) << 42 | ((y + kOffset) & kMask) << 21 | ((z + kOffset) & kMask);
-}
-
-// r̂ of an along-ray pair with ComputeRayObstaclePair()'s arithmetic, or +∞
-// for a pair in another case of eq. (nearest).
-double AlongRayRHat(const OcclusionFieldParams& params, const Eigen::Vector3d& p_i, const Eigen::Vector3d& p_o) {
-  const double ray_length = p_i.norm();
-  const Eigen::Vector3d ray_dir = p_i / ray_length;
-  const double projection = ray_dir.dot(p_o);
-  if (!(projection > 0.0 && projection < ray_length)) return std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d p_hat = projection * ray_dir;
-  return (p_hat - p_o).norm() - params.d_c;
-}
+// The along-ray test and r̂ of a pair with ComputeRayObstaclePair()'s
+// arithmetic: r̂, or +∞ for a pair in another case of eq. (nearest).
+struct RayGeometry {
+  explicit RayGeometry(const Eigen::Vector3d& p_i) : length(p_i.norm()), dir(p_i / length) {}
+  double RHat(const OcclusionFieldParams& params, const Eigen::Map<const Eigen::Vector3d>& p_o) const {
+    const double projection = dir.dot(p_o);
+    if (!(projection > 0.0 && projection < length)) return kInf;
+    const Eigen::Vector3d p_hat = projection * dir;
+    return (p_hat - p_o).norm() - params.d_c;
+  }
+  double length;
+  Eigen::Vector3d dir;
+};
 
 }  // namespace
 
 OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& params, const Points3& p_ooi_C,
                                                const Points3& p_obstacle_C, OcclusionFieldWorkspace* ws) {
   OcclusionFieldResult result;
-  result.min_r_hat = std::numeric_limits<double>::infinity();
-  const double h = params.d_c + params.d_0;  // the capsule's radius R, and the cell's side
-  const double inv_h = 1.0 / h;
-
-  // Bin the finite obstacle points (the others are skipped and counted, as
-  // by the reference). A point too far for the grid's keys goes to an
-  // overflow list that every ray checks.
-  ws->binned_.clear();
-  ws->far_.clear();
-  ws->finite_.clear();
-  std::vector<std::uint32_t>& far = ws->far_;  // beyond ±2^20 cells: evaluated with every ray
-  for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
-    const Eigen::Vector3d p = p_obstacle_C.col(j);
-    if (!p.allFinite()) {
-      ++result.skipped_obstacle;
-      continue;
-    }
-    ws->finite_.push_back(static_cast<std::uint32_t>(j));
-    std::int64_t c[3];
-    if (CellOf(p, inv_h, c)) {
-      ws->binned_.emplace_back(Key(c[0], c[1], c[2]), static_cast<std::uint32_t>(j));
-    } else {
-      far.push_back(static_cast<std::uint32_t>(j));
-    }
-  }
-  result.m = static_cast<int>(ws->binned_.size() + far.size());
-  std::sort(ws->binned_.begin(), ws->binned_.end());
-  ws->cells_.clear();
-  ws->points_.clear();
-  for (std::size_t k = 0; k < ws->binned_.size(); ++k) {
-    if (ws->cells_.empty() || ws->cells_.back().key != ws->binned_[k].first) {
-      ws->cells_.push_back({ws->binned_[k].first, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k)});
-    }
-    ws->points_.push_back(ws->binned_[k].second);
-    ws->cells_.back().end = static_cast<std::uint32_t>(k + 1);
-  }
-  auto find_cell = [&](std::int64_t key) -> const OcclusionFieldWorkspace::Cell* {
-    const auto it = std::lower_bound(ws->cells_.begin(), ws->cells_.end(), key,
-                                     [](const OcclusionFieldWorkspace::Cell& c, std::int64_t k) { return c.key < k; });
-    return it != ws->cells_.end() && it->key == key ? &*it : nullptr;
+  result.min_r_hat = kInf;
+  const double radius = params.d_c + params.d_0;  // a pair acts only within R of the segment
+  const Eigen::Index m_all = p_obstacle_C.cols();
+  const int parts = params.threads > 1 && m_all >= kShareFrom ? 2 : 1;
+  auto run = [&](const auto& body) {  // body(part) for each part, on both threads if parts == 2
+    if (parts == 1) return body(0);
+    if (!ws->helper_) ws->helper_ = std::make_unique<HelperThread>();
+    ws->helper_->RunPair(body);
   };
+  auto part_begin = [&](int part) { return m_all * part / parts; };
 
-  ws->used_ooi_.clear();  // for the min r̂ fallback
-  SumOverPivots(params, p_ooi_C, &result, [&](Eigen::Index i, const Eigen::Vector3d& p_i) {
-    ws->used_ooi_.push_back(i);
-    // The cells a ball of radius R + h/2 reaches around samples of the
-    // segment h apart: every point within R of the segment is within
-    // R + h/2 of a sample.
-    ws->cell_hits_.clear();
-    const double length = p_i.norm();
-    const double cells_along = length * inv_h;
-    // (A margin over R + h/2 for the rounding of the sample points.)
-    const double reach = 1.5 * h * (1.0 + 1e-9) + 1e-12;
-    const int samples = cells_along <= kMaxSamples ? static_cast<int>(std::ceil(cells_along)) + 1 : 0;
-    for (int s = 0; s < samples; ++s) {
-      const Eigen::Vector3d c = p_i * (static_cast<double>(s) / (samples - 1));
-      std::int64_t lo[3], hi[3];
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = ClampedCell(c[a] - reach, inv_h);
-        hi[a] = ClampedCell(c[a] + reach, inv_h);
+  // 1. The finite points' bounding box (the others are skipped and counted).
+  Eigen::Vector3d lo_of[2], hi_of[2];
+  int skipped_of[2] = {0, 0};
+  ws->cell_of_.resize(static_cast<std::size_t>(m_all));
+  run([&](int part) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
+    int skipped = 0;
+    for (Eigen::Index j = part_begin(part); j < part_begin(part + 1); ++j) {
+      const Eigen::Vector3d q = p_obstacle_C.col(j);
+      if (!q.allFinite()) {
+        ++skipped;
+        ws->cell_of_[static_cast<std::size_t>(j)] = kNoCell;
+        continue;
       }
-      for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
-        for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
-          for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-            if (const auto* cell = find_cell(Key(x, y, z))) {
-              ws->cell_hits_.push_back(static_cast<std::uint32_t>(cell - ws->cells_.data()));
-            }
-          }
-        }
-      }
+      ws->cell_of_[static_cast<std::size_t>(j)] = 0;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
     }
-    std::sort(ws->cell_hits_.begin(), ws->cell_hits_.end());
-    ws->cell_hits_.erase(std::unique(ws->cell_hits_.begin(), ws->cell_hits_.end()), ws->cell_hits_.end());
-    if (samples == 0) {
-      ws->candidates_ = ws->finite_;  // an absurdly long ray: every point, as the reference
-    } else {
-      ws->candidates_.assign(far.begin(), far.end());
-    }
-    for (const std::uint32_t c : ws->cell_hits_) {
-      const auto& cell = ws->cells_[c];
-      ws->candidates_.insert(ws->candidates_.end(), ws->points_.begin() + cell.begin, ws->points_.begin() + cell.end);
-    }
-    std::sort(ws->candidates_.begin(), ws->candidates_.end());  // the reference's order
-
-    return SumPivotRotation(params, p_i, p_obstacle_C, ws->candidates_, &result);
+    lo_of[part] = lo;
+    hi_of[part] = hi;
+    skipped_of[part] = skipped;
   });
-  // No candidate within d_0: the smallest r̂ may belong to a point outside
-  // every capsule. Branch and bound over blocks of cells, nearest first.
-  if (!(result.min_r_hat < params.d_0) && !ws->used_ooi_.empty()) {
-    double best = result.min_r_hat;
-    for (const Eigen::Index i : ws->used_ooi_) {  // the points beyond the grid's keys: each
-      for (const std::uint32_t j : far) best = std::min(best, AlongRayRHat(params, p_ooi_C.col(i), p_obstacle_C.col(j)));
+  result.skipped_obstacle = skipped_of[0] + skipped_of[1];
+  result.m = static_cast<int>(m_all) - result.skipped_obstacle;
+  const Eigen::Vector3d lo = parts == 2 ? lo_of[0].cwiseMin(lo_of[1]) : lo_of[0];
+  const Eigen::Vector3d hi = parts == 2 ? hi_of[0].cwiseMax(hi_of[1]) : hi_of[0];
+  const Grid grid = MakeGrid(lo, hi, radius, result.m);
+  const std::size_t cells = static_cast<std::size_t>(grid.Cells());
+
+  // 2. A counting sort of the points by cell, each part's in its own slots
+  // after the earlier part's: each cell's points stay in ascending column.
+  run([&](int part) {
+    std::vector<std::uint32_t>& count = ws->offsets_[part];
+    count.assign(cells, 0);
+    for (Eigen::Index j = part_begin(part); j < part_begin(part + 1); ++j) {
+      std::uint32_t& cell = ws->cell_of_[static_cast<std::size_t>(j)];
+      if (cell == kNoCell) continue;
+      cell = grid.CellOf(p_obstacle_C.col(j).data());
+      ++count[cell];
     }
-    ws->coarse_binned_.clear();
-    for (std::size_t c = 0; c < ws->cells_.size(); ++c) {
-      std::int64_t xyz[3];
-      Decode(ws->cells_[c].key, xyz);
-      ws->coarse_binned_.emplace_back(Key(FloorDiv(xyz[0], kBlock), FloorDiv(xyz[1], kBlock), FloorDiv(xyz[2], kBlock)),
-                                      static_cast<std::uint32_t>(c));
+  });
+  ws->cell_start_.resize(cells + 1);
+  std::uint32_t next = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    ws->cell_start_[c] = next;
+    for (int part = 0; part < parts; ++part) {
+      const std::uint32_t count = ws->offsets_[part][c];
+      ws->offsets_[part][c] = next;
+      next += count;
     }
-    std::sort(ws->coarse_binned_.begin(), ws->coarse_binned_.end());
-    ws->blocks_.clear();
-    for (std::size_t k = 0; k < ws->coarse_binned_.size(); ++k) {
-      if (ws->blocks_.empty() || k == 0 || ws->coarse_binned_[k - 1].first != ws->coarse_binned_[k].first) {
-        std::int64_t xyz[3];
-        Decode(ws->coarse_binned_[k].first, xyz);
-        ws->blocks_.push_back({xyz[0], xyz[1], xyz[2], static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k)});
+  }
+  ws->cell_start_[cells] = next;
+  ws->points_.resize(next);
+  ws->xyz_.resize(3 * static_cast<std::size_t>(next));
+  run([&](int part) {
+    std::vector<std::uint32_t>& slot = ws->offsets_[part];
+    for (Eigen::Index j = part_begin(part); j < part_begin(part + 1); ++j) {
+      const std::uint32_t cell = ws->cell_of_[static_cast<std::size_t>(j)];
+      if (cell == kNoCell) continue;
+      const std::uint32_t s = slot[cell]++;
+      ws->points_[s] = static_cast<std::uint32_t>(j);
+      std::copy_n(p_obstacle_C.col(j).data(), 3, &ws->xyz_[3 * static_cast<std::size_t>(s)]);
+    }
+  });
+  auto point = [&](std::uint32_t s) { return Eigen::Map<const Eigen::Vector3d>(&ws->xyz_[3 * std::size_t{s}]); };
+
+  // 3. Each ray's candidates: the points in the cells its capsule of radius R
+  // reaches. Every along-ray pair among them gives its r̂ to the minimum;
+  // those with r̂ < d_0 are evaluated by the reference's pair function and
+  // summed in ascending column, as the reference sums them.
+  ws->rays_.clear();
+  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
+    if (UsablePivot(p_ooi_C.col(i))) ws->rays_.push_back({i, Eigen::Vector3d::Zero(), 0, 0, kInf});
+  }
+  const int ray_parts = ws->rays_.size() >= 2 ? parts : 1;
+  run([&](int part) {
+    if (part >= ray_parts) return;
+    std::vector<OcclusionFieldWorkspace::Acting>& acting = ws->acting_[part];
+    for (std::size_t k = static_cast<std::size_t>(part); k < ws->rays_.size(); k += static_cast<std::size_t>(ray_parts)) {
+      OcclusionFieldWorkspace::Ray& ray = ws->rays_[k];
+      const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
+      const RayGeometry geometry(p_i);
+      acting.clear();
+      VisitCapsule(grid, ws->cell_start_, p_i, radius, [&](std::uint32_t begin, std::uint32_t end) {
+        for (std::uint32_t s = begin; s < end; ++s) {
+          const double r_hat = geometry.RHat(params, point(s));
+          if (r_hat < ray.min_r_hat) ray.min_r_hat = r_hat;
+          if (!(r_hat < params.d_0)) continue;
+          const RayObstaclePair pair = ComputeRayObstaclePair(params, p_i, point(s));
+          if (pair.omega.isZero(0.0)) continue;
+          acting.push_back({ws->points_[s], pair.inside, pair.omega});
+        }
+      });
+      std::sort(acting.begin(), acting.end(), [](const auto& x, const auto& y) { return x.column < y.column; });
+      for (const auto& pair : acting) {
+        ray.omega_i += pair.omega;
+        ++ray.active_pairs;
+        if (pair.inside) ++ray.inside_pairs;
       }
-      ws->blocks_.back().end = static_cast<std::uint32_t>(k + 1);
     }
-    const double block_side = kBlock * h;
-    for (const Eigen::Index i : ws->used_ooi_) {
-      const Eigen::Vector3d p_i = p_ooi_C.col(i);
-      const double p_sq = p_i.squaredNorm();
-      ws->block_order_.clear();
-      for (std::size_t b = 0; b < ws->blocks_.size(); ++b) {
-        const auto& block = ws->blocks_[b];
-        const Eigen::Vector3d corner(block.x * block_side, block.y * block_side, block.z * block_side);
-        ws->block_order_.emplace_back(LowerBound(p_i, p_sq, corner, block_side), static_cast<std::uint32_t>(b));
-      }
-      std::sort(ws->block_order_.begin(), ws->block_order_.end());
-      for (const auto& [bound, b] : ws->block_order_) {
-        if (bound - params.d_c >= best) break;  // nor any block after it
-        const auto& block = ws->blocks_[b];
-        for (std::uint32_t k = block.begin; k < block.end; ++k) {
-          const auto& cell = ws->cells_[ws->coarse_binned_[k].second];
-          std::int64_t xyz[3];
-          Decode(cell.key, xyz);
-          const Eigen::Vector3d corner(xyz[0] * h, xyz[1] * h, xyz[2] * h);
-          if (LowerBound(p_i, p_sq, corner, h) - params.d_c >= best) continue;
-          for (std::uint32_t q = cell.begin; q < cell.end; ++q) {
-            best = std::min(best, AlongRayRHat(params, p_i, p_obstacle_C.col(ws->points_[q])));
-          }
+  });
+  for (const auto& ray : ws->rays_) result.min_r_hat = std::min(result.min_r_hat, ray.min_r_hat);
+
+  // 4. No candidate within d_0: the smallest r̂ may belong to a point outside
+  // every capsule. Each ray visits the capsule of radius best + d_c (no
+  // point beyond can have a smaller r̂), growing it from 2R while no along-
+  // ray pair is found; each part keeps its own best.
+  if (!(result.min_r_hat < params.d_0) && !ws->rays_.empty() && result.m > 0) {
+    double best_of[2] = {result.min_r_hat, result.min_r_hat};
+    run([&](int part) {
+      if (part >= ray_parts) return;
+      double& best = best_of[part];
+      for (std::size_t k = static_cast<std::size_t>(part); k < ws->rays_.size(); k += static_cast<std::size_t>(ray_parts)) {
+        const Eigen::Vector3d p_i = p_ooi_C.col(ws->rays_[k].column);
+        const RayGeometry geometry(p_i);
+        double reach = std::isfinite(best) ? best + params.d_c : std::max(2.0 * radius, grid.side);
+        for (;;) {
+          VisitCapsule(grid, ws->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
+            for (std::uint32_t s = begin; s < end; ++s) best = std::min(best, geometry.RHat(params, point(s)));
+          });
+          if (best + params.d_c <= reach || CapsuleHoldsGrid(grid, p_i, reach)) break;
+          reach = std::isfinite(best) ? best + params.d_c : 2.0 * reach;
         }
       }
-    }
-    result.min_r_hat = best;
+    });
+    result.min_r_hat = std::min(best_of[0], best_of[1]);
   }
+
+  std::size_t next_ray = 0;
+  SumOverPivots(params, p_ooi_C, &result, [&](Eigen::Index, const Eigen::Vector3d&) {
+    const auto& ray = ws->rays_[next_ray++];
+    result.active_pairs += ray.active_pairs;
+    result.inside_pairs += ray.inside_pairs;
+    return ray.omega_i;
+  });
   return result;
 }
 

@@ -23,35 +23,48 @@
 /// cloud to the next.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "lib/controller/occlusion_field.h"
 
 namespace unveil {
 
-/// The storage of ComputeOcclusionFieldFast(), kept between clouds.
+class HelperThread;
+
+/// The storage of ComputeOcclusionFieldFast(), kept between clouds, and its
+/// helper thread (started on the first cloud large enough to share).
 class OcclusionFieldWorkspace {
  public:
-  struct Cell {
-    std::int64_t key;
-    std::uint32_t begin, end;  // into points_
+  OcclusionFieldWorkspace();
+  ~OcclusionFieldWorkspace();
+  OcclusionFieldWorkspace(OcclusionFieldWorkspace&&) noexcept;
+  OcclusionFieldWorkspace& operator=(OcclusionFieldWorkspace&&) noexcept;
+
+  // The grid: cell c holds points_[cell_start_[c], cell_start_[c + 1]).
+  std::vector<std::uint32_t> cell_of_;          // per obstacle column; kNoCell if not finite
+  std::vector<std::uint32_t> cell_start_;       // cells + 1
+  std::vector<std::uint32_t> offsets_[2];       // per half: its next slot in each cell
+  std::vector<std::uint32_t> points_;           // obstacle columns, cell by cell, ascending in each
+  std::vector<double> xyz_;                     // their coordinates, 3 per point, in the same order
+  struct Ray {
+    Eigen::Index column;
+    Eigen::Vector3d omega_i;
+    int active_pairs, inside_pairs;
+    double min_r_hat;
   };
-  std::vector<std::pair<std::int64_t, std::uint32_t>> binned_;  // (cell key, obstacle column)
-  std::vector<Cell> cells_;                                       // sorted by key
-  std::vector<std::uint32_t> points_;                             // obstacle columns, cell by cell
-  std::vector<std::uint32_t> cell_hits_, candidates_;             // per ray
-  std::vector<std::uint32_t> far_, finite_;  // points beyond the grid's keys; every finite point
-  std::vector<Eigen::Index> used_ooi_;
-  // The min r̂ search beyond the capsules: cells grouped in coarse blocks.
-  std::vector<std::pair<std::int64_t, std::uint32_t>> coarse_binned_;  // (block key, cell)
-  struct Block {
-    std::int64_t x, y, z;  // block coordinates
-    std::uint32_t begin, end;  // into coarse_binned_
+  std::vector<Ray> rays_;  // the usable OOI points
+  struct Acting {
+    std::uint32_t column;
+    bool inside;
+    Eigen::Vector3d omega;
   };
-  std::vector<Block> blocks_;
-  std::vector<std::pair<double, std::uint32_t>> block_order_;  // (lower bound, block) per ray
+  std::vector<Acting> acting_[2];  // per half: one ray's acting pairs
+  std::unique_ptr<HelperThread> helper_;
 };
 
+/// `threads` > 1 shares the work of a large cloud (m ≥ 2^16 obstacle
+/// points) with one helper thread; the result does not depend on it.
 OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& params, const Points3& p_ooi_C,
                                                const Points3& p_obstacle_C, OcclusionFieldWorkspace* workspace);
 
