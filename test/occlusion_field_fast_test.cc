@@ -141,6 +141,50 @@ TEST(OcclusionFieldFast, MinRHatBeyondTheCapsulesEqualsTheReference) {
   EXPECT_GT(searched, 30);  // most trials have an along-ray pair to find
 }
 
+// A cloud large enough (m ≥ 2^16) for the fast path to share its work with a
+// helper thread: both threads, and one, equal the reference; first with
+// pairs that act, then with every point beyond d_0 (the search for min r̂ on
+// both threads).
+TEST(OcclusionFieldFast, EqualsTheReferenceOnALargeCloudOnBothThreads) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), depth(0.3, 1.0), along(-0.2, 1.3);
+  const OcclusionFieldParams two = Experiment();
+  OcclusionFieldParams one = two;
+  one.threads = 1;
+  const double R = two.d_c + two.d_0;
+  const int n = 40, m = 70000;
+  Points3 ooi(3, n), obstacles(3, m);
+  for (int i = 0; i < n; ++i) ooi.col(i) = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), depth(rng));
+  for (int j = 0; j < m; ++j) {
+    obstacles.col(j) = j % 50 == 0 ? Eigen::Vector3d(along(rng) * ooi.col(j % n) + 1.5 * R * Eigen::Vector3d(u(rng), u(rng), u(rng)))
+                                   : Eigen::Vector3d(u(rng), u(rng), 2.0 * depth(rng));
+  }
+  obstacles.col(5) = Eigen::Vector3d(std::nan(""), 0, 1);  // skipped, in the first half
+  obstacles.col(m - 5) = Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 1);  // and in the second
+  OcclusionFieldWorkspace ws;
+  EXPECT_GT(ComputeOcclusionField(two, ooi, obstacles).active_pairs, 100);
+  ExpectSame(two, ooi, obstacles, &ws, "large, two threads");
+  ExpectSame(one, ooi, obstacles, &ws, "large, one thread");
+  // Every obstacle point pushed beyond R of every ray: min r̂ by the search.
+  Points3 far(3, m);
+  int kept = 0;
+  while (kept < m) {
+    const Eigen::Vector3d p(u(rng), u(rng), 1.0 + u(rng));
+    bool near = false;
+    for (int i = 0; i < n && !near; ++i) {
+      const Eigen::Vector3d d = ooi.col(i);
+      const double t = std::clamp(p.dot(d) / d.squaredNorm(), 0.0, 1.0);
+      near = (p - t * d).norm() <= 1.01 * R;
+    }
+    if (!near) far.col(kept++) = p;
+  }
+  const OcclusionFieldResult r = ComputeOcclusionField(two, ooi, far);
+  EXPECT_EQ(r.active_pairs, 0);
+  EXPECT_TRUE(std::isfinite(r.min_r_hat));
+  ExpectSame(two, ooi, far, &ws, "large and far, two threads");
+  ExpectSame(one, ooi, far, &ws, "large and far, one thread");
+}
+
 // The shipped clouds of data/samples (a tube behind a leaf, rendered by the
 // simulator at 256x144): the real distribution of OOI and obstacle points.
 TEST(OcclusionFieldFast, EqualsTheReferenceOnRenderedClouds) {

@@ -35,7 +35,8 @@ struct Grid {
   std::uint32_t CellOf(const double* q) const {
     if (single) return 0;
     std::int64_t c[3];
-    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<std::int64_t>(Coordinate(q[a], a)));
+    // q ≥ origin: the truncation is the floor (and no call to floor()).
+    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<std::int64_t>((q[a] - origin[a]) * inv_side));
     return static_cast<std::uint32_t>(Index(c[0], c[1], c[2]));
   }
 };
@@ -174,7 +175,7 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
   run([&](int part) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
     int skipped = 0;
-    for (Eigen::Index j = part_begin(part); j < part_begin(part + 1); ++j) {
+    for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
       const Eigen::Vector3d q = p_obstacle_C.col(j);
       if (!q.allFinite()) {
         ++skipped;
@@ -201,7 +202,7 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
   run([&](int part) {
     std::vector<std::uint32_t>& count = ws->offsets_[part];
     count.assign(cells, 0);
-    for (Eigen::Index j = part_begin(part); j < part_begin(part + 1); ++j) {
+    for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
       std::uint32_t& cell = ws->cell_of_[static_cast<std::size_t>(j)];
       if (cell == kNoCell) continue;
       cell = grid.CellOf(p_obstacle_C.col(j).data());
@@ -223,12 +224,16 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
   ws->xyz_.resize(3 * static_cast<std::size_t>(next));
   run([&](int part) {
     std::vector<std::uint32_t>& slot = ws->offsets_[part];
-    for (Eigen::Index j = part_begin(part); j < part_begin(part + 1); ++j) {
+    for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
       const std::uint32_t cell = ws->cell_of_[static_cast<std::size_t>(j)];
       if (cell == kNoCell) continue;
       const std::uint32_t s = slot[cell]++;
       ws->points_[s] = static_cast<std::uint32_t>(j);
-      std::copy_n(p_obstacle_C.col(j).data(), 3, &ws->xyz_[3 * static_cast<std::size_t>(s)]);
+      const double* q = p_obstacle_C.col(j).data();
+      double* to = &ws->xyz_[3 * static_cast<std::size_t>(s)];
+      to[0] = q[0];
+      to[1] = q[1];
+      to[2] = q[2];
     }
   });
   auto point = [&](std::uint32_t s) { return Eigen::Map<const Eigen::Vector3d>(&ws->xyz_[3 * std::size_t{s}]); };

@@ -6,21 +6,28 @@
 ///
 /// A pair (i, j) acts only when the obstacle point lies within R = d_c + d_0
 /// of the segment from the camera to p_i (eq. (nearest), middle case, with
-/// r̂ < d_0). The obstacle points are binned once per cloud in a grid of cubic
-/// cells of side R; for each ray only the points in the cells its capsule of
-/// radius R can reach are evaluated, by the reference's own pair function,
-/// and summed in the reference's order (ascending j, skipping the pairs that
-/// give zero, as the reference does): ω_i, v_c2, the pair counts and the
+/// r̂ < d_0). The finite obstacle points are binned once per cloud, by a
+/// counting sort, in a dense grid of cubic cells over their bounding box
+/// (side at least R, at most about one cell per point), their coordinates
+/// copied in cell order. For each ray, the cells its capsule of radius R can
+/// reach (slab by slab across the ray's dominant axis, one contiguous range
+/// per row of cells) give the candidates; each along-ray candidate's r̂ is
+/// computed with the reference's arithmetic, and those below d_0 are
+/// evaluated by the reference's own pair function and summed in ascending
+/// column, as the reference sums them: ω_i, v_c2, the pair counts and the
 /// per-pivot norms are identical. min_r_hat is the smallest r̂ over every
 /// along-ray pair: exact from the candidates when it is below d_0 (no point
-/// outside the capsules can be nearer); otherwise (no ray within d_0 of any
-/// obstacle) by a branch-and-bound search with the reference's arithmetic
-/// for r̂: blocks of 8³ cells, nearest first by a lower bound of their
-/// distance to the ray, skipped (and their cells) once the bound cannot
-/// beat the best r̂ so far.
+/// outside the capsules can be nearer); otherwise each ray visits the
+/// capsule of radius (best r̂ so far) + d_c, grown from 2R while none is
+/// found, which holds every point that could beat it.
 ///
-/// Not thread-safe: one workspace per caller; its storage is reused from one
-/// cloud to the next.
+/// A cloud of 2^16 obstacle points or more is shared, point halves then ray
+/// halves, with one persistent helper thread (OcclusionFieldParams::threads
+/// ≥ 2); the result is the same on one thread. Once warm (the storage grown
+/// to the largest cloud so far, the thread started) nothing is allocated
+/// per cloud beyond the result's per-pivot norms.
+///
+/// Not thread-safe: one workspace per caller.
 
 #include <cstdint>
 #include <memory>
@@ -63,8 +70,7 @@ class OcclusionFieldWorkspace {
   std::unique_ptr<HelperThread> helper_;
 };
 
-/// `threads` > 1 shares the work of a large cloud (m ≥ 2^16 obstacle
-/// points) with one helper thread; the result does not depend on it.
+/// v_c2 as ComputeOcclusionField() gives it, bit for bit.
 OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& params, const Points3& p_ooi_C,
                                                const Points3& p_obstacle_C, OcclusionFieldWorkspace* workspace);
 
