@@ -26,6 +26,8 @@ struct Flags {
   std::string scene, out;
   std::optional<std::string> params, segmentation;
   std::optional<double> t_max, camera_rate, settle_threshold;
+  std::optional<int> camera_stride;
+  std::optional<std::string> camera_engine;
   bool no_plots{false};
 };
 
@@ -37,6 +39,17 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
+  if (flags.camera_stride) {
+    UNVEIL_THROW_UNLESS(*flags.camera_stride >= 1 && *flags.camera_stride <= 64,
+                        "--camera-stride must be in [1, 64], got " << *flags.camera_stride);
+    config.scene.camera.stride = *flags.camera_stride;
+  }
+  if (flags.camera_engine) {
+    const auto engine = unveil::ParseRayEngine(*flags.camera_engine);
+    UNVEIL_THROW_UNLESS(engine, "--camera-engine must be analytic or bullet, got '" << *flags.camera_engine << "'");
+    config.scene.camera.engine = *engine;
+  }
+  config.scene.camera.Validate();
   config.Validate();
 
   unveil::RunRecordWriter writer(flags.out);
@@ -78,6 +91,10 @@ int main(int argc, char** argv) {
                  "red segmentation thresholds (YAML; default those of data/params/red_segmentation_sim.yaml)");
   app.add_option("--t-max", flags.t_max, "time limit (s, default 30)");
   app.add_option("--camera-rate", flags.camera_rate, "camera frames per second (default 15)");
+  app.add_option("--camera-stride", flags.camera_stride,
+                 "render every N-th pixel (overrides the scene's stride; 1 = full resolution)");
+  app.add_option("--camera-engine", flags.camera_engine,
+                 "ray casts: analytic (default) or bullet (the reference engine); overrides the scene's");
   app.add_option("--settle-threshold", flags.settle_threshold, "settled when |twist| stays below (default 2e-3)");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
   return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {

@@ -7,17 +7,14 @@
 
 namespace unveil {
 
-ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
-                           const RedSegmentationParams& segmentation, double t, Points3* ooi,
-                           Points3* obstacles) {
+ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation, double min_depth,
+                            double max_depth, Points3* ooi, Points3* obstacles) {
   ObservedFrame o;
-  o.t = t;
-  o.X_WC = X_WC;
-  o.frame = camera->Render(X_WC);
+  o.frame = std::move(frame);
   o.segmentation = SegmentRed(o.frame.bgr, segmentation);
   CloudOptions options;  // the camera already rendered at its stride
-  options.min_depth = camera->params().min_depth;
-  options.max_depth = camera->params().max_depth;
+  options.min_depth = min_depth;
+  options.max_depth = max_depth;
   const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options);
   ClassifiedPoints points = SplitByLabel(*cloud);
   o.n_ooi = static_cast<int>(points.ooi_C.cols());
@@ -26,6 +23,16 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
   o.segmented_ooi_px = cv::countNonZero(o.segmentation);
   *ooi = std::move(points.ooi_C);
   *obstacles = std::move(points.obstacle_C);
+  return o;
+}
+
+ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
+                           const RedSegmentationParams& segmentation, double t, Points3* ooi,
+                           Points3* obstacles) {
+  ObservedFrame o = PerceiveFrame(camera->Render(X_WC), segmentation, camera->params().min_depth,
+                                  camera->params().max_depth, ooi, obstacles);
+  o.t = t;
+  o.X_WC = X_WC;
   return o;
 }
 

@@ -27,8 +27,13 @@ struct ObservedFrame {
   int segmented_ooi_px{0};  ///< OOI pixels the segmentation found
 };
 
-/// Renders the view from X_WC, segments it and converts it to the two point
-/// sets (camera frame) of the servo task.
+/// Segments a rendered frame and converts it to the two point sets (camera
+/// frame) of the servo task, keeping points with depth in [min_depth,
+/// max_depth]: the perception half of ObserveScene().
+ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation, double min_depth,
+                            double max_depth, Points3* ooi, Points3* obstacles);
+
+/// Renders the view from X_WC and perceives it (PerceiveFrame()).
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
                            const RedSegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles);

@@ -2,14 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
 #include <thread>
 
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
 #include "sim/scene_world.h"
 
 namespace unveil {
+
+std::optional<RayEngine> ParseRayEngine(const std::string& name) {
+  if (name == "analytic") return RayEngine::kAnalytic;
+  if (name == "bullet") return RayEngine::kBullet;
+  return std::nullopt;
+}
+
+const char* RayEngineName(RayEngine engine) { return engine == RayEngine::kBullet ? "bullet" : "analytic"; }
 
 void RaycastCameraParams::Validate() const {
   intrinsics.Validate();
@@ -22,31 +34,258 @@ void RaycastCameraParams::Validate() const {
   UNVEIL_THROW_UNLESS(threads >= 0, "camera threads must be >= 0, got " << threads);
 }
 
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kTile = 16;  // rays per tile side (the analytic engine)
+
+struct Hit {
+  double fraction{kInf};  // along the ray's segment, in [0, 1]
+  Eigen::Vector3d normal_W{Eigen::Vector3d::Zero()};
+  int primitive{-1};
+};
+
+// Entry and exit of the ray o + t·d (t ∈ ℝ) through the slab |o_a + t d_a| ≤ e
+// on one axis; false if it misses it. `axis_normal` is −1 or +1: which face
+// the entry is on.
+bool Slab(double o, double d, double e, double* t_in, double* t_out, double* entry_sign) {
+  if (d == 0.0) {
+    if (std::abs(o) > e) return false;
+    *t_in = -kInf;
+    *t_out = kInf;
+    *entry_sign = 0.0;
+    return true;
+  }
+  const double t0 = (-e - o) / d, t1 = (e - o) / d;
+  *t_in = std::min(t0, t1);
+  *t_out = std::max(t0, t1);
+  *entry_sign = d > 0.0 ? -1.0 : 1.0;
+  return true;
+}
+
+// The roots t_in ≤ t_out of |o + t d|² = r² in the plane of x and y (the
+// infinite cylinder about z), or false: no real root. Parallel to the axis:
+// the whole line inside or outside.
+bool InfiniteCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double* t_in, double* t_out) {
+  const double a = d.x() * d.x() + d.y() * d.y();
+  const double c = o.x() * o.x() + o.y() * o.y() - r * r;
+  if (a == 0.0) {
+    if (c > 0.0) return false;
+    *t_in = -kInf;
+    *t_out = kInf;
+    return true;
+  }
+  const double b = o.x() * d.x() + o.y() * d.y();
+  const double disc = b * b - a * c;
+  if (disc < 0.0) return false;
+  const double root = std::sqrt(disc);
+  *t_in = (-b - root) / a;
+  *t_out = (-b + root) / a;
+  return true;
+}
+
+// The entry root of |o + t d − centre|² = r², or +∞.
+double SphereEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& centre, double r) {
+  const Eigen::Vector3d q = o - centre;
+  const double a = d.squaredNorm(), b = q.dot(d), c = q.squaredNorm() - r * r;
+  const double disc = b * b - a * c;
+  if (disc < 0.0) return kInf;
+  return (-b - std::sqrt(disc)) / a;
+}
+
+// The first hit in [0, 1] of the segment o + t·d, t ∈ [0, 1], with primitive
+// `p` in its own frame: t and the normal there (not normalised), or +∞.
+double IntersectLocal(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* n) {
+  const Eigen::Vector3d& s = p.size;
+  switch (p.shape) {
+    case PrimitiveShape::kSphere: {
+      if (o.squaredNorm() < s.x() * s.x()) {  // from inside: at the origin, as SceneWorld::CastRay
+        *n = o;
+        return 0.0;
+      }
+      const double t = SphereEntry(o, d, Eigen::Vector3d::Zero(), s.x());
+      if (!(t >= 0.0 && t <= 1.0)) return kInf;
+      *n = o + t * d;
+      return t;
+    }
+    case PrimitiveShape::kBox:
+    case PrimitiveShape::kCylinder: {
+      double t_in = -kInf, t_out = kInf;
+      int entry_axis = -1;  // 0-2: a face of that axis; 3: the cylinder's side
+      double entry_sign = 0.0;
+      const int first_slab = p.shape == PrimitiveShape::kBox ? 0 : 2;
+      for (int a = first_slab; a < 3; ++a) {
+        double a_in, a_out, sign;
+        if (!Slab(o[a], d[a], s[a], &a_in, &a_out, &sign)) return kInf;
+        if (a_in > t_in) {
+          t_in = a_in;
+          entry_axis = a;
+          entry_sign = sign;
+        }
+        t_out = std::min(t_out, a_out);
+      }
+      if (p.shape == PrimitiveShape::kCylinder) {
+        double c_in, c_out;
+        if (!InfiniteCylinder(o, d, s.x(), &c_in, &c_out)) return kInf;
+        if (c_in > t_in) {
+          t_in = c_in;
+          entry_axis = 3;
+        }
+        t_out = std::min(t_out, c_out);
+      }
+      if (t_in > t_out || t_out < 0.0 || t_in > 1.0) return kInf;
+      if (t_in < 0.0) {  // from inside
+        *n = o;
+        return 0.0;
+      }
+      const Eigen::Vector3d q = o + t_in * d;
+      *n = entry_axis == 3 ? Eigen::Vector3d(q.x(), q.y(), 0.0) : entry_sign * Eigen::Vector3d::Unit(entry_axis);
+      return t_in;
+    }
+    case PrimitiveShape::kCapsule: {
+      const double r = s.x(), h = s.z();
+      const double z_in = std::clamp(o.z(), -h, h);
+      if ((o - Eigen::Vector3d(0, 0, z_in)).squaredNorm() < r * r) {
+        *n = o;
+        return 0.0;
+      }
+      double best = kInf;
+      double c_in, c_out;
+      if (InfiniteCylinder(o, d, r, &c_in, &c_out) && std::isfinite(c_in) && std::abs(o.z() + c_in * d.z()) <= h) {
+        best = c_in;
+        const Eigen::Vector3d q = o + c_in * d;
+        *n = Eigen::Vector3d(q.x(), q.y(), 0.0);
+      }
+      for (const double z : {-h, h}) {
+        const Eigen::Vector3d centre(0, 0, z);
+        const double t = SphereEntry(o, d, centre, r);
+        if (t < best) {
+          best = t;
+          *n = o + t * d - centre;
+        }
+      }
+      return best >= 0.0 && best <= 1.0 ? best : kInf;
+    }
+    case PrimitiveShape::kDisc: {
+      if (d.z() == 0.0) return kInf;
+      const double t = -o.z() / d.z();
+      if (!(t >= 0.0 && t <= 1.0)) return kInf;
+      const double x = (o.x() + t * d.x()) / s.x(), y = (o.y() + t * d.y()) / s.y();
+      if (x * x + y * y > 1.0) return kInf;
+      *n = Eigen::Vector3d::UnitZ();
+      return t;
+    }
+  }
+  return kInf;
+}
+
+// The primitive's bounding box in its own frame.
+Eigen::Vector3d LocalHalfExtents(const Primitive& p) {
+  const Eigen::Vector3d& s = p.size;
+  switch (p.shape) {
+    case PrimitiveShape::kSphere:
+      return Eigen::Vector3d::Constant(s.x());
+    case PrimitiveShape::kBox:
+      return s;
+    case PrimitiveShape::kCylinder:
+      return Eigen::Vector3d(s.x(), s.x(), s.z());
+    case PrimitiveShape::kCapsule:
+      return Eigen::Vector3d(s.x(), s.x(), s.z() + s.x());
+    case PrimitiveShape::kDisc:
+      return Eigen::Vector3d(s.x(), s.y(), 0.0);
+  }
+  return s;
+}
+
+btVector3 ToBtVector(const Eigen::Vector3d& v) {
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
+}
+
+// Collects the primitive indices of the leaves a frustum query meets.
+struct CollectLeaves : btDbvt::ICollide {
+  explicit CollectLeaves(std::vector<int>* out) : leaves(out) {}
+  void Process(const btDbvtNode* leaf) override {
+    leaves->push_back(static_cast<int>(reinterpret_cast<std::intptr_t>(leaf->data)));
+  }
+  std::vector<int>* leaves;
+};
+
+// The primitives whose boxes meet the convex region n_i·x + offset_i ≥ 0.
+// (Bullet's classification of a box against a plane sets its two corners in
+// a switch that GCC cannot see is exhaustive.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((noinline)) void LeavesInRegion(const btDbvt& tree, const btVector3* normals, const btScalar* offsets,
+                                              int count, std::vector<int>* leaves) {
+  leaves->clear();
+  CollectLeaves collect(leaves);
+  btDbvt::collideKDOP(tree.m_root, normals, offsets, count, collect);
+}
+#pragma GCC diagnostic pop
+
+}  // namespace
+
 struct RaycastCamera::Impl {
-  std::vector<std::unique_ptr<SceneWorld>> worlds;  // one per thread
+  std::vector<std::unique_ptr<SceneWorld>> worlds;  // kBullet: one per thread
   std::vector<Primitive> primitives;                 // body index -> primitive
+  // kAnalytic: each primitive's world-to-local transform, and the tree of
+  // their world bounding boxes (padded for the tree's single precision).
+  std::vector<Eigen::Isometry3d> X_PW;
+  btDbvt tree;
+  int threads{1};
   long long frames{0};
+
+  // The nearest hit of the segment from p_W along seg_W (t ∈ [0, 1]) with
+  // the candidate primitives.
+  Hit CastAnalytic(const std::vector<int>& candidates, const Eigen::Vector3d& p_W, const Eigen::Vector3d& seg_W) const {
+    Hit hit;
+    for (const int i : candidates) {
+      const Eigen::Isometry3d& X = X_PW[static_cast<std::size_t>(i)];
+      Eigen::Vector3d n_P;
+      const double t = IntersectLocal(primitives[static_cast<std::size_t>(i)], X * p_W, X.linear() * seg_W, &n_P);
+      if (t < hit.fraction || (t == hit.fraction && i < hit.primitive)) {
+        hit.fraction = t;
+        hit.primitive = i;
+        hit.normal_W = X.linear().transpose() * n_P;
+      }
+    }
+    return hit;
+  }
 };
 
 RaycastCamera::RaycastCamera(const std::vector<Primitive>& primitives,
                              const RaycastCameraParams& params)
     : params_(params), impl_(std::make_unique<Impl>()) {
   params_.Validate();
-  const int threads = params_.threads > 0
-                          ? params_.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  impl_->threads = params_.threads > 0 ? params_.threads
+                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   impl_->primitives = primitives;
-  for (int t = 0; t < threads; ++t) {
-    auto world = std::make_unique<SceneWorld>();
-    world->SetExactRayCasts(true);
-    for (const Primitive& p : primitives) world->AddPrimitive(p);
-    impl_->worlds.push_back(std::move(world));
+  if (params_.engine == RayEngine::kBullet) {
+    for (int t = 0; t < impl_->threads; ++t) {
+      auto world = std::make_unique<SceneWorld>();
+      world->SetExactRayCasts(true);
+      for (const Primitive& p : primitives) world->AddPrimitive(p);
+      impl_->worlds.push_back(std::move(world));
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < primitives.size(); ++i) {
+    const Primitive& p = primitives[i];
+    ValidatePrimitive(p);
+    impl_->X_PW.push_back(p.X_WP.inverse());
+    const Eigen::Vector3d half = p.X_WP.linear().cwiseAbs() * LocalHalfExtents(p);
+    const Eigen::Vector3d centre = p.X_WP.translation();
+    const double pad = 1e-5 + 1e-6 * (centre.cwiseAbs().maxCoeff() + half.maxCoeff());
+    const Eigen::Vector3d lo = centre - half - Eigen::Vector3d::Constant(pad);
+    const Eigen::Vector3d hi = centre + half + Eigen::Vector3d::Constant(pad);
+    impl_->tree.insert(btDbvtVolume::FromMM(ToBtVector(lo), ToBtVector(hi)),
+                       reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
   }
 }
 
 RaycastCamera::~RaycastCamera() = default;
 
-int RaycastCamera::threads() const { return static_cast<int>(impl_->worlds.size()); }
+int RaycastCamera::threads() const { return impl_->threads; }
 
 RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
   const int s = params_.stride;
@@ -72,33 +311,71 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
                      cv::saturate_cast<std::uint8_t>(255.0 * rgb.x()));
   };
   const cv::Vec3b background = to_bgr(params_.background_rgb);
-  auto render_rows = [&](int first, int step, const SceneWorld& world) {
-    for (int r = first; r < rows; r += step) {
-      cv::Vec3b* color = frame.bgr.ptr<cv::Vec3b>(r);
-      float* depth = frame.depth.ptr<float>(r);
-      std::uint8_t* mask = frame.ooi_mask.ptr<std::uint8_t>(r);
-      for (int c = 0; c < cols; ++c) {
-        // The ray through the pixel, to the plane z_C = max_depth.
-        const Eigen::Vector3d d_C((c * s - k.cx) / k.fx, (r * s - k.cy) / k.fy, 1.0);
-        const Eigen::Vector3d d_W = R_WC * d_C;
-        const auto hit = world.CastRay(p_WC, p_WC + z_max * d_W);
-        if (!hit) {
-          color[c] = background;
-          continue;
-        }
-        const double z = hit->fraction * z_max;  // depth along the optical axis
-        const Primitive& primitive = impl_->primitives[static_cast<std::size_t>(hit->body)];
-        const double cosine = std::abs(hit->normal_W.normalized().dot(d_W.normalized()));
-        color[c] = to_bgr(primitive.color_rgb * (params_.ambient + (1.0 - params_.ambient) * cosine));
-        depth[c] = z >= params_.min_depth ? static_cast<float>(z) : 0.0f;
-        mask[c] = primitive.ooi ? 255 : 0;
-      }
+  // The ray through strided pixel (c, r), camera frame, z = 1.
+  auto ray_C = [&](double c, double r) { return Eigen::Vector3d((c * s - k.cx) / k.fx, (r * s - k.cy) / k.fy, 1.0); };
+  auto shade = [&](int r, int c, const Eigen::Vector3d& d_W, const Hit& hit) {
+    if (hit.primitive < 0) {
+      frame.bgr.at<cv::Vec3b>(r, c) = background;
+      return;
     }
+    const double z = hit.fraction * z_max;  // depth along the optical axis
+    const Primitive& primitive = impl_->primitives[static_cast<std::size_t>(hit.primitive)];
+    const double cosine = std::abs(hit.normal_W.normalized().dot(d_W.normalized()));
+    frame.bgr.at<cv::Vec3b>(r, c) = to_bgr(primitive.color_rgb * (params_.ambient + (1.0 - params_.ambient) * cosine));
+    frame.depth.at<float>(r, c) = z >= params_.min_depth ? static_cast<float>(z) : 0.0f;
+    frame.ooi_mask.at<std::uint8_t>(r, c) = primitive.ooi ? 255 : 0;
   };
-  const int threads = static_cast<int>(impl_->worlds.size());
+  const int threads = impl_->threads;
+  const int tiles_x = (cols + kTile - 1) / kTile, tiles_y = (rows + kTile - 1) / kTile;
+  std::function<void(int)> render_part;
+  if (params_.engine == RayEngine::kBullet) {
+    render_part = [&](int t) {  // rows t, t + threads, ... on world t
+      const SceneWorld& world = *impl_->worlds[static_cast<std::size_t>(t)];
+      for (int r = t; r < rows; r += threads) {
+        for (int c = 0; c < cols; ++c) {
+          // The ray through the pixel, to the plane z_C = max_depth.
+          const Eigen::Vector3d d_W = R_WC * ray_C(c, r);
+          Hit hit;
+          if (const auto h = world.CastRay(p_WC, p_WC + z_max * d_W)) {
+            hit.fraction = h->fraction;
+            hit.normal_W = h->normal_W;
+            hit.primitive = h->body;
+          }
+          shade(r, c, d_W, hit);
+        }
+      }
+    };
+  } else {
+    render_part = [&](int t) {  // tiles t, t + threads, ...
+      std::vector<int> candidates;
+      for (int tile = t; tile < tiles_x * tiles_y; tile += threads) {
+        const int c0 = (tile % tiles_x) * kTile, r0 = (tile / tiles_x) * kTile;
+        const int c1 = std::min(cols, c0 + kTile) - 1, r1 = std::min(rows, r0 + kTile) - 1;
+        // The tile's frustum: four planes through the camera centre and the
+        // far plane, normals inward (n·x + offset ≥ 0 inside), padded.
+        const Eigen::Vector3d lo = ray_C(c0, r0), hi = ray_C(c1, r1);
+        const Eigen::Vector3d n_C[5] = {{1, 0, -lo.x()}, {-1, 0, hi.x()}, {0, 1, -lo.y()}, {0, -1, hi.y()}, {0, 0, -1}};
+        btVector3 normals[5];
+        btScalar offsets[5];
+        for (int i = 0; i < 5; ++i) {
+          const Eigen::Vector3d n_W = R_WC * n_C[i].normalized();
+          const double offset = i < 4 ? 0.0 : z_max;
+          normals[i] = ToBtVector(n_W);
+          offsets[i] = static_cast<btScalar>(offset - n_W.dot(p_WC) + 1e-5 + 1e-6 * p_WC.cwiseAbs().maxCoeff());
+        }
+        LeavesInRegion(impl_->tree, normals, offsets, 5, &candidates);
+        for (int r = r0; r <= r1; ++r) {
+          for (int c = c0; c <= c1; ++c) {
+            const Eigen::Vector3d d_W = R_WC * ray_C(c, r);
+            shade(r, c, d_W, impl_->CastAnalytic(candidates, p_WC, z_max * d_W));
+          }
+        }
+      }
+    };
+  }
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(render_rows, t, threads, std::cref(*impl_->worlds[t]));
-  render_rows(0, threads, *impl_->worlds[0]);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(render_part, t);
+  render_part(0);
   for (auto& thread : pool) thread.join();
 
   // Seeded noise, after the threads, so that a run is repeatable.

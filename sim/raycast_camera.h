@@ -1,15 +1,29 @@
 #pragma once
 /// @file
-/// An RGB-D camera simulated by Bullet ray casts: a pinhole model (a
-/// RealSense D435 colour stream by default) that renders, for a camera pose,
-/// a BGR image with Lambert shading (the light at the camera), a depth image
-/// in metres and the ground-truth OOI mask.
+/// An RGB-D camera simulated by ray casts: a pinhole model (a RealSense D435
+/// colour stream by default) that renders, for a camera pose, a BGR image
+/// with Lambert shading (the light at the camera), a depth image in metres
+/// and the ground-truth OOI mask.
 ///
-/// Debian's Bullet is not thread-safe for rayTest on one world, so the
-/// camera builds one collision world per thread from the same primitives,
-/// and each thread renders its own rows.
+/// Two engines give the hits (the shading, labels and noise are shared):
+/// - kAnalytic (the default): Bullet's broadphase tree (btDbvt) of the
+///   primitives' bounding boxes gives, for each tile of 16x16 rays, the
+///   primitives the tile's frustum can meet; each ray is then intersected
+///   exactly, in double precision, with those (sphere, box, cylinder,
+///   capsule: closed solids; the elliptic leaf: a zero-thickness disc, both
+///   faces). A ray that starts inside a solid hits it at its origin.
+/// - kBullet (the reference, as before issue 10): btCollisionWorld::rayTest
+///   with the exact GJK convex cast, one collision world per thread (Bullet
+///   is not thread-safe for rayTest on one world); its leaves are fans of 32
+///   triangles inscribed in the ellipse, and it works in single precision.
+/// The two agree except at silhouettes and leaf rims (the 32-gon against the
+/// ellipse; Bullet's collision margins round the edges of boxes and
+/// cylinders): test/raycast_camera_test.cc bounds the difference.
+/// Each thread renders its own tiles (rows for kBullet).
 
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -19,6 +33,13 @@
 #include "sim/primitive.h"
 
 namespace unveil {
+
+enum class RayEngine { kAnalytic, kBullet };
+
+/// "analytic" or "bullet", as scene files and --camera-engine spell them;
+/// nothing for another word.
+std::optional<RayEngine> ParseRayEngine(const std::string& name);
+const char* RayEngineName(RayEngine engine);
 
 struct RaycastCameraParams {
   CameraIntrinsics intrinsics{910.0, 910.0, 640.0, 360.0, 0.001};  ///< full resolution
@@ -33,6 +54,7 @@ struct RaycastCameraParams {
   double color_noise{0.0};  ///< σ of colour noise (8-bit levels)
   unsigned seed{1};
   int threads{0};  ///< 0: one per core
+  RayEngine engine{RayEngine::kAnalytic};
   void Validate() const;
 };
 

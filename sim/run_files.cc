@@ -85,6 +85,7 @@ nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const 
                     {"cx", JsonNumber(c.intrinsics.cx)},
                     {"cy", JsonNumber(c.intrinsics.cy)},
                     {"stride", c.stride},
+                    {"engine", RayEngineName(c.engine)},
                     {"min_depth", JsonNumber(c.min_depth)},
                     {"max_depth", JsonNumber(c.max_depth)},
                     {"depth_noise", JsonNumber(c.depth_noise)},

@@ -132,7 +132,7 @@ SceneDescription LoadSceneFile(const std::string& path) {
 
   const YAML::Node camera = reader.Required(root, "camera", "scene");
   reader.OnlyKeys(camera, {"mount", "width", "height", "fx", "fy", "cx", "cy", "stride", "depth_noise",
-                           "color_noise", "seed", "min_depth", "max_depth"}, "camera");
+                           "color_noise", "seed", "min_depth", "max_depth", "engine"}, "camera");
   if (camera["mount"].IsDefined()) scene.X_EC = Pose(reader, camera["mount"], "camera: mount");
   RaycastCameraParams& c = scene.camera;
   c.width = reader.Integer(camera, "width", "camera", c.width, 1, 8192);
@@ -148,6 +148,13 @@ SceneDescription LoadSceneFile(const std::string& path) {
                                                 std::numeric_limits<int>::max()));
   c.min_depth = reader.Number(camera, "min_depth", "camera", c.min_depth);
   c.max_depth = reader.Number(camera, "max_depth", "camera", c.max_depth);
+  if (camera["engine"].IsDefined()) {
+    const YAML::Node engine = camera["engine"];
+    const auto parsed = ParseRayEngine(engine.IsScalar() ? engine.Scalar() : "");
+    UNVEIL_THROW_UNLESS(parsed, reader.At(engine) << ": camera: engine must be analytic or bullet, got '"
+                                                  << (engine.IsScalar() ? engine.Scalar() : "") << "'");
+    c.engine = *parsed;
+  }
   try {
     c.Validate();
   } catch (const InputError& e) {

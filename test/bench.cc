@@ -1,40 +1,75 @@
 // unveil-bench: the benchmarks whose case names stay fixed, so that results
-// compare across commits (issue 10). For now the v_c2 cases:
-//   vc2/reference/vine_256x144, vc2/fast/vine_256x144 (stride 5)
-//   vc2/reference/vine_1280x720, vc2/fast/vine_1280x720 (stride 1)
-// each on the labelled cloud the simulated camera sees of the vine scene at a
-// mid-run pose of the experiment (t = 2 s, the stalk partly unveiled), as the
-// experiment's segmentation labels it. Counters: points n and m, pairs n·m,
-// active pairs. Report ratios of fast to reference from one run:
-//   build/bin/unveil-bench --benchmark_repetitions=3
+// compare across commits (issue 10). Report ratios between cases of one run
+// (this machine is shared and noisy):
+//   build/bin/unveil-bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//
+//   vc2/reference/vine_256x144, vc2/fast/vine_256x144 (stride 5),
+//   vc2/reference/vine_1280x720, vc2/fast/vine_1280x720 (stride 1):
+//     v_c2 of the labelled cloud the simulated camera sees of the vine scene
+//     at a mid-run pose of the experiment (t = 2 s, the stalk partly
+//     unveiled), as the experiment's segmentation labels it; counters n, m,
+//     pairs n·m, active pairs.
+//   render/vine_256x144, render/vine_1280x720: the ray-cast camera (all its
+//     threads) from the vine scene's start pose; render/plain_rayTest_256x144,
+//     the baseline: the same rays, one thread, a plain loop of
+//     btCollisionWorld::rayTest (Bullet's default convex cast, no shading).
+//   perception/1280x720: segmentation and cloud conversion of the 1280x720
+//     frame of the mid-run pose, as the camera sensor does it.
+//   loop/vine_256x144: control cycles of the experiment, each with a new
+//     frame (render, segment, control, arm): the servo loop over 10 steps
+//     with the camera at every step; counter time_per_cycle (s).
 #include <map>
 
 #include <benchmark/benchmark.h>
 
 #include "lib/controller/occlusion_field_fast.h"
+#include "lib/loop/servo_loop.h"
 #include "sim/camera_sensor.h"
 #include "sim/closed_loop.h"
+#include "sim/scene_world.h"
+#include "sim/ur5e_robot.h"
 
 namespace {
+
+const unveil::ClosedLoopConfig& Experiment() {
+  static const unveil::ClosedLoopConfig config = [] {
+    unveil::ClosedLoopConfig c;
+    c.scene = unveil::LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+    return c;
+  }();
+  return config;
+}
+
+unveil::RaycastCameraParams CameraAt(int stride) {
+  unveil::RaycastCameraParams camera = Experiment().scene.camera;
+  camera.stride = stride;
+  return camera;
+}
+
+Eigen::Isometry3d StartPose() { return unveil::CameraPose(unveil::RobotOf(Experiment().scene), Experiment().scene.start_joints); }
+
+// The experiment's camera pose at t = 2 s.
+const Eigen::Isometry3d& MidRunPose() {
+  static const Eigen::Isometry3d X_WC = [] {
+    unveil::ClosedLoopConfig config = Experiment();
+    config.t_max = 2.0;
+    return unveil::RunClosedLoop(config).loop.X_WC;
+  }();
+  return X_WC;
+}
 
 struct Cloud {
   unveil::Points3 ooi, obstacles;
 };
 
-// The cloud at the experiment's pose at t = 2 s, rendered at `stride`.
+// The labelled cloud at the mid-run pose, rendered at `stride`.
 const Cloud& VineCloud(int stride) {
   static std::map<int, Cloud> clouds;
   auto found = clouds.find(stride);
   if (found != clouds.end()) return found->second;
-  unveil::ClosedLoopConfig config;
-  config.scene = unveil::LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
-  config.t_max = 2.0;
-  const unveil::ClosedLoopResult run = unveil::RunClosedLoop(config);
-  unveil::RaycastCameraParams camera = config.scene.camera;
-  camera.stride = stride;
-  unveil::RaycastCamera renderer(config.scene.primitives, camera);
+  unveil::RaycastCamera renderer(Experiment().scene.primitives, CameraAt(stride));
   Cloud cloud;
-  unveil::ObserveScene(&renderer, run.loop.X_WC, config.segmentation, 0.0, &cloud.ooi, &cloud.obstacles);
+  unveil::ObserveScene(&renderer, MidRunPose(), Experiment().segmentation, 0.0, &cloud.ooi, &cloud.obstacles);
   return clouds.emplace(stride, std::move(cloud)).first->second;
 }
 
@@ -68,6 +103,66 @@ void Vc2Fast(benchmark::State& state, int stride) {
   Counters(state, r);
 }
 
+void Render(benchmark::State& state, int stride) {
+  unveil::RaycastCamera camera(Experiment().scene.primitives, CameraAt(stride));
+  const Eigen::Isometry3d X_WC = StartPose();
+  for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
+  state.counters["threads"] = camera.threads();
+}
+
+// The baseline: the camera's rays through SceneWorld::CastRay on one world,
+// Bullet's default (fast, inexact) convex ray test, nothing else.
+void PlainRayTest(benchmark::State& state, int stride) {
+  unveil::SceneWorld world;
+  for (const auto& p : Experiment().scene.primitives) world.AddPrimitive(p);
+  const unveil::RaycastCameraParams c = CameraAt(stride);
+  const Eigen::Isometry3d X = StartPose();
+  int hits = 0;
+  for (auto _ : state) {
+    hits = 0;
+    for (int r = 0; r < c.height; r += stride) {
+      for (int col = 0; col < c.width; col += stride) {
+        const Eigen::Vector3d d((col - c.intrinsics.cx) / c.intrinsics.fx, (r - c.intrinsics.cy) / c.intrinsics.fy, 1.0);
+        hits += world.CastRay(X.translation(), X.translation() + c.max_depth * (X.linear() * d)).has_value();
+      }
+    }
+    benchmark::DoNotOptimize(hits);
+  }
+  state.counters["hits"] = hits;
+}
+
+void Perception(benchmark::State& state) {
+  unveil::RaycastCamera camera(Experiment().scene.primitives, CameraAt(1));
+  const unveil::RenderedFrame frame = camera.Render(MidRunPose());
+  unveil::Points3 ooi, obstacles;
+  for (auto _ : state) {
+    unveil::PerceiveFrame(frame, Experiment().segmentation, camera.params().min_depth, camera.params().max_depth,
+                          &ooi, &obstacles);
+    benchmark::DoNotOptimize(ooi.data());
+  }
+  state.counters["n"] = static_cast<double>(ooi.cols());
+  state.counters["m"] = static_cast<double>(obstacles.cols());
+}
+
+void Loop(benchmark::State& state) {
+  const unveil::ClosedLoopConfig& config = Experiment();
+  unveil::CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation);
+  unveil::ServoLoopConfig loop = config.LoopConfig();
+  loop.camera_rate = std::numeric_limits<double>::infinity();  // a new frame at every step
+  constexpr int kCycles = 10;
+  loop.t_max = (kCycles - 1) * loop.control_period;
+  long long steps = 0;
+  for (auto _ : state) {
+    unveil::SimulatedUr5e arm(unveil::RobotOf(config.scene), config.scene.start_joints);
+    unveil::UnveilTask task(config.TaskParams());
+    steps += unveil::RunServoLoop(loop, &arm, &camera, &task).steps + 1;
+  }
+  state.counters["time_per_cycle"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["n"] = camera.last().n_ooi;
+  state.counters["m"] = camera.last().n_obstacle;
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(Vc2Reference, vine_256x144, 5)->Name("vc2/reference/vine_256x144")->Unit(benchmark::kMillisecond);
@@ -77,5 +172,12 @@ BENCHMARK_CAPTURE(Vc2Reference, vine_1280x720, 1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(Vc2Fast, vine_1280x720, 1)->Name("vc2/fast/vine_1280x720")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Render, vine_256x144, 5)->Name("render/vine_256x144")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(Render, vine_1280x720, 1)->Name("render/vine_1280x720")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(PlainRayTest, plain_rayTest_256x144, 5)
+    ->Name("render/plain_rayTest_256x144")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(Perception)->Name("perception/1280x720")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(Loop)->Name("loop/vine_256x144")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -50,7 +50,9 @@ TEST(ClosedLoop, VineIsUnveiled) {
               r.first.n_ooi, r.last.n_ooi, cv::countNonZero(r.first.frame.ooi_mask),
               cv::countNonZero(r.last.frame.ooi_mask), r.loop.final_pose.dist_roi, r.loop.final_pose.theta,
               r.loop.settled ? "settled" : "unsettled", r.loop.duration);
-  EXPECT_LE(r.first.n_ooi, 5);                       // a few stalk points at the start
+  // A few stalk points at the start: 9 of the ~50 pixels of the unoccluded
+  // stalk (the analytic camera; Bullet's thinner stalk showed 3).
+  EXPECT_LE(r.first.n_ooi, 12);
   EXPECT_GE(r.last.n_ooi, 4 * std::max(1, r.first.n_ooi));  // clearly more at the end
   EXPECT_LE(r.loop.final_pose.dist_roi, config.scene.roi_radius + 0.01);
   EXPECT_LT(r.loop.final_pose.theta, 0.02);

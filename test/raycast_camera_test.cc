@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
+#include "sim/scene_file.h"
+#include "sim/ur5e.h"
 
 namespace unveil {
 namespace {
@@ -189,6 +191,98 @@ TEST(RaycastCamera, BadPrimitiveIsNamed) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.message(), "primitive 'leaf3': half extent y must be > 0, got -0.2");
+  }
+}
+
+// A thin vertical cylinder (the stalk: radius 4 mm) 0.5 m ahead, seen by a
+// camera with f = 1000 px: its silhouette is |x| ≤ f·r/√(d² − r²) = 8.0002
+// px about the centre, 17 pixel centres on each row. (Bullet's GJK ray test,
+// the reference engine, sees it 6 px wide: it thins shapes of a few mm.)
+TEST(RaycastCamera, ThinShapesHaveTheirGeometricWidth) {
+  RaycastCameraParams params = SmallCamera();
+  params.intrinsics = CameraIntrinsics{1000.0, 1000.0, 32.0, 24.0, 0.001};
+  Primitive stalk;
+  stalk.name = "stalk";
+  stalk.shape = PrimitiveShape::kCylinder;
+  stalk.X_WP = Eigen::Translation3d(0, 0, 0.5) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());
+  stalk.size = Eigen::Vector3d(0.004, 0.004, 0.1);
+  stalk.ooi = true;
+  for (const RayEngine engine : {RayEngine::kAnalytic, RayEngine::kBullet}) {
+    params.engine = engine;
+    RaycastCamera camera({stalk}, params);
+    const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+    const int width = cv::countNonZero(f.ooi_mask.row(24));
+    std::printf("%s engine: the stalk is %d px wide\n", engine == RayEngine::kAnalytic ? "analytic" : "bullet", width);
+    if (engine == RayEngine::kAnalytic) {
+      EXPECT_EQ(width, 17);  // c = 24..40
+      EXPECT_EQ(cv::countNonZero(f.ooi_mask), 17 * 48);
+      EXPECT_NEAR(f.depth.at<float>(24, 32), 0.5 - 0.004, 1e-6);
+    }
+  }
+}
+
+// The analytic engine against the reference (Bullet's exact GJK ray test)
+// on the vine scene, 256x144 and 640x360, from the start pose and from poses
+// turned and moved about it. Measured here (2026-12-15): returns differ on
+// at most 0.05 % of the pixels (silhouettes); the OOI label on at most
+// 0.06 %, always because the analytic stalk is wider (Bullet thins it, as
+// ThinShapesHaveTheirGeometricWidth shows); where both return, |Δz| has a
+// median of 1.2e-7 m (Bullet's single precision) and a 99th percentile of
+// 1.5 mm (its GJK tolerance on curved shapes); the colour differs by more
+// than 8 levels on at most 0.9 % (normals at rims). The bounds below are
+// those figures with a margin.
+TEST(RaycastCamera, AnalyticEngineMatchesBullet) {
+  const SceneDescription scene = LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+  const Eigen::Isometry3d start = CameraPose(RobotOf(scene), scene.start_joints);
+  std::vector<Eigen::Isometry3d> poses;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Isometry3d X = start;
+    X.rotate(Eigen::AngleAxisd(0.15 * k, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()));
+    X.translation() += Eigen::Vector3d(0.02 * k, -0.015 * k, 0.03 * k);
+    poses.push_back(X);
+  }
+  for (const int stride : {5, 2}) {
+    RaycastCameraParams params = scene.camera;
+    params.stride = stride;
+    RaycastCameraParams bullet_params = params;
+    bullet_params.engine = RayEngine::kBullet;
+    RaycastCamera analytic(scene.primitives, params), bullet(scene.primitives, bullet_params);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const RenderedFrame a = analytic.Render(poses[k]), b = bullet.Render(poses[k]);
+      ASSERT_EQ(a.bgr.size(), b.bgr.size());
+      long pixels = 0, return_differs = 0, label_differs = 0, ooi_a = 0, ooi_b = 0, colour_differs = 0;
+      std::vector<double> dz;  // over the pixels with a return in both
+      for (int r = 0; r < a.bgr.rows; ++r) {
+        for (int c = 0; c < a.bgr.cols; ++c) {
+          ++pixels;
+          const float za = a.depth.at<float>(r, c), zb = b.depth.at<float>(r, c);
+          const bool label_a = a.ooi_mask.at<std::uint8_t>(r, c) != 0, label_b = b.ooi_mask.at<std::uint8_t>(r, c) != 0;
+          ooi_a += label_a ? 1 : 0;
+          ooi_b += label_b ? 1 : 0;
+          label_differs += label_a != label_b ? 1 : 0;
+          colour_differs += cv::norm(a.bgr.at<cv::Vec3b>(r, c), b.bgr.at<cv::Vec3b>(r, c), cv::NORM_INF) > 8 ? 1 : 0;
+          if ((za > 0.0f) != (zb > 0.0f)) {
+            ++return_differs;
+          } else if (za > 0.0f) {
+            dz.push_back(std::abs(static_cast<double>(za) - zb));
+          }
+        }
+      }
+      std::sort(dz.begin(), dz.end());
+      auto quantile = [&](double q) { return dz[static_cast<std::size_t>(q * (dz.size() - 1))]; };
+      const std::string what = "stride " + std::to_string(stride) + ", pose " + std::to_string(k);
+      std::printf("%s: %ld px; return differs %ld, OOI %ld/%ld, label differs %ld, colour differs %ld; |dz| median "
+                  "%.1e, 99%% %.1e, max %.1e m\n",
+                  what.c_str(), pixels, return_differs, ooi_a, ooi_b, label_differs, colour_differs, quantile(0.5),
+                  quantile(0.99), dz.back());
+      ASSERT_GT(dz.size(), static_cast<std::size_t>(pixels / 4)) << what;  // the view is not empty
+      EXPECT_LE(return_differs, pixels / 1000) << what;
+      EXPECT_LE(label_differs, pixels / 1000) << what;
+      EXPECT_GE(ooi_a, ooi_b) << what;
+      EXPECT_LE(colour_differs, pixels / 50) << what;
+      EXPECT_LE(quantile(0.5), 1e-6) << what;
+      EXPECT_LE(quantile(0.99), 3e-3) << what;
+    }
   }
 }
 

@@ -11,6 +11,8 @@
 # the last one; the comparison matches rows by t. The cases cut short by
 # their time limit (calibrated_tmax_*, vine_tmax_*) were added later,
 # recorded with the same binaries (built at that commit) as the others.
+# The vine cases were recorded with Bullet's ray casts, the camera engine
+# before issue 10 (now --camera-engine bullet; the default is analytic).
 set -euo pipefail
 mode=$1 bin=$2
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -27,9 +29,9 @@ run_cases() {  # run_cases DIR
   # Runs cut short by their time limit (the loops' last step differs there).
   "$bin/unveil-study" --protocol calibrated --scenes 3 --seed 1 --t-max 0.5 --trajectories --out "$d/calibrated_tmax" \
     --no-plots --quiet > "$d/calibrated_tmax.out"
-  "$bin/unveil-experiment" --scene data/scenes/vine.yaml --t-max 1 --out "$d/vine_tmax" --no-plots \
+  "$bin/unveil-experiment" --scene data/scenes/vine.yaml --camera-engine bullet --t-max 1 --out "$d/vine_tmax" --no-plots \
     > "$d/vine_tmax.out" 2> /dev/null
-  "$bin/unveil-experiment" --scene data/scenes/vine.yaml --out "$d/vine" --no-plots > "$d/vine.out" 2> /dev/null
+  "$bin/unveil-experiment" --scene data/scenes/vine.yaml --camera-engine bullet --out "$d/vine" --no-plots > "$d/vine.out" 2> /dev/null
   "$bin/unveil-replay" --input data/samples/frames --roi 0,0.01,0.45 --roi-radius 0.5 --out "$d/replay_frames.csv" \
     --quiet > /dev/null
   "$bin/unveil-replay" --input data/samples/pcd --roi 0,0.01,0.45 --roi-radius 0.5 --out "$d/replay_pcd.csv" \
