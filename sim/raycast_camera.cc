@@ -95,7 +95,8 @@ double SphereEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eig
 
 // The first hit in [0, 1] of the segment o + t·d, t ∈ [0, 1], with primitive
 // `p` in its own frame: t and the normal there (not normalised), or +∞.
-double IntersectLocal(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector3d* n) {
+inline __attribute__((always_inline)) double IntersectLocal(const Primitive& p, const Eigen::Vector3d& o,
+                                                             const Eigen::Vector3d& d, Eigen::Vector3d* n) {
   const Eigen::Vector3d& s = p.size;
   switch (p.shape) {
     case PrimitiveShape::kSphere: {
@@ -235,20 +236,29 @@ struct RaycastCamera::Impl {
   int threads{1};
   long long frames{0};
 
-  // The nearest hit of the segment from p_W along seg_W (t ∈ [0, 1]) with
+  // A frame's view of primitive i in its own frame: the camera centre, and
+  // the map from a camera ray (x, y, 1) to its segment to z = max_depth.
+  struct LocalView {
+    Eigen::Vector3d origin;
+    Eigen::Matrix3d segment_of_ray;
+  };
+
+  // The nearest hit of the camera ray d_C (t ∈ [0, 1] of its segment) with
   // the candidate primitives.
-  Hit CastAnalytic(const std::vector<int>& candidates, const Eigen::Vector3d& p_W, const Eigen::Vector3d& seg_W) const {
+  Hit CastAnalytic(const std::vector<int>& candidates, const std::vector<LocalView>& views,
+                   const Eigen::Vector3d& d_C) const {
     Hit hit;
+    Eigen::Vector3d n_P = Eigen::Vector3d::Zero(), nearest_n_P = Eigen::Vector3d::Zero();
     for (const int i : candidates) {
-      const Eigen::Isometry3d& X = X_PW[static_cast<std::size_t>(i)];
-      Eigen::Vector3d n_P;
-      const double t = IntersectLocal(primitives[static_cast<std::size_t>(i)], X * p_W, X.linear() * seg_W, &n_P);
+      const std::size_t k = static_cast<std::size_t>(i);
+      const double t = IntersectLocal(primitives[k], views[k].origin, views[k].segment_of_ray * d_C, &n_P);
       if (t < hit.fraction || (t == hit.fraction && i < hit.primitive)) {
         hit.fraction = t;
         hit.primitive = i;
-        hit.normal_W = X.linear().transpose() * n_P;
+        nearest_n_P = n_P;
       }
     }
+    if (hit.primitive >= 0) hit.normal_W = X_PW[static_cast<std::size_t>(hit.primitive)].linear().transpose() * nearest_n_P;
     return hit;
   }
 };
@@ -328,6 +338,7 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
   const int threads = impl_->threads;
   const int tiles_x = (cols + kTile - 1) / kTile, tiles_y = (rows + kTile - 1) / kTile;
   std::function<void(int)> render_part;
+  std::vector<Impl::LocalView> views;  // kAnalytic
   if (params_.engine == RayEngine::kBullet) {
     render_part = [&](int t) {  // rows t, t + threads, ... on world t
       const SceneWorld& world = *impl_->worlds[static_cast<std::size_t>(t)];
@@ -346,6 +357,11 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
       }
     };
   } else {
+    views.resize(impl_->primitives.size());
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      views[i].origin = impl_->X_PW[i] * p_WC;
+      views[i].segment_of_ray = impl_->X_PW[i].linear() * R_WC * z_max;
+    }
     render_part = [&](int t) {  // tiles t, t + threads, ...
       std::vector<int> candidates;
       for (int tile = t; tile < tiles_x * tiles_y; tile += threads) {
@@ -366,8 +382,8 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
         LeavesInRegion(impl_->tree, normals, offsets, 5, &candidates);
         for (int r = r0; r <= r1; ++r) {
           for (int c = c0; c <= c1; ++c) {
-            const Eigen::Vector3d d_W = R_WC * ray_C(c, r);
-            shade(r, c, d_W, impl_->CastAnalytic(candidates, p_WC, z_max * d_W));
+            const Eigen::Vector3d d_C = ray_C(c, r);
+            shade(r, c, R_WC * d_C, impl_->CastAnalytic(candidates, views, d_C));
           }
         }
       }

@@ -15,7 +15,9 @@ OcclusionFieldWorkspace& OcclusionFieldWorkspace::operator=(OcclusionFieldWorksp
 
 namespace {
 
-constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
+constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();      // not finite
+constexpr std::uint32_t kFar = std::numeric_limits<std::uint32_t>::max() - 1;     // not binned: far from the rays
+constexpr double kNearRadii = 4.0;  // the near distance ρ, in capsule radii R
 constexpr Eigen::Index kShareFrom = Eigen::Index{1} << 16;  // obstacle points from which two threads share
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -168,90 +170,113 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
   };
   auto part_begin = [&](int part) { return m_all * part / parts; };
 
-  // 1. The finite points' bounding box (the others are skipped and counted).
-  Eigen::Vector3d lo_of[2], hi_of[2];
-  int skipped_of[2] = {0, 0};
+  // The rays, and the box of their segments.
+  ws->rays_.clear();
+  Eigen::Vector3d rays_lo = Eigen::Vector3d::Zero(), rays_hi = Eigen::Vector3d::Zero();  // (the camera centre)
+  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
+    const Eigen::Vector3d p_i = p_ooi_C.col(i);
+    if (!UsablePivot(p_i)) continue;
+    ws->rays_.push_back({i, Eigen::Vector3d::Zero(), 0, 0, kInf});
+    rays_lo = rays_lo.cwiseMin(p_i);
+    rays_hi = rays_hi.cwiseMax(p_i);
+  }
+  const bool no_rays = ws->rays_.empty();
+  // Only points within the near distance ρ of the segments' box are binned
+  // at first: every point that can act (ρ ≥ R), and usually the one that
+  // gives min r̂. Points beyond it cost one test each.
+  const double near = std::max(radius, kNearRadii * radius);
+  const double pad = near * (1.0 + 1e-9) + 1e-9 * (rays_hi - rays_lo).cwiseAbs().maxCoeff() + 1e-12;
+  const Eigen::Vector3d near_lo = rays_lo - Eigen::Vector3d::Constant(pad);
+  const Eigen::Vector3d near_hi = rays_hi + Eigen::Vector3d::Constant(pad);
   ws->cell_of_.resize(static_cast<std::size_t>(m_all));
-  run([&](int part) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
-    int skipped = 0;
-    for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-      const Eigen::Vector3d q = p_obstacle_C.col(j);
-      if (!q.allFinite()) {
-        ++skipped;
-        ws->cell_of_[static_cast<std::size_t>(j)] = kNoCell;
-        continue;
+  Grid grid = no_rays ? Grid() : MakeGrid(near_lo, near_hi, radius, m_all);
+
+  // 1. Finite points (the others are skipped and counted, as by the
+  // reference), and the near ones' cells: a counting sort, each part's points
+  // in their own slots after the earlier part's. (Each ray sorts its acting
+  // pairs by column: the order within a cell does not matter.)
+  int skipped_of[2] = {0, 0};
+  auto bin = [&](bool all) {  // all: every finite point, into `grid` over their box
+    const std::size_t cells = static_cast<std::size_t>(grid.Cells());
+    run([&](int part) {
+      std::vector<std::uint32_t>& count = ws->offsets_[part];
+      count.assign(cells, 0);
+      int skipped = 0;
+      for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
+        std::uint32_t& cell = ws->cell_of_[static_cast<std::size_t>(j)];
+        const double* q = p_obstacle_C.col(j).data();
+        if (all) {
+          if (cell == kNoCell) continue;
+        } else {
+          if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]))) {
+            ++skipped;
+            cell = kNoCell;
+            continue;
+          }
+          if (no_rays || !(q[0] >= near_lo[0] && q[0] <= near_hi[0] && q[1] >= near_lo[1] && q[1] <= near_hi[1] &&
+                           q[2] >= near_lo[2] && q[2] <= near_hi[2])) {
+            cell = kFar;
+            continue;
+          }
+        }
+        cell = grid.CellOf(q);
+        ++count[cell];
       }
-      ws->cell_of_[static_cast<std::size_t>(j)] = 0;
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
+      skipped_of[part] = skipped;
+    });
+    ws->cell_start_.resize(cells + 1);
+    std::uint32_t next = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+      ws->cell_start_[c] = next;
+      for (int part = 0; part < parts; ++part) {
+        const std::uint32_t count = ws->offsets_[part][c];
+        ws->offsets_[part][c] = next;
+        next += count;
+      }
     }
-    lo_of[part] = lo;
-    hi_of[part] = hi;
-    skipped_of[part] = skipped;
-  });
+    ws->cell_start_[cells] = next;
+    ws->points_.resize(next);
+    ws->xyz_.resize(3 * static_cast<std::size_t>(next));
+    run([&](int part) {
+      std::vector<std::uint32_t>& slot = ws->offsets_[part];
+      for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
+        const std::uint32_t cell = ws->cell_of_[static_cast<std::size_t>(j)];
+        if (cell >= kFar) continue;  // (kFar, kNoCell)
+        const std::uint32_t s = slot[cell]++;
+        ws->points_[s] = static_cast<std::uint32_t>(j);
+        const double* q = p_obstacle_C.col(j).data();
+        double* to = &ws->xyz_[3 * static_cast<std::size_t>(s)];
+        to[0] = q[0];
+        to[1] = q[1];
+        to[2] = q[2];
+      }
+    });
+  };
+  bin(false);
   result.skipped_obstacle = skipped_of[0] + skipped_of[1];
   result.m = static_cast<int>(m_all) - result.skipped_obstacle;
-  const Eigen::Vector3d lo = parts == 2 ? lo_of[0].cwiseMin(lo_of[1]) : lo_of[0];
-  const Eigen::Vector3d hi = parts == 2 ? hi_of[0].cwiseMax(hi_of[1]) : hi_of[0];
-  const Grid grid = MakeGrid(lo, hi, radius, result.m);
-  const std::size_t cells = static_cast<std::size_t>(grid.Cells());
-
-  // 2. A counting sort of the points by cell, each part's in its own slots
-  // after the earlier part's: each cell's points stay in ascending column.
-  run([&](int part) {
-    std::vector<std::uint32_t>& count = ws->offsets_[part];
-    count.assign(cells, 0);
-    for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-      std::uint32_t& cell = ws->cell_of_[static_cast<std::size_t>(j)];
-      if (cell == kNoCell) continue;
-      cell = grid.CellOf(p_obstacle_C.col(j).data());
-      ++count[cell];
-    }
-  });
-  ws->cell_start_.resize(cells + 1);
-  std::uint32_t next = 0;
-  for (std::size_t c = 0; c < cells; ++c) {
-    ws->cell_start_[c] = next;
-    for (int part = 0; part < parts; ++part) {
-      const std::uint32_t count = ws->offsets_[part][c];
-      ws->offsets_[part][c] = next;
-      next += count;
-    }
+  if (no_rays) {
+    SumOverPivots(params, p_ooi_C, &result, [](Eigen::Index, const Eigen::Vector3d&) -> Eigen::Vector3d {
+      return Eigen::Vector3d::Zero();  // (not called: no usable pivot)
+    });
+    return result;
   }
-  ws->cell_start_[cells] = next;
-  ws->points_.resize(next);
-  ws->xyz_.resize(3 * static_cast<std::size_t>(next));
-  run([&](int part) {
-    std::vector<std::uint32_t>& slot = ws->offsets_[part];
-    for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-      const std::uint32_t cell = ws->cell_of_[static_cast<std::size_t>(j)];
-      if (cell == kNoCell) continue;
-      const std::uint32_t s = slot[cell]++;
-      ws->points_[s] = static_cast<std::uint32_t>(j);
-      const double* q = p_obstacle_C.col(j).data();
-      double* to = &ws->xyz_[3 * static_cast<std::size_t>(s)];
-      to[0] = q[0];
-      to[1] = q[1];
-      to[2] = q[2];
-    }
-  });
   auto point = [&](std::uint32_t s) { return Eigen::Map<const Eigen::Vector3d>(&ws->xyz_[3 * std::size_t{s}]); };
 
-  // 3. Each ray's candidates: the points in the cells its capsule of radius R
+  // 2. Each ray's candidates: the points in the cells its capsule of radius R
   // reaches. Every along-ray pair among them gives its r̂ to the minimum;
   // those with r̂ < d_0 are evaluated by the reference's pair function and
   // summed in ascending column, as the reference sums them.
-  ws->rays_.clear();
-  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
-    if (UsablePivot(p_ooi_C.col(i))) ws->rays_.push_back({i, Eigen::Vector3d::Zero(), 0, 0, kInf});
-  }
   const int ray_parts = ws->rays_.size() >= 2 ? parts : 1;
-  run([&](int part) {
+  auto for_rays = [&](int part, const auto& body) {
     if (part >= ray_parts) return;
-    std::vector<OcclusionFieldWorkspace::Acting>& acting = ws->acting_[part];
     for (std::size_t k = static_cast<std::size_t>(part); k < ws->rays_.size(); k += static_cast<std::size_t>(ray_parts)) {
-      OcclusionFieldWorkspace::Ray& ray = ws->rays_[k];
+      body(ws->rays_[k]);
+    }
+  };
+  run([&](int part) {
+    std::vector<OcclusionFieldWorkspace::Acting>& acting = ws->acting_[part];
+    for_rays(part, [&](OcclusionFieldWorkspace::Ray& ray) {
       const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
       const RayGeometry geometry(p_i);
       acting.clear();
@@ -271,33 +296,67 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
         ++ray.active_pairs;
         if (pair.inside) ++ray.inside_pairs;
       }
-    }
+    });
   });
   for (const auto& ray : ws->rays_) result.min_r_hat = std::min(result.min_r_hat, ray.min_r_hat);
 
-  // 4. No candidate within d_0: the smallest r̂ may belong to a point outside
-  // every capsule. Each ray visits the capsule of radius best + d_c (no
-  // point beyond can have a smaller r̂), growing it from 2R while no along-
-  // ray pair is found; each part keeps its own best.
-  if (!(result.min_r_hat < params.d_0) && !ws->rays_.empty() && result.m > 0) {
+  // 3. No candidate within d_0: the smallest r̂ may belong to a point outside
+  // every capsule. First among the near points: each ray visits the capsule
+  // of radius min(ρ, best + d_c) (no point beyond best + d_c can beat best),
+  // each part keeping its own best; exact if best + d_c ≤ ρ, since every
+  // point not binned is farther than ρ from every segment. Otherwise every
+  // finite point is binned and each ray's capsule grows from 2R until it
+  // holds the best or the whole grid.
+  if (!(result.min_r_hat < params.d_0) && result.m > 0) {
     double best_of[2] = {result.min_r_hat, result.min_r_hat};
     run([&](int part) {
-      if (part >= ray_parts) return;
       double& best = best_of[part];
-      for (std::size_t k = static_cast<std::size_t>(part); k < ws->rays_.size(); k += static_cast<std::size_t>(ray_parts)) {
-        const Eigen::Vector3d p_i = p_ooi_C.col(ws->rays_[k].column);
+      for_rays(part, [&](const OcclusionFieldWorkspace::Ray& ray) {
+        const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
         const RayGeometry geometry(p_i);
-        double reach = std::isfinite(best) ? best + params.d_c : std::max(2.0 * radius, grid.side);
-        for (;;) {
-          VisitCapsule(grid, ws->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
-            for (std::uint32_t s = begin; s < end; ++s) best = std::min(best, geometry.RHat(params, point(s)));
-          });
-          if (best + params.d_c <= reach || CapsuleHoldsGrid(grid, p_i, reach)) break;
-          reach = std::isfinite(best) ? best + params.d_c : 2.0 * reach;
-        }
-      }
+        const double reach = std::isfinite(best) ? std::min(near, best + params.d_c) : near;
+        VisitCapsule(grid, ws->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
+          for (std::uint32_t s = begin; s < end; ++s) best = std::min(best, geometry.RHat(params, point(s)));
+        });
+      });
     });
-    result.min_r_hat = std::min(best_of[0], best_of[1]);
+    double best = std::min(best_of[0], best_of[1]);
+    if (!(best + params.d_c <= near)) {
+      // Every finite point, in a grid over their box.
+      Eigen::Vector3d lo_of[2], hi_of[2];
+      run([&](int part) {
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
+        for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
+          if (ws->cell_of_[static_cast<std::size_t>(j)] == kNoCell) continue;
+          lo = lo.cwiseMin(p_obstacle_C.col(j));
+          hi = hi.cwiseMax(p_obstacle_C.col(j));
+        }
+        lo_of[part] = lo;
+        hi_of[part] = hi;
+      });
+      const Eigen::Vector3d lo = parts == 2 ? lo_of[0].cwiseMin(lo_of[1]) : lo_of[0];
+      const Eigen::Vector3d hi = parts == 2 ? hi_of[0].cwiseMax(hi_of[1]) : hi_of[0];
+      grid = MakeGrid(lo, hi, radius, result.m);
+      bin(true);
+      best_of[0] = best_of[1] = best;
+      run([&](int part) {
+        double& part_best = best_of[part];
+        for_rays(part, [&](const OcclusionFieldWorkspace::Ray& ray) {
+          const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
+          const RayGeometry geometry(p_i);
+          double reach = std::isfinite(part_best) ? part_best + params.d_c : std::max(2.0 * radius, grid.side);
+          for (;;) {
+            VisitCapsule(grid, ws->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
+              for (std::uint32_t s = begin; s < end; ++s) part_best = std::min(part_best, geometry.RHat(params, point(s)));
+            });
+            if (part_best + params.d_c <= reach || CapsuleHoldsGrid(grid, p_i, reach)) break;
+            reach = std::isfinite(part_best) ? part_best + params.d_c : 2.0 * reach;
+          }
+        });
+      });
+      best = std::min(best_of[0], best_of[1]);
+    }
+    result.min_r_hat = best;
   }
 
   std::size_t next_ray = 0;
