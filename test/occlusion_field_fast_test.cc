@@ -99,6 +99,19 @@ TEST(OcclusionFieldFast, EqualsTheReferenceInTheDegenerateCases) {
   EXPECT_GE(r.min_r_hat, params.d_0);
   EXPECT_TRUE(std::isfinite(r.min_r_hat));
   ExpectSame(params, ooi, far, &ws, "far");
+  // One ray. min r̂ found among the near points (within 4R of the ray's
+  // box: 2.5R from it), with one more point 0.3 m off; then only beyond
+  // (6R): from the whole cloud.
+  const double R = params.d_c + params.d_0;
+  const Eigen::Vector3d side = p_i.cross(Eigen::Vector3d::UnitX()).normalized();
+  for (const double distance : {2.5 * R, 6.0 * R}) {
+    Points3 one(3, 2);
+    one << 0.5 * p_i + distance * side, Eigen::Vector3d(0.3, 0.3, 0.5);
+    const Points3 ray = p_i;
+    const OcclusionFieldResult near = ComputeOcclusionFieldFast(params, ray, one, &ws);
+    EXPECT_NEAR(near.min_r_hat, distance - params.d_c, 1e-12);
+    ExpectSame(params, ray, one, &ws, "one point at " + std::to_string(distance / R) + " R");
+  }
   ExpectSame(params, Points3(3, 0), far, &ws, "no OOI point");
   ExpectSame(params, ooi, Points3(3, 0), &ws, "no obstacle");
   // An absurdly far OOI point: its ray takes every point (the reference's loop).
