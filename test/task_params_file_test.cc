@@ -30,6 +30,8 @@ void ExpectSame(const UnveilTaskParams& a, const UnveilTaskParams& b) {
   EXPECT_EQ(a.filter_pole, b.filter_pole);
   EXPECT_EQ(a.control_period, b.control_period);
   EXPECT_EQ(a.input_timeout, b.input_timeout);
+  EXPECT_EQ(a.occlusion.reference, b.occlusion.reference);
+  EXPECT_EQ(a.occlusion.threads, b.occlusion.threads);
 }
 
 class TaskParamsFile : public ::testing::Test {
@@ -58,6 +60,8 @@ TEST_F(TaskParamsFile, RoundTripKeepsEveryField) {
   UnveilTaskParams p = UnveilTaskParams::PaperExperiment();
   p.filter_pole = -std::numeric_limits<double>::infinity();
   p.occlusion.d_c = 0.0123456789012345;
+  p.occlusion.reference = true;
+  p.occlusion.threads = 1;
   SaveTaskParams(path_, p);
   ExpectSame(LoadTaskParams(path_, UnveilTaskParams::PaperSimulation()), p);
 }
@@ -74,6 +78,8 @@ TEST_F(TaskParamsFile, BadInputNamesFileLineFieldAndValue) {
   EXPECT_EQ(ErrorOf("d_c: 0.1\n\nd0: 0.3\n"), path_ + ":3: unknown field 'd0'");
   EXPECT_EQ(ErrorOf("k: fast\n"), path_ + ":1: k: expected a number, got 'fast'");
   EXPECT_EQ(ErrorOf("k: [1, 2]\n"), path_ + ":1: k: expected a number");
+  EXPECT_EQ(ErrorOf("vc2_reference: 2\n"), path_ + ":1: vc2_reference: expected true or false, got '2'");
+  EXPECT_EQ(ErrorOf("vc2_threads: 0\n"), path_ + ":1: vc2_threads must be in [1, 64], got 0");
   EXPECT_EQ(ErrorOf("filter_pole: 3\n"),
             path_ + ":1: filter_pole must be < 0 (or -inf for no filter), got 3");
   EXPECT_EQ(ErrorOf("- 1\n- 2\n"), path_ + ": expected a map of parameter fields");

@@ -12,3 +12,5 @@ control_period: 0.002    # 500 Hz robot cycle (s)
 input_timeout: 0.25      # s; clouds arrive at 15 Hz (67 ms)
 r_hat_floor_ratio: 0.001
 pivot_lever_ratio: 0.001
+vc2_reference: false     # true: the plain O(n·m) sum instead of the grid-indexed one (same result)
+vc2_threads: 2           # threads of v_c2 for a cloud of 2^16 obstacle points or more

@@ -13,3 +13,5 @@ control_period: 0.002    # s
 input_timeout: 0.25      # older inputs are stale: zero twist (s)
 r_hat_floor_ratio: 0.001 # the barrier is evaluated at r_hat >= this fraction of d_0
 pivot_lever_ratio: 0.001 # the lever |p_hat - p_i| counts as >= this fraction of |p_i|
+vc2_reference: false     # true: the plain O(n·m) sum instead of the grid-indexed one (same result)
+vc2_threads: 2           # threads of v_c2 for a cloud of 2^16 obstacle points or more

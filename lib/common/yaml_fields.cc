@@ -42,18 +42,21 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
     UNVEIL_THROW_UNLESS(field != nullptr,
                         Where(path, entry.first) << ": unknown field '" << key << "'");
     const YAML::Node& value = entry.second;
-    UNVEIL_THROW_UNLESS(value.IsScalar(), Where(path, value) << ": " << key << ": expected a number");
     const bool is_int = std::holds_alternative<int*>(field->target);
+    const bool is_bool = std::holds_alternative<bool*>(field->target);
+    const char* expected = is_bool ? "true or false" : is_int ? "an integer" : "a number";
+    UNVEIL_THROW_UNLESS(value.IsScalar(), Where(path, value) << ": " << key << ": expected " << expected);
     try {
-      if (is_int) {
+      if (is_bool) {
+        *std::get<bool*>(field->target) = value.as<bool>();
+      } else if (is_int) {
         *std::get<int*>(field->target) = value.as<int>();
       } else {
         *std::get<double*>(field->target) = value.as<double>();
       }
     } catch (const YAML::Exception&) {
-      UNVEIL_THROW_UNLESS(false, Where(path, value) << ": " << key << ": expected "
-                                                    << (is_int ? "an integer" : "a number")
-                                                    << ", got '" << value.Scalar() << "'");
+      UNVEIL_THROW_UNLESS(false, Where(path, value) << ": " << key << ": expected " << expected << ", got '"
+                                                    << value.Scalar() << "'");
     }
     // Validate as each field is read, so the error carries its line. An
     // error about another field (invalid in the base) is left for the end.
@@ -76,7 +79,9 @@ void WriteYamlFields(const std::string& path, const std::vector<YamlField>& fiel
   out << std::setprecision(17);
   for (const YamlField& field : fields) {
     out << field.name << ": ";
-    if (std::holds_alternative<int*>(field.target)) {
+    if (std::holds_alternative<bool*>(field.target)) {
+      out << (*std::get<bool*>(field.target) ? "true" : "false");
+    } else if (std::holds_alternative<int*>(field.target)) {
       out << *std::get<int*>(field.target);
     } else {
       const double value = *std::get<double*>(field.target);

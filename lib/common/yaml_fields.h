@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Flat YAML parameter files: a map of named numeric fields, each bound to a
+/// Flat YAML parameter files: a map of named fields (numbers, integers,
+/// true/false), each bound to a
 /// member of a parameter struct, validated as it is read so that every error
 /// is one line naming the file, the line, the field and the value:
 ///   "data/params/x.yaml:4: d_0 must be a finite number > 0, got -0.3"
@@ -15,14 +16,15 @@ namespace unveil {
 /// One field of a file, bound to where its value goes.
 struct YamlField {
   const char* name;
-  std::variant<double*, int*> target;
+  std::variant<double*, int*, bool*> target;
 };
 
 /// Reads the flat map in `path` into `fields` (absent fields keep their
 /// values). `validate` throws InputError whose message starts with the
 /// offending field's name; it is called after each field is read and once at
 /// the end. Throws InputError for an unreadable file, bad YAML, an unknown
-/// field, a non-numeric or non-integral value, a value `validate` refuses, or
+/// field, a non-numeric or non-integral value (or not true/false for a bool
+/// field), a value `validate` refuses, or
 /// a missing field named in `required`.
 void ReadYamlFields(const std::string& path, const std::vector<YamlField>& fields,
                     const std::function<void()>& validate,

@@ -1,5 +1,7 @@
 #include "lib/controller/task_params_file.h"
 
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +28,8 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"input_timeout", &p->input_timeout},
       {"r_hat_floor_ratio", &p->occlusion.r_hat_floor_ratio},
       {"pivot_lever_ratio", &p->occlusion.pivot_lever_ratio},
+      {"vc2_reference", &p->occlusion.reference},
+      {"vc2_threads", &p->occlusion.threads},
   };
 }
 
@@ -46,9 +50,12 @@ nlohmann::ordered_json TaskParamsJson(const UnveilTaskParams& params) {
   UnveilTaskParams copy = params;
   nlohmann::ordered_json json = nlohmann::ordered_json::object();
   for (const YamlField& field : Fields(&copy)) {
-    const FieldValue value = std::holds_alternative<double*>(field.target)
-                                 ? FieldValue(*std::get<double*>(field.target))
-                                 : FieldValue(static_cast<long long>(*std::get<int*>(field.target)));
+    const FieldValue value = std::visit(
+        [](auto* target) {
+          using T = std::remove_pointer_t<decltype(target)>;
+          return std::is_same_v<T, int> ? FieldValue(static_cast<long long>(*target)) : FieldValue(*target);
+        },
+        field.target);
     json[field.name] = ToJson(value, 0);
   }
   return json;

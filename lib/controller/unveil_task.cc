@@ -57,6 +57,8 @@ void UnveilTaskParams::Validate() const {
                       "pivot_lever_ratio must be in (0, 1), got " << occlusion.pivot_lever_ratio);
   UNVEIL_THROW_UNLESS(occlusion.r_hat_floor_ratio > 0.0 && occlusion.r_hat_floor_ratio < 1.0,
                       "r_hat_floor_ratio must be in (0, 1), got " << occlusion.r_hat_floor_ratio);
+  UNVEIL_THROW_UNLESS(occlusion.threads >= 1 && occlusion.threads <= 64,
+                      "vc2_threads must be in [1, 64], got " << occlusion.threads);
   UNVEIL_THROW_UNLESS(filter_pole < 0.0,
                       "filter_pole must be < 0 (or -inf for no filter), got " << filter_pole);
 }
