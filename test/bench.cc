@@ -5,10 +5,11 @@
 //
 //   vc2/reference/vine_256x144, vc2/fast/vine_256x144 (stride 5),
 //   vc2/reference/vine_1280x720, vc2/fast/vine_1280x720 (stride 1):
-//     v_c2 of the labelled cloud the simulated camera sees of the vine scene
-//     at a mid-run pose of the experiment (t = 2 s, the stalk partly
-//     unveiled), as the experiment's segmentation labels it; counters n, m,
-//     pairs n·m, active pairs.
+//     v_c2 of the two labelled clouds the simulated camera sees of the vine
+//     scene, at its start pose (the stalk mostly hidden) and at a mid-run
+//     pose of the experiment (t = 2 s, the stalk partly unveiled), as the
+//     experiment's segmentation labels them: one iteration evaluates both.
+//     Counters n, m, pairs n·m, active pairs: sums over the two clouds.
 //   render/vine_256x144, render/vine_1280x720: the ray-cast camera (all its
 //     threads) from the vine scene's start pose; render/plain_rayTest_256x144,
 //     the baseline: the same rays, one thread, a plain loop of
@@ -19,6 +20,7 @@
 //     frame (render, segment, control, arm): the servo loop over 10 steps
 //     with the camera at every step; counter time_per_cycle (s).
 #include <map>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -62,45 +64,57 @@ struct Cloud {
   unveil::Points3 ooi, obstacles;
 };
 
-// The labelled cloud at the mid-run pose, rendered at `stride`.
-const Cloud& VineCloud(int stride) {
-  static std::map<int, Cloud> clouds;
+// The labelled clouds at the start and mid-run poses, rendered at `stride`.
+const std::vector<Cloud>& VineClouds(int stride) {
+  static std::map<int, std::vector<Cloud>> clouds;
   auto found = clouds.find(stride);
   if (found != clouds.end()) return found->second;
   unveil::RaycastCamera renderer(Experiment().scene.primitives, CameraAt(stride));
-  Cloud cloud;
-  unveil::ObserveScene(&renderer, MidRunPose(), Experiment().segmentation, 0.0, &cloud.ooi, &cloud.obstacles);
-  return clouds.emplace(stride, std::move(cloud)).first->second;
+  std::vector<Cloud> both;
+  for (const Eigen::Isometry3d& X_WC : {StartPose(), MidRunPose()}) {
+    Cloud cloud;
+    unveil::ObserveScene(&renderer, X_WC, Experiment().segmentation, 0.0, &cloud.ooi, &cloud.obstacles);
+    both.push_back(std::move(cloud));
+  }
+  return clouds.emplace(stride, std::move(both)).first->second;
 }
 
 unveil::OcclusionFieldParams Params() { return unveil::UnveilTaskParams::PaperExperiment().occlusion; }
 
-void Counters(benchmark::State& state, const unveil::OcclusionFieldResult& r) {
-  state.counters["n"] = r.n;
-  state.counters["m"] = r.m;
-  state.counters["pairs"] = static_cast<double>(r.n) * r.m;
-  state.counters["active_pairs"] = r.active_pairs;
+// v_c2 of each cloud by `evaluate`, the counters summed over them.
+template <typename Evaluate>
+void Vc2(benchmark::State& state, int stride, Evaluate&& evaluate) {
+  const std::vector<Cloud>& clouds = VineClouds(stride);
+  std::vector<unveil::OcclusionFieldResult> results(clouds.size());
+  for (std::size_t k = 0; k < clouds.size(); ++k) results[k] = evaluate(k, clouds[k]);  // warm
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < clouds.size(); ++k) {
+      results[k] = evaluate(k, clouds[k]);
+      benchmark::DoNotOptimize(results[k].v_c2);
+    }
+  }
+  double n = 0, m = 0, pairs = 0, active = 0;
+  for (const auto& r : results) {
+    n += r.n;
+    m += r.m;
+    pairs += static_cast<double>(r.n) * r.m;
+    active += r.active_pairs;
+  }
+  state.counters["n"] = n;
+  state.counters["m"] = m;
+  state.counters["pairs"] = pairs;
+  state.counters["active_pairs"] = active;
 }
 
 void Vc2Reference(benchmark::State& state, int stride) {
-  const Cloud& c = VineCloud(stride);
-  unveil::OcclusionFieldResult r;
-  for (auto _ : state) {
-    r = unveil::ComputeOcclusionField(Params(), c.ooi, c.obstacles);
-    benchmark::DoNotOptimize(r.v_c2);
-  }
-  Counters(state, r);
+  Vc2(state, stride, [](std::size_t, const Cloud& c) { return unveil::ComputeOcclusionField(Params(), c.ooi, c.obstacles); });
 }
 
 void Vc2Fast(benchmark::State& state, int stride) {
-  const Cloud& c = VineCloud(stride);
-  unveil::OcclusionFieldWorkspace workspace;
-  unveil::OcclusionFieldResult r = unveil::ComputeOcclusionFieldFast(Params(), c.ooi, c.obstacles, &workspace);  // warm
-  for (auto _ : state) {
-    r = unveil::ComputeOcclusionFieldFast(Params(), c.ooi, c.obstacles, &workspace);
-    benchmark::DoNotOptimize(r.v_c2);
-  }
-  Counters(state, r);
+  unveil::OcclusionFieldWorkspace workspace;  // one, as a servo task's for its successive clouds
+  Vc2(state, stride, [&](std::size_t, const Cloud& c) {
+    return unveil::ComputeOcclusionFieldFast(Params(), c.ooi, c.obstacles, &workspace);
+  });
 }
 
 void Render(benchmark::State& state, int stride) {

@@ -15,9 +15,8 @@ OcclusionFieldWorkspace& OcclusionFieldWorkspace::operator=(OcclusionFieldWorksp
 
 namespace {
 
-constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();      // not finite
-constexpr std::uint32_t kFar = std::numeric_limits<std::uint32_t>::max() - 1;     // not binned: far from the rays
 constexpr double kNearRadii = 4.0;  // the near distance ρ, in capsule radii R
+constexpr double kCellRadii = 2.0;  // the smallest cell side, in capsule radii R
 constexpr Eigen::Index kShareFrom = Eigen::Index{1} << 16;  // obstacle points from which two threads share
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -188,41 +187,50 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
   const double pad = near * (1.0 + 1e-9) + 1e-9 * (rays_hi - rays_lo).cwiseAbs().maxCoeff() + 1e-12;
   const Eigen::Vector3d near_lo = rays_lo - Eigen::Vector3d::Constant(pad);
   const Eigen::Vector3d near_hi = rays_hi + Eigen::Vector3d::Constant(pad);
-  ws->cell_of_.resize(static_cast<std::size_t>(m_all));
-  Grid grid = no_rays ? Grid() : MakeGrid(near_lo, near_hi, radius, m_all);
+  Grid grid = no_rays ? Grid() : MakeGrid(near_lo, near_hi, kCellRadii * radius, m_all);
 
-  // 1. Finite points (the others are skipped and counted, as by the
-  // reference), and the near ones' cells: a counting sort, each part's points
-  // in their own slots after the earlier part's. (Each ray sorts its acting
-  // pairs by column: the order within a cell does not matter.)
-  int skipped_of[2] = {0, 0};
-  auto bin = [&](bool all) {  // all: every finite point, into `grid` over their box
+  // The non-finite points are skipped and counted, as by the reference
+  // (one vectorised test of the whole cloud in the common case).
+  const bool all_finite = p_obstacle_C.allFinite();
+  if (!all_finite) {
+    for (Eigen::Index j = 0; j < m_all; ++j) result.skipped_obstacle += p_obstacle_C.col(j).allFinite() ? 0 : 1;
+  }
+  result.m = static_cast<int>(m_all - result.skipped_obstacle);
+
+  // 1. The near points (all: every finite point) binned in `grid` by a
+  // counting sort, each part's points in their own slots after the earlier
+  // part's. (Each ray sorts its acting pairs by column: the order within a
+  // cell does not matter.) A point outside the near box costs one test (a
+  // non-finite one fails it: comparisons with NaN are false).
+  auto bin = [&](bool all) {
     const std::size_t cells = static_cast<std::size_t>(grid.Cells());
     run([&](int part) {
-      std::vector<std::uint32_t>& count = ws->offsets_[part];
-      count.assign(cells, 0);
-      int skipped = 0;
-      for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-        std::uint32_t& cell = ws->cell_of_[static_cast<std::size_t>(j)];
-        const double* q = p_obstacle_C.col(j).data();
-        if (all) {
-          if (cell == kNoCell) continue;
-        } else {
-          if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]))) {
-            ++skipped;
-            cell = kNoCell;
-            continue;
-          }
-          if (no_rays || !(q[0] >= near_lo[0] && q[0] <= near_hi[0] && q[1] >= near_lo[1] && q[1] <= near_hi[1] &&
-                           q[2] >= near_lo[2] && q[2] <= near_hi[2])) {
-            cell = kFar;
-            continue;
-          }
-        }
-        cell = grid.CellOf(q);
+      std::vector<std::uint32_t>& count_of = ws->offsets_[part];
+      count_of.assign(cells, 0);
+      std::uint32_t* const count = count_of.data();
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& binned = ws->binned_[part];  // (column, cell)
+      binned.clear();
+      const double* const xyz = p_obstacle_C.data();
+      const Grid g = grid;  // (locals: the stores below cannot alias them)
+      const Eigen::Index begin = part_begin(part), end = part_begin(part + 1);
+      auto add = [&](Eigen::Index j) {
+        const std::uint32_t cell = g.CellOf(xyz + 3 * j);
         ++count[cell];
+        binned.emplace_back(static_cast<std::uint32_t>(j), cell);
+      };
+      if (all) {
+        for (Eigen::Index j = begin; j < end; ++j) {
+          if (all_finite || p_obstacle_C.col(j).allFinite()) add(j);
+        }
+        return;
       }
-      skipped_of[part] = skipped;
+      if (no_rays) return;
+      const double lo0 = near_lo[0], lo1 = near_lo[1], lo2 = near_lo[2];
+      const double hi0 = near_hi[0], hi1 = near_hi[1], hi2 = near_hi[2];
+      for (Eigen::Index j = begin; j < end; ++j) {
+        const double* q = xyz + 3 * j;
+        if (q[2] >= lo2 && q[2] <= hi2 && q[0] >= lo0 && q[0] <= hi0 && q[1] >= lo1 && q[1] <= hi1) add(j);
+      }
     });
     ws->cell_start_.resize(cells + 1);
     std::uint32_t next = 0;
@@ -239,11 +247,9 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
     ws->xyz_.resize(3 * static_cast<std::size_t>(next));
     run([&](int part) {
       std::vector<std::uint32_t>& slot = ws->offsets_[part];
-      for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-        const std::uint32_t cell = ws->cell_of_[static_cast<std::size_t>(j)];
-        if (cell >= kFar) continue;  // (kFar, kNoCell)
+      for (const auto& [j, cell] : ws->binned_[part]) {
         const std::uint32_t s = slot[cell]++;
-        ws->points_[s] = static_cast<std::uint32_t>(j);
+        ws->points_[s] = j;
         const double* q = p_obstacle_C.col(j).data();
         double* to = &ws->xyz_[3 * static_cast<std::size_t>(s)];
         to[0] = q[0];
@@ -253,8 +259,6 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
     });
   };
   bin(false);
-  result.skipped_obstacle = skipped_of[0] + skipped_of[1];
-  result.m = static_cast<int>(m_all) - result.skipped_obstacle;
   if (no_rays) {
     SumOverPivots(params, p_ooi_C, &result, [](Eigen::Index, const Eigen::Vector3d&) -> Eigen::Vector3d {
       return Eigen::Vector3d::Zero();  // (not called: no usable pivot)
@@ -327,7 +331,7 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
       run([&](int part) {
         Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
         for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-          if (ws->cell_of_[static_cast<std::size_t>(j)] == kNoCell) continue;
+          if (!all_finite && !p_obstacle_C.col(j).allFinite()) continue;
           lo = lo.cwiseMin(p_obstacle_C.col(j));
           hi = hi.cwiseMax(p_obstacle_C.col(j));
         }
@@ -336,7 +340,7 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
       });
       const Eigen::Vector3d lo = parts == 2 ? lo_of[0].cwiseMin(lo_of[1]) : lo_of[0];
       const Eigen::Vector3d hi = parts == 2 ? hi_of[0].cwiseMax(hi_of[1]) : hi_of[0];
-      grid = MakeGrid(lo, hi, radius, result.m);
+      grid = MakeGrid(lo, hi, kCellRadii * radius, result.m);
       bin(true);
       best_of[0] = best_of[1] = best;
       run([&](int part) {

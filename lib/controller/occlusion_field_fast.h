@@ -6,20 +6,26 @@
 ///
 /// A pair (i, j) acts only when the obstacle point lies within R = d_c + d_0
 /// of the segment from the camera to p_i (eq. (nearest), middle case, with
-/// r̂ < d_0). The finite obstacle points are binned once per cloud, by a
-/// counting sort, in a dense grid of cubic cells over their bounding box
-/// (side at least R, at most about one cell per point), their coordinates
-/// copied in cell order. For each ray, the cells its capsule of radius R can
-/// reach (slab by slab across the ray's dominant axis, one contiguous range
-/// per row of cells) give the candidates; each along-ray candidate's r̂ is
-/// computed with the reference's arithmetic, and those below d_0 are
-/// evaluated by the reference's own pair function and summed in ascending
-/// column, as the reference sums them: ω_i, v_c2, the pair counts and the
-/// per-pivot norms are identical. min_r_hat is the smallest r̂ over every
-/// along-ray pair: exact from the candidates when it is below d_0 (no point
-/// outside the capsules can be nearer); otherwise each ray visits the
-/// capsule of radius (best r̂ so far) + d_c, grown from 2R while none is
-/// found, which holds every point that could beat it.
+/// r̂ < d_0). First, only the obstacle points within ρ = 4R of the box of
+/// the rays' segments are binned (one test per point; the non-finite ones,
+/// skipped and counted as by the reference, fail it), by a counting sort, in
+/// a dense grid of cubic cells over that box (side at least 2R, at most
+/// about one cell per point), their coordinates copied in cell order. For
+/// each ray, the cells its capsule of radius R can reach (slab by slab
+/// across the ray's dominant axis, one contiguous range per row of cells)
+/// give the candidates; each along-ray candidate's r̂ is computed with the
+/// reference's arithmetic, and those below d_0 are evaluated by the
+/// reference's own pair function and summed in ascending column, as the
+/// reference sums them: ω_i, v_c2, the pair counts and the per-pivot norms
+/// are identical.
+///
+/// min_r_hat is the smallest r̂ over every along-ray pair: exact from the
+/// candidates when it is below d_0 (no point outside the capsules can be
+/// nearer). Otherwise each ray visits the binned points within
+/// min(ρ, best r̂ so far + d_c) of it; the best is exact if best + d_c ≤ ρ
+/// (every point not binned is farther than ρ from every segment). Else every
+/// finite point is binned, in a grid over their box, and each ray's capsule
+/// grows from 2R until it holds the best or the whole grid.
 ///
 /// A cloud of 2^16 obstacle points or more is shared, point halves then ray
 /// halves, with one persistent helper thread (OcclusionFieldParams::threads
@@ -31,6 +37,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "lib/controller/occlusion_field.h"
@@ -49,7 +56,7 @@ class OcclusionFieldWorkspace {
   OcclusionFieldWorkspace& operator=(OcclusionFieldWorkspace&&) noexcept;
 
   // The grid: cell c holds points_[cell_start_[c], cell_start_[c + 1]).
-  std::vector<std::uint32_t> cell_of_;          // per obstacle column; kNoCell if not finite
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> binned_[2];  // per half: (column, cell) binned
   std::vector<std::uint32_t> cell_start_;       // cells + 1
   std::vector<std::uint32_t> offsets_[2];       // per half: its next slot in each cell
   std::vector<std::uint32_t> points_;           // obstacle columns, cell by cell, ascending in each
