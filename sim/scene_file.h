@@ -10,7 +10,8 @@
 ///   robot: {base: {position: [x, y, z], rpy: [r, p, y]}, start_joints: [q1, ..., q6]}
 ///   camera: {mount: {position: [...], rpy: [...]},    # the camera in the flange frame
 ///            width: 1280, height: 720, fx: 910, fy: 910, cx: 640, cy: 360,
-///            stride: 5, depth_noise: 0, color_noise: 0, seed: 1}
+///            stride: 5, depth_noise: 0, color_noise: 0, seed: 1,
+///            min_depth: 0.1, max_depth: 3, engine: analytic}  # or bullet (the reference)
 ///   primitives:
 ///     - {name: stalk, shape: cylinder, position: [...], rpy: [...], radius: 0.004,
 ///        half_length: 0.02, color: [0.85, 0.05, 0.05], ooi: true}

@@ -28,6 +28,7 @@ TEST(SceneFile, VineLoads) {
   EXPECT_GE(leaves, 2);
   EXPECT_EQ(s.roi_radius, 0.5);
   EXPECT_EQ(s.camera.stride, 5);
+  EXPECT_EQ(s.camera.engine, RayEngine::kAnalytic);  // the default: the file names none
   // The start pose is outside the ROI, looking at its centre.
   const Eigen::Isometry3d X_WC = CameraPose(RobotOf(s), s.start_joints);
   const Eigen::Vector3d p_r_C = X_WC.inverse() * s.roi_center_W;
@@ -57,6 +58,15 @@ class BadScene : public ::testing::Test {
   std::string path_ = TempPath("unveil_bad_scene", ".yaml");
 };
 
+TEST_F(BadScene, CameraEngineIsRead) {
+  std::ofstream(path_) << head_ << "  - {name: s, shape: sphere, radius: 0.1, ooi: true}\n";
+  EXPECT_EQ(LoadSceneFile(path_).camera.engine, RayEngine::kAnalytic);
+  std::ofstream(path_) << "roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, -90, 90, -90, -90, 0]}\n"
+                       << "camera: {stride: 5, engine: bullet}\nprimitives:\n"
+                       << "  - {name: s, shape: sphere, radius: 0.1, ooi: true}\n";
+  EXPECT_EQ(LoadSceneFile(path_).camera.engine, RayEngine::kBullet);
+}
+
 TEST_F(BadScene, ErrorsNameFileLineAndField) {
   EXPECT_EQ(ErrorOf(head_ + "  - {name: stalk, shape: cylinder, radius: 0.004, half_length: 0.02, ooi: true}\n"),
             "no error");
@@ -85,6 +95,9 @@ TEST_F(BadScene, ErrorsNameFileLineAndField) {
   EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, 0, 0, 0, 0, 0]}\n"
                     "camera: {width: 1e12}\n"),
             path_ + ":3: camera: width must be an integer in [1, 8192], got 1e12");
+  EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, 0, 0, 0, 0, 0]}\n"
+                    "camera: {engine: optix}\n"),
+            path_ + ":3: camera: engine must be analytic or bullet, got 'optix'");
   EXPECT_EQ(ErrorOf(head_ + "  - {name: [a, b], shape: sphere, radius: 0.1, ooi: true}\n"),
             path_ + ":5: primitives[0]: name: expected a name");
 }
