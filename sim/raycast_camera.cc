@@ -152,7 +152,8 @@ inline __attribute__((always_inline)) double IntersectLocal(const Primitive& p, 
       }
       double best = kInf;
       double c_in, c_out;
-      if (InfiniteCylinder(o, d, r, &c_in, &c_out) && std::isfinite(c_in) && std::abs(o.z() + c_in * d.z()) <= h) {
+      // (From outside: every hit ahead has t ≥ 0; the nearest of the body's and the two ends'.)
+      if (InfiniteCylinder(o, d, r, &c_in, &c_out) && c_in >= 0.0 && std::abs(o.z() + c_in * d.z()) <= h) {
         best = c_in;
         const Eigen::Vector3d q = o + c_in * d;
         *n = Eigen::Vector3d(q.x(), q.y(), 0.0);
@@ -160,12 +161,12 @@ inline __attribute__((always_inline)) double IntersectLocal(const Primitive& p, 
       for (const double z : {-h, h}) {
         const Eigen::Vector3d centre(0, 0, z);
         const double t = SphereEntry(o, d, centre, r);
-        if (t < best) {
+        if (t >= 0.0 && t < best) {
           best = t;
           *n = o + t * d - centre;
         }
       }
-      return best >= 0.0 && best <= 1.0 ? best : kInf;
+      return best <= 1.0 ? best : kInf;
     }
     case PrimitiveShape::kDisc: {
       if (d.z() == 0.0) return kInf;

@@ -20,8 +20,8 @@ constexpr double kCellRadii = 2.0;  // the smallest cell side, in capsule radii 
 constexpr Eigen::Index kShareFrom = Eigen::Index{1} << 16;  // obstacle points from which two threads share
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A dense grid of cubic cells over the finite obstacle points' bounding box,
-// x fastest. A point's cell is floor((q − origin)/side) on each axis: the
+// A dense grid of cubic cells over a box (the near box, or the finite
+// obstacle points' bounding box) holding every point binned in it, x fastest. A point's cell is floor((q − origin)/side) on each axis: the
 // same rounding, monotone in q, as the cell ranges a capsule visits.
 struct Grid {
   Eigen::Vector3d origin{Eigen::Vector3d::Zero()};
