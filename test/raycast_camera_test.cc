@@ -221,6 +221,59 @@ TEST(RaycastCamera, ThinShapesHaveTheirGeometricWidth) {
   }
 }
 
+// The analytic engine's capsule and disc against hand geometry: a capsule
+// end-on (the first hit is its front cap's pole), side-on (the body, and
+// past the body's end the cap), and a disc face-on (flat depth inside the
+// ellipse, nothing outside), from behind (both faces), edge-on (unseen).
+TEST(RaycastCamera, CapsuleAndDiscDepths) {
+  RaycastCameraParams params = SmallCamera();  // f = 50 px, centre (32, 24)
+  Primitive capsule;
+  capsule.name = "capsule";
+  capsule.shape = PrimitiveShape::kCapsule;
+  capsule.size = Eigen::Vector3d(0.05, 0.05, 0.1);  // radius 5 cm, half length 10 cm
+  capsule.X_WP = Eigen::Translation3d(0, 0, 1.0) * Eigen::Isometry3d::Identity();  // axis along the view
+  {
+    RaycastCamera camera({capsule}, params);
+    EXPECT_NEAR(camera.Render(Eigen::Isometry3d::Identity()).depth.at<float>(24, 32), 1.0 - 0.1 - 0.05, 1e-6);
+  }
+  capsule.X_WP = Eigen::Translation3d(0, 0, 1.0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY());  // axis x
+  {
+    RaycastCamera camera({capsule}, params);
+    const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+    EXPECT_NEAR(f.depth.at<float>(24, 32), 1.0 - 0.05, 1e-6);  // the body
+    // Pixel column 32 + 6 (x = 0.12 z): past the body's end (0.1 m), on the cap
+    // sphere centred at (0.1, 0, 1): (0.12 z − 0.1)² + (z − 1)² = 0.05².
+    const double a = 1 + 0.12 * 0.12, b = -2 * (0.012 + 1.0), c = 0.01 + 1.0 - 0.0025;
+    const double z = (-b - std::sqrt(b * b - 4 * a * c)) / (2 * a);
+    EXPECT_NEAR(f.depth.at<float>(24, 38), z, 1e-6);
+  }
+  Primitive leaf;
+  leaf.name = "leaf";
+  leaf.shape = PrimitiveShape::kDisc;
+  leaf.size = Eigen::Vector3d(0.2, 0.1, 0.0);  // semi-axes 20 cm along x, 10 cm along y
+  leaf.X_WP = Eigen::Translation3d(0, 0, 1.0) * Eigen::Isometry3d::Identity();  // face-on
+  {
+    RaycastCamera camera({leaf}, params);
+    const RenderedFrame f = camera.Render(Eigen::Isometry3d::Identity());
+    EXPECT_NEAR(f.depth.at<float>(24, 32 + 9), 1.0, 1e-6);  // x = 0.18: inside
+    EXPECT_EQ(f.depth.at<float>(24, 32 + 11), 0.0f);          // x = 0.22: outside
+    EXPECT_NEAR(f.depth.at<float>(24 + 4, 32), 1.0, 1e-6);    // y = 0.08: inside
+    EXPECT_EQ(f.depth.at<float>(24 + 6, 32), 0.0f);           // y = 0.12: outside
+    // From behind (the camera turned round, past the leaf): seen too.
+    const Eigen::Isometry3d behind = Eigen::Translation3d(0, 0, 2.0) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY());
+    EXPECT_NEAR(camera.Render(behind).depth.at<float>(24, 32), 1.0, 1e-6);
+  }
+  // Edge-on (its plane y = 0): unseen, but for the row of rays lying in its
+  // plane (0/0: rounding decides).
+  leaf.X_WP = Eigen::Translation3d(0, 0, 1.0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());
+  leaf.ooi = true;
+  {
+    RaycastCamera camera({leaf}, params);
+    const cv::Mat mask = camera.Render(Eigen::Isometry3d::Identity()).ooi_mask;
+    EXPECT_EQ(cv::countNonZero(mask) - cv::countNonZero(mask.row(24)), 0);
+  }
+}
+
 // The analytic engine against the reference (Bullet's exact GJK ray test)
 // on the vine scene, 256x144 and 640x360, from the start pose and from poses
 // turned and moved about it. Measured here (2026-12-15): returns differ on
