@@ -9,11 +9,13 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "lib/common/check.h"
+#include "lib/controller/unveil_task.h"
 
 namespace unveil {
 
@@ -58,6 +60,21 @@ inline int RunPlotScript(const char* name, const std::string& exe_dir, const std
 /// The folder of the running executable.
 inline std::string ExecutableDir() {
   return std::filesystem::canonical("/proc/self/exe").parent_path().string();
+}
+
+/// --controller NAME: which controller the servo task is.
+inline void AddControllerFlag(CLI::App& app, std::optional<std::string>* name) {
+  app.add_option("--controller", *name,
+                 "reach (v_c1 alone), paper (v_c1 + v_c2: the default) or unveil+ (the paper's extended: "
+                 "memory, search, roll hold, margin; README \"unveil+\")");
+}
+
+/// Sets the task's controller from --controller, if given.
+inline void ApplyControllerFlag(const std::optional<std::string>& name, UnveilTaskParams* params) {
+  if (!name) return;
+  const std::optional<ControllerKind> kind = ParseControllerKind(*name);
+  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper or unveil+, got '" << *name << "'");
+  params->controller = *kind;
 }
 
 }  // namespace unveil

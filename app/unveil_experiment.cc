@@ -24,7 +24,7 @@ namespace {
 
 struct Flags {
   std::string scene, out;
-  std::optional<std::string> params, segmentation;
+  std::optional<std::string> params, segmentation, controller;
   std::optional<double> t_max, camera_rate, settle_threshold;
   std::optional<int> camera_stride;
   std::optional<std::string> camera_engine;
@@ -35,6 +35,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   unveil::ClosedLoopConfig config;
   config.scene = unveil::LoadSceneFile(flags.scene);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  unveil::ApplyControllerFlag(flags.controller, &config.task);
   if (flags.segmentation) config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
   app.add_option("--scene", flags.scene, "scene file (data/scenes/vine.yaml)")->required();
   app.add_option("--out", flags.out, "output folder")->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
+  unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--segmentation", flags.segmentation,
                  "red segmentation thresholds (YAML; default those of data/params/red_segmentation_sim.yaml)");
   app.add_option("--t-max", flags.t_max, "time limit (s, default 30)");

@@ -35,7 +35,7 @@ struct Flags {
   std::optional<std::string> roi, scene;
   std::optional<double> roi_radius, voxel, min_depth, max_depth, frame_rate;
   std::optional<int> stride;
-  std::optional<std::string> params, segmentation, write_clouds;
+  std::optional<std::string> params, segmentation, write_clouds, controller;
   bool skip_bad{false};
   bool quiet{false};
   bool realtime{false};
@@ -65,6 +65,7 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   UNVEIL_THROW_UNLESS(flags.roi.has_value(), "--roi is required for PCD files and RGB-D frames");
   config.roi_center_C = ParseVector("--roi", *flags.roi);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  unveil::ApplyControllerFlag(flags.controller, &config.task);
   if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
   if (flags.segmentation) {
     config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
@@ -95,6 +96,7 @@ int RunLog(const Flags& flags) {
   const unveil::RoiDescription roi = unveil::LoadRoiFile(*flags.scene);
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  unveil::ApplyControllerFlag(flags.controller, &config.task);
   config.task.reaching.roi_radius = flags.roi_radius.value_or(roi.radius);
   config.roi_center_W = roi.center_W;
   std::ofstream csv(flags.out);
@@ -148,6 +150,7 @@ int main(int argc, char** argv) {
   app.add_option("--scene", flags.scene, "scene (or experiment) file giving the ROI in the world (its roi: map); for an LCM log (.lcm)");
   app.add_option("--out", flags.out, "the CSV to write, one row per frame")->required();
   app.add_option("--roi-radius", flags.roi_radius, "ROI radius r (m; default the params' 0.5)");
+  unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML; default the paper's experiment, "
                  "data/params/paper_experiment.yaml)");

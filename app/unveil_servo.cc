@@ -28,7 +28,7 @@ namespace {
 
 struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
-  std::optional<std::string> params, log;
+  std::optional<std::string> params, log, controller;
   double t_max{0.0};
   double status_rate{50.0};
 };
@@ -48,6 +48,7 @@ int Run(const Flags& flags) {
   const unveil::RoiDescription roi = unveil::LoadRoiFile(flags.scene);
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
+  unveil::ApplyControllerFlag(flags.controller, &config.task);
   config.task.reaching.roi_radius = roi.radius;
   config.roi_center_W = roi.center_W;
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
   CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
   app.add_option("--scene", flags.scene, "scene (or experiment) file: its roi: {center, radius} in the world (nothing else of it is read)")->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
+  unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
   app.add_option("--log", flags.log,
                  "record every message the servo handled and published to this LCM log (complete, in "

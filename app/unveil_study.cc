@@ -38,7 +38,7 @@ struct Flags {
   std::optional<long long> seed;
   std::optional<double> obstacle_radius, dt, t_max, settle_threshold, settle_hold;
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
-  std::optional<std::string> fov, obstacle_points, params, perception;
+  std::optional<std::string> fov, obstacle_points, params, perception, controller;
   std::string scene{UNVEIL_DEFAULT_SCENE};
   std::optional<double> surface_spacing;
   bool trajectories{false};
@@ -82,6 +82,7 @@ StudyConfig MakeConfig(const Flags& flags) {
     // Read literally, the occluders are the controller's own d_c spheres.
     if (flags.protocol == "paper") config.obstacle_radius = config.task.occlusion.d_c;
   }
+  unveil::ApplyControllerFlag(flags.controller, &config.task);
   if (flags.scenes) config.scenes = *flags.scenes;
   if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);
   if (flags.points) config.points = *flags.points;
@@ -157,6 +158,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
   config.seed = static_cast<std::uint64_t>(flags.seed.value_or(1));
   if (flags.params) config.loop.task = unveil::LoadTaskParams(*flags.params, config.loop.task);
+  unveil::ApplyControllerFlag(flags.controller, &config.loop.task);
   if (flags.t_max) config.loop.t_max = *flags.t_max;
   if (flags.settle_threshold) config.loop.settle_threshold = *flags.settle_threshold;
   if (flags.settle_hold) config.loop.settle_hold = *flags.settle_hold;
@@ -241,6 +243,7 @@ int main(int argc, char** argv) {
                  "direct (the simulator hands the classified points: paper, calibrated) or camera "
                  "(rendered images through the segmentation: vine)");
   app.add_option("--scene", flags.scene, "scene file of the vine protocol (default data/scenes/vine.yaml)");
+  unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML, e.g. data/params/paper_simulation.yaml); "
                  "flags below override it");

@@ -5,6 +5,7 @@ add_library(unveil
   controller/occlusion_field.cc
   controller/occlusion_field_fast.cc
   controller/unveil_task.cc
+  controller/unveil_plus.cc
   controller/task_params_file.cc
   common/yaml_fields.cc
   common/yaml_reader.cc

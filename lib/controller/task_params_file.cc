@@ -30,6 +30,16 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"pivot_lever_ratio", &p->occlusion.pivot_lever_ratio},
       {"vc2_reference", &p->occlusion.reference},
       {"vc2_threads", &p->occlusion.threads},
+      // unveil+ (--controller unveil+): each part, and its constants.
+      {"plus_memory", &p->plus.memory},
+      {"plus_memory_voxel", &p->plus.memory_voxel},
+      {"plus_search", &p->plus.search},
+      {"plus_search_clearance", &p->plus.search_clearance},
+      {"plus_roll", &p->plus.roll},
+      {"plus_k_roll", &p->plus.k_roll},
+      {"plus_margin", &p->plus.margin},
+      {"plus_margin_distance", &p->plus.margin_distance},
+      {"plus_k_margin", &p->plus.k_margin},
   };
 }
 
@@ -49,6 +59,7 @@ void SaveTaskParams(const std::string& path, const UnveilTaskParams& params) {
 nlohmann::ordered_json TaskParamsJson(const UnveilTaskParams& params) {
   UnveilTaskParams copy = params;
   nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  json["controller"] = ControllerName(params.controller);
   for (const YamlField& field : Fields(&copy)) {
     const FieldValue value = std::visit(
         [](auto* target) {

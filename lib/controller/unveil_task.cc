@@ -7,6 +7,30 @@
 #include "lib/common/check.h"
 
 namespace unveil {
+namespace {
+
+constexpr int kMemoryPoints = 4096;  // unveil+ remembers at most this many OOI voxels
+
+}  // namespace
+
+std::optional<ControllerKind> ParseControllerKind(const std::string& name) {
+  if (name == "reach") return ControllerKind::kReach;
+  if (name == "paper") return ControllerKind::kPaper;
+  if (name == "unveil+") return ControllerKind::kUnveilPlus;
+  return std::nullopt;
+}
+
+const char* ControllerName(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kReach:
+      return "reach";
+    case ControllerKind::kPaper:
+      return "paper";
+    case ControllerKind::kUnveilPlus:
+      return "unveil+";
+  }
+  return "paper";
+}
 
 UnveilTaskParams UnveilTaskParams::PaperSimulation() {
   UnveilTaskParams p;
@@ -59,6 +83,11 @@ void UnveilTaskParams::Validate() const {
                       "r_hat_floor_ratio must be in (0, 1), got " << occlusion.r_hat_floor_ratio);
   UNVEIL_THROW_UNLESS(occlusion.threads >= 1 && occlusion.threads <= 64,
                       "vc2_threads must be in [1, 64], got " << occlusion.threads);
+  positive("plus_memory_voxel", plus.memory_voxel);
+  positive("plus_search_clearance", plus.search_clearance);
+  positive("plus_k_roll", plus.k_roll);
+  positive("plus_margin_distance", plus.margin_distance);
+  positive("plus_k_margin", plus.k_margin);
   UNVEIL_THROW_UNLESS(filter_pole < 0.0,
                       "filter_pole must be < 0 (or -inf for no filter), got " << filter_pole);
 }
@@ -85,7 +114,8 @@ Twist SaturateTwist(const Twist& twist, double max_linear, double max_angular,
   return s * twist;
 }
 
-UnveilTask::UnveilTask(const UnveilTaskParams& params) : params_(params) {
+UnveilTask::UnveilTask(const UnveilTaskParams& params)
+    : params_(params), memory_(params.plus.memory_voxel, kMemoryPoints) {
   params_.Validate();
   // Exact discretisation of ẏ = a(y − u) over one period with u held;
   // exp(−∞) = 0 gives alpha = 1, the pass-through.
@@ -94,6 +124,9 @@ UnveilTask::UnveilTask(const UnveilTaskParams& params) : params_(params) {
 }
 
 void UnveilTask::reset() {
+  memory_.Clear();
+  have_pose_ = have_roll_reference_ = false;
+  held_.setZero();
   have_roi_ = have_cloud_ = roi_valid_ = false;
   cloud_valid_ = true;
   roi_age_ = cloud_age_ = 0.0;
@@ -114,14 +147,77 @@ void UnveilTask::setRoiCenter(const Eigen::Vector3d& p_r_C) {
 }
 
 void UnveilTask::setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) {
-  const OcclusionFieldResult field =
-      params_.occlusion.reference
-          ? ComputeOcclusionField(params_.occlusion, p_ooi_C, p_obstacle_C)
-          : ComputeOcclusionFieldFast(params_.occlusion, p_ooi_C, p_obstacle_C, &occlusion_workspace_);
+  setPointsAt(have_pose_ ? X_WC_ : Eigen::Isometry3d::Identity(), p_ooi_C, p_obstacle_C);
+}
+
+void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C, const Points3& p_obstacle_C) {
+  auto evaluate = [this](const Points3& pivots, const Points3& obstacles) {
+    return params_.occlusion.reference
+               ? ComputeOcclusionField(params_.occlusion, pivots, obstacles)
+               : ComputeOcclusionFieldFast(params_.occlusion, pivots, obstacles, &occlusion_workspace_);
+  };
+  OcclusionFieldResult field;
+  int visible = 0;  // usable OOI points in view
+  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) visible += UsablePivot(p_ooi_C.col(i)) ? 1 : 0;
+  Twist term = Twist::Zero();
+  diagnostics_.hidden_pivots = 0;
+  diagnostics_.searching = false;
+  switch (params_.controller) {
+    case ControllerKind::kReach: {  // v_c1 alone: the points only counted
+      field.n = visible;
+      field.skipped_ooi = static_cast<int>(p_ooi_C.cols()) - visible;
+      for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
+        (p_obstacle_C.col(j).allFinite() ? field.m : field.skipped_obstacle) += 1;
+      }
+      field.min_r_hat = std::numeric_limits<double>::infinity();
+      break;
+    }
+    case ControllerKind::kPaper:
+      field = evaluate(p_ooi_C, p_obstacle_C);
+      term = field.v_c2;
+      break;
+    case ControllerKind::kUnveilPlus: {
+      const UnveilPlusParams& plus = params_.plus;
+      // (a) The remembered points this cloud does not show act as pivots too.
+      const Points3 hidden = plus.memory ? memory_.Hidden(X_WC, p_ooi_C) : Points3(3, 0);
+      if (plus.memory) memory_.Add(X_WC, p_ooi_C);
+      diagnostics_.hidden_pivots = static_cast<int>(hidden.cols());
+      const bool seen = visible > 0 || memory_.size() > 0;
+      if (!seen && plus.search && have_roi_ && roi_valid_ && p_r_C_.squaredNorm() > 0.0) {
+        // (b) The ROI centre as the virtual pivot, the object near it not an occluder.
+        Points3 occluders(3, p_obstacle_C.cols());
+        Eigen::Index kept = 0;
+        for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
+          if (!((p_obstacle_C.col(j) - p_r_C_).norm() <= plus.search_clearance)) {
+            occluders.col(kept++) = p_obstacle_C.col(j);
+          }
+        }
+        occluders.conservativeResize(3, kept);
+        const OcclusionFieldResult search = evaluate(p_r_C_, occluders);
+        diagnostics_.searching = true;
+        field = search;
+        field.n = 0;
+        field.omega_norm.clear();
+      } else if (hidden.cols() == 0) {
+        field = evaluate(p_ooi_C, p_obstacle_C);  // the paper's
+      } else {
+        Points3 pivots(3, p_ooi_C.cols() + hidden.cols());
+        pivots << p_ooi_C, hidden;
+        field = evaluate(pivots, p_obstacle_C);
+        field.n -= static_cast<int>(hidden.cols());
+      }
+      term = field.v_c2;
+      // (d) The margin from the nearest obstacle point.
+      if (plus.margin) term += MarginTwist(p_obstacle_C, plus.margin_distance, plus.k_margin);
+      diagnostics_.remembered = memory_.size();
+      break;
+    }
+  }
   // Every division in the field is guarded, so this cannot happen for finite
   // points; if it ever did, the cloud is refused rather than passed on.
-  cloud_valid_ = field.v_c2.allFinite();
-  v_c2_ = cloud_valid_ ? field.v_c2 : Twist::Zero();
+  cloud_valid_ = term.allFinite();
+  held_ = cloud_valid_ ? term : Twist::Zero();
+  v_c2_ = held_;  // (the record shows it from this cycle, as before unveil+)
   have_cloud_ = true;
   cloud_age_ = 0.0;
   diagnostics_.n = field.n;
@@ -133,6 +229,15 @@ void UnveilTask::setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) 
   diagnostics_.min_r_hat = field.min_r_hat;
   diagnostics_.omega_norm = field.omega_norm;
   if (!cloud_valid_) diagnostics_.omega_norm.assign(diagnostics_.omega_norm.size(), 0.0);
+}
+
+void UnveilTask::setCameraPose(const Eigen::Isometry3d& X_WC) {
+  X_WC_ = X_WC;
+  have_pose_ = true;
+  if (!have_roll_reference_) {
+    down_W_ = X_WC.linear().col(1);
+    have_roll_reference_ = true;
+  }
 }
 
 void UnveilTask::CommandZero(TaskStatus why) {
@@ -162,6 +267,10 @@ vpColVector UnveilTask::computeControlLaw() {
     diagnostics_.theta = reaching.theta;
     diagnostics_.f = reaching.f;
     v_c1_ = reaching.v_c1;
+    v_c2_ = held_;
+    if (params_.controller == ControllerKind::kUnveilPlus && params_.plus.roll && have_pose_) {
+      v_c2_ += RollHoldTwist(X_WC_.linear(), down_W_, params_.plus.k_roll, &diagnostics_.roll);  // (c)
+    }
     u_c_ = v_c1_ + v_c2_;  // eq. (superimposition)
     // Each part is limited on its own first, so that a barrier spike in v_c2
     // (or a far ROI in v_c1) cannot scale the other part away, then the sum.

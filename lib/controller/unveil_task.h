@@ -23,6 +23,7 @@
 /// and resets its filter so that motion restarts smoothly.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,11 +35,49 @@
 #include "lib/controller/region_reaching.h"
 #include "lib/controller/servo_controller.h"
 #include "lib/controller/types.h"
+#include "lib/controller/unveil_plus.h"
 
 namespace unveil {
 
+/// Which controller the task is (`--controller NAME`).
+enum class ControllerKind {
+  kReach,       ///< `reach`: v_c1 alone, the floor every method must beat
+  kPaper,       ///< `paper`: v_c1 + v_c2, the paper's (the default)
+  kUnveilPlus,  ///< `unveil+`: the paper's extended where it is blind (UnveilPlusParams)
+};
+/// "reach", "paper" or "unveil+"; nothing for another word.
+std::optional<ControllerKind> ParseControllerKind(const std::string& name);
+const char* ControllerName(ControllerKind kind);
+
+/// The parts of unveil+ (lib/controller/unveil_plus.h), each of which can be
+/// turned off (the ablation). With every part idle (OOI points in view,
+/// none remembered hidden, the roll at its reference, no obstacle within the
+/// margin) unveil+ gives the paper's twist.
+struct UnveilPlusParams {
+  /// (a) OOI points seen earlier stay pivots while hidden, held in the
+  /// world frame (one per voxel of memory_voxel; a remembered point is seen
+  /// again when a visible one lies within a voxel of it).
+  bool memory{true};
+  double memory_voxel{0.005};  ///< m
+  /// (b) Nothing of the OOI seen yet (no visible or remembered point): the
+  /// ROI centre is a virtual pivot, the obstacle points within
+  /// search_clearance of it (the object itself) left out.
+  bool search{true};
+  double search_clearance{0.05};  ///< m
+  /// (c) The camera's roll held at its first pose's by ω_z = −k_roll·φ.
+  bool roll{true};
+  double k_roll{1.0};  ///< 1/s
+  /// (d) Away from the obstacle point nearest the camera when nearer than
+  /// margin_distance: v = −k_margin·(1 − ‖p‖/margin_distance)·p/‖p‖.
+  bool margin{true};
+  double margin_distance{0.15};  ///< m
+  double k_margin{0.2};          ///< m/s
+};
+
 /// Everything the task is configured with. Validate() names a bad field.
 struct UnveilTaskParams {
+  ControllerKind controller{ControllerKind::kPaper};
+  UnveilPlusParams plus;          ///< used by unveil+ only
   RegionReachingParams reaching;  ///< k_p, k_o, r
   OcclusionFieldParams occlusion; ///< d_c, d_0, k and the degenerate-case rules
   double max_linear_speed{1.0};   ///< ‖v‖ limit (m/s)
@@ -84,11 +123,20 @@ struct UnveilDiagnostics {
   int inside_pairs{0};
   double min_r_hat{0.0};  ///< +∞ when no ray passes an obstacle
   std::vector<double> omega_norm;  ///< each pivot's ‖ω_i‖
+  // unveil+ only:
+  int remembered{0};      ///< OOI points remembered (a)
+  int hidden_pivots{0};   ///< of them, hidden in the last cloud and used as pivots
+  bool searching{false};  ///< the last cloud's term came from the search (b)
+  double roll{0.0};       ///< roll from the reference (rad) (c)
   double saturation_scale{1.0};    ///< smallest factor applied (1 = not saturated)
   double cloud_age{0.0};           ///< age of the held v_c2 (s)
 };
 
-/// The paper controller (`paper`): v_c1 + v_c2.
+/// The servo task: v_c1 plus the controller's second term, which is
+/// nothing (`reach`), v_c2 (`paper`), or v_c2 over the visible and the
+/// remembered hidden OOI points (or the search's virtual pivot), plus the
+/// roll hold and the margin (`unveil+`); the same saturation, filter and
+/// safety rules for all.
 class UnveilTask final : public ServoController {
  public:
   explicit UnveilTask(const UnveilTaskParams& params);
@@ -100,6 +148,10 @@ class UnveilTask final : public ServoController {
   /// Sets the current classified cloud (camera frame, one point per column)
   /// and recomputes v_c2, which is then held until the next call.
   void setPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C) override;
+  /// unveil+ keeps the cloud's OOI points in the world frame through X_WC.
+  void setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C, const Points3& p_obstacle_C) override;
+  /// unveil+ holds the roll from the first pose given.
+  void setCameraPose(const Eigen::Isometry3d& X_WC) override;
 
   /// Advances one control period and returns the camera-frame twist [v; ω].
   vpColVector computeControlLaw() override;
@@ -132,12 +184,18 @@ class UnveilTask final : public ServoController {
   double cloud_age_{0.0};
 
   Twist v_c1_{Twist::Zero()};
-  Twist v_c2_{Twist::Zero()};
+  Twist held_{Twist::Zero()};  // the second term computed with the last cloud
+  Twist v_c2_{Twist::Zero()};  // the second term this cycle: held_ (+ unveil+'s roll hold)
   Twist u_c_{Twist::Zero()};
   Twist filtered_{Twist::Zero()};
   Twist output_{Twist::Zero()};
   UnveilDiagnostics diagnostics_;
   OcclusionFieldWorkspace occlusion_workspace_;  // the fast v_c2's storage, reused per cloud
+  // unveil+:
+  OoiMemory memory_;
+  bool have_pose_{false}, have_roll_reference_{false};
+  Eigen::Isometry3d X_WC_{Eigen::Isometry3d::Identity()};
+  Eigen::Vector3d down_W_{Eigen::Vector3d::UnitY()};  // the camera's y axis at the reference
 };
 
 /// Scales `twist` by one factor s ∈ (0, 1] so that ‖v‖ ≤ max_linear and

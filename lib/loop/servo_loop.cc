@@ -56,12 +56,13 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
         result.input_ended = true;
         break;
       }
-      controller->setPoints(cloud->ooi_C, cloud->obstacle_C);
+      controller->setPointsAt(cloud->X_WC, cloud->ooi_C, cloud->obstacle_C);
       ++result.frames;
     }
     if (step == max_steps && !config.command_at_t_max) break;
     const Eigen::Vector3d p_r_C = record.X_WC.inverse() * config.roi_center_W;
     controller->setRoiCenter(p_r_C);
+    controller->setCameraPose(record.X_WC);
     controller->computeControlLaw();
     robot->SetVelocity(controller->twist());
 

@@ -60,7 +60,7 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
   ++counters_.clouds;
   // The message carries its own capture time and pose: the arguments are unused.
   const std::optional<ClassifiedCloud> cloud = clouds_.Observe(Eigen::Isometry3d::Identity(), 0.0);
-  task_.setPoints(cloud->ooi_C, cloud->obstacle_C);
+  task_.setPointsAt(cloud->X_WC, cloud->ooi_C, cloud->obstacle_C);
 }
 
 void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
@@ -77,6 +77,7 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   ++counters_.states;
   const Eigen::Vector3d p_r_C = state->X_WC.inverse() * config_.roi_center_W;
   task_.setRoiCenter(p_r_C);
+  task_.setCameraPose(state->X_WC);
   task_.computeControlLaw();
   const bool ok = task_.status() == TaskStatus::kOk;
   ever_ok_ = ever_ok_ || ok;

@@ -1,0 +1,88 @@
+#include "lib/controller/unveil_plus.h"
+
+#include <cmath>
+#include <limits>
+
+namespace unveil {
+
+std::int64_t OoiMemory::Key(const Eigen::Vector3d& p) const {
+  // 21 bits per axis: ±2^20 voxels (±5 km at 5 mm), clamped beyond.
+  std::int64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(p[a] / voxel_);
+    const double c = std::max(-1048575.0, std::min(1048575.0, f));
+    key = key << 21 | ((static_cast<std::int64_t>(c) + 1048576) & 0x1FFFFF);
+  }
+  return key;
+}
+
+Points3 OoiMemory::Hidden(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C) const {
+  // The visible points by voxel, in the world frame.
+  std::unordered_map<std::int64_t, std::vector<Eigen::Vector3d>> seen;
+  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
+    if (!p_ooi_C.col(i).allFinite()) continue;
+    const Eigen::Vector3d p_W = X_WC * Eigen::Vector3d(p_ooi_C.col(i));
+    seen[Key(p_W)].push_back(p_W);
+  }
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  std::vector<Eigen::Vector3d> hidden;
+  for (const auto& [key, p_W] : points_) {
+    bool visible = false;
+    for (int dx = -1; dx <= 1 && !visible; ++dx) {
+      for (int dy = -1; dy <= 1 && !visible; ++dy) {
+        for (int dz = -1; dz <= 1 && !visible; ++dz) {
+          const auto found = seen.find(Key(p_W + voxel_ * Eigen::Vector3d(dx, dy, dz)));
+          if (found == seen.end()) continue;
+          for (const Eigen::Vector3d& q : found->second) visible = visible || (q - p_W).norm() <= voxel_;
+        }
+      }
+    }
+    const Eigen::Vector3d p_C = X_CW * p_W;
+    if (!visible && p_C.z() > 0.0) hidden.push_back(p_C);
+  }
+  Points3 out(3, static_cast<Eigen::Index>(hidden.size()));
+  for (std::size_t k = 0; k < hidden.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = hidden[k];
+  return out;
+}
+
+void OoiMemory::Add(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C) {
+  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
+    if (!p_ooi_C.col(i).allFinite()) continue;
+    const Eigen::Vector3d p_W = X_WC * Eigen::Vector3d(p_ooi_C.col(i));
+    const std::int64_t key = Key(p_W);
+    auto found = points_.find(key);
+    if (found != points_.end()) {
+      found->second = p_W;
+    } else if (size() < max_points_) {
+      points_.emplace(key, p_W);
+    }
+  }
+}
+
+Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double* roll) {
+  const Eigen::Vector3d d = R_WC.transpose() * down_W;
+  Twist twist = Twist::Zero();
+  *roll = 0.0;
+  if (std::hypot(d.x(), d.y()) < std::sin(10.0 * M_PI / 180.0) * d.norm()) return twist;
+  *roll = std::atan2(d.x(), d.y());
+  twist[5] = -k * *roll;
+  return twist;
+}
+
+Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k) {
+  double nearest = std::numeric_limits<double>::infinity();
+  Eigen::Index at = -1;
+  for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
+    const double r = p_obstacle_C.col(j).norm();
+    if (std::isfinite(r) && r > 0.0 && r < nearest) {
+      nearest = r;
+      at = j;
+    }
+  }
+  Twist twist = Twist::Zero();
+  if (at < 0 || !(nearest < distance)) return twist;
+  twist.head<3>() = -k * (1.0 - nearest / distance) * (p_obstacle_C.col(at) / nearest);
+  return twist;
+}
+
+}  // namespace unveil

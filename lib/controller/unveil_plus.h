@@ -1,0 +1,58 @@
+#pragma once
+/// @file
+/// The parts of `unveil+`, the paper's controller extended where it is blind
+/// (UnveilTask with ControllerKind::kUnveilPlus; README "unveil+"):
+///   (a) OoiMemory: the OOI points seen, held in the world frame through the
+///       known camera motion, so that one hidden later still acts as a pivot;
+///   (b) the search (in UnveilTask): nothing of the OOI seen yet, the ROI
+///       centre is a virtual pivot;
+///   (c) RollHoldTwist(): a rotation about the optical axis back to the
+///       start roll, which changes no ray from the camera centre and so
+///       cannot undo what v_c2 unveils;
+///   (d) MarginTwist(): a push away from an obstacle point nearer to the
+///       camera than a margin.
+
+#include <cstdint>
+#include <unordered_map>
+
+#include <Eigen/Geometry>
+
+#include "lib/controller/types.h"
+
+namespace unveil {
+
+/// The OOI points seen so far, one per cubic voxel (the last position seen
+/// in it), in the world frame.
+class OoiMemory {
+ public:
+  OoiMemory(double voxel, int max_points) : voxel_(voxel), max_points_(max_points) {}
+  void Clear() { points_.clear(); }
+  int size() const { return static_cast<int>(points_.size()); }
+
+  /// The remembered points that the cloud taken from X_WC does not show:
+  /// no visible OOI point (p_ooi_C, its camera frame) within one voxel of
+  /// them. In that camera frame, those in front of the camera only.
+  Points3 Hidden(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C) const;
+  /// Remembers the cloud's visible OOI points (finite ones), up to max_points.
+  void Add(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C);
+
+ private:
+  std::int64_t Key(const Eigen::Vector3d& p) const;
+  double voxel_;
+  int max_points_;
+  std::unordered_map<std::int64_t, Eigen::Vector3d> points_;  // voxel -> p_W
+};
+
+/// The camera-frame twist [0; ω_z e_z] that turns the camera about its
+/// optical axis back to the roll at which `down_W` (the camera's y axis at
+/// the reference) points down the image: ω_z = −k·φ, with φ the angle of
+/// down_W in the image plane from the camera's y axis (atan2(d_x, d_y), d =
+/// R_WCᵀ·down_W). Zero when the optical axis is within 10° of down_W (no
+/// roll to speak of). φ is returned through `roll` (0 then).
+Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double* roll);
+
+/// The camera-frame translation away from the obstacle point nearest to the
+/// camera centre when it is nearer than `distance`: v = −k·(1 − ‖p‖/distance)·p/‖p‖.
+Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k);
+
+}  // namespace unveil
