@@ -69,6 +69,16 @@ Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, 
   return twist;
 }
 
+Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double period) {
+  Twist twist = Twist::Zero();
+  if (!(p_r_C.squaredNorm() > 0.0)) return twist;
+  const double phi = 2.0 * M_PI * t / period;
+  const Eigen::Vector3d omega = speed * (1.0 + t / period) * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
+  twist.head<3>() = p_r_C.cross(omega);  // S(p_r) ω: p_r stays put in the camera frame
+  twist.tail<3>() = omega;
+  return twist;
+}
+
 Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k) {
   double nearest = std::numeric_limits<double>::infinity();
   Eigen::Index at = -1;

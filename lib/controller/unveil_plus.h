@@ -4,8 +4,8 @@
 /// (UnveilTask with ControllerKind::kUnveilPlus; README "unveil+"):
 ///   (a) OoiMemory: the OOI points seen, held in the world frame through the
 ///       known camera motion, so that one hidden later still acts as a pivot;
-///   (b) the search (in UnveilTask): nothing of the OOI seen yet, the ROI
-///       centre is a virtual pivot;
+///   (b) ScanTwist(): nothing of the OOI seen yet, the camera spirals out
+///       round the ROI centre, keeping it in the image centre;
 ///   (c) RollHoldTwist(): a rotation about the optical axis back to the
 ///       start roll, which changes no ray from the camera centre and so
 ///       cannot undo what v_c2 unveils;
@@ -50,6 +50,13 @@ class OoiMemory {
 /// R_WCᵀ·down_W). Zero when the optical axis is within 10° of down_W (no
 /// roll to speak of). φ is returned through `roll` (0 then).
 Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double* roll);
+
+/// The scan at `t` s into it: [S(p_r)·ω; ω], ω = s(t)·(cos φ, sin φ, 0) in
+/// the camera frame with φ = 2π·t/period and s(t) = speed·(1 + t/period):
+/// a rotation about the ROI centre p_r_C (fixed in the camera frame), whose
+/// axis turns in the image plane, so that the camera circles the ROI centre
+/// on ever wider loops. Zero for p_r_C = 0.
+Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double period);
 
 /// The camera-frame translation away from the obstacle point nearest to the
 /// camera centre when it is nearer than `distance`: v = −k·(1 − ‖p‖/distance)·p/‖p‖.

@@ -84,7 +84,8 @@ void UnveilTaskParams::Validate() const {
   UNVEIL_THROW_UNLESS(occlusion.threads >= 1 && occlusion.threads <= 64,
                       "vc2_threads must be in [1, 64], got " << occlusion.threads);
   positive("plus_memory_voxel", plus.memory_voxel);
-  positive("plus_search_clearance", plus.search_clearance);
+  positive("plus_search_speed", plus.search_speed);
+  positive("plus_search_period", plus.search_period);
   positive("plus_k_roll", plus.k_roll);
   positive("plus_margin_distance", plus.margin_distance);
   positive("plus_k_margin", plus.k_margin);
@@ -125,7 +126,8 @@ UnveilTask::UnveilTask(const UnveilTaskParams& params)
 
 void UnveilTask::reset() {
   memory_.Clear();
-  have_pose_ = have_roll_reference_ = false;
+  have_pose_ = have_roll_reference_ = seen_ = false;
+  search_time_ = 0.0;
   held_.setZero();
   have_roi_ = have_cloud_ = roi_valid_ = false;
   cloud_valid_ = true;
@@ -182,23 +184,8 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
       const Points3 hidden = plus.memory ? memory_.Hidden(X_WC, p_ooi_C) : Points3(3, 0);
       if (plus.memory) memory_.Add(X_WC, p_ooi_C);
       diagnostics_.hidden_pivots = static_cast<int>(hidden.cols());
-      const bool seen = visible > 0 || memory_.size() > 0;
-      if (!seen && plus.search && have_roi_ && roi_valid_ && p_r_C_.squaredNorm() > 0.0) {
-        // (b) The ROI centre as the virtual pivot, the object near it not an occluder.
-        Points3 occluders(3, p_obstacle_C.cols());
-        Eigen::Index kept = 0;
-        for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
-          if (!((p_obstacle_C.col(j) - p_r_C_).norm() <= plus.search_clearance)) {
-            occluders.col(kept++) = p_obstacle_C.col(j);
-          }
-        }
-        occluders.conservativeResize(3, kept);
-        const OcclusionFieldResult search = evaluate(p_r_C_, occluders);
-        diagnostics_.searching = true;
-        field = search;
-        field.n = 0;
-        field.omega_norm.clear();
-      } else if (hidden.cols() == 0) {
+      seen_ = visible > 0 || memory_.size() > 0;  // (b) the scan runs while not
+      if (hidden.cols() == 0) {
         field = evaluate(p_ooi_C, p_obstacle_C);  // the paper's
       } else {
         Points3 pivots(3, p_ooi_C.cols() + hidden.cols());
@@ -268,8 +255,14 @@ vpColVector UnveilTask::computeControlLaw() {
     diagnostics_.f = reaching.f;
     v_c1_ = reaching.v_c1;
     v_c2_ = held_;
-    if (params_.controller == ControllerKind::kUnveilPlus && params_.plus.roll && have_pose_) {
-      v_c2_ += RollHoldTwist(X_WC_.linear(), down_W_, params_.plus.k_roll, &diagnostics_.roll);  // (c)
+    if (params_.controller == ControllerKind::kUnveilPlus) {
+      const UnveilPlusParams& plus = params_.plus;
+      diagnostics_.searching = plus.search && !seen_;
+      if (diagnostics_.searching) {  // (b)
+        v_c2_ += ScanTwist(p_r_C_, search_time_, plus.search_speed, plus.search_period);
+        search_time_ += params_.control_period;
+      }
+      if (plus.roll && have_pose_) v_c2_ += RollHoldTwist(X_WC_.linear(), down_W_, plus.k_roll, &diagnostics_.roll);  // (c)
     }
     u_c_ = v_c1_ + v_c2_;  // eq. (superimposition)
     // Each part is limited on its own first, so that a barrier spike in v_c2

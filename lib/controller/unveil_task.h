@@ -59,11 +59,15 @@ struct UnveilPlusParams {
   /// again when a visible one lies within a voxel of it).
   bool memory{true};
   double memory_voxel{0.005};  ///< m
-  /// (b) Nothing of the OOI seen yet (no visible or remembered point): the
-  /// ROI centre is a virtual pivot, the obstacle points within
-  /// search_clearance of it (the object itself) left out.
+  /// (b) Nothing of the OOI seen yet (no visible or remembered point): a
+  /// scan about the ROI centre p_r, [S(p_r)·ω; ω] (p_r stays fixed in the
+  /// image, so v_c1's centring is undisturbed), with ω in the image plane
+  /// turning once per search_period and growing from search_speed by that
+  /// much per period: the camera spirals out round the ROI centre until an
+  /// OOI point appears.
   bool search{true};
-  double search_clearance{0.05};  ///< m
+  double search_speed{0.2};   ///< rad/s, at the start of the scan
+  double search_period{4.0};  ///< s
   /// (c) The camera's roll held at its first pose's by ω_z = −k_roll·φ.
   bool roll{true};
   double k_roll{1.0};  ///< 1/s
@@ -126,7 +130,7 @@ struct UnveilDiagnostics {
   // unveil+ only:
   int remembered{0};      ///< OOI points remembered (a)
   int hidden_pivots{0};   ///< of them, hidden in the last cloud and used as pivots
-  bool searching{false};  ///< the last cloud's term came from the search (b)
+  bool searching{false};  ///< the scan (b) is on
   double roll{0.0};       ///< roll from the reference (rad) (c)
   double saturation_scale{1.0};    ///< smallest factor applied (1 = not saturated)
   double cloud_age{0.0};           ///< age of the held v_c2 (s)
@@ -194,6 +198,8 @@ class UnveilTask final : public ServoController {
   // unveil+:
   OoiMemory memory_;
   bool have_pose_{false}, have_roll_reference_{false};
+  bool seen_{false};         // an OOI point was in the last cloud, or is remembered
+  double search_time_{0.0};  // s of scan so far
   Eigen::Isometry3d X_WC_{Eigen::Isometry3d::Identity()};
   Eigen::Vector3d down_W_{Eigen::Vector3d::UnitY()};  // the camera's y axis at the reference
 };

@@ -1,0 +1,204 @@
+// The controllers of --controller: reach, paper and unveil+ (UnveilTask).
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "lib/controller/unveil_plus.h"
+#include "lib/controller/unveil_task.h"
+
+namespace unveil {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Points3 Cols(std::initializer_list<Eigen::Vector3d> points) {
+  Points3 m(3, static_cast<Eigen::Index>(points.size()));
+  Eigen::Index i = 0;
+  for (const auto& p : points) m.col(i++) = p;
+  return m;
+}
+
+UnveilTaskParams Unfiltered(ControllerKind kind) {
+  UnveilTaskParams p = UnveilTaskParams::PaperSimulation();
+  p.controller = kind;
+  p.filter_pole = -kInf;
+  p.max_linear_speed = 1e6;
+  p.max_angular_speed = 1e6;
+  return p;
+}
+
+Twist ToTwist(const vpColVector& v) {
+  Twist t;
+  for (int i = 0; i < 6; ++i) t[i] = v[i];
+  return t;
+}
+
+// A cloud where v_c2 acts: two OOI points, obstacles near their rays.
+const Eigen::Vector3d kRoi(0.4, -0.2, 3.0);
+const Points3 kOoi = Cols({{0, 0, 2}, {0.1, 0.05, 2.2}});
+const Points3 kObstacles = Cols({{0.15, 0, 1}, {0.2, 0.1, 1.3}});
+
+TEST(Controllers, NamesRoundTrip) {
+  for (const ControllerKind k : {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus}) {
+    EXPECT_EQ(ParseControllerKind(ControllerName(k)), k);
+  }
+  EXPECT_FALSE(ParseControllerKind("mts").has_value());
+  EXPECT_EQ(UnveilTaskParams().controller, ControllerKind::kPaper);  // nothing published changes
+}
+
+// reach: v_c1 alone; the cloud's points are counted, nothing else.
+TEST(Controllers, ReachIsRegionReachingAlone) {
+  UnveilTask task(Unfiltered(ControllerKind::kReach));
+  task.setRoiCenter(kRoi);
+  task.setPoints(kOoi, kObstacles);
+  const Twist V = ToTwist(task.computeControlLaw());
+  EXPECT_EQ(V, ComputeRegionReaching(task.params().reaching, kRoi).v_c1);
+  EXPECT_EQ(task.v_c2(), Twist::Zero());
+  EXPECT_EQ(task.diagnostics().n, 2);
+  EXPECT_EQ(task.diagnostics().m, 2);
+  EXPECT_EQ(task.diagnostics().active_pairs, 0);
+}
+
+// unveil+ gives the paper's twist, bit for bit, whenever OOI points are in
+// view, none remembered is hidden, the roll is at its reference and no
+// obstacle is within the margin: here over 50 cycles with the camera still,
+// two clouds, the second showing the same OOI points.
+TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
+  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(Unfiltered(ControllerKind::kUnveilPlus));
+  const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
+  for (UnveilTask* task : {&paper, &plus}) {
+    for (int cycle = 0; cycle < 50; ++cycle) {
+      if (cycle % 25 == 0) task->setPointsAt(X_WC, kOoi, kObstacles);
+      task->setRoiCenter(kRoi);
+      task->setCameraPose(X_WC);
+      task->computeControlLaw();
+    }
+  }
+  EXPECT_EQ(plus.twist(), paper.twist());
+  EXPECT_EQ(plus.diagnostics().hidden_pivots, 0);
+  EXPECT_FALSE(plus.diagnostics().searching);
+  EXPECT_EQ(plus.diagnostics().roll, 0.0);
+  EXPECT_GT(plus.diagnostics().remembered, 0);
+}
+
+// (a) A point seen, then hidden (the next cloud shows no OOI point but an
+// obstacle beside its ray): the paper has nothing left to act on, unveil+
+// keeps the remembered point as a pivot, in the new camera frame, and v_c2
+// acts as the paper's would on that point.
+TEST(Controllers, MemoryCarriesAPointThroughAnOcclusion) {
+  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
+  params.plus.roll = false;
+  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
+  const Eigen::Isometry3d X_0 = Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d X_1 = Eigen::Translation3d(0.05, 0.0, 0.0) * Eigen::Isometry3d::Identity();  // moved 5 cm
+  const Eigen::Vector3d p_W(0.0, 0.0, 2.0);
+  const Points3 occluder = Cols({{0.05, 0.0, 1.0}});  // X_1's frame: 7.5 cm beside the ray to p_W (within R = 0.4 m)
+  for (UnveilTask* task : {&paper, &plus}) {
+    task->setRoiCenter(kRoi);
+    task->setPointsAt(X_0, Cols({p_W}), Points3(3, 0));
+    task->computeControlLaw();
+    task->setPointsAt(X_1, Points3(3, 0), occluder);
+    task->setRoiCenter(kRoi);
+    task->computeControlLaw();
+  }
+  EXPECT_EQ(paper.v_c2(), Twist::Zero());
+  EXPECT_EQ(plus.diagnostics().n, 0);  // nothing in view ...
+  EXPECT_EQ(plus.diagnostics().hidden_pivots, 1);  // ... but one remembered
+  const Points3 pivot_C = Cols({X_1.inverse() * p_W});
+  const Twist expected = ComputeOcclusionField(params.occlusion, pivot_C, occluder).v_c2;
+  EXPECT_GT(expected.norm(), 0.0);
+  EXPECT_TRUE(plus.v_c2().isApprox(expected, 1e-12)) << plus.v_c2().transpose() << "\n" << expected.transpose();
+}
+
+// The memory: a point seen again (a visible one within a voxel) is not
+// hidden; one behind the camera is not returned; one per voxel.
+TEST(Controllers, MemoryHiddenAndSeenAgain) {
+  OoiMemory memory(0.005, 100);
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  memory.Add(I, Cols({{0, 0, 1}, {0.001, 0, 1}, {0.2, 0, 1}}));
+  EXPECT_EQ(memory.size(), 2);  // the first two share a voxel
+  EXPECT_EQ(memory.Hidden(I, Cols({{0.003, 0, 1}})).cols(), 1);  // (0, 0, 1) seen again; (0.2, 0, 1) hidden
+  EXPECT_EQ(memory.Hidden(I, Points3(3, 0)).cols(), 2);
+  const Eigen::Isometry3d turned = Eigen::Isometry3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()));
+  EXPECT_EQ(memory.Hidden(turned, Points3(3, 0)).cols(), 0);  // both behind the camera now
+}
+
+// (b) Nothing of the OOI seen: the scan rotates about the ROI centre (which
+// stays put in the camera frame), its axis in the image plane; it stops once
+// an OOI point is seen, and never starts for the paper.
+TEST(Controllers, SearchScansAboutTheRoiCentreUntilTheOoiAppears) {
+  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
+  params.plus.roll = false;
+  params.plus.margin = false;
+  UnveilTask task(params);
+  const Eigen::Vector3d p_r(0.0, 0.0, 0.8);  // centred: v_c1 = 0 inside the ROI
+  task.setPointsAt(Eigen::Isometry3d::Identity(), Points3(3, 0), Cols({{0.1, 0.1, 0.5}}));
+  task.setRoiCenter(p_r);
+  task.computeControlLaw();
+  EXPECT_TRUE(task.diagnostics().searching);
+  const Twist scan = task.v_c2();
+  EXPECT_EQ(scan, ScanTwist(p_r, 0.0, params.plus.search_speed, params.plus.search_period));
+  EXPECT_NEAR(scan.tail<3>().norm(), params.plus.search_speed, 1e-15);
+  EXPECT_EQ(scan[5], 0.0);  // the axis is in the image plane
+  // The ROI centre's velocity in the camera frame, −v − ω × p_r, is zero.
+  EXPECT_LT((-scan.head<3>() - scan.tail<3>().cross(p_r)).norm(), 1e-15);
+  // Half a period later the axis has turned by π and the speed grown by half.
+  const Twist later = ScanTwist(p_r, 0.5 * params.plus.search_period, 0.2, params.plus.search_period);
+  EXPECT_TRUE(later.tail<3>().isApprox(Eigen::Vector3d(-0.3, 0.0, 0.0), 1e-12));
+  // An OOI point appears: no more scan, the paper's v_c2.
+  task.setPointsAt(Eigen::Isometry3d::Identity(), Cols({{0.0, 0.05, 0.8}}), Points3(3, 0));
+  task.setRoiCenter(p_r);
+  task.computeControlLaw();
+  EXPECT_FALSE(task.diagnostics().searching);
+  EXPECT_EQ(task.v_c2(), Twist::Zero());
+  UnveilTask paper(Unfiltered(ControllerKind::kPaper));
+  paper.setPoints(Points3(3, 0), Cols({{0.1, 0.1, 0.5}}));
+  paper.setRoiCenter(p_r);
+  paper.computeControlLaw();
+  EXPECT_EQ(paper.twist(), Twist::Zero());
+}
+
+// (c) The camera rolled by α about its optical axis from its first pose:
+// ω_z = −k·α, nothing else; looking along the reference "down" there is no
+// roll to hold.
+TEST(Controllers, RollHoldTurnsTheCameraBack) {
+  const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0.5).normalized()).toRotationMatrix();
+  const Eigen::Vector3d down_W = R0.col(1);
+  for (const double alpha : {0.2, -0.7, 2.5}) {
+    double roll = 0.0;
+    const Twist t = RollHoldTwist(R0 * Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitZ()).toRotationMatrix(), down_W,
+                                  1.5, &roll);
+    EXPECT_NEAR(roll, alpha, 1e-12);
+    EXPECT_NEAR(t[5], -1.5 * alpha, 1e-12);
+    EXPECT_EQ(t.head<5>(), (Eigen::Matrix<double, 5, 1>::Zero()));
+  }
+  double roll = 1.0;
+  const Eigen::Matrix3d looking_down = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_EQ(RollHoldTwist(looking_down, looking_down.col(2), 1.0, &roll), Twist::Zero());
+  EXPECT_EQ(roll, 0.0);
+  // In the task: the reference is the first pose given.
+  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
+  params.plus.margin = false;
+  UnveilTask task(params);
+  task.setCameraPose(Eigen::Isometry3d(R0));
+  task.setPointsAt(Eigen::Isometry3d(R0), Cols({{0, 0, 1}}), Points3(3, 0));
+  task.setRoiCenter(Eigen::Vector3d(0, 0, 1));
+  task.setCameraPose(Eigen::Isometry3d(R0 * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix()));
+  task.computeControlLaw();
+  EXPECT_NEAR(task.diagnostics().roll, 0.2, 1e-12);
+  EXPECT_NEAR(task.v_c2()[5], -params.plus.k_roll * 0.2, 1e-12);
+}
+
+// (d) The margin pushes away from the nearest obstacle point within it.
+TEST(Controllers, MarginPushesAwayFromTheNearestObstacle) {
+  const Twist t = MarginTwist(Cols({{0, 0, 0.5}, {0.06, 0, 0.08}, {0, 0.3, 0.1}}), 0.15, 0.2);
+  const Eigen::Vector3d p(0.06, 0, 0.08);  // 0.1 m away
+  EXPECT_TRUE(t.head<3>().isApprox(-0.2 * (1 - 0.1 / 0.15) * p / 0.1, 1e-12));
+  EXPECT_EQ(t.tail<3>(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(MarginTwist(Cols({{0, 0, 0.5}}), 0.15, 0.2), Twist::Zero());
+  EXPECT_EQ(MarginTwist(Points3(3, 0), 0.15, 0.2), Twist::Zero());
+}
+
+}  // namespace
+}  // namespace unveil
