@@ -117,7 +117,9 @@ void ShowProgress(int done, int total, std::chrono::steady_clock::time_point sta
   }
 }
 
-void PrintSummary(const unveil::StudySummary& s, double t_max, const std::string& dir) {
+void PrintSummary(const unveil::StudySummary& s, double t_max, unveil::ControllerKind controller,
+                  const std::string& dir) {
+  std::printf("  controller            %s\n", unveil::ControllerName(controller));
   std::printf("  success rate          %6.1f %%\n", 100.0 * s.success_rate);
   std::printf("  initial visible mean  %6.1f %%\n", 100.0 * s.initial_visible_mean);
   std::printf("  final visible mean    %6.1f %%\n", 100.0 * s.final_visible_mean);
@@ -127,6 +129,9 @@ void PrintSummary(const unveil::StudySummary& s, double t_max, const std::string
   std::printf("  smallest r_hat        %s m (%d scenes with r_hat <= 0)\n",
               std::isfinite(s.min_r_hat) ? std::to_string(s.min_r_hat).c_str() : "none",
               s.scenes_r_hat_nonpositive);
+  std::printf("  camera path mean      %.3f m; largest roll change %.1f deg; nearest obstacle point seen %s m\n",
+              s.path_length_mean, s.max_roll_change * 180.0 / M_PI,
+              std::isfinite(s.nearest_obstacle) ? std::to_string(s.nearest_obstacle).c_str() : "none");
   std::printf("  wall time             %.1f s\n", s.wall_time_s);
   std::printf("  wrote %ssummary.json, %sscenes.csv\n", dir.c_str(), dir.c_str());
 }
@@ -191,7 +196,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   std::printf("unveil-study: protocol vine (camera perception), %d scenes (seeds %llu..%llu), %s\n", s.scenes,
               static_cast<unsigned long long>(config.seed),
               static_cast<unsigned long long>(config.seed + config.scenes - 1), config.scene_path.c_str());
-  PrintSummary(s, config.loop.t_max, dir);
+  PrintSummary(s, config.loop.t_max, config.loop.task.controller, dir);
   return Plot(flags, exe_dir);
 }
 
@@ -224,7 +229,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
               static_cast<unsigned long long>(config.seed + config.scenes - 1),
               config.obstacle_radius, config.fov.ToString().c_str(),
               unveil::ToString(config.obstacle_model).c_str());
-  PrintSummary(s, config.t_max, dir);
+  PrintSummary(s, config.t_max, config.task.controller, dir);
   return Plot(flags, exe_dir);
 }
 

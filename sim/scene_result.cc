@@ -16,6 +16,9 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* r) {
   r->saturated_steps = static_cast<int>(loop.metrics.saturated_steps);
   r->max_linear_speed = loop.metrics.max_linear_speed;
   r->max_angular_speed = loop.metrics.max_angular_speed;
+  r->path_length = loop.metrics.path_length;
+  r->max_roll_change = loop.metrics.max_roll_change;
+  r->nearest_obstacle = loop.metrics.nearest_obstacle;
 }
 
 const FieldTable<SceneResult>& SceneResultFields() {
@@ -34,6 +37,9 @@ const FieldTable<SceneResult>& SceneResultFields() {
       {"max_angular_speed", "rad/s", 0, [](const R& r) -> FieldValue { return r.max_angular_speed; }},
       {"saturated_steps", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.saturated_steps); }},
       {"steps", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.steps); }},
+      {"path_length", "m", 0, [](const R& r) -> FieldValue { return r.path_length; }},
+      {"max_roll_change", "rad", 0, [](const R& r) -> FieldValue { return r.max_roll_change; }},
+      {"nearest_obstacle", "m", 0, [](const R& r) -> FieldValue { return r.nearest_obstacle; }},
   };
   return table;
 }
@@ -43,6 +49,7 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
   summary.scenes = static_cast<int>(results.size());
   summary.wall_time_s = wall_time_s;
   summary.min_r_hat = std::numeric_limits<double>::infinity();
+  summary.nearest_obstacle = std::numeric_limits<double>::infinity();
   if (results.empty()) return summary;
   std::vector<double> durations;
   double settled_sum = 0.0;
@@ -63,12 +70,16 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
     if (r.saturated_steps > 0) ++summary.scenes_saturated;
     saturated += r.saturated_steps;
     steps += r.steps;
+    summary.path_length_mean += r.path_length;
+    summary.max_roll_change = std::max(summary.max_roll_change, r.max_roll_change);
+    summary.nearest_obstacle = std::min(summary.nearest_obstacle, r.nearest_obstacle);
   }
   const double count = static_cast<double>(results.size());
   summary.success_rate = successes / count;
   summary.saturated_step_fraction = steps > 0 ? static_cast<double>(saturated) / steps : 0.0;
   summary.initial_visible_mean /= count;
   summary.final_visible_mean /= count;
+  summary.path_length_mean /= count;
   std::sort(durations.begin(), durations.end());
   double sum = 0.0;
   for (double d : durations) sum += d;
@@ -104,6 +115,9 @@ const FieldTable<StudySummary>& StudySummaryFields() {
        [](const S& s) -> FieldValue { return static_cast<long long>(s.scenes_r_hat_nonpositive); }},
       {"scenes_saturated", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.scenes_saturated); }},
       {"saturated_step_fraction", "", 0, [](const S& s) -> FieldValue { return s.saturated_step_fraction; }},
+      {"path_length_mean", "m", 0, [](const S& s) -> FieldValue { return s.path_length_mean; }},
+      {"max_roll_change", "rad", 0, [](const S& s) -> FieldValue { return s.max_roll_change; }},
+      {"nearest_obstacle", "m", 0, [](const S& s) -> FieldValue { return s.nearest_obstacle; }},
       {"wall_time_s", "s", 0, [](const S& s) -> FieldValue { return s.wall_time_s; }},
   };
   return table;

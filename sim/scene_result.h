@@ -27,6 +27,9 @@ struct SceneResult {
   double max_angular_speed{0.0};   ///< largest ‖ω‖ commanded (rad/s)
   int saturated_steps{0};          ///< control steps where a velocity limit acted
   int steps{0};                    ///< control steps run
+  double path_length{0.0};         ///< camera path (m)
+  double max_roll_change{0.0};     ///< largest roll from the start (rad)
+  double nearest_obstacle{0.0};    ///< nearest obstacle point seen (m), +∞ if none
 };
 
 /// Fills the loop's figures of a scene: steps, settled, duration, the final
@@ -36,7 +39,8 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* result);
 /// scenes.csv's columns: seed, initial_visible, final_visible, duration_s
 /// (s), settled, success, min_r_hat (m), final_distance_roi (m), final_theta
 /// (rad), max_linear_speed (m/s), max_angular_speed (rad/s),
-/// saturated_steps, steps.
+/// saturated_steps, steps, path_length (m), max_roll_change (rad),
+/// nearest_obstacle (m).
 const FieldTable<SceneResult>& SceneResultFields();
 
 struct StudySummary {
@@ -53,6 +57,9 @@ struct StudySummary {
   double min_r_hat{0.0};        ///< smallest r̂ over every scene
   int scenes_r_hat_nonpositive{0};  ///< scenes where a ray entered a d_c sphere
   int scenes_saturated{0};          ///< scenes where a velocity limit acted at least once
+  double path_length_mean{0.0};     ///< m
+  double max_roll_change{0.0};      ///< largest over every scene (rad)
+  double nearest_obstacle{0.0};     ///< nearest over every scene (m), +∞ if none
   double saturated_step_fraction{0.0};  ///< of all control steps, those saturated
   double wall_time_s{0.0};
 };

@@ -1,10 +1,13 @@
 #include "lib/loop/servo_loop.h"
 
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "lib/common/check.h"
+#include "lib/loop/run_metrics.h"
+#include "lib/loop/step_record.h"
 
 namespace unveil {
 namespace {
@@ -155,6 +158,25 @@ TEST(ServoLoop, ConfigValidation) {
   config = Config();
   config.roi_center_W.x() = std::nan("");
   EXPECT_THROW(config.Validate(), InputError);
+}
+
+// The run's path, roll and nearest obstacle: the camera moves 3 cm and turns
+// 0.1 rad about its optical axis each step, then turns back; the clouds
+// showed an obstacle point 0.3 m, then 0.2 m away.
+TEST(RunMetrics, PathRollAndNearestObstacle) {
+  RunMetrics metrics;
+  StepRecord record;
+  const Eigen::Isometry3d X_0 = Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX());
+  for (int k = 0; k < 10; ++k) {
+    const int turn = k < 6 ? k : 10 - k;  // 0..5 then back to 4
+    record.X_WC = X_0 * Eigen::Translation3d(0.03 * k, 0, 0) * Eigen::AngleAxisd(0.1 * turn, Eigen::Vector3d::UnitZ());
+    record.diagnostics.nearest_obstacle = k < 5 ? 0.3 : 0.2;
+    metrics.Add(record);
+  }
+  EXPECT_NEAR(metrics.path_length, 9 * 0.03, 1e-12);
+  EXPECT_NEAR(metrics.max_roll_change, 0.5, 1e-12);
+  EXPECT_EQ(metrics.nearest_obstacle, 0.2);
+  EXPECT_EQ(RunMetrics().nearest_obstacle, std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

@@ -79,6 +79,15 @@ Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double per
   return twist;
 }
 
+double NearestObstacle(const Points3& p_obstacle_C) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
+    const double r = p_obstacle_C.col(j).norm();
+    if (std::isfinite(r) && r > 0.0) nearest = std::min(nearest, r);
+  }
+  return nearest;
+}
+
 Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k) {
   double nearest = std::numeric_limits<double>::infinity();
   Eigen::Index at = -1;

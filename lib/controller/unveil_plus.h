@@ -58,6 +58,10 @@ Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, 
 /// on ever wider loops. Zero for p_r_C = 0.
 Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double period);
 
+/// ‖p‖ of the (finite, non-zero) obstacle point nearest the camera centre,
+/// +∞ if none.
+double NearestObstacle(const Points3& p_obstacle_C);
+
 /// The camera-frame translation away from the obstacle point nearest to the
 /// camera centre when it is nearer than `distance`: v = −k·(1 − ‖p‖/distance)·p/‖p‖.
 Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k);

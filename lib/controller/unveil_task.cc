@@ -214,6 +214,7 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
   diagnostics_.active_pairs = field.active_pairs;
   diagnostics_.inside_pairs = field.inside_pairs;
   diagnostics_.min_r_hat = field.min_r_hat;
+  diagnostics_.nearest_obstacle = NearestObstacle(p_obstacle_C);
   diagnostics_.omega_norm = field.omega_norm;
   if (!cloud_valid_) diagnostics_.omega_norm.assign(diagnostics_.omega_norm.size(), 0.0);
 }

@@ -23,6 +23,7 @@
 /// and resets its filter so that motion restarts smoothly.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,6 +127,7 @@ struct UnveilDiagnostics {
   int active_pairs{0};
   int inside_pairs{0};
   double min_r_hat{0.0};  ///< +∞ when no ray passes an obstacle
+  double nearest_obstacle{std::numeric_limits<double>::infinity()};  ///< ‖p_o‖ of the nearest obstacle point (m)
   std::vector<double> omega_norm;  ///< each pivot's ‖ω_i‖
   // unveil+ only:
   int remembered{0};      ///< OOI points remembered (a)

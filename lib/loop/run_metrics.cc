@@ -5,11 +5,13 @@
 #include <limits>
 
 #include "lib/controller/region_reaching.h"
+#include "lib/controller/unveil_plus.h"
 #include "lib/loop/step_record.h"
 
 namespace unveil {
 
-RunMetrics::RunMetrics() : min_r_hat(std::numeric_limits<double>::infinity()) {}
+RunMetrics::RunMetrics()
+    : min_r_hat(std::numeric_limits<double>::infinity()), nearest_obstacle(std::numeric_limits<double>::infinity()) {}
 
 void RunMetrics::Add(const StepRecord& s) {
   ++steps;
@@ -18,6 +20,18 @@ void RunMetrics::Add(const StepRecord& s) {
   if (d.saturation_scale < 1.0) ++saturated_steps;
   max_linear_speed = std::max(max_linear_speed, s.twist.head<3>().norm());
   max_angular_speed = std::max(max_angular_speed, s.twist.tail<3>().norm());
+  nearest_obstacle = std::min(nearest_obstacle, d.nearest_obstacle);
+  const Eigen::Vector3d position = s.X_WC.translation();
+  if (!have_first_) {
+    have_first_ = true;
+    first_down_W_ = s.X_WC.linear().col(1);
+  } else {
+    path_length += (position - last_position_).norm();
+  }
+  last_position_ = position;
+  double roll = 0.0;
+  RollHoldTwist(s.X_WC.linear(), first_down_W_, 1.0, &roll);
+  max_roll_change = std::max(max_roll_change, std::abs(roll));
 }
 
 FinalPose ComputeFinalPose(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& roi_center_W) {

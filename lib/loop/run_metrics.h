@@ -17,8 +17,19 @@ struct RunMetrics {
   long long saturated_steps{0};   ///< steps where a velocity limit acted
   double max_linear_speed{0.0};   ///< largest ‖v‖ commanded (m/s)
   double max_angular_speed{0.0};  ///< largest ‖ω‖ commanded (rad/s)
+  double path_length{0.0};        ///< distance the camera centre travelled (m)
+  /// Largest roll of the camera about its optical axis from its first pose
+  /// (rad; the angle of the first pose's image "down" in the image, 0 while
+  /// the optical axis is within 10° of it).
+  double max_roll_change{0.0};
+  double nearest_obstacle;  ///< nearest obstacle point any cloud showed (m), +∞ if none
   RunMetrics();
   void Add(const StepRecord& step);
+
+ private:
+  bool have_first_{false};
+  Eigen::Vector3d first_down_W_{Eigen::Vector3d::UnitY()};
+  Eigen::Vector3d last_position_{Eigen::Vector3d::Zero()};
 };
 
 /// Where the camera ended with respect to the ROI.
