@@ -143,7 +143,10 @@ TEST(Controllers, SearchScansAboutTheRoiCentreUntilTheOoiAppears) {
   EXPECT_EQ(scan[5], 0.0);  // the axis is in the image plane
   // The ROI centre's velocity in the camera frame, −v − ω × p_r, is zero.
   EXPECT_LT((-scan.head<3>() - scan.tail<3>().cross(p_r)).norm(), 1e-15);
-  // Half a period later the axis has turned by π and the speed grown by half.
+  // Half a period later the axis has turned by π and the speed grown by half;
+  // it grows to twice the start at most.
+  EXPECT_NEAR(ScanTwist(p_r, 10 * params.plus.search_period, 0.2, params.plus.search_period).tail<3>().norm(), 0.4,
+              1e-12);
   const Twist later = ScanTwist(p_r, 0.5 * params.plus.search_period, 0.2, params.plus.search_period);
   EXPECT_TRUE(later.tail<3>().isApprox(Eigen::Vector3d(-0.3, 0.0, 0.0), 1e-12));
   // An OOI point appears: no more scan, the paper's v_c2.
@@ -168,15 +171,20 @@ TEST(Controllers, RollHoldTurnsTheCameraBack) {
   for (const double alpha : {0.2, -0.7, 2.5}) {
     double roll = 0.0;
     const Twist t = RollHoldTwist(R0 * Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitZ()).toRotationMatrix(), down_W,
-                                  1.5, &roll);
+                                  1.5, 0.1, &roll);
     EXPECT_NEAR(roll, alpha, 1e-12);
-    EXPECT_NEAR(t[5], -1.5 * alpha, 1e-12);
+    EXPECT_NEAR(t[5], -1.5 * std::copysign(std::abs(alpha) - 0.1, alpha), 1e-12);  // beyond the tolerance
     EXPECT_EQ(t.head<5>(), (Eigen::Matrix<double, 5, 1>::Zero()));
   }
   double roll = 1.0;
   const Eigen::Matrix3d looking_down = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  EXPECT_EQ(RollHoldTwist(looking_down, looking_down.col(2), 1.0, &roll), Twist::Zero());
+  EXPECT_EQ(RollHoldTwist(looking_down, looking_down.col(2), 1.0, 0.0, &roll), Twist::Zero());
   EXPECT_EQ(roll, 0.0);
+  // Within the tolerance: nothing, the roll reported.
+  EXPECT_EQ(RollHoldTwist(R0 * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix(), down_W, 1.0, 0.1,
+                          &roll),
+            Twist::Zero());
+  EXPECT_NEAR(roll, 0.05, 1e-12);
   // In the task: the reference is the first pose given.
   UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
   params.plus.margin = false;
@@ -187,7 +195,7 @@ TEST(Controllers, RollHoldTurnsTheCameraBack) {
   task.setCameraPose(Eigen::Isometry3d(R0 * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix()));
   task.computeControlLaw();
   EXPECT_NEAR(task.diagnostics().roll, 0.2, 1e-12);
-  EXPECT_NEAR(task.v_c2()[5], -params.plus.k_roll * 0.2, 1e-12);
+  EXPECT_NEAR(task.v_c2()[5], -params.plus.k_roll * (0.2 - params.plus.roll_tolerance), 1e-12);
 }
 
 // (d) The margin pushes away from the nearest obstacle point within it.

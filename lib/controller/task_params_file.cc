@@ -38,6 +38,7 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"plus_search_period", &p->plus.search_period},
       {"plus_roll", &p->plus.roll},
       {"plus_k_roll", &p->plus.k_roll},
+      {"plus_roll_tolerance", &p->plus.roll_tolerance},
       {"plus_margin", &p->plus.margin},
       {"plus_margin_distance", &p->plus.margin_distance},
       {"plus_k_margin", &p->plus.k_margin},

@@ -59,13 +59,15 @@ void OoiMemory::Add(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C) {
   }
 }
 
-Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double* roll) {
+Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double tolerance,
+                    double* roll) {
   const Eigen::Vector3d d = R_WC.transpose() * down_W;
   Twist twist = Twist::Zero();
   *roll = 0.0;
   if (std::hypot(d.x(), d.y()) < std::sin(10.0 * M_PI / 180.0) * d.norm()) return twist;
   *roll = std::atan2(d.x(), d.y());
-  twist[5] = -k * *roll;
+  const double excess = std::max(0.0, std::abs(*roll) - tolerance);
+  twist[5] = -k * std::copysign(excess, *roll);
   return twist;
 }
 
@@ -73,7 +75,8 @@ Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double per
   Twist twist = Twist::Zero();
   if (!(p_r_C.squaredNorm() > 0.0)) return twist;
   const double phi = 2.0 * M_PI * t / period;
-  const Eigen::Vector3d omega = speed * (1.0 + t / period) * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
+  const double growth = std::min(2.0, 1.0 + t / period);
+  const Eigen::Vector3d omega = speed * growth * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
   twist.head<3>() = p_r_C.cross(omega);  // S(p_r) ω: p_r stays put in the camera frame
   twist.tail<3>() = omega;
   return twist;

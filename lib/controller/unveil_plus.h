@@ -44,15 +44,17 @@ class OoiMemory {
 };
 
 /// The camera-frame twist [0; ω_z e_z] that turns the camera about its
-/// optical axis back to the roll at which `down_W` (the camera's y axis at
-/// the reference) points down the image: ω_z = −k·φ, with φ the angle of
-/// down_W in the image plane from the camera's y axis (atan2(d_x, d_y), d =
-/// R_WCᵀ·down_W). Zero when the optical axis is within 10° of down_W (no
-/// roll to speak of). φ is returned through `roll` (0 then).
-Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double* roll);
+/// optical axis back towards the roll at which `down_W` (the camera's y axis
+/// at the reference) points down the image: ω_z = −k·sign(φ)·max(0, |φ| −
+/// tolerance), with φ the angle of down_W in the image plane from the
+/// camera's y axis (atan2(d_x, d_y), d = R_WCᵀ·down_W). Zero when the
+/// optical axis is within 10° of down_W (no roll to speak of). φ is returned
+/// through `roll` (0 then).
+Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double tolerance,
+                    double* roll);
 
 /// The scan at `t` s into it: [S(p_r)·ω; ω], ω = s(t)·(cos φ, sin φ, 0) in
-/// the camera frame with φ = 2π·t/period and s(t) = speed·(1 + t/period):
+/// the camera frame with φ = 2π·t/period and s(t) = speed·min(2, 1 + t/period):
 /// a rotation about the ROI centre p_r_C (fixed in the camera frame), whose
 /// axis turns in the image plane, so that the camera circles the ROI centre
 /// on ever wider loops. Zero for p_r_C = 0.

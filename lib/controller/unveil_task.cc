@@ -87,6 +87,8 @@ void UnveilTaskParams::Validate() const {
   positive("plus_search_speed", plus.search_speed);
   positive("plus_search_period", plus.search_period);
   positive("plus_k_roll", plus.k_roll);
+  UNVEIL_THROW_UNLESS(plus.roll_tolerance >= 0.0 && plus.roll_tolerance < M_PI,
+                      "plus_roll_tolerance must be in [0, pi) rad, got " << plus.roll_tolerance);
   positive("plus_margin_distance", plus.margin_distance);
   positive("plus_k_margin", plus.k_margin);
   UNVEIL_THROW_UNLESS(filter_pole < 0.0,
@@ -263,7 +265,9 @@ vpColVector UnveilTask::computeControlLaw() {
         v_c2_ += ScanTwist(p_r_C_, search_time_, plus.search_speed, plus.search_period);
         search_time_ += params_.control_period;
       }
-      if (plus.roll && have_pose_) v_c2_ += RollHoldTwist(X_WC_.linear(), down_W_, plus.k_roll, &diagnostics_.roll);  // (c)
+      if (plus.roll && have_pose_) {  // (c)
+        v_c2_ += RollHoldTwist(X_WC_.linear(), down_W_, plus.k_roll, plus.roll_tolerance, &diagnostics_.roll);
+      }
     }
     u_c_ = v_c1_ + v_c2_;  // eq. (superimposition)
     // Each part is limited on its own first, so that a barrier spike in v_c2

@@ -64,19 +64,22 @@ struct UnveilPlusParams {
   /// scan about the ROI centre p_r, [S(p_r)·ω; ω] (p_r stays fixed in the
   /// image, so v_c1's centring is undisturbed), with ω in the image plane
   /// turning once per search_period and growing from search_speed by that
-  /// much per period: the camera spirals out round the ROI centre until an
-  /// OOI point appears.
+  /// much per period, up to twice it: the camera spirals out round the ROI
+  /// centre until an OOI point appears.
   bool search{true};
   double search_speed{0.2};   ///< rad/s, at the start of the scan
   double search_period{4.0};  ///< s
-  /// (c) The camera's roll held at its first pose's by ω_z = −k_roll·φ.
+  /// (c) The camera's roll held within roll_tolerance of its first pose's
+  /// by ω_z = −k_roll·sign(φ)·max(0, |φ| − roll_tolerance) (a tolerance, so
+  /// that a small roll does not keep the camera from settling).
   bool roll{true};
-  double k_roll{1.0};  ///< 1/s
+  double k_roll{4.0};             ///< 1/s
+  double roll_tolerance{0.035};   ///< rad (2°)
   /// (d) Away from the obstacle point nearest the camera when nearer than
   /// margin_distance: v = −k_margin·(1 − ‖p‖/margin_distance)·p/‖p‖.
   bool margin{true};
-  double margin_distance{0.15};  ///< m
-  double k_margin{0.2};          ///< m/s
+  double margin_distance{0.2};  ///< m
+  double k_margin{0.5};         ///< m/s
 };
 
 /// Everything the task is configured with. Validate() names a bad field.

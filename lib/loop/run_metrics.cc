@@ -30,7 +30,7 @@ void RunMetrics::Add(const StepRecord& s) {
   }
   last_position_ = position;
   double roll = 0.0;
-  RollHoldTwist(s.X_WC.linear(), first_down_W_, 1.0, &roll);
+  RollHoldTwist(s.X_WC.linear(), first_down_W_, 1.0, 0.0, &roll);
   max_roll_change = std::max(max_roll_change, std::abs(roll));
 }
 
