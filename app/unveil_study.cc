@@ -44,6 +44,8 @@ struct Flags {
   bool trajectories{false};
   bool no_plots{false};
   bool quiet{false};
+  std::optional<std::string> shard;
+  std::vector<std::string> merge;
 };
 
 unveil::FieldOfView ParseFov(const std::string& text) {
@@ -142,6 +144,20 @@ int Plot(const Flags& flags, const std::string& exe_dir) {
   return unveil::RunPlotScript("unveil-study", exe_dir, "plot_study.py", flags.out);
 }
 
+// --shard K/N: the study's parameters stay the whole study's (its first
+// seed), marked with the shard; the run takes the shard's scenes.
+template <typename Seed>
+void TakeShard(const Flags& flags, Seed* seed, int* scenes, nlohmann::ordered_json* params) {
+  if (!flags.shard) return;
+  const unveil::StudyShard shard = unveil::ParseShard(*flags.shard);
+  const auto [first, count] = unveil::ShardScenes(*scenes, shard);
+  UNVEIL_THROW_UNLESS(count > 0, "--shard " << *flags.shard << " holds no scene of " << *scenes
+                                            << " (use fewer shards than scenes)");
+  unveil::MarkShard(shard, *scenes, params);
+  *seed += static_cast<Seed>(first);
+  *scenes = count;
+}
+
 // The vine protocol: the closed loop through the camera, on jittered leaves.
 int RunVine(const Flags& flags, const std::string& exe_dir) {
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "camera",
@@ -175,6 +191,15 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   config.loop.scene = unveil::LoadSceneFile(config.scene_path);
   config.loop.task.reaching.roi_radius = config.loop.scene.roi_radius;
   config.Validate();
+  nlohmann::ordered_json params = {{"protocol", "vine"},
+                                    {"perception", "camera"},
+                                    {"scene", config.scene_path},
+                                    {"seed", config.seed},
+                                    {"leaf_jitter", unveil::JsonNumber(config.leaf_jitter)},
+                                    {"leaf_yaw_jitter_deg", unveil::JsonNumber(config.leaf_yaw_jitter)},
+                                    {"success_ratio", unveil::JsonNumber(config.success_ratio)}};
+  params.update(unveil::ClosedLoopParametersJson(config.loop));
+  TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
   const auto start = std::chrono::steady_clock::now();
   const auto results = unveil::RunVineStudy(config, [&](int done, int total) {
@@ -184,14 +209,6 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   const unveil::StudySummary s = unveil::Summarize(results, wall);
   const std::string dir = flags.out + "/";
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
-  nlohmann::ordered_json params = {{"protocol", "vine"},
-                                    {"perception", "camera"},
-                                    {"scene", config.scene_path},
-                                    {"seed", config.seed},
-                                    {"leaf_jitter", unveil::JsonNumber(config.leaf_jitter)},
-                                    {"leaf_yaw_jitter_deg", unveil::JsonNumber(config.leaf_yaw_jitter)},
-                                    {"success_ratio", unveil::JsonNumber(config.success_ratio)}};
-  params.update(unveil::ClosedLoopParametersJson(config.loop));
   unveil::WriteSummaryJson(dir + "summary.json", s, params);
   std::printf("unveil-study: protocol vine (camera perception), %d scenes (seeds %llu..%llu), %s\n", s.scenes,
               static_cast<unsigned long long>(config.seed),
@@ -200,12 +217,32 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
   return Plot(flags, exe_dir);
 }
 
+// The parts of a study made with --shard, put back together: the same
+// scenes.csv and summary.json as one run (but the wall time, their sum).
+int RunMerge(const Flags& flags, const std::string& exe_dir) {
+  UNVEIL_THROW_UNLESS(!flags.shard, "--shard and --merge do not go together");
+  const unveil::MergedStudy merged = unveil::MergeStudyParts(flags.merge);
+  const unveil::StudySummary s = unveil::Summarize(merged.results, merged.wall_time_s);
+  std::filesystem::create_directories(flags.out);
+  const std::string dir = flags.out + "/";
+  unveil::WriteScenesCsv(dir + "scenes.csv", merged.results);
+  unveil::WriteSummaryJson(dir + "summary.json", s, merged.parameters);
+  std::printf("unveil-study: merged %zu parts of protocol %s, %d scenes\n", flags.merge.size(),
+              merged.parameters.value("protocol", std::string("?")).c_str(), s.scenes);
+  const auto controller = unveil::ParseControllerKind(merged.parameters.value("controller", std::string("paper")));
+  PrintSummary(s, merged.parameters.value("t_max", 0.0), controller.value_or(unveil::ControllerKind::kPaper), dir);
+  return Plot(flags, exe_dir);
+}
+
 int Run(const Flags& flags, const std::string& exe_dir) {
+  if (!flags.merge.empty()) return RunMerge(flags, exe_dir);
   if (flags.protocol == "vine") return RunVine(flags, exe_dir);
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
                       "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
                           << *flags.perception << "'");
   StudyConfig config = MakeConfig(flags);
+  nlohmann::ordered_json params = unveil::StudyParametersJson(config);
+  TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
   if (flags.trajectories) {
     config.trajectory_dir = flags.out + "/trajectories";
@@ -221,7 +258,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   const unveil::StudySummary s = unveil::Summarize(results, wall);
   const std::string dir = flags.out + "/";
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
-  unveil::WriteSummaryJson(dir + "summary.json", s, unveil::StudyParametersJson(config));
+  unveil::WriteSummaryJson(dir + "summary.json", s, params);
 
   std::printf("unveil-study: protocol %s, %d scenes (seeds %llu..%llu), obstacle radius %g m, "
               "fov %s, obstacle points %s\n",
@@ -275,6 +312,10 @@ int main(int argc, char** argv) {
                "also write each scene's time series to DIR/trajectories/scene_<seed>.csv");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG histograms");
   app.add_flag("--quiet", flags.quiet, "no progress display");
+  app.add_option("--shard", flags.shard,
+                 "K/N: run only the K-th of N slices of the scenes (K from 1), for --merge to combine");
+  app.add_option("--merge", flags.merge,
+                 "DIR...: combine the --shard parts in these folders into --out, as one run of the study");
   return unveil::RunCli("unveil-study", app, argc, argv, [&flags]() {
     return Run(flags, unveil::ExecutableDir());
   });

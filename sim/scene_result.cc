@@ -23,23 +23,24 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* r) {
 
 const FieldTable<SceneResult>& SceneResultFields() {
   using R = SceneResult;
+  // Bound to the members: scenes.csv reads back into the results (--merge).
   static const FieldTable<SceneResult> table = {
-      {"seed", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.seed); }},
-      {"initial_visible", "", 0, [](const R& r) -> FieldValue { return r.initial_visible; }},
-      {"final_visible", "", 0, [](const R& r) -> FieldValue { return r.final_visible; }},
-      {"duration_s", "s", 0, [](const R& r) -> FieldValue { return r.duration; }},
-      {"settled", "", 0, [](const R& r) -> FieldValue { return r.settled; }},
-      {"success", "", 0, [](const R& r) -> FieldValue { return r.success; }},
-      {"min_r_hat", "m", 0, [](const R& r) -> FieldValue { return r.min_r_hat; }},
-      {"final_distance_roi", "m", 0, [](const R& r) -> FieldValue { return r.final_distance_roi; }},
-      {"final_theta", "rad", 0, [](const R& r) -> FieldValue { return r.final_theta; }},
-      {"max_linear_speed", "m/s", 0, [](const R& r) -> FieldValue { return r.max_linear_speed; }},
-      {"max_angular_speed", "rad/s", 0, [](const R& r) -> FieldValue { return r.max_angular_speed; }},
-      {"saturated_steps", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.saturated_steps); }},
-      {"steps", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.steps); }},
-      {"path_length", "m", 0, [](const R& r) -> FieldValue { return r.path_length; }},
-      {"max_roll_change", "rad", 0, [](const R& r) -> FieldValue { return r.max_roll_change; }},
-      {"nearest_obstacle", "m", 0, [](const R& r) -> FieldValue { return r.nearest_obstacle; }},
+      MemberField("seed", "", &R::seed),
+      MemberField("initial_visible", "", &R::initial_visible),
+      MemberField("final_visible", "", &R::final_visible),
+      MemberField("duration_s", "s", &R::duration),
+      MemberField("settled", "", &R::settled),
+      MemberField("success", "", &R::success),
+      MemberField("min_r_hat", "m", &R::min_r_hat),
+      MemberField("final_distance_roi", "m", &R::final_distance_roi),
+      MemberField("final_theta", "rad", &R::final_theta),
+      MemberField("max_linear_speed", "m/s", &R::max_linear_speed),
+      MemberField("max_angular_speed", "rad/s", &R::max_angular_speed),
+      MemberField("saturated_steps", "", &R::saturated_steps),
+      MemberField("steps", "", &R::steps),
+      MemberField("path_length", "m", &R::path_length),
+      MemberField("max_roll_change", "rad", &R::max_roll_change),
+      MemberField("nearest_obstacle", "m", &R::nearest_obstacle),
   };
   return table;
 }

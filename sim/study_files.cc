@@ -1,5 +1,8 @@
 #include "sim/study_files.h"
 
+#include <algorithm>
+#include <fstream>
+
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
 
@@ -10,6 +13,8 @@ void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& res
   CsvTableWriter<SceneResult> writer(&out, SceneResultFields(), path);
   for (const SceneResult& r : results) writer.Write(r);
 }
+
+std::vector<SceneResult> ReadScenesCsv(const std::string& path) { return ReadCsvTable(path, SceneResultFields()); }
 
 void WriteSummaryJson(const std::string& path, const StudySummary& summary,
                       const nlohmann::ordered_json& parameters) {
@@ -38,6 +43,85 @@ nlohmann::ordered_json StudyParametersJson(const StudyConfig& config) {
   p["threads"] = ResolvedThreads(config);
   p.update(TaskParamsJson(config.task));
   return p;
+}
+
+StudyShard ParseShard(const std::string& text) {
+  StudyShard shard;
+  const std::size_t slash = text.find('/');
+  bool ok = slash != std::string::npos;
+  long long k = 0, n = 0;
+  ok = ok && ParseCell(text.substr(0, slash), &k) && ParseCell(text.substr(slash + 1), &n);
+  UNVEIL_THROW_UNLESS(ok && n >= 1 && n <= 100000 && k >= 1 && k <= n,
+                      "--shard must be K/N with 1 <= K <= N, got '" << text << "'");
+  shard.index = static_cast<int>(k);
+  shard.count = static_cast<int>(n);
+  return shard;
+}
+
+std::pair<int, int> ShardScenes(int scenes, const StudyShard& shard) {
+  const long long begin = static_cast<long long>(scenes) * (shard.index - 1) / shard.count;
+  const long long end = static_cast<long long>(scenes) * shard.index / shard.count;
+  return {static_cast<int>(begin), static_cast<int>(end - begin)};
+}
+
+void MarkShard(const StudyShard& shard, int scenes, nlohmann::ordered_json* parameters) {
+  (*parameters)["shard"] = {{"index", shard.index}, {"count", shard.count}, {"scenes", scenes}};
+}
+
+MergedStudy MergeStudyParts(const std::vector<std::string>& dirs) {
+  UNVEIL_THROW_UNLESS(!dirs.empty(), "--merge needs the folders of the parts");
+  MergedStudy merged;
+  std::vector<bool> have;
+  int scenes = 0;
+  for (const std::string& dir : dirs) {
+    const std::string summary_path = dir + "/summary.json";
+    std::ifstream in(summary_path);
+    UNVEIL_THROW_UNLESS(in.good(), summary_path << ": cannot open");
+    nlohmann::ordered_json summary;
+    try {
+      summary = nlohmann::ordered_json::parse(in);
+    } catch (const std::exception& e) {
+      UNVEIL_THROW_UNLESS(false, summary_path << ": not JSON: " << e.what());
+    }
+    UNVEIL_THROW_UNLESS(summary.contains("parameters") && summary["parameters"].contains("shard"),
+                        summary_path << ": not a shard's summary (no parameters.shard; made by --shard K/N)");
+    nlohmann::ordered_json parameters = summary["parameters"];
+    const nlohmann::ordered_json shard = parameters["shard"];
+    parameters.erase("shard");
+    const int index = shard.value("index", 0), count = shard.value("count", 0);
+    if (merged.parameters.is_null()) {
+      merged.parameters = parameters;
+      scenes = shard.value("scenes", 0);
+      have.assign(static_cast<std::size_t>(std::max(count, 0)), false);
+    }
+    nlohmann::ordered_json a = merged.parameters, b = parameters;
+    a.erase("threads");
+    b.erase("threads");
+    UNVEIL_THROW_UNLESS(a == b, summary_path << ": its parameters differ from " << dirs.front()
+                                             << "'s: not a part of the same study");
+    UNVEIL_THROW_UNLESS(count == static_cast<int>(have.size()) && index >= 1 && index <= count &&
+                            shard.value("scenes", 0) == scenes,
+                        summary_path << ": shard " << index << "/" << count << " of " << shard.value("scenes", 0)
+                                     << " scenes does not belong with " << dirs.front() << "'s");
+    UNVEIL_THROW_UNLESS(!have[static_cast<std::size_t>(index - 1)],
+                        summary_path << ": shard " << index << "/" << count << " given twice");
+    have[static_cast<std::size_t>(index - 1)] = true;
+    merged.wall_time_s += summary.value("wall_time_s", 0.0);
+    for (SceneResult& r : ReadScenesCsv(dir + "/scenes.csv")) merged.results.push_back(r);
+  }
+  for (std::size_t k = 0; k < have.size(); ++k) {
+    UNVEIL_THROW_UNLESS(have[k], "--merge: shard " << k + 1 << "/" << have.size() << " is missing");
+  }
+  std::sort(merged.results.begin(), merged.results.end(),
+            [](const SceneResult& x, const SceneResult& y) { return x.seed < y.seed; });
+  const std::uint64_t seed = merged.parameters.value("seed", std::uint64_t{0});
+  UNVEIL_THROW_UNLESS(static_cast<int>(merged.results.size()) == scenes,
+                      "--merge: the parts hold " << merged.results.size() << " scenes, the study " << scenes);
+  for (std::size_t k = 0; k < merged.results.size(); ++k) {
+    UNVEIL_THROW_UNLESS(merged.results[k].seed == seed + k,
+                        "--merge: seed " << seed + k << " is missing or repeated in the parts");
+  }
+  return merged;
 }
 
 }  // namespace unveil

@@ -5,6 +5,7 @@
 /// one field-table writer.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -16,11 +17,39 @@ namespace unveil {
 
 /// PATH: one row per scene (SceneResultFields()).
 void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results);
+/// The rows of a scenes.csv, as written (every number reads back exactly).
+std::vector<SceneResult> ReadScenesCsv(const std::string& path);
 /// PATH: the summary's members, "parameters" (given) and "units" (of the
 /// summary and of scenes.csv's columns).
 void WriteSummaryJson(const std::string& path, const StudySummary& summary,
                       const nlohmann::ordered_json& parameters);
 /// The paper protocols' parameters: the protocol, its scenes and the task's.
 nlohmann::ordered_json StudyParametersJson(const StudyConfig& config);
+
+/// One of N slices of a study's scenes (`--shard K/N`, K from 1): the
+/// contiguous scenes [floor(S·(K−1)/N), floor(S·K/N)) of its S.
+struct StudyShard {
+  int index{1};
+  int count{1};
+};
+/// "K/N" with 1 ≤ K ≤ N; throws InputError naming --shard.
+StudyShard ParseShard(const std::string& text);
+/// The first scene and the number of scenes of `shard` in a study of `scenes`.
+std::pair<int, int> ShardScenes(int scenes, const StudyShard& shard);
+/// Adds "shard": {"index", "count", "scenes" (the whole study's)} to a
+/// shard's parameters (the whole study's otherwise: its first seed).
+void MarkShard(const StudyShard& shard, int scenes, nlohmann::ordered_json* parameters);
+
+/// The parts of a study put back together (`--merge DIR...`).
+struct MergedStudy {
+  std::vector<SceneResult> results;   ///< in seed order
+  nlohmann::ordered_json parameters;  ///< the whole study's (no "shard")
+  double wall_time_s{0.0};            ///< the parts' wall times added
+};
+/// Reads DIR/summary.json and DIR/scenes.csv of each part and checks that
+/// they are the N shards of one study, each once: the same parameters (but
+/// "threads", which cannot change a result), and together every seed of
+/// it. Throws InputError naming the part and what is wrong.
+MergedStudy MergeStudyParts(const std::vector<std::string>& dirs);
 
 }  // namespace unveil

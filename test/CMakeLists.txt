@@ -82,6 +82,11 @@ add_test(NAME golden_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/gol
          ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/golden $<TARGET_FILE:golden_compare>)
 set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
 
+# A study's shards, merged, equal its single run.
+add_test(NAME study_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_shards_test.sh
+         ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:golden_compare>)
+set_tests_properties(study_shards PROPERTIES TIMEOUT 300)
+
 # The servo and the replay link no simulator (no Bullet).
 add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_simulator_test.sh
          $<TARGET_FILE:unveil-servo> $<TARGET_FILE:unveil-replay>)

@@ -1,6 +1,8 @@
 #include "lib/common/field_table.h"
 
+#include <cctype>
 #include <charconv>
+#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -68,12 +70,54 @@ void WriteJsonFile(const std::string& path, const nlohmann::ordered_json& json) 
   UNVEIL_THROW_UNLESS(out.good(), path << ": write failed (disk full?)");
 }
 
+bool ParseCell(const std::string& cell, bool* value) {
+  if (cell != "0" && cell != "1") return false;
+  *value = cell == "1";
+  return true;
+}
+
+bool ParseCell(const std::string& cell, long long* value) {
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, error] = std::from_chars(cell.data(), end, *value);
+  return !cell.empty() && error == std::errc() && ptr == end;
+}
+
+bool ParseCell(const std::string& cell, double* value) {
+  if (cell.empty() || std::isspace(static_cast<unsigned char>(cell.front()))) return false;
+  char* end = nullptr;
+  *value = std::strtod(cell.c_str(), &end);  // the shortest round-trip text reads back exactly; inf, -inf, nan
+  return end == cell.c_str() + cell.size();
+}
+
 namespace internal {
 
 void WriteCsvLine(std::ostream* out, const std::string& line, const std::string& name) {
   *out << line << '\n' << std::flush;
   UNVEIL_THROW_UNLESS(out->good(), name << ": writing the CSV failed (disk full?)");
 }
+
+std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path) {
+  std::ifstream in(path);
+  UNVEIL_THROW_UNLESS(in.good(), path << ": cannot open");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cells;
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t comma = line.find(',', start);
+      cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    rows.push_back(std::move(cells));
+  }
+  UNVEIL_THROW_UNLESS(!rows.empty() && !rows.front().front().empty(), path << ": no header line");
+  return rows;
+}
+
+void RequireCsv(bool ok, const std::string& message) { UNVEIL_THROW_UNLESS(ok, message); }
 
 }  // namespace internal
 }  // namespace unveil

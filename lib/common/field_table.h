@@ -22,6 +22,8 @@
 #include <fstream>
 #include <functional>
 #include <iosfwd>
+#include <limits>
+#include <type_traits>
 #include <string>
 #include <variant>
 #include <vector>
@@ -40,7 +42,46 @@ struct Field {
   std::string unit;  ///< SI, "" for counts, flags and text
   int precision{0};  ///< significant digits of a number; 0: exact (round-trip)
   std::function<FieldValue(const Record&)> get;
+  /// Reads a CSV cell back into the record (ReadCsvTable()); false if the
+  /// cell does not spell a value of the field. Empty for write-only fields.
+  std::function<bool(const std::string& cell, Record*)> set{};
 };
+
+/// Reads a cell as the tables spell it: a flag 1/0, an integer, a number
+/// (inf, -inf, nan included); false for anything else.
+bool ParseCell(const std::string& cell, bool* value);
+bool ParseCell(const std::string& cell, long long* value);
+bool ParseCell(const std::string& cell, double* value);
+
+/// A field bound to a member of the record (bool, an integer type or
+/// double), written and read back through it.
+template <typename Record, typename T>
+Field<Record> MemberField(std::string name, std::string unit, T Record::*member) {
+  Field<Record> field;
+  field.name = std::move(name);
+  field.unit = std::move(unit);
+  field.get = [member](const Record& r) -> FieldValue {
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
+      return r.*member;
+    } else {
+      return static_cast<long long>(r.*member);
+    }
+  };
+  field.set = [member](const std::string& cell, Record* r) {
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
+      return ParseCell(cell, &(r->*member));
+    } else {
+      long long v = 0;
+      if (!ParseCell(cell, &v) || v < static_cast<long long>(std::numeric_limits<T>::min()) ||
+          static_cast<unsigned long long>(v) > static_cast<unsigned long long>(std::numeric_limits<T>::max())) {
+        return false;
+      }
+      r->*member = static_cast<T>(v);
+      return true;
+    }
+  };
+  return field;
+}
 
 template <typename Record>
 using FieldTable = std::vector<Field<Record>>;
@@ -128,11 +169,47 @@ class CsvTableWriter {
 
 namespace internal {
 void WriteCsvLine(std::ostream* out, const std::string& line, const std::string& name);
+/// The lines of a CSV file split at commas, the header first; throws
+/// InputError for a file that cannot be read or has no header.
+std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path);
+/// Throws InputError(message) unless `ok`.
+void RequireCsv(bool ok, const std::string& message);
 }  // namespace internal
 
 template <typename Record>
 void CsvTableWriter<Record>::WriteLine(const std::string& line) {
   internal::WriteCsvLine(out_, line, name_);
+}
+
+/// Reads a CSV file written by CsvTableWriter with the settable fields of
+/// `table`: every one of them must be a column (others are ignored). Cells
+/// are not quoted (the tables read back hold no text). Throws InputError
+/// "PATH:LINE: COLUMN: cannot read 'CELL'" (or naming the missing column,
+/// or a row's wrong number of cells).
+template <typename Record>
+std::vector<Record> ReadCsvTable(const std::string& path, const FieldTable<Record>& table) {
+  const std::vector<std::vector<std::string>> rows = internal::ReadCsvCells(path);
+  const std::vector<std::string>& header = rows.front();
+  std::vector<std::pair<std::size_t, const Field<Record>*>> columns;
+  for (const Field<Record>& field : table) {
+    if (!field.set) continue;
+    std::size_t c = 0;
+    while (c < header.size() && header[c] != field.name) ++c;
+    internal::RequireCsv(c < header.size(), path + ": no column '" + field.name + "'");
+    columns.emplace_back(c, &field);
+  }
+  std::vector<Record> records;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const std::string where = path + ":" + std::to_string(r + 1) + ": ";
+    internal::RequireCsv(rows[r].size() == header.size(), where + std::to_string(rows[r].size()) + " cells, the header has " +
+                                                             std::to_string(header.size()));
+    Record record{};
+    for (const auto& [c, field] : columns) {
+      internal::RequireCsv(field->set(rows[r][c], &record), where + field->name + ": cannot read '" + rows[r][c] + "'");
+    }
+    records.push_back(record);
+  }
+  return records;
 }
 
 }  // namespace unveil

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The shards of a study, merged, are the single run: scenes.csv byte for
+# byte, summary.json value for value (but wall_time_s); a missing, repeated
+# or foreign part is refused with one line naming it.
+#   study_shards_test.sh BIN_DIR GOLDEN_COMPARE
+set -euo pipefail
+bin=$1 compare=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+check_equal() {  # check_equal SINGLE MERGED
+  cmp "$1/scenes.csv" "$2/scenes.csv" || { echo "FAIL: $2/scenes.csv differs from $1's"; exit 1; }
+  local out
+  out=$("$compare" "$1/summary.json" "$2/summary.json") || { echo "$out"; echo "FAIL: summary.json differs"; exit 1; }
+  grep -q "largest difference 0: equal" <<< "$out" || { echo "$out"; echo "FAIL: summary.json not exactly equal"; exit 1; }
+}
+
+# The calibrated protocol, 7 scenes in 3 uneven shards, merged in another order.
+args=(--protocol calibrated --scenes 7 --seed 3 --controller unveil+ --no-plots --quiet)
+"$bin/unveil-study" "${args[@]}" --out "$work/single" > /dev/null
+for k in 1 2 3; do "$bin/unveil-study" "${args[@]}" --shard "$k/3" --out "$work/part$k" > /dev/null; done
+"$bin/unveil-study" --merge "$work/part3" "$work/part1" "$work/part2" --out "$work/merged" --no-plots > /dev/null
+check_equal "$work/single" "$work/merged"
+
+# The vine protocol, 3 scenes in 2 shards.
+vine=(--protocol vine --perception camera --scenes 3 --seed 5 --no-plots --quiet)
+"$bin/unveil-study" "${vine[@]}" --out "$work/vine_single" > /dev/null
+for k in 1 2; do "$bin/unveil-study" "${vine[@]}" --shard "$k/2" --out "$work/vine$k" > /dev/null; done
+"$bin/unveil-study" --merge "$work/vine1" "$work/vine2" --out "$work/vine_merged" --no-plots > /dev/null
+check_equal "$work/vine_single" "$work/vine_merged"
+
+refused() {  # refused EXPECTED_PART_OF_THE_LINE ARGS...
+  local expected=$1 err
+  shift
+  if err=$("$bin/unveil-study" "$@" 2>&1 > /dev/null); then echo "FAIL: accepted: $*"; exit 1; fi
+  grep -qF -- "$expected" <<< "$err" || { echo "FAIL: '$err' lacks '$expected'"; exit 1; }
+  [ "$(wc -l <<< "$err")" -eq 1 ] || { echo "FAIL: not one line: $err"; exit 1; }
+}
+refused "shard 2/3 is missing" --merge "$work/part1" "$work/part3" --out "$work/x"
+refused "shard 1/3 given twice" --merge "$work/part1" "$work/part1" "$work/part2" "$work/part3" --out "$work/x"
+refused "not a shard's summary" --merge "$work/single" --out "$work/x"
+refused "its parameters differ" --merge "$work/part1" "$work/vine1" --out "$work/x"
+refused "--shard must be K/N with 1 <= K <= N, got '4/3'" "${args[@]}" --shard 4/3 --out "$work/x"
+refused "holds no scene of 7" "${args[@]}" --shard 1/9 --out "$work/x"
+echo "ok: merged shards equal the single runs; bad parts refused"
