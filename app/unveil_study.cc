@@ -46,6 +46,9 @@ struct Flags {
   bool quiet{false};
   std::optional<std::string> shard;
   std::vector<std::string> merge;
+  bool compare{false};
+  std::string controllers{"reach,paper,unveil+"};
+  std::string protocols{"calibrated,vine"};
 };
 
 unveil::FieldOfView ParseFov(const std::string& text) {
@@ -159,7 +162,7 @@ void TakeShard(const Flags& flags, Seed* seed, int* scenes, nlohmann::ordered_js
 }
 
 // The vine protocol: the closed loop through the camera, on jittered leaves.
-int RunVine(const Flags& flags, const std::string& exe_dir) {
+int RunVine(const Flags& flags, const std::string& exe_dir, unveil::StudySummary* summary_out = nullptr) {
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "camera",
                       "--perception must be 'camera' for --protocol vine, got '" << *flags.perception << "'");
   // The paper protocols' flags mean nothing here: refuse them rather than ignore them.
@@ -214,6 +217,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir) {
               static_cast<unsigned long long>(config.seed),
               static_cast<unsigned long long>(config.seed + config.scenes - 1), config.scene_path.c_str());
   PrintSummary(s, config.loop.t_max, config.loop.task.controller, dir);
+  if (summary_out) *summary_out = s;
   return Plot(flags, exe_dir);
 }
 
@@ -234,9 +238,8 @@ int RunMerge(const Flags& flags, const std::string& exe_dir) {
   return Plot(flags, exe_dir);
 }
 
-int Run(const Flags& flags, const std::string& exe_dir) {
-  if (!flags.merge.empty()) return RunMerge(flags, exe_dir);
-  if (flags.protocol == "vine") return RunVine(flags, exe_dir);
+int RunProtocol(const Flags& flags, const std::string& exe_dir, unveil::StudySummary* summary_out = nullptr) {
+  if (flags.protocol == "vine") return RunVine(flags, exe_dir, summary_out);
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
                       "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
                           << *flags.perception << "'");
@@ -267,7 +270,66 @@ int Run(const Flags& flags, const std::string& exe_dir) {
               config.obstacle_radius, config.fov.ToString().c_str(),
               unveil::ToString(config.obstacle_model).c_str());
   PrintSummary(s, config.t_max, config.task.controller, dir);
+  if (summary_out) *summary_out = s;
   return Plot(flags, exe_dir);
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    items.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
+}
+
+// Every controller of --controllers on every protocol of --protocols, with
+// the same scenes and seeds: each study in OUT/PROTOCOL_CONTROLLER, and the
+// table of their summaries in OUT/comparison.csv, comparison.md and .png.
+int RunCompare(const Flags& flags, const std::string& exe_dir) {
+  UNVEIL_THROW_UNLESS(!flags.controller && !flags.shard && flags.merge.empty() && !flags.perception,
+                      "--compare runs every controller of --controllers on every protocol of --protocols: "
+                      "no --controller, --perception, --shard or --merge with it");
+  const std::vector<std::string> controllers = SplitList(flags.controllers), protocols = SplitList(flags.protocols);
+  for (const std::string& c : controllers) {
+    UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c), "--controllers: no controller '" << c
+                                                          << "' (reach, paper, unveil+)");
+  }
+  for (const std::string& p : protocols) {
+    UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || p == "vine",
+                        "--protocols: no protocol '" << p << "' (paper, calibrated, vine)");
+  }
+  std::vector<unveil::ComparisonRow> rows;
+  for (const std::string& protocol : protocols) {
+    for (const std::string& controller : controllers) {
+      Flags cell = flags;
+      cell.compare = false;
+      cell.protocol = protocol;
+      cell.controller = controller;
+      cell.perception = protocol == "vine" ? "camera" : "direct";
+      cell.out = flags.out + "/" + protocol + "_" + controller;
+      cell.no_plots = true;
+      cell.quiet = true;
+      unveil::ComparisonRow row{protocol, controller, {}};
+      const int status = RunProtocol(cell, exe_dir, &row.summary);
+      if (status != 0) return status;
+      rows.push_back(row);
+    }
+  }
+  unveil::WriteComparison(flags.out, rows);
+  std::printf("unveil-study: compared %zu controllers on %zu protocols: wrote %s/comparison.csv, comparison.md\n",
+              controllers.size(), protocols.size(), flags.out.c_str());
+  std::fflush(stdout);
+  if (flags.no_plots) return 0;
+  return unveil::RunPlotScript("unveil-study", exe_dir, "plot_comparison.py", flags.out);
+}
+
+int Run(const Flags& flags, const std::string& exe_dir) {
+  if (flags.compare) return RunCompare(flags, exe_dir);
+  if (!flags.merge.empty()) return RunMerge(flags, exe_dir);
+  return RunProtocol(flags, exe_dir);
 }
 
 }  // namespace
@@ -314,6 +376,11 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", flags.quiet, "no progress display");
   app.add_option("--shard", flags.shard,
                  "K/N: run only the K-th of N slices of the scenes (K from 1), for --merge to combine");
+  app.add_flag("--compare", flags.compare,
+               "run every controller of --controllers on every protocol of --protocols (same scenes and seeds) "
+               "and write OUT/comparison.csv, comparison.md and comparison.png");
+  app.add_option("--controllers", flags.controllers, "with --compare (default reach,paper,unveil+)");
+  app.add_option("--protocols", flags.protocols, "with --compare (default calibrated,vine)");
   app.add_option("--merge", flags.merge,
                  "DIR...: combine the --shard parts in these folders into --out, as one run of the study");
   return unveil::RunCli("unveil-study", app, argc, argv, [&flags]() {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <stdexcept>
 
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
@@ -122,6 +123,43 @@ MergedStudy MergeStudyParts(const std::vector<std::string>& dirs) {
                         "--merge: seed " << seed + k << " is missing or repeated in the parts");
   }
   return merged;
+}
+
+const FieldTable<ComparisonRow>& ComparisonFields() {
+  using C = ComparisonRow;
+  // The summary's own fields, each read through the row.
+  auto from_summary = [](const std::string& name) {
+    for (const Field<StudySummary>& f : StudySummaryFields()) {
+      if (f.name != name) continue;
+      Field<C> field;
+      field.name = f.name;
+      field.unit = f.unit;
+      field.precision = 4;  // a table to read: the exact figures are in each study's summary.json
+      field.get = [get = f.get](const C& c) { return get(c.summary); };
+      return field;
+    }
+    throw std::logic_error("ComparisonFields: no summary field '" + name + "'");
+  };
+  static const FieldTable<ComparisonRow> table = [&] {
+    FieldTable<ComparisonRow> t = {
+        {"protocol", "", 0, [](const C& c) -> FieldValue { return c.protocol; }},
+        {"controller", "", 0, [](const C& c) -> FieldValue { return c.controller; }},
+    };
+    for (const char* name : {"scenes", "success_rate", "final_visible_mean", "duration_mean_s", "unsettled",
+                             "path_length_mean", "max_roll_change", "nearest_obstacle", "wall_time_s"}) {
+      t.push_back(from_summary(name));
+    }
+    return t;
+  }();
+  return table;
+}
+
+void WriteComparison(const std::string& dir, const std::vector<ComparisonRow>& rows) {
+  const std::string csv_path = dir + "/comparison.csv";
+  std::ofstream out = OpenOutputFile(csv_path);
+  CsvTableWriter<ComparisonRow> writer(&out, ComparisonFields(), csv_path);
+  for (const ComparisonRow& row : rows) writer.Write(row);
+  WriteMarkdownTable(dir + "/comparison.md", rows, ComparisonFields());
 }
 
 }  // namespace unveil

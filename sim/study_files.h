@@ -52,4 +52,19 @@ struct MergedStudy {
 /// it. Throws InputError naming the part and what is wrong.
 MergedStudy MergeStudyParts(const std::vector<std::string>& dirs);
 
+/// One cell of a comparison (`unveil-study --compare`): a controller on a
+/// protocol, and its study's summary.
+struct ComparisonRow {
+  std::string protocol;
+  std::string controller;
+  StudySummary summary;
+};
+/// comparison.csv's columns (numbers to 4 significant digits; each study's
+/// summary.json has them exactly): protocol, controller, scenes, success_rate,
+/// final_visible_mean, duration_mean_s (s), unsettled, path_length_mean
+/// (m), max_roll_change (rad), nearest_obstacle (m), wall_time_s (s).
+const FieldTable<ComparisonRow>& ComparisonFields();
+/// DIR/comparison.csv and DIR/comparison.md (the same table in Markdown).
+void WriteComparison(const std::string& dir, const std::vector<ComparisonRow>& rows);
+
 }  // namespace unveil

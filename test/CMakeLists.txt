@@ -86,6 +86,8 @@ set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
 add_test(NAME study_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_shards_test.sh
          ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:golden_compare>)
 set_tests_properties(study_shards PROPERTIES TIMEOUT 300)
+add_test(NAME study_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_compare_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(study_compare PROPERTIES TIMEOUT 300)
 
 # The servo and the replay link no simulator (no Bullet).
 add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_simulator_test.sh

@@ -119,5 +119,12 @@ std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path) {
 
 void RequireCsv(bool ok, const std::string& message) { UNVEIL_THROW_UNLESS(ok, message); }
 
+void WriteTextFile(const std::string& path, const std::string& text) {
+  std::ofstream out = OpenOutputFile(path);
+  out << text;
+  out.flush();
+  UNVEIL_THROW_UNLESS(out.good(), path << ": write failed (disk full?)");
+}
+
 }  // namespace internal
 }  // namespace unveil

@@ -174,11 +174,37 @@ void WriteCsvLine(std::ostream* out, const std::string& line, const std::string&
 std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path);
 /// Throws InputError(message) unless `ok`.
 void RequireCsv(bool ok, const std::string& message);
+/// Writes `text` to `path`; throws InputError naming it when it cannot.
+void WriteTextFile(const std::string& path, const std::string& text);
 }  // namespace internal
 
 template <typename Record>
 void CsvTableWriter<Record>::WriteLine(const std::string& line) {
   internal::WriteCsvLine(out_, line, name_);
+}
+
+/// Writes `records` to `path` as a Markdown table, one column per field
+/// ("name (unit)"), each cell spelled as in CSV ("|" escaped); throws
+/// InputError naming the file when it cannot be written.
+template <typename Record>
+void WriteMarkdownTable(const std::string& path, const std::vector<Record>& records, const FieldTable<Record>& fields) {
+  std::string text = "|";
+  std::string rule = "|";
+  for (const Field<Record>& field : fields) {
+    text += " " + field.name + (field.unit.empty() ? "" : " (" + field.unit + ")") + " |";
+    rule += " --- |";
+  }
+  text += "\n" + rule + "\n";
+  for (const Record& record : records) {
+    text += "|";
+    for (const Field<Record>& field : fields) {
+      std::string cell = FormatCsvCell(field.get(record), field.precision);
+      for (std::size_t at = cell.find('|'); at != std::string::npos; at = cell.find('|', at + 2)) cell.replace(at, 1, "\\|");
+      text += " " + cell + " |";
+    }
+    text += "\n";
+  }
+  internal::WriteTextFile(path, text);
 }
 
 /// Reads a CSV file written by CsvTableWriter with the settable fields of

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""The chart of an unveil-study --compare run.
+
+    python3 plot_comparison.py DIR
+
+reads DIR/comparison.csv and writes DIR/comparison.png: per protocol, each
+controller's success rate, mean camera path and largest roll change.
+"""
+import csv
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: plot_comparison.py DIR", file=sys.stderr)
+        return 2
+    out = Path(argv[1])
+    try:
+        with open(out / "comparison.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        print(f"plot_comparison.py: error: {e}", file=sys.stderr)
+        return 1
+    protocols = list(dict.fromkeys(r["protocol"] for r in rows))
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    panels = [("success_rate", "success rate (%)", 100.0),
+              ("path_length_mean", "mean camera path (m)", 1.0),
+              ("max_roll_change", "largest roll change (deg)", 180.0 / math.pi)]
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4))
+    width = 0.8 / max(1, len(controllers))
+    for ax, (column, label, scale) in zip(axes, panels):
+        for k, controller in enumerate(controllers):
+            values = []
+            for protocol in protocols:
+                match = [r for r in rows if r["protocol"] == protocol and r["controller"] == controller]
+                values.append(float(match[0][column]) * scale if match else 0.0)
+            xs = [i + (k - (len(controllers) - 1) / 2) * width for i in range(len(protocols))]
+            ax.bar(xs, values, width, label=controller)
+        ax.set_xticks(range(len(protocols)))
+        ax.set_xticklabels(protocols)
+        ax.set_ylabel(label)
+        ax.grid(axis="y", alpha=0.3)
+    scenes = rows[0]["scenes"] if rows else "?"
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"unveil-study --compare ({scenes} scenes per cell)")
+    fig.tight_layout()
+    fig.savefig(out / "comparison.png", dpi=110)
+    print(f"plot_comparison.py: wrote {out / 'comparison.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
