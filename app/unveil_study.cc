@@ -178,6 +178,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir, unveil::StudySummary
   }
   unveil::VineStudyConfig config;
   config.scene_path = flags.scene;
+  config.dense = flags.protocol == "vine-dense";
   config.scenes = flags.scenes.value_or(10);
   UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
   config.seed = static_cast<std::uint64_t>(flags.seed.value_or(1));
@@ -194,7 +195,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir, unveil::StudySummary
   config.loop.scene = unveil::LoadSceneFile(config.scene_path);
   config.loop.task.reaching.roi_radius = config.loop.scene.roi_radius;
   config.Validate();
-  nlohmann::ordered_json params = {{"protocol", "vine"},
+  nlohmann::ordered_json params = {{"protocol", flags.protocol},
                                     {"perception", "camera"},
                                     {"scene", config.scene_path},
                                     {"seed", config.seed},
@@ -213,7 +214,8 @@ int RunVine(const Flags& flags, const std::string& exe_dir, unveil::StudySummary
   const std::string dir = flags.out + "/";
   unveil::WriteScenesCsv(dir + "scenes.csv", results);
   unveil::WriteSummaryJson(dir + "summary.json", s, params);
-  std::printf("unveil-study: protocol vine (camera perception), %d scenes (seeds %llu..%llu), %s\n", s.scenes,
+  std::printf("unveil-study: protocol %s (camera perception), %d scenes (seeds %llu..%llu), %s\n",
+              flags.protocol.c_str(), s.scenes,
               static_cast<unsigned long long>(config.seed),
               static_cast<unsigned long long>(config.seed + config.scenes - 1), config.scene_path.c_str());
   PrintSummary(s, config.loop.t_max, config.loop.task.controller, dir);
@@ -239,7 +241,7 @@ int RunMerge(const Flags& flags, const std::string& exe_dir) {
 }
 
 int RunProtocol(const Flags& flags, const std::string& exe_dir, unveil::StudySummary* summary_out = nullptr) {
-  if (flags.protocol == "vine") return RunVine(flags, exe_dir, summary_out);
+  if (flags.protocol == "vine" || flags.protocol == "vine-dense") return RunVine(flags, exe_dir, summary_out);
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
                       "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
                           << *flags.perception << "'");
@@ -298,8 +300,8 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
                                                           << "' (reach, paper, unveil+)");
   }
   for (const std::string& p : protocols) {
-    UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || p == "vine",
-                        "--protocols: no protocol '" << p << "' (paper, calibrated, vine)");
+    UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || p == "vine" || p == "vine-dense",
+                        "--protocols: no protocol '" << p << "' (paper, calibrated, vine, vine-dense)");
   }
   std::vector<unveil::ComparisonRow> rows;
   for (const std::string& protocol : protocols) {
@@ -308,7 +310,7 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
       cell.compare = false;
       cell.protocol = protocol;
       cell.controller = controller;
-      cell.perception = protocol == "vine" ? "camera" : "direct";
+      cell.perception = protocol.rfind("vine", 0) == 0 ? "camera" : "direct";
       cell.out = flags.out + "/" + protocol + "_" + controller;
       cell.no_plots = true;
       cell.quiet = true;
@@ -339,7 +341,8 @@ int main(int argc, char** argv) {
   CLI::App app{"unveil-study: the paper's simulation study of the unveiling controller"};
   app.add_option("--protocol", flags.protocol,
                  "vine: the closed loop (camera, segmentation, UR5e) on the vine scene with "
-                 "jittered leaves; paper: the literal protocol (occluders of radius d_c, no FOV); "
+                 "jittered leaves; vine-dense: the same with its leaves 1.3x larger and three more "
+                 "across the view of the stalk; paper: the literal protocol (occluders of radius d_c, no FOV); "
                  "calibrated: occluders and FOV giving the paper's ~48 % initial visibility, "
                  "the controller seeing their surfaces");
   app.add_option("--out", flags.out, "output folder")->required();

@@ -9,6 +9,8 @@
 #include "lib/common/check.h"
 #include "sim/paper_scenes.h"
 #include "sim/raycast_camera.h"
+#include "sim/scene_file.h"
+#include "sim/ur5e.h"
 
 namespace unveil {
 
@@ -36,6 +38,45 @@ SceneDescription JitterLeaves(const SceneDescription& base, std::uint64_t seed, 
   return scene;
 }
 
+SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed) {
+  SceneDescription scene = base;
+  const Primitive* leaf = nullptr;
+  Eigen::Vector3d ooi_W = Eigen::Vector3d::Zero();
+  for (Primitive& p : scene.primitives) {
+    if (p.shape == PrimitiveShape::kDisc) p.size.head<2>() *= 1.3;
+    if (p.ooi) ooi_W = p.X_WP.translation();
+  }
+  for (const Primitive& p : scene.primitives) {
+    if (p.shape == PrimitiveShape::kDisc) {
+      leaf = &p;
+      break;
+    }
+  }
+  UNVEIL_THROW_UNLESS(leaf != nullptr, scene.path << ": vine-dense needs a disc leaf in the scene to copy");
+  const Primitive model = *leaf;
+  const Eigen::Vector3d camera_W = CameraPose(RobotOf(scene), scene.start_joints).translation();
+  const Eigen::Vector3d along = ooi_W - camera_W;
+  const Eigen::Vector3d side = along.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d up = along.cross(side).normalized();  // (side, up, along): right-handed
+  SceneRandom random(seed ^ 0x9E3779B97F4A7C15ULL);  // not the jitter's stream
+  int k = 0;
+  for (const double fraction : {0.35, 0.55, 0.75}) {
+    Primitive p = model;
+    p.name = "dense_leaf_" + std::to_string(k++);
+    const Eigen::Vector3d centre =
+        camera_W + fraction * along + random.Uniform(-0.03, 0.03) * side + random.Uniform(-0.03, 0.03) * up;
+    const double a = random.Uniform(-30.0, 30.0) * M_PI / 180.0, b = random.Uniform(-30.0, 30.0) * M_PI / 180.0;
+    // Facing the camera (the disc's normal along the view), then turned.
+    Eigen::Matrix3d facing;
+    facing << side, up, along.normalized();
+    p.X_WP.setIdentity();
+    p.X_WP.linear() = (Eigen::AngleAxisd(a, side) * Eigen::AngleAxisd(b, up)).toRotationMatrix() * facing;
+    p.X_WP.translation() = centre;
+    scene.primitives.push_back(p);
+  }
+  return scene;
+}
+
 namespace {
 
 // OOI pixels from `X_WC` with nothing but the OOI in the scene.
@@ -58,7 +99,8 @@ double Fraction(int seen, int unoccluded) {
 
 SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& base, std::uint64_t seed) {
   ClosedLoopConfig loop = config.loop;
-  loop.scene = JitterLeaves(base, seed, config.leaf_jitter, config.leaf_yaw_jitter);
+  loop.scene = JitterLeaves(config.dense ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
+                            config.leaf_yaw_jitter);
   SceneResult result;
   result.seed = seed;
   const ClosedLoopResult r = RunClosedLoop(loop);

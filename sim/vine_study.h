@@ -21,6 +21,9 @@ namespace unveil {
 
 struct VineStudyConfig {
   std::string scene_path;
+  /// `vine-dense`: the leaves 1.3x larger and three more between the start
+  /// view and the stalk (DenseLeaves()), then jittered as the others.
+  bool dense{false};
   int scenes{10};
   std::uint64_t seed{1};      ///< scene i uses seed + i
   double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
@@ -30,6 +33,12 @@ struct VineStudyConfig {
   VineStudyConfig() { loop.t_max = 8.0; }
   void Validate() const;
 };
+
+/// The base scene made dense for run `seed`: every disc leaf 1.3x larger,
+/// and three copies of the first leaf across the line from the start camera
+/// to the OOI, at 35 %, 55 % and 75 % of the way, each moved across it by
+/// U(−3 cm, 3 cm)² and turned by U(−30°, 30°) about two axes.
+SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed);
 
 /// The scene of run `seed`: the base scene with its disc leaves jittered.
 SceneDescription JitterLeaves(const SceneDescription& base, std::uint64_t seed,

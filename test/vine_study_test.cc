@@ -1,6 +1,10 @@
 #include "sim/vine_study.h"
 
 #include <gtest/gtest.h>
+#include <cmath>
+#include "sim/ur5e.h"
+#include "sim/raycast_camera.h"
+#include <opencv2/core.hpp>
 
 namespace unveil {
 namespace {
@@ -30,6 +34,39 @@ TEST(VineStudy, JitterMovesOnlyTheLeaves) {
     EXPECT_FALSE(pa.X_WP.isApprox(c.primitives[i].X_WP));
   }
   EXPECT_EQ(leaves, 3);
+}
+
+// vine-dense: the leaves 1.3x larger, and three more across the line from
+// the start camera to the stalk (proper rotations, within 3 cm of it per
+// axis across, at 35, 55, 75 % of the way), the same for the same seed; the
+// start view then shows less of the stalk than the plain scene's.
+TEST(VineStudy, DenseLeavesCrossTheViewOfTheStalk) {
+  const SceneDescription base = LoadSceneFile(kVine);
+  const SceneDescription dense = DenseLeaves(base, 4);
+  ASSERT_EQ(dense.primitives.size(), base.primitives.size() + 3);
+  for (std::size_t i = 0; i < base.primitives.size(); ++i) {
+    const double scale = base.primitives[i].shape == PrimitiveShape::kDisc ? 1.3 : 1.0;
+    EXPECT_TRUE(dense.primitives[i].size.head<2>().isApprox(scale * base.primitives[i].size.head<2>()));
+  }
+  Eigen::Vector3d stalk = Eigen::Vector3d::Zero();
+  for (const auto& p : base.primitives) {
+    if (p.ooi) stalk = p.X_WP.translation();
+  }
+  const Eigen::Vector3d camera = CameraPose(RobotOf(base), base.start_joints).translation();
+  const double fractions[] = {0.35, 0.55, 0.75};
+  for (int k = 0; k < 3; ++k) {
+    const Primitive& leaf = dense.primitives[base.primitives.size() + static_cast<std::size_t>(k)];
+    EXPECT_EQ(leaf.shape, PrimitiveShape::kDisc);
+    EXPECT_NEAR(leaf.X_WP.linear().determinant(), 1.0, 1e-12);
+    const Eigen::Vector3d offset = leaf.X_WP.translation() - (camera + fractions[k] * (stalk - camera));
+    EXPECT_LE(offset.norm(), 0.03 * std::sqrt(2.0) + 1e-12);
+    EXPECT_NEAR(offset.dot((stalk - camera).normalized()), 0.0, 1e-12);  // across the line only
+  }
+  const SceneDescription again = DenseLeaves(base, 4);
+  EXPECT_TRUE(again.primitives.back().X_WP.isApprox(dense.primitives.back().X_WP));
+  RaycastCamera plain(base.primitives, base.camera), crowded(dense.primitives, base.camera);
+  const Eigen::Isometry3d X_WC = CameraPose(RobotOf(base), base.start_joints);
+  EXPECT_LT(cv::countNonZero(crowded.Render(X_WC).ooi_mask), cv::countNonZero(plain.Render(X_WC).ooi_mask));
 }
 
 // One run: the visible fractions are the seen over the unoccluded OOI
