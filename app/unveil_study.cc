@@ -314,6 +314,7 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
       cell.out = flags.out + "/" + protocol + "_" + controller;
       cell.no_plots = true;
       cell.quiet = true;
+      cell.scenes = flags.scenes.value_or(100);  // the same in every cell (the protocols' defaults differ)
       unveil::ComparisonRow row{protocol, controller, {}};
       const int status = RunProtocol(cell, exe_dir, &row.summary);
       if (status != 0) return status;
@@ -380,7 +381,8 @@ int main(int argc, char** argv) {
   app.add_option("--shard", flags.shard,
                  "K/N: run only the K-th of N slices of the scenes (K from 1), for --merge to combine");
   app.add_flag("--compare", flags.compare,
-               "run every controller of --controllers on every protocol of --protocols (same scenes and seeds) "
+               "run every controller of --controllers on every protocol of --protocols (the same --scenes, "
+               "default 100, and seeds) "
                "and write OUT/comparison.csv, comparison.md and comparison.png");
   app.add_option("--controllers", flags.controllers, "with --compare (default reach,paper,unveil+)");
   app.add_option("--protocols", flags.protocols, "with --compare (default calibrated,vine)");
