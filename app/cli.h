@@ -65,16 +65,24 @@ inline std::string ExecutableDir() {
 /// --controller NAME: which controller the servo task is.
 inline void AddControllerFlag(CLI::App& app, std::optional<std::string>* name) {
   app.add_option("--controller", *name,
-                 "reach (v_c1 alone), paper (v_c1 + v_c2: the default) or unveil+ (the paper's extended: "
-                 "memory, search, roll hold, margin; README \"unveil+\")");
+                 "reach (v_c1 alone), paper (v_c1 + v_c2: the default), unveil+ (the paper's extended: "
+                 "memory, search, roll hold, margin) or mts (3D-Move-to-See-style; simulated scenes only); "
+                 "README \"Controllers\"");
 }
 
 /// Sets the task's controller from --controller, if given.
 inline void ApplyControllerFlag(const std::optional<std::string>& name, UnveilTaskParams* params) {
   if (!name) return;
   const std::optional<ControllerKind> kind = ParseControllerKind(*name);
-  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper or unveil+, got '" << *name << "'");
+  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper, unveil+ or mts, got '" << *name << "'");
   params->controller = *kind;
+}
+
+/// For the executables without a simulated scene: mts cannot score its views.
+inline void RequireScoredViews(const UnveilTaskParams& params, const char* where) {
+  UNVEIL_THROW_UNLESS(params.controller != ControllerKind::kMts,
+                      "--controller mts renders its views from a simulated scene: not in " << where
+                          << " (use unveil-experiment or unveil-study --protocol vine)");
 }
 
 }  // namespace unveil

@@ -66,6 +66,7 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   config.roi_center_C = ParseVector("--roi", *flags.roi);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
+  unveil::RequireScoredViews(config.task, "unveil-replay");
   if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
   if (flags.segmentation) {
     config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
@@ -97,6 +98,7 @@ int RunLog(const Flags& flags) {
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
+  unveil::RequireScoredViews(config.task, "unveil-replay");
   config.task.reaching.roi_radius = flags.roi_radius.value_or(roi.radius);
   config.roi_center_W = roi.center_W;
   std::ofstream csv(flags.out);

@@ -49,6 +49,7 @@ int Run(const Flags& flags) {
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
+  unveil::RequireScoredViews(config.task, "unveil-servo");
   config.task.reaching.roi_radius = roi.radius;
   config.roi_center_W = roi.center_W;
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,

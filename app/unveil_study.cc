@@ -88,6 +88,7 @@ StudyConfig MakeConfig(const Flags& flags) {
     if (flags.protocol == "paper") config.obstacle_radius = config.task.occlusion.d_c;
   }
   unveil::ApplyControllerFlag(flags.controller, &config.task);
+  unveil::RequireScoredViews(config.task, "--protocol paper or calibrated");
   if (flags.scenes) config.scenes = *flags.scenes;
   if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);
   if (flags.points) config.points = *flags.points;
@@ -297,7 +298,7 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
   const std::vector<std::string> controllers = SplitList(flags.controllers), protocols = SplitList(flags.protocols);
   for (const std::string& c : controllers) {
     UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c), "--controllers: no controller '" << c
-                                                          << "' (reach, paper, unveil+)");
+                                                          << "' (reach, paper, unveil+, mts)");
   }
   for (const std::string& p : protocols) {
     UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || p == "vine" || p == "vine-dense",

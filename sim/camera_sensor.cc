@@ -36,6 +36,10 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
   return o;
 }
 
+double RenderedViewScorer::Score(const Eigen::Isometry3d& X_WC) const {
+  return cv::countNonZero(camera_.Render(X_WC).ooi_mask);
+}
+
 std::optional<ClassifiedCloud> CameraSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
   ClassifiedCloud cloud(t, X_WC, Points3(3, 0), Points3(3, 0));
   last_ = ObserveScene(&camera_, X_WC, segmentation_, t, &cloud.ooi_C, &cloud.obstacle_C);

@@ -9,6 +9,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "lib/controller/view_scorer.h"
 #include "lib/loop/sensor.h"
 #include "lib/perception/red_segmenter.h"
 #include "sim/primitive.h"
@@ -37,6 +38,19 @@ ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& se
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
                            const RedSegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles);
+
+/// The views of the `mts` baseline scored by rendering the scene: the OOI
+/// pixels of the ground-truth mask (a real camera array would segment its
+/// images; here the segmentation's errors are left out of the baseline).
+class RenderedViewScorer final : public ViewScorer {
+ public:
+  RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera)
+      : camera_(primitives, camera) {}
+  double Score(const Eigen::Isometry3d& X_WC) const override;
+
+ private:
+  mutable RaycastCamera camera_;  // (Render() counts frames)
+};
 
 class CameraSensor final : public Sensor {
  public:

@@ -3,6 +3,9 @@
 #include <cmath>
 
 #include "lib/common/check.h"
+#include <memory>
+
+#include "sim/camera_sensor.h"
 #include "sim/ur5e_robot.h"
 
 namespace unveil {
@@ -44,6 +47,11 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
   CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation);
   UnveilTask task(config.TaskParams());
+  std::unique_ptr<RenderedViewScorer> views;  // mts: its nine views, rendered
+  if (config.task.controller == ControllerKind::kMts) {
+    views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera);
+    task.setViewScorer(views.get());
+  }
   ClosedLoopResult result;
   result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step);
   result.first = camera.first();

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lib/common/check.h"
 #include "lib/controller/unveil_plus.h"
 #include "lib/controller/unveil_task.h"
 
@@ -40,10 +41,11 @@ const Points3 kOoi = Cols({{0, 0, 2}, {0.1, 0.05, 2.2}});
 const Points3 kObstacles = Cols({{0.15, 0, 1}, {0.2, 0.1, 1.3}});
 
 TEST(Controllers, NamesRoundTrip) {
-  for (const ControllerKind k : {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus}) {
+  for (const ControllerKind k :
+       {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus, ControllerKind::kMts}) {
     EXPECT_EQ(ParseControllerKind(ControllerName(k)), k);
   }
-  EXPECT_FALSE(ParseControllerKind("mts").has_value());
+  EXPECT_FALSE(ParseControllerKind("nbv").has_value());
   EXPECT_EQ(UnveilTaskParams().controller, ControllerKind::kPaper);  // nothing published changes
 }
 
@@ -206,6 +208,43 @@ TEST(Controllers, MarginPushesAwayFromTheNearestObstacle) {
   EXPECT_EQ(t.tail<3>(), Eigen::Vector3d::Zero());
   EXPECT_EQ(MarginTwist(Cols({{0, 0, 0.5}}), 0.15, 0.2), Twist::Zero());
   EXPECT_EQ(MarginTwist(Points3(3, 0), 0.15, 0.2), Twist::Zero());
+}
+
+// A scorer whose score rises along a world direction: a known gradient.
+class PlaneScorer final : public ViewScorer {
+ public:
+  explicit PlaneScorer(const Eigen::Vector3d& slope) : slope_(slope) {}
+  double Score(const Eigen::Isometry3d& X_WC) const override { return 100.0 + slope_.dot(X_WC.translation()); }
+
+ private:
+  Eigen::Vector3d slope_;
+};
+
+// mts climbs a known gradient: its term is speed·ĝ, ĝ the slope's part in
+// the camera's image plane, in the camera frame; nothing when every view
+// scores the same; without views it refuses the cloud.
+TEST(Controllers, MtsClimbsAKnownGradient) {
+  UnveilTaskParams params = Unfiltered(ControllerKind::kMts);
+  const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.2, 0.1, 0.0) *
+                                 Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1.0, 0.3).normalized());
+  const Eigen::Vector3d slope_W(30.0, -10.0, 50.0);
+  PlaneScorer scorer(slope_W);
+  UnveilTask task(params);
+  task.setViewScorer(&scorer);
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  task.setRoiCenter(Eigen::Vector3d(0, 0, 0.5));
+  task.computeControlLaw();
+  Eigen::Vector3d in_plane = X_WC.linear().transpose() * slope_W;  // camera frame
+  in_plane.z() = 0.0;  // the grid spans x and y only
+  EXPECT_TRUE(task.v_c2().head<3>().isApprox(params.mts.speed * in_plane.normalized(), 1e-9))
+      << task.v_c2().transpose();
+  EXPECT_EQ(task.v_c2().tail<3>(), Eigen::Vector3d::Zero());
+  PlaneScorer flat(Eigen::Vector3d::Zero());
+  task.setViewScorer(&flat);
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(task.v_c2(), Twist::Zero());
+  UnveilTask blind(params);
+  EXPECT_THROW(blind.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0)), InputError);
 }
 
 }  // namespace

@@ -25,6 +25,6 @@ for cell in calibrated_reach calibrated_unveil+ vine_reach vine_unveil+; do
     || { echo "FAIL: $cell success rate $rate, summary.json $exact"; exit 1; }
   grep -q "\"controller\": \"$controller\"" "$work/c/$cell/summary.json" || { echo "FAIL: $cell controller"; exit 1; }
 done
-if err=$("$bin/unveil-study" --compare --controllers paper,mts --out "$work/x" 2>&1); then echo "FAIL: mts accepted"; exit 1; fi
-grep -q "^unveil-study: error: --controllers: no controller 'mts'" <<< "$err" || { echo "FAIL: $err"; exit 1; }
+if err=$("$bin/unveil-study" --compare --controllers paper,nbv --out "$work/x" 2>&1); then echo "FAIL: nbv accepted"; exit 1; fi
+grep -q "^unveil-study: error: --controllers: no controller 'nbv'" <<< "$err" || { echo "FAIL: $err"; exit 1; }
 echo "ok: --compare wrote one row per protocol and controller"

@@ -42,6 +42,9 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"plus_margin", &p->plus.margin},
       {"plus_margin_distance", &p->plus.margin_distance},
       {"plus_k_margin", &p->plus.k_margin},
+      // mts (--controller mts).
+      {"mts_spacing", &p->mts.spacing},
+      {"mts_speed", &p->mts.speed},
   };
 }
 

@@ -17,6 +17,7 @@ std::optional<ControllerKind> ParseControllerKind(const std::string& name) {
   if (name == "reach") return ControllerKind::kReach;
   if (name == "paper") return ControllerKind::kPaper;
   if (name == "unveil+") return ControllerKind::kUnveilPlus;
+  if (name == "mts") return ControllerKind::kMts;
   return std::nullopt;
 }
 
@@ -28,6 +29,8 @@ const char* ControllerName(ControllerKind kind) {
       return "paper";
     case ControllerKind::kUnveilPlus:
       return "unveil+";
+    case ControllerKind::kMts:
+      return "mts";
   }
   return "paper";
 }
@@ -91,6 +94,8 @@ void UnveilTaskParams::Validate() const {
                       "plus_roll_tolerance must be in [0, pi) rad, got " << plus.roll_tolerance);
   positive("plus_margin_distance", plus.margin_distance);
   positive("plus_k_margin", plus.k_margin);
+  positive("mts_spacing", mts.spacing);
+  positive("mts_speed", mts.speed);
   UNVEIL_THROW_UNLESS(filter_pole < 0.0,
                       "filter_pole must be < 0 (or -inf for no filter), got " << filter_pole);
 }
@@ -167,6 +172,35 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
   diagnostics_.hidden_pivots = 0;
   diagnostics_.searching = false;
   switch (params_.controller) {
+    case ControllerKind::kMts: {
+      UNVEIL_THROW_UNLESS(scorer_ != nullptr, "the mts controller needs views to score (a simulated scene)");
+      double f[3][3];
+      double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+      for (int i = -1; i <= 1; ++i) {
+        for (int j = -1; j <= 1; ++j) {
+          const Eigen::Isometry3d view = X_WC * Eigen::Translation3d(i * params_.mts.spacing, j * params_.mts.spacing, 0.0);
+          f[i + 1][j + 1] = scorer_->Score(view);
+          lowest = std::min(lowest, f[i + 1][j + 1]);
+          highest = std::max(highest, f[i + 1][j + 1]);
+        }
+      }
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();  // the plane's slope in the image plane
+      for (int i = -1; i <= 1; ++i) {
+        for (int j = -1; j <= 1; ++j) {
+          g.x() += i * f[i + 1][j + 1];
+          g.y() += j * f[i + 1][j + 1];
+        }
+      }
+      g /= 6.0 * params_.mts.spacing;
+      if (highest > lowest && g.norm() > 0.0) term.head<3>() = params_.mts.speed * g.normalized();
+      field.n = visible;
+      field.skipped_ooi = static_cast<int>(p_ooi_C.cols()) - visible;
+      for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
+        (p_obstacle_C.col(j).allFinite() ? field.m : field.skipped_obstacle) += 1;
+      }
+      field.min_r_hat = std::numeric_limits<double>::infinity();
+      break;
+    }
     case ControllerKind::kReach: {  // v_c1 alone: the points only counted
       field.n = visible;
       field.skipped_ooi = static_cast<int>(p_ooi_C.cols()) - visible;

@@ -37,6 +37,7 @@
 #include "lib/controller/servo_controller.h"
 #include "lib/controller/types.h"
 #include "lib/controller/unveil_plus.h"
+#include "lib/controller/view_scorer.h"
 
 namespace unveil {
 
@@ -45,6 +46,19 @@ enum class ControllerKind {
   kReach,       ///< `reach`: v_c1 alone, the floor every method must beat
   kPaper,       ///< `paper`: v_c1 + v_c2, the paper's (the default)
   kUnveilPlus,  ///< `unveil+`: the paper's extended where it is blind (UnveilPlusParams)
+  kMts,         ///< `mts`: v_c1 + a 3D-Move-to-See-style climb of the visible OOI (MtsParams)
+};
+
+/// The `mts` baseline (after Lehnert et al., "3D Move to See", IROS 2019):
+/// with each cloud, nine views on a 3x3 grid of `spacing` in the camera's
+/// image plane around the real one are scored (ViewScorer: the OOI pixels
+/// each would see); the gradient of the score is the least-squares plane's
+/// slope, g = (Σ i·f_ij, Σ j·f_ij)/(6·spacing), and the camera translates
+/// along it at `speed`, while v_c1 keeps it in the ROI and centred. Zero
+/// when every view scores the same (nothing to climb: no OOI in any view).
+struct MtsParams {
+  double spacing{0.03};  ///< m between the grid's views
+  double speed{0.1};     ///< m/s along the gradient
 };
 /// "reach", "paper" or "unveil+"; nothing for another word.
 std::optional<ControllerKind> ParseControllerKind(const std::string& name);
@@ -86,6 +100,7 @@ struct UnveilPlusParams {
 struct UnveilTaskParams {
   ControllerKind controller{ControllerKind::kPaper};
   UnveilPlusParams plus;          ///< used by unveil+ only
+  MtsParams mts;                  ///< used by mts only
   RegionReachingParams reaching;  ///< k_p, k_o, r
   OcclusionFieldParams occlusion; ///< d_c, d_0, k and the degenerate-case rules
   double max_linear_speed{1.0};   ///< ‖v‖ limit (m/s)
@@ -161,6 +176,8 @@ class UnveilTask final : public ServoController {
   void setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C, const Points3& p_obstacle_C) override;
   /// unveil+ holds the roll from the first pose given.
   void setCameraPose(const Eigen::Isometry3d& X_WC) override;
+  /// The views `mts` scores (not owned; required by mts, unused by the others).
+  void setViewScorer(const ViewScorer* scorer) { scorer_ = scorer; }
 
   /// Advances one control period and returns the camera-frame twist [v; ω].
   vpColVector computeControlLaw() override;
@@ -207,6 +224,7 @@ class UnveilTask final : public ServoController {
   double search_time_{0.0};  // s of scan so far
   Eigen::Isometry3d X_WC_{Eigen::Isometry3d::Identity()};
   Eigen::Vector3d down_W_{Eigen::Vector3d::UnitY()};  // the camera's y axis at the reference
+  const ViewScorer* scorer_{nullptr};  // mts
 };
 
 /// Scales `twist` by one factor s ∈ (0, 1] so that ‖v‖ ≤ max_linear and
