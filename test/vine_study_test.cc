@@ -82,5 +82,31 @@ TEST(VineStudy, OneRun) {
   EXPECT_GT(r.final_visible, r.initial_visible);
 }
 
+// A scene whose stalk is wholly hidden at the start (seed 6 of the vine
+// protocol): the paper's controller never sees it (v_c2 = 0 with n = 0), and
+// neither does reach; unveil+'s search finds it and unveils it, and so does
+// mts, whose views 3 cm aside see past the leaves.
+TEST(VineStudy, TheSearchFindsAStalkHiddenAtTheStart) {
+  VineStudyConfig config;
+  config.scene_path = kVine;
+  const SceneDescription base = LoadSceneFile(kVine);
+  auto run = [&](ControllerKind kind) {
+    VineStudyConfig c = config;
+    c.loop.task.controller = kind;
+    return RunVineScene(c, base, 6);
+  };
+  const SceneResult paper = run(ControllerKind::kPaper), plus = run(ControllerKind::kUnveilPlus);
+  std::printf("seed 6: paper %.3f -> %.3f, unveil+ %.3f -> %.3f\n", paper.initial_visible, paper.final_visible,
+              plus.initial_visible, plus.final_visible);
+  EXPECT_EQ(paper.initial_visible, 0.0);
+  EXPECT_EQ(paper.final_visible, 0.0);
+  EXPECT_EQ(plus.initial_visible, 0.0);
+  EXPECT_TRUE(plus.success);
+  EXPECT_EQ(run(ControllerKind::kReach).final_visible, 0.0);
+  const SceneResult mts = run(ControllerKind::kMts);
+  std::printf("seed 6: mts %.3f -> %.3f\n", mts.initial_visible, mts.final_visible);
+  EXPECT_TRUE(mts.success);
+}
+
 }  // namespace
 }  // namespace unveil
