@@ -7,34 +7,12 @@
 #include "lib/common/check.h"
 #include "lib/controller/unveil_plus.h"
 #include "lib/controller/unveil_task.h"
+#include "test/task_test_util.h"
 
 namespace unveil {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Points3 Cols(std::initializer_list<Eigen::Vector3d> points) {
-  Points3 m(3, static_cast<Eigen::Index>(points.size()));
-  Eigen::Index i = 0;
-  for (const auto& p : points) m.col(i++) = p;
-  return m;
-}
-
-UnveilTaskParams Unfiltered(ControllerKind kind) {
-  UnveilTaskParams p = UnveilTaskParams::PaperSimulation();
-  p.controller = kind;
-  p.filter_pole = -kInf;
-  p.max_linear_speed = 1e6;
-  p.max_angular_speed = 1e6;
-  return p;
-}
-
-Twist ToTwist(const vpColVector& v) {
-  Twist t;
-  for (int i = 0; i < 6; ++i) t[i] = v[i];
-  return t;
-}
-
 // A cloud where v_c2 acts: two OOI points, obstacles near their rays.
 const Eigen::Vector3d kRoi(0.4, -0.2, 3.0);
 const Points3 kOoi = Cols({{0, 0, 2}, {0.1, 0.05, 2.2}});

@@ -9,33 +9,13 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 
 #include "lib/common/check.h"
+#include "test/task_test_util.h"
 
 namespace unveil {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-Points3 Cols(std::initializer_list<Eigen::Vector3d> points) {
-  Points3 m(3, static_cast<Eigen::Index>(points.size()));
-  Eigen::Index i = 0;
-  for (const auto& p : points) m.col(i++) = p;
-  return m;
-}
-
-UnveilTaskParams Unfiltered() {
-  UnveilTaskParams p = UnveilTaskParams::PaperSimulation();
-  p.filter_pole = -kInf;
-  p.max_linear_speed = 1e6;
-  p.max_angular_speed = 1e6;
-  return p;
-}
-
-Twist ToTwist(const vpColVector& v) {
-  Twist t;
-  for (int i = 0; i < 6; ++i) t[i] = v[i];
-  return t;
-}
 
 // Without filter and saturation the output is v_c1 + v_c2, and both parts
 // equal the free functions evaluated on the same input.
