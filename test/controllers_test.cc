@@ -12,7 +12,6 @@
 namespace unveil {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // A cloud where v_c2 acts: two OOI points, obstacles near their rays.
 const Eigen::Vector3d kRoi(0.4, -0.2, 3.0);
 const Points3 kOoi = Cols({{0, 0, 2}, {0.1, 0.05, 2.2}});
