@@ -179,12 +179,12 @@ TEST(Controllers, RollHoldTurnsTheCameraBack) {
 
 // (d) The margin pushes away from the nearest obstacle point within it.
 TEST(Controllers, MarginPushesAwayFromTheNearestObstacle) {
-  const Twist t = MarginTwist(Cols({{0, 0, 0.5}, {0.06, 0, 0.08}, {0, 0.3, 0.1}}), 0.15, 0.2);
+  const Twist t = MarginTwist(NearestObstaclePoint(Cols({{0, 0, 0.5}, {0.06, 0, 0.08}, {0, 0.3, 0.1}})), 0.15, 0.2);
   const Eigen::Vector3d p(0.06, 0, 0.08);  // 0.1 m away
   EXPECT_TRUE(t.head<3>().isApprox(-0.2 * (1 - 0.1 / 0.15) * p / 0.1, 1e-12));
   EXPECT_EQ(t.tail<3>(), Eigen::Vector3d::Zero());
-  EXPECT_EQ(MarginTwist(Cols({{0, 0, 0.5}}), 0.15, 0.2), Twist::Zero());
-  EXPECT_EQ(MarginTwist(Points3(3, 0), 0.15, 0.2), Twist::Zero());
+  EXPECT_EQ(MarginTwist(NearestObstaclePoint(Cols({{0, 0, 0.5}})), 0.15, 0.2), Twist::Zero());
+  EXPECT_EQ(MarginTwist(NearestObstaclePoint(Points3(3, 0)), 0.15, 0.2), Twist::Zero());
 }
 
 // A scorer whose score rises along a world direction: a known gradient.

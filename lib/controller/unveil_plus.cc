@@ -82,16 +82,7 @@ Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double per
   return twist;
 }
 
-double NearestObstacle(const Points3& p_obstacle_C) {
-  double nearest = std::numeric_limits<double>::infinity();
-  for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
-    const double r = p_obstacle_C.col(j).norm();
-    if (std::isfinite(r) && r > 0.0) nearest = std::min(nearest, r);
-  }
-  return nearest;
-}
-
-Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k) {
+Eigen::Vector3d NearestObstaclePoint(const Points3& p_obstacle_C) {
   double nearest = std::numeric_limits<double>::infinity();
   Eigen::Index at = -1;
   for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
@@ -101,9 +92,15 @@ Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k) {
       at = j;
     }
   }
+  return at < 0 ? Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity())
+                : Eigen::Vector3d(p_obstacle_C.col(at));
+}
+
+Twist MarginTwist(const Eigen::Vector3d& nearest_C, double distance, double k) {
   Twist twist = Twist::Zero();
-  if (at < 0 || !(nearest < distance)) return twist;
-  twist.head<3>() = -k * (1.0 - nearest / distance) * (p_obstacle_C.col(at) / nearest);
+  const double r = nearest_C.norm();
+  if (!(r < distance)) return twist;
+  twist.head<3>() = -k * (1.0 - r / distance) * (nearest_C / r);
   return twist;
 }
 

@@ -60,12 +60,13 @@ Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, 
 /// on ever wider loops. Zero for p_r_C = 0.
 Twist ScanTwist(const Eigen::Vector3d& p_r_C, double t, double speed, double period);
 
-/// ‖p‖ of the (finite, non-zero) obstacle point nearest the camera centre,
-/// +∞ if none.
-double NearestObstacle(const Points3& p_obstacle_C);
+/// The (finite, non-zero) obstacle point nearest the camera centre; +∞ in
+/// every coordinate if none.
+Eigen::Vector3d NearestObstaclePoint(const Points3& p_obstacle_C);
 
-/// The camera-frame translation away from the obstacle point nearest to the
-/// camera centre when it is nearer than `distance`: v = −k·(1 − ‖p‖/distance)·p/‖p‖.
-Twist MarginTwist(const Points3& p_obstacle_C, double distance, double k);
+/// The camera-frame translation away from `nearest_C`, the obstacle point
+/// nearest to the camera centre, when it is nearer than `distance`:
+/// v = −k·(1 − ‖p‖/distance)·p/‖p‖.
+Twist MarginTwist(const Eigen::Vector3d& nearest_C, double distance, double k);
 
 }  // namespace unveil

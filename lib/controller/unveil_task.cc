@@ -11,6 +11,40 @@ namespace {
 
 constexpr int kMemoryPoints = 4096;  // unveil+ remembers at most this many OOI voxels
 
+// The counts of a cloud for a controller that evaluates no pair (reach,
+// mts): `usable_ooi` of its OOI points have a ray, its finite obstacle points.
+OcclusionFieldResult CountPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C, int usable_ooi) {
+  OcclusionFieldResult field;
+  field.n = usable_ooi;
+  field.skipped_ooi = static_cast<int>(p_ooi_C.cols()) - usable_ooi;
+  for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
+    (p_obstacle_C.col(j).allFinite() ? field.m : field.skipped_obstacle) += 1;
+  }
+  field.min_r_hat = std::numeric_limits<double>::infinity();
+  return field;
+}
+
+// mts's term (MtsParams): the slope of the least-squares plane through the
+// scores f_ij of the 3x3 grid of views, g = (Σ i·f_ij, Σ j·f_ij)/(6·spacing),
+// followed at `speed`; zero when every view scores the same.
+Twist ClimbTwist(const ViewScorer& scorer, const Eigen::Isometry3d& X_WC, const MtsParams& mts) {
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      const double f = scorer.Score(X_WC * Eigen::Translation3d(i * mts.spacing, j * mts.spacing, 0.0));
+      lowest = std::min(lowest, f);
+      highest = std::max(highest, f);
+      g.x() += i * f;
+      g.y() += j * f;
+    }
+  }
+  g /= 6.0 * mts.spacing;
+  Twist term = Twist::Zero();
+  if (highest > lowest && g.norm() > 0.0) term.head<3>() = mts.speed * g.normalized();
+  return term;
+}
+
 }  // namespace
 
 std::optional<ControllerKind> ParseControllerKind(const std::string& name) {
@@ -168,48 +202,19 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
   OcclusionFieldResult field;
   int visible = 0;  // usable OOI points in view
   for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) visible += UsablePivot(p_ooi_C.col(i)) ? 1 : 0;
+  const Eigen::Vector3d nearest_C = NearestObstaclePoint(p_obstacle_C);
   Twist term = Twist::Zero();
   diagnostics_.hidden_pivots = 0;
   diagnostics_.searching = false;
   switch (params_.controller) {
-    case ControllerKind::kMts: {
+    case ControllerKind::kMts:
       UNVEIL_THROW_UNLESS(scorer_ != nullptr, "the mts controller needs views to score (a simulated scene)");
-      double f[3][3];
-      double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
-      for (int i = -1; i <= 1; ++i) {
-        for (int j = -1; j <= 1; ++j) {
-          const Eigen::Isometry3d view = X_WC * Eigen::Translation3d(i * params_.mts.spacing, j * params_.mts.spacing, 0.0);
-          f[i + 1][j + 1] = scorer_->Score(view);
-          lowest = std::min(lowest, f[i + 1][j + 1]);
-          highest = std::max(highest, f[i + 1][j + 1]);
-        }
-      }
-      Eigen::Vector3d g = Eigen::Vector3d::Zero();  // the plane's slope in the image plane
-      for (int i = -1; i <= 1; ++i) {
-        for (int j = -1; j <= 1; ++j) {
-          g.x() += i * f[i + 1][j + 1];
-          g.y() += j * f[i + 1][j + 1];
-        }
-      }
-      g /= 6.0 * params_.mts.spacing;
-      if (highest > lowest && g.norm() > 0.0) term.head<3>() = params_.mts.speed * g.normalized();
-      field.n = visible;
-      field.skipped_ooi = static_cast<int>(p_ooi_C.cols()) - visible;
-      for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
-        (p_obstacle_C.col(j).allFinite() ? field.m : field.skipped_obstacle) += 1;
-      }
-      field.min_r_hat = std::numeric_limits<double>::infinity();
+      term = ClimbTwist(*scorer_, X_WC, params_.mts);
+      field = CountPoints(p_ooi_C, p_obstacle_C, visible);
       break;
-    }
-    case ControllerKind::kReach: {  // v_c1 alone: the points only counted
-      field.n = visible;
-      field.skipped_ooi = static_cast<int>(p_ooi_C.cols()) - visible;
-      for (Eigen::Index j = 0; j < p_obstacle_C.cols(); ++j) {
-        (p_obstacle_C.col(j).allFinite() ? field.m : field.skipped_obstacle) += 1;
-      }
-      field.min_r_hat = std::numeric_limits<double>::infinity();
+    case ControllerKind::kReach:  // v_c1 alone: the points only counted
+      field = CountPoints(p_ooi_C, p_obstacle_C, visible);
       break;
-    }
     case ControllerKind::kPaper:
       field = evaluate(p_ooi_C, p_obstacle_C);
       term = field.v_c2;
@@ -231,7 +236,7 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
       }
       term = field.v_c2;
       // (d) The margin from the nearest obstacle point.
-      if (plus.margin) term += MarginTwist(p_obstacle_C, plus.margin_distance, plus.k_margin);
+      if (plus.margin) term += MarginTwist(nearest_C, plus.margin_distance, plus.k_margin);
       diagnostics_.remembered = memory_.size();
       break;
     }
@@ -250,7 +255,7 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
   diagnostics_.active_pairs = field.active_pairs;
   diagnostics_.inside_pairs = field.inside_pairs;
   diagnostics_.min_r_hat = field.min_r_hat;
-  diagnostics_.nearest_obstacle = NearestObstacle(p_obstacle_C);
+  diagnostics_.nearest_obstacle = nearest_C.norm();
   diagnostics_.omega_norm = field.omega_norm;
   if (!cloud_valid_) diagnostics_.omega_norm.assign(diagnostics_.omega_norm.size(), 0.0);
 }
