@@ -277,17 +277,6 @@ int RunProtocol(const Flags& flags, const std::string& exe_dir, unveil::StudySum
   return Plot(flags, exe_dir);
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    items.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) return items;
-    start = comma + 1;
-  }
-}
-
 // Every controller of --controllers on every protocol of --protocols, with
 // the same scenes and seeds: each study in OUT/PROTOCOL_CONTROLLER, and the
 // table of their summaries in OUT/comparison.csv, comparison.md and .png.
@@ -295,7 +284,8 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
   UNVEIL_THROW_UNLESS(!flags.controller && !flags.shard && flags.merge.empty() && !flags.perception,
                       "--compare runs every controller of --controllers on every protocol of --protocols: "
                       "no --controller, --perception, --shard or --merge with it");
-  const std::vector<std::string> controllers = SplitList(flags.controllers), protocols = SplitList(flags.protocols);
+  const std::vector<std::string> controllers = unveil::SplitAtCommas(flags.controllers),
+                                 protocols = unveil::SplitAtCommas(flags.protocols);
   for (const std::string& c : controllers) {
     UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c), "--controllers: no controller '" << c
                                                           << "' (reach, paper, unveil+, mts)");

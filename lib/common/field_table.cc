@@ -70,6 +70,17 @@ void WriteJsonFile(const std::string& path, const nlohmann::ordered_json& json) 
   UNVEIL_THROW_UNLESS(out.good(), path << ": write failed (disk full?)");
 }
 
+std::vector<std::string> SplitAtCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    parts.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) return parts;
+    start = comma + 1;
+  }
+}
+
 bool ParseCell(const std::string& cell, bool* value) {
   if (cell != "0" && cell != "1") return false;
   *value = cell == "1";
@@ -103,15 +114,7 @@ std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path) {
   std::string line;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> cells;
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t comma = line.find(',', start);
-      cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    rows.push_back(std::move(cells));
+    rows.push_back(SplitAtCommas(line));
   }
   UNVEIL_THROW_UNLESS(!rows.empty() && !rows.front().front().empty(), path << ": no header line");
   return rows;

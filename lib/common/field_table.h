@@ -47,6 +47,9 @@ struct Field {
   std::function<bool(const std::string& cell, Record*)> set{};
 };
 
+/// `text` cut at every comma ("a,,b" gives "a", "", "b"; "" gives one "").
+std::vector<std::string> SplitAtCommas(const std::string& text);
+
 /// Reads a cell as the tables spell it: a flag 1/0, an integer, a number
 /// (inf, -inf, nan included); false for anything else.
 bool ParseCell(const std::string& cell, bool* value);
