@@ -66,7 +66,8 @@ inline std::string ExecutableDir() {
 inline void AddControllerFlag(CLI::App& app, std::optional<std::string>* name) {
   app.add_option("--controller", *name,
                  "reach (v_c1 alone), paper (v_c1 + v_c2: the default), unveil+ (the paper's extended: "
-                 "memory, search, roll hold, margin) or mts (3D-Move-to-See-style; simulated scenes only); "
+                 "memory, search, roll hold, margin, trimmed rays), mts (3D-Move-to-See-style) or nbv (local "
+                 "next-best-view; mts and nbv in simulated scenes only); "
                  "README \"Controllers\"");
 }
 
@@ -74,15 +75,16 @@ inline void AddControllerFlag(CLI::App& app, std::optional<std::string>* name) {
 inline void ApplyControllerFlag(const std::optional<std::string>& name, UnveilTaskParams* params) {
   if (!name) return;
   const std::optional<ControllerKind> kind = ParseControllerKind(*name);
-  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper, unveil+ or mts, got '" << *name << "'");
+  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper, unveil+, mts or nbv, got '" << *name << "'");
   params->controller = *kind;
 }
 
-/// For the executables without a simulated scene: mts cannot score its views.
+/// For the executables without a simulated scene: mts and nbv cannot score their views.
 inline void RequireScoredViews(const UnveilTaskParams& params, const char* where) {
-  UNVEIL_THROW_UNLESS(params.controller != ControllerKind::kMts,
-                      "--controller mts renders its views from a simulated scene: not in " << where
-                          << " (use unveil-experiment or unveil-study --protocol vine)");
+  UNVEIL_THROW_UNLESS(params.controller != ControllerKind::kMts && params.controller != ControllerKind::kNbv,
+                      "--controller " << ControllerName(params.controller)
+                                      << " renders its views from a simulated scene: not in " << where
+                                      << " (use unveil-experiment or unveil-study --protocol vine)");
 }
 
 }  // namespace unveil

@@ -47,9 +47,13 @@ struct Flags {
   std::optional<std::string> shard;
   std::vector<std::string> merge;
   bool compare{false};
-  std::string controllers{"reach,paper,unveil+"};
-  std::string protocols{"calibrated,vine"};
+  std::string controllers{"reach,paper,mts,nbv,unveil+"};
+  std::string protocols{"calibrated,vine,vine-dense,vine-noisy"};
 };
+
+bool IsVineProtocol(const std::string& protocol) {
+  return protocol == "vine" || protocol == "vine-dense" || protocol == "vine-noisy";
+}
 
 unveil::FieldOfView ParseFov(const std::string& text) {
   unveil::FieldOfView fov;
@@ -180,6 +184,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir, unveil::StudySummary
   unveil::VineStudyConfig config;
   config.scene_path = flags.scene;
   config.dense = flags.protocol == "vine-dense";
+  config.noisy = flags.protocol == "vine-noisy";
   config.scenes = flags.scenes.value_or(10);
   UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
   config.seed = static_cast<std::uint64_t>(flags.seed.value_or(1));
@@ -229,7 +234,7 @@ int RunVine(const Flags& flags, const std::string& exe_dir, unveil::StudySummary
 int RunMerge(const Flags& flags, const std::string& exe_dir) {
   UNVEIL_THROW_UNLESS(!flags.shard, "--shard and --merge do not go together");
   const unveil::MergedStudy merged = unveil::MergeStudyParts(flags.merge);
-  const unveil::StudySummary s = unveil::Summarize(merged.results, merged.wall_time_s);
+  const unveil::StudySummary s = unveil::Summarize(merged.results, merged.timing);
   std::filesystem::create_directories(flags.out);
   const std::string dir = flags.out + "/";
   unveil::WriteScenesCsv(dir + "scenes.csv", merged.results);
@@ -242,7 +247,7 @@ int RunMerge(const Flags& flags, const std::string& exe_dir) {
 }
 
 int RunProtocol(const Flags& flags, const std::string& exe_dir, unveil::StudySummary* summary_out = nullptr) {
-  if (flags.protocol == "vine" || flags.protocol == "vine-dense") return RunVine(flags, exe_dir, summary_out);
+  if (IsVineProtocol(flags.protocol)) return RunVine(flags, exe_dir, summary_out);
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
                       "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
                           << *flags.perception << "'");
@@ -288,20 +293,25 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
                                  protocols = unveil::SplitAtCommas(flags.protocols);
   for (const std::string& c : controllers) {
     UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c), "--controllers: no controller '" << c
-                                                          << "' (reach, paper, unveil+, mts)");
+                                                          << "' (reach, paper, unveil+, mts, nbv)");
   }
   for (const std::string& p : protocols) {
-    UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || p == "vine" || p == "vine-dense",
-                        "--protocols: no protocol '" << p << "' (paper, calibrated, vine, vine-dense)");
+    UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || IsVineProtocol(p),
+                        "--protocols: no protocol '" << p << "' (paper, calibrated, vine, vine-dense, vine-noisy)");
   }
   std::vector<unveil::ComparisonRow> rows;
   for (const std::string& protocol : protocols) {
     for (const std::string& controller : controllers) {
+      if ((controller == "mts" || controller == "nbv") && !IsVineProtocol(protocol)) {
+        std::fprintf(stderr, "unveil-study: --compare: %s on %s skipped (it renders its views from a simulated "
+                             "scene; the paper's protocols have none)\n", controller.c_str(), protocol.c_str());
+        continue;
+      }
       Flags cell = flags;
       cell.compare = false;
       cell.protocol = protocol;
       cell.controller = controller;
-      cell.perception = protocol.rfind("vine", 0) == 0 ? "camera" : "direct";
+      cell.perception = IsVineProtocol(protocol) ? "camera" : "direct";
       cell.out = flags.out + "/" + protocol + "_" + controller;
       cell.no_plots = true;
       cell.quiet = true;
@@ -334,7 +344,8 @@ int main(int argc, char** argv) {
   app.add_option("--protocol", flags.protocol,
                  "vine: the closed loop (camera, segmentation, UR5e) on the vine scene with "
                  "jittered leaves; vine-dense: the same with its leaves 1.3x larger and three more "
-                 "across the view of the stalk; paper: the literal protocol (occluders of radius d_c, no FOV); "
+                 "across the view of the stalk; vine-noisy: the vine seen as by a real RGB-D camera (depth noise, "
+                 "flying pixels, segmentation errors, clouds 30-70 ms late); paper: the literal protocol (occluders of radius d_c, no FOV); "
                  "calibrated: occluders and FOV giving the paper's ~48 % initial visibility, "
                  "the controller seeing their surfaces");
   app.add_option("--out", flags.out, "output folder")->required();
@@ -375,8 +386,10 @@ int main(int argc, char** argv) {
                "run every controller of --controllers on every protocol of --protocols (the same --scenes, "
                "default 100, and seeds) "
                "and write OUT/comparison.csv, comparison.md and comparison.png");
-  app.add_option("--controllers", flags.controllers, "with --compare (default reach,paper,unveil+)");
-  app.add_option("--protocols", flags.protocols, "with --compare (default calibrated,vine)");
+  app.add_option("--controllers", flags.controllers,
+                 "with --compare (default reach,paper,mts,nbv,unveil+; mts and nbv are skipped on the paper's "
+                 "protocols, which have no scene to render)");
+  app.add_option("--protocols", flags.protocols, "with --compare (default calibrated,vine,vine-dense,vine-noisy)");
   app.add_option("--merge", flags.merge,
                  "DIR...: combine the --shard parts in these folders into --out, as one run of the study");
   return unveil::RunCli("unveil-study", app, argc, argv, [&flags]() {

@@ -18,6 +18,7 @@ add_library(unveil_sim
   ur5e_robot.cc
   raycast_camera.cc
   camera_sensor.cc
+  perception_faults.cc
   scene_file.cc
   closed_loop.cc
   run_files.cc

@@ -7,14 +7,21 @@
 
 namespace unveil {
 
-ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation, double min_depth,
-                            double max_depth, Points3* ooi, Points3* obstacles) {
+CloudOptions CameraCloudOptions(const RaycastCameraParams& camera) {
+  CloudOptions options;
+  options.min_depth = camera.min_depth;
+  options.max_depth = camera.max_depth;
+  return options;
+}
+
+ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation,
+                            const CloudOptions& options, Points3* ooi, Points3* obstacles,
+                            const PerceptionFaults* faults, std::uint64_t frame_number) {
   ObservedFrame o;
   o.frame = std::move(frame);
+  if (faults != nullptr) AddFlyingPixels(*faults, frame_number, &o.frame.depth);
   o.segmentation = SegmentRed(o.frame.bgr, segmentation);
-  CloudOptions options;  // the camera already rendered at its stride
-  options.min_depth = min_depth;
-  options.max_depth = max_depth;
+  if (faults != nullptr) AddSegmentationErrors(*faults, frame_number, o.frame.depth, &o.segmentation);
   const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options);
   ClassifiedPoints points = SplitByLabel(*cloud);
   o.n_ooi = static_cast<int>(points.ooi_C.cols());
@@ -29,8 +36,8 @@ ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& se
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
                            const RedSegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles) {
-  ObservedFrame o = PerceiveFrame(camera->Render(X_WC), segmentation, camera->params().min_depth,
-                                  camera->params().max_depth, ooi, obstacles);
+  ObservedFrame o = PerceiveFrame(camera->Render(X_WC), segmentation, CameraCloudOptions(camera->params()), ooi,
+                                  obstacles);
   o.t = t;
   o.X_WC = X_WC;
   return o;
@@ -42,7 +49,11 @@ double RenderedViewScorer::Score(const Eigen::Isometry3d& X_WC) const {
 
 std::optional<ClassifiedCloud> CameraSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
   ClassifiedCloud cloud(t, X_WC, Points3(3, 0), Points3(3, 0));
-  last_ = ObserveScene(&camera_, X_WC, segmentation_, t, &cloud.ooi_C, &cloud.obstacle_C);
+  last_ = PerceiveFrame(camera_.Render(X_WC), segmentation_, cloud_, &cloud.ooi_C, &cloud.obstacle_C,
+                        faults_.any() ? &faults_ : nullptr, frames_++);
+  last_.t = t;
+  last_.X_WC = X_WC;
+  if (unoccluded_) last_.unoccluded_ooi_px = cv::countNonZero(unoccluded_->Render(X_WC).ooi_mask);
   if (!have_first_) {
     first_ = last_;
     have_first_ = true;
@@ -50,9 +61,21 @@ std::optional<ClassifiedCloud> CameraSensor::Observe(const Eigen::Isometry3d& X_
   return cloud;
 }
 
+void CameraSensor::JudgeUnveiling(double success_ratio) {
+  RaycastCameraParams params = camera_.params();
+  params.depth_noise = params.color_noise = 0.0;  // (the mask does not depend on them)
+  unoccluded_ = std::make_unique<RaycastCamera>(ooi_, params);
+  success_ratio_ = success_ratio;
+}
+
 void CameraSensor::Record(StepRecord* record) const {
   record->visible_ooi_px = last_.visible_ooi_px;
   record->segmented_ooi_px = last_.segmented_ooi_px;
+  if (last_.unoccluded_ooi_px) {
+    record->unoccluded_ooi_px = *last_.unoccluded_ooi_px;
+    record->unveiled = *last_.unoccluded_ooi_px > 0 &&
+                       last_.visible_ooi_px >= success_ratio_ * *last_.unoccluded_ooi_px;
+  }
 }
 
 }  // namespace unveil

@@ -5,6 +5,7 @@
 /// would give it (lib/perception), behind the sensor interface.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -12,6 +13,8 @@
 #include "lib/controller/view_scorer.h"
 #include "lib/loop/sensor.h"
 #include "lib/perception/red_segmenter.h"
+#include "lib/perception/rgbd_to_cloud.h"
+#include "sim/perception_faults.h"
 #include "sim/primitive.h"
 #include "sim/raycast_camera.h"
 
@@ -26,13 +29,23 @@ struct ObservedFrame {
   int n_ooi{0}, n_obstacle{0};
   int visible_ooi_px{0};    ///< ground truth: OOI pixels in the image
   int segmented_ooi_px{0};  ///< OOI pixels the segmentation found
+  /// Ground truth, when the sensor judges the unveiling (JudgeUnveiling()):
+  /// the OOI pixels of the same view with every other primitive removed.
+  std::optional<int> unoccluded_ooi_px;
 };
 
 /// Segments a rendered frame and converts it to the two point sets (camera
-/// frame) of the servo task, keeping points with depth in [min_depth,
-/// max_depth]: the perception half of ObserveScene().
-ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation, double min_depth,
-                            double max_depth, Points3* ooi, Points3* obstacles);
+/// frame) of the servo task with `cloud`'s options (its stride 1: the camera
+/// already rendered at its own): the perception half of ObserveScene().
+/// With `faults`, frame number `frame_number`'s flying pixels go into the
+/// depth before the segmentation, and its segmentation errors into the
+/// mask after it.
+ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation,
+                            const CloudOptions& cloud, Points3* ooi, Points3* obstacles,
+                            const PerceptionFaults* faults = nullptr, std::uint64_t frame_number = 0);
+
+/// The cloud options of `camera`'s frames: its depth range.
+CloudOptions CameraCloudOptions(const RaycastCameraParams& camera);
 
 /// Renders the view from X_WC and perceives it (PerceiveFrame()).
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
@@ -55,17 +68,34 @@ class RenderedViewScorer final : public ViewScorer {
 class CameraSensor final : public Sensor {
  public:
   CameraSensor(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
-               const RedSegmentationParams& segmentation)
-      : camera_(primitives, camera), segmentation_(segmentation) {}
+               const RedSegmentationParams& segmentation, const PerceptionFaults& faults = {})
+      : camera_(primitives, camera), segmentation_(segmentation), faults_(faults),
+        cloud_(CameraCloudOptions(camera)) {
+    faults_.Validate();
+    for (const Primitive& p : primitives) {
+      if (p.ooi) ooi_.push_back(p);
+    }
+  }
   std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
-  /// visible_ooi_px and segmented_ooi_px of the last frame.
+  /// From now on each frame is also rendered with the OOI alone: the OOI is
+  /// unveiled when the pixels seen are at least `success_ratio` of those
+  /// (and there are some).
+  void JudgeUnveiling(double success_ratio);
+  /// visible_ooi_px and segmented_ooi_px of the last frame, and with
+  /// JudgeUnveiling(), unoccluded_ooi_px and unveiled.
   void Record(StepRecord* record) const override;
   const ObservedFrame& first() const { return first_; }
   const ObservedFrame& last() const { return last_; }
 
  private:
   RaycastCamera camera_;
+  std::vector<Primitive> ooi_;                  // the OOI's primitives alone
+  std::unique_ptr<RaycastCamera> unoccluded_;   // their camera, with JudgeUnveiling()
+  double success_ratio_{1.0};
   RedSegmentationParams segmentation_;
+  PerceptionFaults faults_;
+  CloudOptions cloud_;
+  std::uint64_t frames_{0};
   ObservedFrame first_, last_;
   bool have_first_{false};
 };

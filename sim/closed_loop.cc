@@ -1,10 +1,9 @@
 #include "sim/closed_loop.h"
 
 #include <cmath>
-
-#include "lib/common/check.h"
 #include <memory>
 
+#include "lib/common/check.h"
 #include "sim/camera_sensor.h"
 #include "sim/ur5e_robot.h"
 
@@ -21,6 +20,7 @@ void ClosedLoopConfig::Validate() const {
   UNVEIL_THROW_UNLESS(settle_hold >= 0.0, "--settle-hold must be >= 0, got " << settle_hold);
   task.Validate();
   segmentation.Validate();
+  faults.Validate();
 }
 
 UnveilTaskParams ClosedLoopConfig::TaskParams() const {
@@ -38,6 +38,9 @@ ServoLoopConfig ClosedLoopConfig::LoopConfig() const {
   loop.settle_threshold = settle_threshold;
   loop.settle_hold = settle_hold;
   loop.roi_center_W = scene.roi_center_W;
+  loop.latency_min = latency_min;
+  loop.latency_max = latency_max;
+  loop.latency_seed = faults.seed;
   return loop;
 }
 
@@ -45,10 +48,11 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step) {
   config.Validate();
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
-  CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation);
+  CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation, config.faults);
+  if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
   UnveilTask task(config.TaskParams());
-  std::unique_ptr<RenderedViewScorer> views;  // mts: its nine views, rendered
-  if (config.task.controller == ControllerKind::kMts) {
+  std::unique_ptr<RenderedViewScorer> views;  // mts's nine views, nbv's candidates: rendered
+  if (config.task.controller == ControllerKind::kMts || config.task.controller == ControllerKind::kNbv) {
     views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera);
     task.setViewScorer(views.get());
   }

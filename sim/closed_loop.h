@@ -8,12 +8,14 @@
 /// settles or a time limit.
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/servo_loop.h"
 #include "lib/perception/red_segmenter.h"
 #include "sim/camera_sensor.h"
+#include "sim/perception_faults.h"
 #include "sim/scene_file.h"
 
 namespace unveil {
@@ -30,6 +32,15 @@ struct ClosedLoopConfig {
   double t_max{30.0};         ///< s
   double settle_threshold{2e-3};  ///< ‖V_C‖ below this (m/s and rad/s) ...
   double settle_hold{1.0};        ///< ... for this long (s): settled
+  /// A real camera's and segmentation's faults (vine-noisy), and the
+  /// clouds' latency (ServoLoopConfig::latency_min, latency_max; the seed is
+  /// faults.seed).
+  PerceptionFaults faults;
+  double latency_min{0.0}, latency_max{0.0};  ///< s
+  /// When set, the camera judges each frame unveiled (CameraSensor::
+  /// JudgeUnveiling) at this ratio: the run's time to unveil, and the
+  /// first and last frames' unoccluded_ooi_px.
+  std::optional<double> unveiled_ratio;
   void Validate() const;
   /// The task's parameters as run: the scene's ROI radius, the control period.
   UnveilTaskParams TaskParams() const;

@@ -109,6 +109,9 @@ std::optional<ClassifiedCloud> PaperVisibilitySensor::Observe(const Eigen::Isome
   return ClassifiedCloud(t, X_WC, std::move(o.p_ooi_C), std::move(o.p_obstacle_C));
 }
 
-void PaperVisibilitySensor::Record(StepRecord* record) const { record->visible = visible_; }
+void PaperVisibilitySensor::Record(StepRecord* record) const {
+  record->visible = visible_;
+  record->unveiled = visible_ == static_cast<int>(scene_.ooi_samples_W.size());  // the protocol's success
+}
 
 }  // namespace unveil

@@ -64,7 +64,8 @@ Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
                     const SceneWorld& world, const FieldOfView& fov,
                     const Eigen::Isometry3d& X_WC);
 
-/// Observe() behind the sensor interface; the record gets `visible`.
+/// Observe() behind the sensor interface; the record gets `visible`, and
+/// `unveiled` when every OOI sample is visible (the protocol's success).
 class PaperVisibilitySensor final : public Sensor {
  public:
   /// Keeps references: scene, cloud and world must outlive the sensor.

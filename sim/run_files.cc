@@ -105,6 +105,15 @@ nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) 
   p["t_max"] = JsonNumber(config.t_max);
   p["settle_threshold"] = JsonNumber(config.settle_threshold);
   p["settle_hold"] = JsonNumber(config.settle_hold);
+  p["latency_min"] = JsonNumber(config.latency_min);
+  p["latency_max"] = JsonNumber(config.latency_max);
+  const PerceptionFaults& f = config.faults;
+  p["perception_faults"] = {{"flying_fraction", JsonNumber(f.flying_fraction)},
+                            {"edge_jump", JsonNumber(f.edge_jump)},
+                            {"miss_fraction", JsonNumber(f.miss_fraction)},
+                            {"false_blobs", JsonNumber(f.false_blobs)},
+                            {"false_blob_size", f.false_blob_size},
+                            {"seed", f.seed}};
   p.update(TaskParamsJson(config.TaskParams()));
   return p;
 }

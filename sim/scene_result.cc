@@ -19,6 +19,22 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* r) {
   r->path_length = loop.metrics.path_length;
   r->max_roll_change = loop.metrics.max_roll_change;
   r->nearest_obstacle = loop.metrics.nearest_obstacle;
+  r->time_to_unveil = loop.metrics.time_to_unveil;
+  r->frames = static_cast<int>(loop.frames);
+  r->controller_time_s = loop.controller_time_s;
+  r->frame_time_s = loop.frame_time_s;
+  r->frame_time_max_s = loop.frame_time_max_s;
+}
+
+StudyTiming TimingOf(const std::vector<SceneResult>& results, double wall_time_s) {
+  StudyTiming timing;
+  timing.wall_time_s = wall_time_s;
+  for (const SceneResult& r : results) {
+    timing.controller_time_s += r.controller_time_s;
+    timing.frame_time_s += r.frame_time_s;
+    timing.frame_time_max_s = std::max(timing.frame_time_max_s, r.frame_time_max_s);
+  }
+  return timing;
 }
 
 const FieldTable<SceneResult>& SceneResultFields() {
@@ -41,22 +57,33 @@ const FieldTable<SceneResult>& SceneResultFields() {
       MemberField("path_length", "m", &R::path_length),
       MemberField("max_roll_change", "rad", &R::max_roll_change),
       MemberField("nearest_obstacle", "m", &R::nearest_obstacle),
+      MemberField("time_to_unveil", "s", &R::time_to_unveil),
+      MemberField("frames", "", &R::frames),
   };
   return table;
 }
 
-StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s) {
+StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTiming& timing) {
   StudySummary summary;
   summary.scenes = static_cast<int>(results.size());
-  summary.wall_time_s = wall_time_s;
+  summary.wall_time_s = timing.wall_time_s;
+  summary.controller_time_s = timing.controller_time_s;
+  summary.frame_time_s = timing.frame_time_s;
+  summary.compute_frame_max_ms = 1e3 * timing.frame_time_max_s;
   summary.min_r_hat = std::numeric_limits<double>::infinity();
   summary.nearest_obstacle = std::numeric_limits<double>::infinity();
   if (results.empty()) return summary;
   std::vector<double> durations;
   double settled_sum = 0.0;
   int successes = 0;
-  long long saturated = 0, steps = 0;
+  long long saturated = 0, steps = 0, frames = 0;
+  double unveil_time_sum = 0.0;
   for (const SceneResult& r : results) {
+    frames += r.frames;
+    if (r.time_to_unveil) {
+      ++summary.scenes_unveiled;
+      unveil_time_sum += *r.time_to_unveil;
+    }
     successes += r.success ? 1 : 0;
     summary.initial_visible_mean += r.initial_visible;
     summary.final_visible_mean += r.final_visible;
@@ -78,6 +105,9 @@ StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time
   const double count = static_cast<double>(results.size());
   summary.success_rate = successes / count;
   summary.saturated_step_fraction = steps > 0 ? static_cast<double>(saturated) / steps : 0.0;
+  if (summary.scenes_unveiled > 0) summary.time_to_unveil_mean_s = unveil_time_sum / summary.scenes_unveiled;
+  if (steps > 0) summary.compute_step_mean_ms = 1e3 * timing.controller_time_s / static_cast<double>(steps);
+  if (frames > 0) summary.compute_frame_mean_ms = 1e3 * timing.frame_time_s / static_cast<double>(frames);
   summary.initial_visible_mean /= count;
   summary.final_visible_mean /= count;
   summary.path_length_mean /= count;
@@ -119,7 +149,14 @@ const FieldTable<StudySummary>& StudySummaryFields() {
       {"path_length_mean", "m", 0, [](const S& s) -> FieldValue { return s.path_length_mean; }},
       {"max_roll_change", "rad", 0, [](const S& s) -> FieldValue { return s.max_roll_change; }},
       {"nearest_obstacle", "m", 0, [](const S& s) -> FieldValue { return s.nearest_obstacle; }},
-      {"wall_time_s", "s", 0, [](const S& s) -> FieldValue { return s.wall_time_s; }},
+      {"scenes_unveiled", "", 0, [](const S& s) -> FieldValue { return static_cast<long long>(s.scenes_unveiled); }},
+      MemberField("time_to_unveil_mean_s", "s", &S::time_to_unveil_mean_s),
+      MemberField("wall_time_s", "s", &S::wall_time_s),
+      MemberField("controller_time_s", "s", &S::controller_time_s),
+      MemberField("frame_time_s", "s", &S::frame_time_s),
+      MemberField("compute_step_mean_ms", "ms", &S::compute_step_mean_ms),
+      MemberField("compute_frame_mean_ms", "ms", &S::compute_frame_mean_ms),
+      MemberField("compute_frame_max_ms", "ms", &S::compute_frame_max_ms),
   };
   return table;
 }

@@ -5,6 +5,7 @@
 /// as every other table (lib/common/field_table.h).
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "lib/common/field_table.h"
@@ -30,6 +31,14 @@ struct SceneResult {
   double path_length{0.0};         ///< camera path (m)
   double max_roll_change{0.0};     ///< largest roll from the start (rad)
   double nearest_obstacle{0.0};    ///< nearest obstacle point seen (m), +∞ if none
+  /// When the protocol's success criterion first held (s); none if never.
+  std::optional<double> time_to_unveil;
+  int frames{0};                   ///< clouds given to the controller
+  /// The controller's compute (wall clock, s; not in scenes.csv: it is the
+  /// machine's, not the run's): all of it, and its per-cloud decisions.
+  double controller_time_s{0.0};
+  double frame_time_s{0.0};
+  double frame_time_max_s{0.0};
 };
 
 /// Fills the loop's figures of a scene: steps, settled, duration, the final
@@ -40,7 +49,7 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* result);
 /// (s), settled, success, min_r_hat (m), final_distance_roi (m), final_theta
 /// (rad), max_linear_speed (m/s), max_angular_speed (rad/s),
 /// saturated_steps, steps, path_length (m), max_roll_change (rad),
-/// nearest_obstacle (m).
+/// nearest_obstacle (m), time_to_unveil (s; empty if never), frames.
 const FieldTable<SceneResult>& SceneResultFields();
 
 struct StudySummary {
@@ -61,10 +70,32 @@ struct StudySummary {
   double max_roll_change{0.0};      ///< largest over every scene (rad)
   double nearest_obstacle{0.0};     ///< nearest over every scene (m), +∞ if none
   double saturated_step_fraction{0.0};  ///< of all control steps, those saturated
+  int scenes_unveiled{0};               ///< scenes unveiled at some time (success: at the end)
+  /// Over scenes_unveiled (s); missing when none.
+  std::optional<double> time_to_unveil_mean_s;
+  // The machine's figures (wall clock; not compared between runs):
   double wall_time_s{0.0};
+  double controller_time_s{0.0};      ///< in the controller, every scene (s)
+  double frame_time_s{0.0};           ///< of it, in its per-cloud decisions (s)
+  double compute_step_mean_ms{0.0};   ///< controller_time_s per control step (ms)
+  double compute_frame_mean_ms{0.0};  ///< frame_time_s per cloud (ms)
+  double compute_frame_max_ms{0.0};   ///< the longest per-cloud decision (ms)
 };
 
-StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s);
+/// The machine's figures of a study: its wall time and the controller's.
+struct StudyTiming {
+  double wall_time_s{0.0};
+  double controller_time_s{0.0};
+  double frame_time_s{0.0};
+  double frame_time_max_s{0.0};
+};
+/// The scenes' controller times added up (the longest decision: their largest).
+StudyTiming TimingOf(const std::vector<SceneResult>& results, double wall_time_s);
+
+StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTiming& timing);
+inline StudySummary Summarize(const std::vector<SceneResult>& results, double wall_time_s) {
+  return Summarize(results, TimingOf(results, wall_time_s));
+}
 
 /// summary.json's members, in order.
 const FieldTable<StudySummary>& StudySummaryFields();

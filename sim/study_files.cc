@@ -107,7 +107,14 @@ MergedStudy MergeStudyParts(const std::vector<std::string>& dirs) {
     UNVEIL_THROW_UNLESS(!have[static_cast<std::size_t>(index - 1)],
                         summary_path << ": shard " << index << "/" << count << " given twice");
     have[static_cast<std::size_t>(index - 1)] = true;
-    merged.wall_time_s += summary.value("wall_time_s", 0.0);
+    auto number = [&summary](const char* name) {  // (written exactly, by the field table)
+      const auto it = summary.find(name);
+      return it != summary.end() && it->is_number() ? it->get<double>() : 0.0;
+    };
+    merged.timing.wall_time_s += number("wall_time_s");
+    merged.timing.controller_time_s += number("controller_time_s");
+    merged.timing.frame_time_s += number("frame_time_s");
+    merged.timing.frame_time_max_s = std::max(merged.timing.frame_time_max_s, 1e-3 * number("compute_frame_max_ms"));
     for (SceneResult& r : ReadScenesCsv(dir + "/scenes.csv")) merged.results.push_back(r);
   }
   for (std::size_t k = 0; k < have.size(); ++k) {
@@ -145,8 +152,10 @@ const FieldTable<ComparisonRow>& ComparisonFields() {
         {"protocol", "", 0, [](const C& c) -> FieldValue { return c.protocol; }},
         {"controller", "", 0, [](const C& c) -> FieldValue { return c.controller; }},
     };
-    for (const char* name : {"scenes", "success_rate", "final_visible_mean", "duration_mean_s", "unsettled",
-                             "path_length_mean", "max_roll_change", "nearest_obstacle", "wall_time_s"}) {
+    for (const char* name : {"scenes", "success_rate", "final_visible_mean", "time_to_unveil_mean_s",
+                             "duration_mean_s", "unsettled", "path_length_mean", "max_roll_change",
+                             "nearest_obstacle", "compute_step_mean_ms", "compute_frame_mean_ms",
+                             "compute_frame_max_ms", "wall_time_s"}) {
       t.push_back(from_summary(name));
     }
     return t;

@@ -44,7 +44,9 @@ void MarkShard(const StudyShard& shard, int scenes, nlohmann::ordered_json* para
 struct MergedStudy {
   std::vector<SceneResult> results;   ///< in seed order
   nlohmann::ordered_json parameters;  ///< the whole study's (no "shard")
-  double wall_time_s{0.0};            ///< the parts' wall times added
+  /// The parts' wall and controller times added (the longest decision:
+  /// their longest).
+  StudyTiming timing;
 };
 /// Reads DIR/summary.json and DIR/scenes.csv of each part and checks that
 /// they are the N shards of one study, each once: the same parameters (but
@@ -61,8 +63,10 @@ struct ComparisonRow {
 };
 /// comparison.csv's columns (numbers to 4 significant digits; each study's
 /// summary.json has them exactly): protocol, controller, scenes, success_rate,
-/// final_visible_mean, duration_mean_s (s), unsettled, path_length_mean
-/// (m), max_roll_change (rad), nearest_obstacle (m), wall_time_s (s).
+/// final_visible_mean, time_to_unveil_mean_s (s), duration_mean_s (s),
+/// unsettled, path_length_mean (m), max_roll_change (rad), nearest_obstacle
+/// (m), compute_step_mean_ms, compute_frame_mean_ms, compute_frame_max_ms
+/// (ms), wall_time_s (s).
 const FieldTable<ComparisonRow>& ComparisonFields();
 /// DIR/comparison.csv and DIR/comparison.md (the same table in Markdown).
 void WriteComparison(const std::string& dir, const std::vector<ComparisonRow>& rows);

@@ -77,19 +77,22 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed) {
   return scene;
 }
 
-namespace {
-
-// OOI pixels from `X_WC` with nothing but the OOI in the scene.
-int UnoccludedOoiPixels(const SceneDescription& scene, const Eigen::Isometry3d& X_WC) {
-  std::vector<Primitive> ooi;
-  for (const auto& p : scene.primitives) {
-    if (p.ooi) ooi.push_back(p);
-  }
-  RaycastCameraParams params = scene.camera;
-  params.depth_noise = params.color_noise = 0.0;
-  RaycastCamera camera(ooi, params);
-  return cv::countNonZero(camera.Render(X_WC).ooi_mask);
+void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop) {
+  constexpr double kSubpixel = 0.1, kBaseline = 0.05;
+  RaycastCameraParams& camera = loop->scene.camera;
+  camera.depth_noise = kSubpixel / (camera.intrinsics.fx * kBaseline);
+  camera.seed = static_cast<unsigned>(seed);
+  loop->faults.flying_fraction = 0.5;
+  loop->faults.edge_jump = 0.02;
+  loop->faults.miss_fraction = 0.1;
+  loop->faults.false_blobs = 1.0;
+  loop->faults.false_blob_size = 2;
+  loop->faults.seed = seed;
+  loop->latency_min = 0.030;
+  loop->latency_max = 0.070;
 }
+
+namespace {
 
 double Fraction(int seen, int unoccluded) {
   return unoccluded > 0 ? std::min(1.0, static_cast<double>(seen) / unoccluded) : 0.0;
@@ -101,11 +104,13 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   ClosedLoopConfig loop = config.loop;
   loop.scene = JitterLeaves(config.dense ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
                             config.leaf_yaw_jitter);
+  if (config.noisy) NoisyPerception(seed, &loop);
+  loop.unveiled_ratio = config.success_ratio;
   SceneResult result;
   result.seed = seed;
   const ClosedLoopResult r = RunClosedLoop(loop);
-  const int unoccluded_first = UnoccludedOoiPixels(loop.scene, r.first.X_WC);
-  const int unoccluded_last = UnoccludedOoiPixels(loop.scene, r.last.X_WC);
+  const int unoccluded_first = r.first.unoccluded_ooi_px.value_or(0);
+  const int unoccluded_last = r.last.unoccluded_ooi_px.value_or(0);
   const int seen_first = r.first.visible_ooi_px;
   const int seen_last = r.last.visible_ooi_px;
   result.initial_visible = Fraction(seen_first, unoccluded_first);

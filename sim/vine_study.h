@@ -24,6 +24,9 @@ struct VineStudyConfig {
   /// `vine-dense`: the leaves 1.3x larger and three more between the start
   /// view and the stalk (DenseLeaves()), then jittered as the others.
   bool dense{false};
+  /// `vine-noisy`: the base scene seen as by a real RGB-D camera through a
+  /// real segmentation, over LCM (NoisyPerception()).
+  bool noisy{false};
   int scenes{10};
   std::uint64_t seed{1};      ///< scene i uses seed + i
   double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
@@ -39,6 +42,17 @@ struct VineStudyConfig {
 /// to the OOI, at 35 %, 55 % and 75 % of the way, each moved across it by
 /// U(−3 cm, 3 cm)² and turned by U(−30°, 30°) about two axes.
 SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed);
+
+/// vine-noisy's perception for run `seed`, set in `loop`:
+///  - depth noise of a RealSense D435 (Intel's RMS model σ = z²·s/(f·B),
+///    subpixel s = 0.1, baseline B = 50 mm, f the camera's full-resolution
+///    focal length: 0.20 mm at 0.3 m, 2.2 mm at 1 m for f = 910 px);
+///  - flying pixels: half the pixels at a depth edge over 2 cm;
+///  - segmentation errors: 10 % of the OOI pixels missed, a mean of one
+///    false 2x2-pixel OOI blob per frame;
+///  - clouds 30-70 ms late (uniform), as over LCM;
+///  each drawn from `seed`.
+void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop);
 
 /// The scene of run `seed`: the base scene with its disc leaves jittered.
 SceneDescription JitterLeaves(const SceneDescription& base, std::uint64_t seed,

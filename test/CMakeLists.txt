@@ -44,6 +44,7 @@ target_compile_definitions(raycast_camera_test PRIVATE UNVEIL_DATA_DIR="${PROJEC
 unveil_test(scene_file_test unveil_sim)
 target_compile_definitions(scene_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(closed_loop_test unveil_sim)
+unveil_test(perception_faults_test unveil_sim)
 unveil_test(vine_study_test unveil_sim)
 target_compile_definitions(vine_study_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The fault tests' bad messages, for the in-process loop and the two processes.

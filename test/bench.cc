@@ -150,8 +150,8 @@ void Perception(benchmark::State& state) {
   const unveil::RenderedFrame frame = camera.Render(MidRunPose());
   unveil::Points3 ooi, obstacles;
   for (auto _ : state) {
-    unveil::PerceiveFrame(frame, Experiment().segmentation, camera.params().min_depth, camera.params().max_depth,
-                          &ooi, &obstacles);
+    unveil::PerceiveFrame(frame, Experiment().segmentation, unveil::CameraCloudOptions(camera.params()), &ooi,
+                          &obstacles);
     benchmark::DoNotOptimize(ooi.data());
   }
   state.counters["n"] = static_cast<double>(ooi.cols());

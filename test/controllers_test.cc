@@ -19,10 +19,11 @@ const Points3 kObstacles = Cols({{0.15, 0, 1}, {0.2, 0.1, 1.3}});
 
 TEST(Controllers, NamesRoundTrip) {
   for (const ControllerKind k :
-       {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus, ControllerKind::kMts}) {
+       {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus, ControllerKind::kMts,
+        ControllerKind::kNbv}) {
     EXPECT_EQ(ParseControllerKind(ControllerName(k)), k);
   }
-  EXPECT_FALSE(ParseControllerKind("nbv").has_value());
+  EXPECT_FALSE(ParseControllerKind("nbw").has_value());
   EXPECT_EQ(UnveilTaskParams().controller, ControllerKind::kPaper);  // nothing published changes
 }
 
@@ -43,8 +44,13 @@ TEST(Controllers, ReachIsRegionReachingAlone) {
 // view, none remembered is hidden, the roll is at its reference and no
 // obstacle is within the margin: here over 50 cycles with the camera still,
 // two clouds, the second showing the same OOI points.
+// (The trimmed rays (e) are never idle: they move every pivot; and a point
+// seen once is remembered here, so that the memory is exercised.)
 TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
-  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(Unfiltered(ControllerKind::kUnveilPlus));
+  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
+  params.plus.trim = false;
+  params.plus.memory_sightings = 1;
+  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
   const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
   for (UnveilTask* task : {&paper, &plus}) {
     for (int cycle = 0; cycle < 50; ++cycle) {
@@ -68,6 +74,8 @@ TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
 TEST(Controllers, MemoryCarriesAPointThroughAnOcclusion) {
   UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
   params.plus.roll = false;
+  params.plus.trim = false;
+  params.plus.memory_sightings = 1;
   UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
   const Eigen::Isometry3d X_0 = Eigen::Isometry3d::Identity();
   const Eigen::Isometry3d X_1 = Eigen::Translation3d(0.05, 0.0, 0.0) * Eigen::Isometry3d::Identity();  // moved 5 cm
@@ -222,6 +230,129 @@ TEST(Controllers, MtsClimbsAKnownGradient) {
   EXPECT_EQ(task.v_c2(), Twist::Zero());
   UnveilTask blind(params);
   EXPECT_THROW(blind.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0)), InputError);
+}
+
+// (a) A voxel is remembered once seen in `sightings` clouds, each cloud
+// counting once: a false OOI blob of one frame is not remembered.
+TEST(Controllers, MemoryNeedsRepeatedSightings) {
+  OoiMemory memory(0.005, 100, 3);
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  const Points3 blob = Cols({{0, 0, 1}, {0.001, 0, 1}});  // one voxel, twice in the cloud
+  memory.Add(I, blob);
+  memory.Add(I, blob);
+  EXPECT_EQ(memory.size(), 0);  // two clouds
+  EXPECT_EQ(memory.Hidden(I, Points3(3, 0)).cols(), 0);
+  memory.Add(I, blob);
+  EXPECT_EQ(memory.size(), 1);
+  EXPECT_EQ(memory.Hidden(I, Points3(3, 0)).cols(), 1);
+  memory.Clear();
+  EXPECT_EQ(memory.size(), 0);
+}
+
+// (e) The trimmed rays: each pivot moves trim towards the camera centre. An
+// obstacle point on the OOI's rim (a missed pixel of it, 3 mm beside it and
+// 1 cm nearer) acts on the paper's ray, not on unveil+'s; a leaf 20 cm in
+// front still acts on both.
+TEST(Controllers, TrimmedRaysIgnoreTheOoisOwnRim) {
+  const Points3 trimmed = TrimRays(Cols({{0.0, 0.3, 0.4}, {0.0, 0.0, 0.03}}), 0.02);
+  EXPECT_NEAR(trimmed.col(0).norm(), 0.48, 1e-15);
+  EXPECT_TRUE(trimmed.col(0).normalized().isApprox(Eigen::Vector3d(0.0, 0.6, 0.8), 1e-15));
+  EXPECT_EQ(Eigen::Vector3d(trimmed.col(1)), Eigen::Vector3d(0.0, 0.0, 0.03));  // nearer than 2·trim: kept
+
+  auto v_c2 = [](ControllerKind kind, const Points3& obstacles) {
+    UnveilTaskParams params = Unfiltered(kind);
+    params.occlusion = UnveilTaskParams::PaperExperiment().occlusion;  // d_0 = 1 cm
+    params.plus.roll = params.plus.margin = false;
+    UnveilTask task(params);
+    task.setPointsAt(Eigen::Isometry3d::Identity(), Cols({{0.0, 0.0, 0.5}}), obstacles);
+    task.setRoiCenter(Eigen::Vector3d(0.0, 0.0, 0.5));
+    task.computeControlLaw();
+    return Twist(task.v_c2());
+  };
+  const Points3 rim = Cols({{0.003, 0.0, 0.49}}), leaf = Cols({{0.003, 0.0, 0.3}});
+  EXPECT_GT(v_c2(ControllerKind::kPaper, rim).norm(), 0.0);
+  EXPECT_EQ(v_c2(ControllerKind::kUnveilPlus, rim), Twist::Zero());
+  EXPECT_GT(v_c2(ControllerKind::kPaper, leaf).norm(), 0.0);
+  EXPECT_GT(v_c2(ControllerKind::kUnveilPlus, leaf).norm(), 0.0);
+}
+
+// nbv's candidates: on the sphere about the centre through the camera,
+// within the cone about the camera's direction, each looking at the centre
+// (a rotation), with the camera's y axis kept as near as can be.
+TEST(Controllers, NbvCandidatesLookAtTheCentre) {
+  const Eigen::Vector3d center(0.2, -0.1, 1.0);
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.translation() = Eigen::Vector3d(0.1, 0.0, 0.4);
+  const double radius = (X_WC.translation() - center).norm(), cone = 0.5;
+  const auto poses = NbvCandidates(X_WC, center, 12, cone);
+  ASSERT_EQ(poses.size(), 12u);
+  const Eigen::Vector3d axis = (X_WC.translation() - center).normalized();
+  for (const Eigen::Isometry3d& pose : poses) {
+    const Eigen::Vector3d offset = pose.translation() - center;
+    EXPECT_NEAR(offset.norm(), radius, 1e-12);
+    EXPECT_LE(std::acos(std::min(1.0, offset.normalized().dot(axis))), cone + 1e-12);
+    EXPECT_TRUE(pose.linear().col(2).isApprox(-offset.normalized(), 1e-12));
+    EXPECT_TRUE((pose.linear().transpose() * pose.linear()).isIdentity(1e-12));
+    EXPECT_NEAR(pose.linear().determinant(), 1.0, 1e-12);
+    // The least roll: y is the camera's y axis projected off the view direction.
+    const Eigen::Vector3d z = pose.linear().col(2), y_camera = X_WC.linear().col(1);
+    EXPECT_TRUE(pose.linear().col(1).isApprox((y_camera - y_camera.dot(z) * z).normalized(), 1e-12));
+  }
+  EXPECT_TRUE(NbvCandidates(X_WC, X_WC.translation(), 12, cone).empty());  // at the centre: no sphere
+}
+
+// A score that grows towards a point: the views nearer it see more.
+class TowardsScorer final : public ViewScorer {
+ public:
+  explicit TowardsScorer(const Eigen::Vector3d& target_W) : target_W_(target_W) {}
+  double Score(const Eigen::Isometry3d& X_WC) const override {
+    ++calls;
+    return 1000.0 - 1000.0 * (X_WC.translation() - target_W_).norm();
+  }
+  mutable int calls{0};
+
+ private:
+  Eigen::Vector3d target_W_;
+};
+
+// nbv: a decision scores the current view and every candidate, and the
+// camera translates to the best at nbv_speed; once there, the next cloud
+// decides again; when no candidate beats the current view, it stops.
+TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
+  UnveilTaskParams params = Unfiltered(ControllerKind::kNbv);
+  UnveilTask task(params);
+  EXPECT_THROW(task.setPointsAt(Eigen::Isometry3d::Identity(), Points3(3, 0), Points3(3, 0)), InputError);
+  const Eigen::Vector3d p_r(0.0, 0.0, 0.5);  // centred and in the ROI: v_c1 = 0
+  const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  const auto candidates = NbvCandidates(X_WC, p_r, params.nbv.candidates, params.nbv.cone);
+  const Eigen::Vector3d best = candidates[5].translation();
+  TowardsScorer scorer(best + Eigen::Vector3d(0.0, 0.0, -0.01));  // nearest candidate 5
+  task.setViewScorer(&scorer);
+  task.setRoiCenter(p_r);
+  task.setCameraPose(X_WC);
+  task.computeControlLaw();  // (the ROI centre known before the first decision)
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, 1 + params.nbv.candidates);
+  task.setRoiCenter(p_r);
+  task.computeControlLaw();
+  EXPECT_TRUE(task.diagnostics().searching);
+  EXPECT_TRUE(task.v_c2().head<3>().isApprox(params.nbv.speed * best.normalized(), 1e-12));
+  EXPECT_EQ(Eigen::Vector3d(task.v_c2().tail<3>()), Eigen::Vector3d::Zero());
+  // Not there yet: no new decision.
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, 1 + params.nbv.candidates);
+  // There: a decision; the target is behind the sphere's cap from here, so
+  // the candidates of the new cap all score less than this view: it stops.
+  const Eigen::Isometry3d there = candidates[5];
+  task.setCameraPose(there);
+  task.setPointsAt(there, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, 2 * (1 + params.nbv.candidates));
+  task.setRoiCenter(there.inverse() * p_r);
+  task.computeControlLaw();
+  EXPECT_FALSE(task.diagnostics().searching);
+  EXPECT_EQ(task.v_c2(), Twist::Zero());
+  task.setPointsAt(there, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, 2 * (1 + params.nbv.candidates));  // converged: no more decisions
 }
 
 }  // namespace

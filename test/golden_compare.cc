@@ -8,7 +8,8 @@
 // they are the same double or differ by at most 1e-12 x max(1, |golden|)
 // (floating-point order may legitimately change in a restructuring; nothing
 // else may); strings must be identical. Fields that measure the machine, not
-// the run (wall_time_s, threads), are not compared.
+// the run (wall_time_s, threads, the controller's compute times), are not
+// compared.
 //
 // Renamed columns (kRenamed) are looked for under their new names.
 //
@@ -36,7 +37,10 @@
 namespace {
 
 constexpr double kTolerance = 1e-12;
-const std::set<std::string> kNotCompared = {"wall_time_s", "threads"};
+const std::set<std::string> kNotCompared = {"wall_time_s",          "threads",
+                                            "controller_time_s",    "frame_time_s",
+                                            "compute_step_mean_ms", "compute_frame_mean_ms",
+                                            "compute_frame_max_ms"};
 // Columns renamed by the one record (one name per field everywhere): the
 // study's trajectories called the cloud sizes n and m, run.csv n_ooi and
 // n_obstacle.

@@ -1,5 +1,8 @@
 #include "lib/loop/servo_loop.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -51,7 +54,10 @@ class CountingSensor final : public Sensor {
 class ProportionalController final : public ServoController {
  public:
   void setRoiCenter(const Eigen::Vector3d& p_r_C) override { p_r_C_ = p_r_C; }
-  void setPoints(const Points3&, const Points3&) override { ++clouds; }
+  void setPoints(const Points3&, const Points3&) override {
+    ++clouds;
+    cloud_cycles.push_back(cycles);  // the step it arrived at
+  }
   vpColVector computeControlLaw() override {
     twist_.setZero();
     twist_[0] = 2.0 * p_r_C_.x();
@@ -66,6 +72,7 @@ class ProportionalController final : public ServoController {
   const Twist& v_c2() const override { return zero_; }
   const UnveilDiagnostics& diagnostics() const override { return diagnostics_; }
   int clouds{0}, cycles{0};
+  std::vector<int> cloud_cycles;
 
  private:
   Eigen::Vector3d p_r_C_{Eigen::Vector3d::Zero()};
@@ -151,9 +158,53 @@ TEST(ServoLoop, TimeLimitAndEndOfInput) {
   EXPECT_EQ(r.steps, 20);
 }
 
+// Cloud latency: each cloud reaches the controller between ceil(min / dt)
+// and ceil(max / dt) steps after its capture, in capture order, the draw
+// repeatable from the seed and another for another seed; no latency: at
+// its own step.
+TEST(ServoLoop, LatencyDelaysEachCloud) {
+  auto arrivals = [](double latency_min, double latency_max, std::uint64_t seed, std::vector<double>* captured) {
+    ServoLoopConfig config = Config();
+    config.stop_when_settled = false;
+    config.t_max = 3.0;
+    config.latency_min = latency_min;
+    config.latency_max = latency_max;
+    config.latency_seed = seed;
+    LineRobot robot;
+    CountingSensor sensor(1000);
+    ProportionalController controller;
+    const ServoLoopResult r = RunServoLoop(config, &robot, &sensor, &controller);
+    EXPECT_EQ(r.frames, static_cast<long long>(controller.cloud_cycles.size()));
+    *captured = sensor.times;
+    return controller.cloud_cycles;
+  };
+  std::vector<double> captured;
+  const std::vector<int> at_once = arrivals(0.0, 0.0, 1, &captured);
+  ASSERT_EQ(at_once.size(), captured.size());
+  for (std::size_t k = 0; k < at_once.size(); ++k) EXPECT_EQ(at_once[k], std::lround(captured[k] / 0.01)) << k;
+
+  const std::vector<int> late = arrivals(0.03, 0.07, 1, &captured);
+  ASSERT_GT(late.size(), 40u);
+  std::vector<int> delays;
+  for (std::size_t k = 0; k < late.size(); ++k) {
+    const int delay = late[k] - static_cast<int>(std::lround(captured[k] / 0.01));
+    EXPECT_GE(delay, 3) << k;
+    EXPECT_LE(delay, 7) << k;
+    if (k > 0) EXPECT_GE(late[k], late[k - 1]) << k;
+    delays.push_back(delay);
+  }
+  EXPECT_GT(*std::max_element(delays.begin(), delays.end()), *std::min_element(delays.begin(), delays.end()));
+  EXPECT_EQ(arrivals(0.03, 0.07, 1, &captured), late);
+  EXPECT_NE(arrivals(0.03, 0.07, 2, &captured), late);
+}
+
 TEST(ServoLoop, ConfigValidation) {
   ServoLoopConfig config = Config();
   config.control_period = 0.0;
+  EXPECT_THROW(config.Validate(), InputError);
+  config = Config();
+  config.latency_min = 0.05;
+  config.latency_max = 0.03;
   EXPECT_THROW(config.Validate(), InputError);
   config = Config();
   config.roi_center_W.x() = std::nan("");
@@ -177,6 +228,22 @@ TEST(RunMetrics, PathRollAndNearestObstacle) {
   EXPECT_NEAR(metrics.max_roll_change, 0.5, 1e-12);
   EXPECT_EQ(metrics.nearest_obstacle, 0.2);
   EXPECT_EQ(RunMetrics().nearest_obstacle, std::numeric_limits<double>::infinity());
+}
+
+// Time to unveil: the first step whose record says unveiled; none when no
+// step did (or the sensor does not know).
+TEST(RunMetrics, TimeToUnveil) {
+  RunMetrics metrics;
+  StepRecord record;
+  for (int k = 0; k < 10; ++k) {
+    record.t = 0.1 * k;
+    record.unveiled = k == 4 || k == 7;
+    if (k == 2) record.unveiled.reset();
+    metrics.Add(record);
+  }
+  ASSERT_TRUE(metrics.time_to_unveil.has_value());
+  EXPECT_DOUBLE_EQ(*metrics.time_to_unveil, 0.4);
+  EXPECT_FALSE(RunMetrics().time_to_unveil.has_value());
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 "$bin/unveil-study" --compare --scenes 3 --seed 2 --controllers reach,unveil+ --protocols calibrated,vine \
   --out "$work/c" --no-plots > /dev/null
 csv="$work/c/comparison.csv"
-[ "$(head -1 "$csv")" = "protocol,controller,scenes,success_rate,final_visible_mean,duration_mean_s,unsettled,path_length_mean,max_roll_change,nearest_obstacle,wall_time_s" ] \
+[ "$(head -1 "$csv")" = "protocol,controller,scenes,success_rate,final_visible_mean,time_to_unveil_mean_s,duration_mean_s,unsettled,path_length_mean,max_roll_change,nearest_obstacle,compute_step_mean_ms,compute_frame_mean_ms,compute_frame_max_ms,wall_time_s" ] \
   || { echo "FAIL: header $(head -1 "$csv")"; exit 1; }
 [ "$(wc -l < "$csv")" -eq 5 ] || { echo "FAIL: $(wc -l < "$csv") lines in $csv"; exit 1; }
 [ "$(wc -l < "$work/c/comparison.md")" -eq 6 ] || { echo "FAIL: comparison.md"; exit 1; }
@@ -25,6 +25,8 @@ for cell in calibrated_reach calibrated_unveil+ vine_reach vine_unveil+; do
     || { echo "FAIL: $cell success rate $rate, summary.json $exact"; exit 1; }
   grep -q "\"controller\": \"$controller\"" "$work/c/$cell/summary.json" || { echo "FAIL: $cell controller"; exit 1; }
 done
-if err=$("$bin/unveil-study" --compare --controllers paper,nbv --out "$work/x" 2>&1); then echo "FAIL: nbv accepted"; exit 1; fi
-grep -q "^unveil-study: error: --controllers: no controller 'nbv'" <<< "$err" || { echo "FAIL: $err"; exit 1; }
+if err=$("$bin/unveil-study" --compare --controllers paper,nbw --out "$work/x" 2>&1); then echo "FAIL: nbw accepted"; exit 1; fi
+grep -q "^unveil-study: error: --controllers: no controller 'nbw'" <<< "$err" || { echo "FAIL: $err"; exit 1; }
+if err=$("$bin/unveil-study" --compare --protocols vine-noisier --out "$work/x" 2>&1); then echo "FAIL: vine-noisier accepted"; exit 1; fi
+grep -q "^unveil-study: error: --protocols: no protocol 'vine-noisier'" <<< "$err" || { echo "FAIL: $err"; exit 1; }
 echo "ok: --compare wrote one row per protocol and controller"

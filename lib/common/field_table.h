@@ -23,6 +23,7 @@
 #include <functional>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <type_traits>
 #include <string>
 #include <variant>
@@ -56,33 +57,50 @@ bool ParseCell(const std::string& cell, bool* value);
 bool ParseCell(const std::string& cell, long long* value);
 bool ParseCell(const std::string& cell, double* value);
 
-/// A field bound to a member of the record (bool, an integer type or
-/// double), written and read back through it.
+/// A field bound to a member of the record (bool, an integer type, double
+/// or std::optional<double>, whose nullopt is missing), written and read
+/// back through it.
 template <typename Record, typename T>
 Field<Record> MemberField(std::string name, std::string unit, T Record::*member) {
   Field<Record> field;
   field.name = std::move(name);
   field.unit = std::move(unit);
-  field.get = [member](const Record& r) -> FieldValue {
-    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
-      return r.*member;
-    } else {
-      return static_cast<long long>(r.*member);
-    }
-  };
-  field.set = [member](const std::string& cell, Record* r) {
-    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
-      return ParseCell(cell, &(r->*member));
-    } else {
-      long long v = 0;
-      if (!ParseCell(cell, &v) || v < static_cast<long long>(std::numeric_limits<T>::min()) ||
-          static_cast<unsigned long long>(v) > static_cast<unsigned long long>(std::numeric_limits<T>::max())) {
-        return false;
+  if constexpr (std::is_same_v<T, std::optional<double>>) {
+    field.get = [member](const Record& r) -> FieldValue {
+      return (r.*member) ? FieldValue(*(r.*member)) : FieldValue(kMissing);
+    };
+    field.set = [member](const std::string& cell, Record* r) {
+      double v = 0.0;
+      if (cell.empty()) {
+        r->*member = std::nullopt;
+        return true;
       }
-      r->*member = static_cast<T>(v);
+      if (!ParseCell(cell, &v)) return false;
+      r->*member = v;
       return true;
-    }
-  };
+    };
+  } else {
+    field.get = [member](const Record& r) -> FieldValue {
+      if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
+        return r.*member;
+      } else {
+        return static_cast<long long>(r.*member);
+      }
+    };
+    field.set = [member](const std::string& cell, Record* r) {
+      if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) {
+        return ParseCell(cell, &(r->*member));
+      } else {
+        long long v = 0;
+        if (!ParseCell(cell, &v) || v < static_cast<long long>(std::numeric_limits<T>::min()) ||
+            static_cast<unsigned long long>(v) > static_cast<unsigned long long>(std::numeric_limits<T>::max())) {
+          return false;
+        }
+        r->*member = static_cast<T>(v);
+        return true;
+      }
+    };
+  }
   return field;
 }
 

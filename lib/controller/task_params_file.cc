@@ -33,6 +33,7 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       // unveil+ (--controller unveil+): each part, and its constants.
       {"plus_memory", &p->plus.memory},
       {"plus_memory_voxel", &p->plus.memory_voxel},
+      {"plus_memory_sightings", &p->plus.memory_sightings},
       {"plus_search", &p->plus.search},
       {"plus_search_speed", &p->plus.search_speed},
       {"plus_search_period", &p->plus.search_period},
@@ -42,9 +43,18 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"plus_margin", &p->plus.margin},
       {"plus_margin_distance", &p->plus.margin_distance},
       {"plus_k_margin", &p->plus.k_margin},
+      {"plus_trim", &p->plus.trim},
+      {"plus_trim_distance", &p->plus.trim_distance},
       // mts (--controller mts).
       {"mts_spacing", &p->mts.spacing},
       {"mts_speed", &p->mts.speed},
+      // nbv (--controller nbv).
+      {"nbv_candidates", &p->nbv.candidates},
+      {"nbv_cone", &p->nbv.cone},
+      {"nbv_speed", &p->nbv.speed},
+      {"nbv_gain", &p->nbv.gain},
+      {"nbv_reached", &p->nbv.reached},
+      {"nbv_min_improvement", &p->nbv.min_improvement},
   };
 }
 

@@ -26,7 +26,9 @@ Points3 OoiMemory::Hidden(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C)
   }
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   std::vector<Eigen::Vector3d> hidden;
-  for (const auto& [key, p_W] : points_) {
+  for (const auto& [key, voxel] : points_) {
+    if (voxel.sightings < sightings_) continue;
+    const Eigen::Vector3d& p_W = voxel.p_W;
     bool visible = false;
     for (int dx = -1; dx <= 1 && !visible; ++dx) {
       for (int dy = -1; dy <= 1 && !visible; ++dy) {
@@ -46,17 +48,31 @@ Points3 OoiMemory::Hidden(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C)
 }
 
 void OoiMemory::Add(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C) {
+  ++clouds_;
   for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
     if (!p_ooi_C.col(i).allFinite()) continue;
     const Eigen::Vector3d p_W = X_WC * Eigen::Vector3d(p_ooi_C.col(i));
     const std::int64_t key = Key(p_W);
     auto found = points_.find(key);
-    if (found != points_.end()) {
-      found->second = p_W;
-    } else if (size() < max_points_) {
-      points_.emplace(key, p_W);
+    if (found == points_.end()) {
+      if (static_cast<int>(points_.size()) >= max_points_) continue;
+      found = points_.emplace(key, Voxel{p_W, 0, 0}).first;
     }
+    Voxel& voxel = found->second;
+    voxel.p_W = p_W;
+    if (voxel.last_cloud == clouds_) continue;  // once per cloud
+    voxel.last_cloud = clouds_;
+    if (++voxel.sightings == sightings_) ++remembered_;
   }
+}
+
+Points3 TrimRays(const Points3& pivots_C, double trim) {
+  Points3 trimmed = pivots_C;
+  for (Eigen::Index i = 0; i < trimmed.cols(); ++i) {
+    const double r = trimmed.col(i).norm();
+    if (std::isfinite(r) && r > 2.0 * trim) trimmed.col(i) *= 1.0 - trim / r;
+  }
+  return trimmed;
 }
 
 Twist RollHoldTwist(const Eigen::Matrix3d& R_WC, const Eigen::Vector3d& down_W, double k, double tolerance,

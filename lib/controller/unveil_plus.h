@@ -10,7 +10,10 @@
 ///       start roll, which changes no ray from the camera centre and so
 ///       cannot undo what v_c2 unveils;
 ///   (d) MarginTwist(): a push away from an obstacle point nearer to the
-///       camera than a margin.
+///       camera than a margin;
+///   (e) TrimRays(): each ray ends a little before its OOI point, so that
+///       obstacle points on the OOI's own rim (its missed pixels, flying
+///       pixels) do not act as occluders of it.
 
 #include <cstdint>
 #include <unordered_map>
@@ -22,26 +25,49 @@
 namespace unveil {
 
 /// The OOI points seen so far, one per cubic voxel (the last position seen
-/// in it), in the world frame.
+/// in it), in the world frame. A voxel is remembered once it has been seen
+/// in `sightings` clouds (1: at once): a segmentation's false OOI blob,
+/// which is not there frame after frame, is not.
 class OoiMemory {
  public:
-  OoiMemory(double voxel, int max_points) : voxel_(voxel), max_points_(max_points) {}
-  void Clear() { points_.clear(); }
-  int size() const { return static_cast<int>(points_.size()); }
+  OoiMemory(double voxel, int max_points, int sightings = 1)
+      : voxel_(voxel), max_points_(max_points), sightings_(sightings) {}
+  void Clear() {
+    points_.clear();
+    remembered_ = 0;
+    clouds_ = 0;
+  }
+  /// The voxels remembered (seen in `sightings` clouds).
+  int size() const { return remembered_; }
 
   /// The remembered points that the cloud taken from X_WC does not show:
   /// no visible OOI point (p_ooi_C, its camera frame) within one voxel of
   /// them. In that camera frame, those in front of the camera only.
   Points3 Hidden(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C) const;
-  /// Remembers the cloud's visible OOI points (finite ones), up to max_points.
+  /// Counts a sighting of the voxel of each of the cloud's visible OOI
+  /// points (finite ones; one per voxel and cloud), for at most max_points
+  /// voxels.
   void Add(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C);
 
  private:
+  struct Voxel {
+    Eigen::Vector3d p_W;
+    int sightings{0};
+    std::uint64_t last_cloud{0};
+  };
   std::int64_t Key(const Eigen::Vector3d& p) const;
   double voxel_;
   int max_points_;
-  std::unordered_map<std::int64_t, Eigen::Vector3d> points_;  // voxel -> p_W
+  int sightings_;
+  int remembered_{0};
+  std::uint64_t clouds_{0};
+  std::unordered_map<std::int64_t, Voxel> points_;
 };
+
+/// unveil+'s (e): each pivot moved `trim` towards the camera centre,
+/// p·(1 − trim/‖p‖) (one nearer than 2·trim is kept as it is), so that its
+/// ray ends before the OOI's own rim.
+Points3 TrimRays(const Points3& pivots_C, double trim);
 
 /// The camera-frame twist [0; ω_z e_z] that turns the camera about its
 /// optical axis back towards the roll at which `down_W` (the camera's y axis

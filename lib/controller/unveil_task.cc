@@ -47,11 +47,42 @@ Twist ClimbTwist(const ViewScorer& scorer, const Eigen::Isometry3d& X_WC, const 
 
 }  // namespace
 
+std::vector<Eigen::Isometry3d> NbvCandidates(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& center_W,
+                                             int count, double cone) {
+  std::vector<Eigen::Isometry3d> poses;
+  const Eigen::Vector3d offset = X_WC.translation() - center_W;
+  const double radius = offset.norm();
+  if (!(radius > 0.0) || count < 1) return poses;
+  // The cap's frame: its axis the camera's direction from the centre.
+  const Eigen::Quaterniond to_axis = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), offset / radius);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  const Eigen::Vector3d y_camera = X_WC.linear().col(1);
+  for (int k = 0; k < count; ++k) {
+    const double cos_theta = 1.0 - (1.0 - std::cos(cone)) * (k + 0.5) / count;
+    const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+    const double phi = golden * k;
+    const Eigen::Vector3d direction =
+        to_axis * Eigen::Vector3d(sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = center_W + radius * direction;
+    const Eigen::Vector3d z = -direction;  // looking at the centre
+    Eigen::Vector3d y = y_camera - y_camera.dot(z) * z;
+    if (y.norm() < 1e-9) y = z.unitOrthogonal();  // (the camera's y along the view: any roll)
+    y.normalize();
+    pose.linear().col(0) = y.cross(z);
+    pose.linear().col(1) = y;
+    pose.linear().col(2) = z;
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
 std::optional<ControllerKind> ParseControllerKind(const std::string& name) {
   if (name == "reach") return ControllerKind::kReach;
   if (name == "paper") return ControllerKind::kPaper;
   if (name == "unveil+") return ControllerKind::kUnveilPlus;
   if (name == "mts") return ControllerKind::kMts;
+  if (name == "nbv") return ControllerKind::kNbv;
   return std::nullopt;
 }
 
@@ -65,6 +96,8 @@ const char* ControllerName(ControllerKind kind) {
       return "unveil+";
     case ControllerKind::kMts:
       return "mts";
+    case ControllerKind::kNbv:
+      return "nbv";
   }
   return "paper";
 }
@@ -128,8 +161,19 @@ void UnveilTaskParams::Validate() const {
                       "plus_roll_tolerance must be in [0, pi) rad, got " << plus.roll_tolerance);
   positive("plus_margin_distance", plus.margin_distance);
   positive("plus_k_margin", plus.k_margin);
+  positive("plus_trim_distance", plus.trim_distance);
+  UNVEIL_THROW_UNLESS(plus.memory_sightings >= 1 && plus.memory_sightings <= 1000,
+                      "plus_memory_sightings must be in [1, 1000], got " << plus.memory_sightings);
   positive("mts_spacing", mts.spacing);
   positive("mts_speed", mts.speed);
+  UNVEIL_THROW_UNLESS(nbv.candidates >= 1 && nbv.candidates <= 1000,
+                      "nbv_candidates must be in [1, 1000], got " << nbv.candidates);
+  UNVEIL_THROW_UNLESS(nbv.cone > 0.0 && nbv.cone < M_PI, "nbv_cone must be in (0, pi) rad, got " << nbv.cone);
+  positive("nbv_speed", nbv.speed);
+  positive("nbv_gain", nbv.gain);
+  positive("nbv_reached", nbv.reached);
+  UNVEIL_THROW_UNLESS(std::isfinite(nbv.min_improvement) && nbv.min_improvement >= 0.0,
+                      "nbv_min_improvement must be >= 0, got " << nbv.min_improvement);
   UNVEIL_THROW_UNLESS(filter_pole < 0.0,
                       "filter_pole must be < 0 (or -inf for no filter), got " << filter_pole);
 }
@@ -157,7 +201,7 @@ Twist SaturateTwist(const Twist& twist, double max_linear, double max_angular,
 }
 
 UnveilTask::UnveilTask(const UnveilTaskParams& params)
-    : params_(params), memory_(params.plus.memory_voxel, kMemoryPoints) {
+    : params_(params), memory_(params.plus.memory_voxel, kMemoryPoints, params.plus.memory_sightings) {
   params_.Validate();
   // Exact discretisation of ẏ = a(y − u) over one period with u held;
   // exp(−∞) = 0 gives alpha = 1, the pass-through.
@@ -168,6 +212,8 @@ UnveilTask::UnveilTask(const UnveilTaskParams& params)
 void UnveilTask::reset() {
   memory_.Clear();
   have_pose_ = have_roll_reference_ = seen_ = false;
+  goal_W_.reset();
+  converged_ = false;
   search_time_ = 0.0;
   held_.setZero();
   have_roi_ = have_cloud_ = roi_valid_ = false;
@@ -212,6 +258,31 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
       term = ClimbTwist(*scorer_, X_WC, params_.mts);
       field = CountPoints(p_ooi_C, p_obstacle_C, visible);
       break;
+    case ControllerKind::kNbv: {
+      UNVEIL_THROW_UNLESS(scorer_ != nullptr, "the nbv controller needs views to score (a simulated scene)");
+      const bool reached = goal_W_ && (*goal_W_ - X_WC.translation()).norm() <= params_.nbv.reached;
+      if (have_roi_ && roi_valid_ && !converged_ && (!goal_W_ || reached)) {  // a decision
+        const Eigen::Vector3d center_W = X_WC * p_r_C_;
+        const double current = scorer_->Score(X_WC);
+        double best = -std::numeric_limits<double>::infinity();
+        Eigen::Vector3d best_W = X_WC.translation();
+        for (const Eigen::Isometry3d& pose : NbvCandidates(X_WC, center_W, params_.nbv.candidates, params_.nbv.cone)) {
+          const double score = scorer_->Score(pose);
+          if (score > best) {
+            best = score;
+            best_W = pose.translation();
+          }
+        }
+        if (best > current + params_.nbv.min_improvement) {
+          goal_W_ = best_W;
+        } else {
+          goal_W_.reset();
+          converged_ = true;
+        }
+      }
+      field = CountPoints(p_ooi_C, p_obstacle_C, visible);
+      break;
+    }
     case ControllerKind::kReach:  // v_c1 alone: the points only counted
       field = CountPoints(p_ooi_C, p_obstacle_C, visible);
       break;
@@ -226,12 +297,12 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
       if (plus.memory) memory_.Add(X_WC, p_ooi_C);
       diagnostics_.hidden_pivots = static_cast<int>(hidden.cols());
       seen_ = visible > 0 || memory_.size() > 0;  // (b) the scan runs while not
-      if (hidden.cols() == 0) {
+      if (hidden.cols() == 0 && !plus.trim) {
         field = evaluate(p_ooi_C, p_obstacle_C);  // the paper's
       } else {
         Points3 pivots(3, p_ooi_C.cols() + hidden.cols());
         pivots << p_ooi_C, hidden;
-        field = evaluate(pivots, p_obstacle_C);
+        field = evaluate(plus.trim ? TrimRays(pivots, plus.trim_distance) : pivots, p_obstacle_C);
         field.n -= static_cast<int>(hidden.cols());
       }
       term = field.v_c2;
@@ -297,6 +368,15 @@ vpColVector UnveilTask::computeControlLaw() {
     diagnostics_.f = reaching.f;
     v_c1_ = reaching.v_c1;
     v_c2_ = held_;
+    if (params_.controller == ControllerKind::kNbv && goal_W_ && have_pose_) {  // to the goal
+      const Eigen::Vector3d error_W = *goal_W_ - X_WC_.translation();
+      const double distance = error_W.norm();
+      diagnostics_.searching = distance > 0.0;
+      if (distance > 0.0) {
+        const double speed = std::min(params_.nbv.speed, params_.nbv.gain * distance);
+        v_c2_.head<3>() += X_WC_.linear().transpose() * (speed / distance * error_W);
+      }
+    }
     if (params_.controller == ControllerKind::kUnveilPlus) {
       const UnveilPlusParams& plus = params_.plus;
       diagnostics_.searching = plus.search && !seen_;

@@ -47,6 +47,7 @@ enum class ControllerKind {
   kPaper,       ///< `paper`: v_c1 + v_c2, the paper's (the default)
   kUnveilPlus,  ///< `unveil+`: the paper's extended where it is blind (UnveilPlusParams)
   kMts,         ///< `mts`: v_c1 + a 3D-Move-to-See-style climb of the visible OOI (MtsParams)
+  kNbv,         ///< `nbv`: v_c1 + moves to the best of sampled nearby views, repeated (NbvParams)
 };
 
 /// The `mts` baseline (after Lehnert et al., "3D Move to See", IROS 2019):
@@ -60,7 +61,34 @@ struct MtsParams {
   double spacing{0.03};  ///< m between the grid's views
   double speed{0.1};     ///< m/s along the gradient
 };
-/// "reach", "paper" or "unveil+"; nothing for another word.
+/// The `nbv` baseline, a local next-best-view planner (after the sampling-
+/// based local NBV of Burusa et al. 2024): at a decision, `candidates`
+/// camera poses on the sphere about the ROI centre through the camera, in
+/// the cap of half-angle `cone` about the camera's direction from it, each
+/// looking at the ROI centre with the least roll from the camera's, are
+/// scored (ViewScorer) with the current pose; the best, if it beats the
+/// current view by more than `min_improvement`, becomes the goal, which the
+/// camera translates to, v = min(speed, gain·‖e‖)·e/‖e‖ (e = goal − camera
+/// centre), while v_c1 keeps the ROI centred; within `reached` of the goal
+/// the next cloud makes the next decision. Once no candidate improves, the
+/// planner stops (it has converged).
+struct NbvParams {
+  int candidates{16};
+  double cone{0.52};             ///< rad (30°)
+  double speed{0.1};             ///< m/s
+  double gain{2.0};              ///< 1/s
+  double reached{0.005};         ///< m
+  double min_improvement{1.0};   ///< score (OOI pixels)
+};
+
+/// Candidate camera poses of nbv (NbvParams): on the sphere about
+/// `center_W` through X_WC's centre, in the cap of half-angle `cone` about
+/// its direction from the centre (a Fibonacci spiral on the cap), each
+/// looking at the centre with the camera's y axis as near X_WC's as can be.
+std::vector<Eigen::Isometry3d> NbvCandidates(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& center_W,
+                                             int count, double cone);
+
+/// "reach", "paper", "unveil+", "mts" or "nbv"; nothing for another word.
 std::optional<ControllerKind> ParseControllerKind(const std::string& name);
 const char* ControllerName(ControllerKind kind);
 
@@ -74,6 +102,9 @@ struct UnveilPlusParams {
   /// again when a visible one lies within a voxel of it).
   bool memory{true};
   double memory_voxel{0.005};  ///< m
+  /// A voxel is remembered once seen in this many clouds (a false OOI blob
+  /// of the segmentation, there for one frame, is not).
+  int memory_sightings{3};
   /// (b) Nothing of the OOI seen yet (no visible or remembered point): a
   /// scan about the ROI centre p_r, [S(p_r)·ω; ω] (p_r stays fixed in the
   /// image, so v_c1's centring is undisturbed), with ω in the image plane
@@ -94,6 +125,13 @@ struct UnveilPlusParams {
   bool margin{true};
   double margin_distance{0.2};  ///< m
   double k_margin{0.5};         ///< m/s
+  /// (e) Each pivot's ray ends trim_distance before its OOI point
+  /// (TrimRays()): obstacle points within about that of an OOI point, such
+  /// as its own pixels the segmentation missed (labelled obstacle) or
+  /// flying pixels at its rim, no longer act as its occluders; a leaf
+  /// farther in front still does.
+  bool trim{true};
+  double trim_distance{0.02};  ///< m
 };
 
 /// Everything the task is configured with. Validate() names a bad field.
@@ -101,6 +139,7 @@ struct UnveilTaskParams {
   ControllerKind controller{ControllerKind::kPaper};
   UnveilPlusParams plus;          ///< used by unveil+ only
   MtsParams mts;                  ///< used by mts only
+  NbvParams nbv;                  ///< used by nbv only
   RegionReachingParams reaching;  ///< k_p, k_o, r
   OcclusionFieldParams occlusion; ///< d_c, d_0, k and the degenerate-case rules
   double max_linear_speed{1.0};   ///< ‖v‖ limit (m/s)
@@ -150,7 +189,7 @@ struct UnveilDiagnostics {
   // unveil+ only:
   int remembered{0};      ///< OOI points remembered (a)
   int hidden_pivots{0};   ///< of them, hidden in the last cloud and used as pivots
-  bool searching{false};  ///< the scan (b) is on
+  bool searching{false};  ///< the scan (b) is on; nbv: moving to a goal
   double roll{0.0};       ///< roll from the reference (rad) (c)
   double saturation_scale{1.0};    ///< smallest factor applied (1 = not saturated)
   double cloud_age{0.0};           ///< age of the held v_c2 (s)
@@ -176,7 +215,7 @@ class UnveilTask final : public ServoController {
   void setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi_C, const Points3& p_obstacle_C) override;
   /// unveil+ holds the roll from the first pose given.
   void setCameraPose(const Eigen::Isometry3d& X_WC) override;
-  /// The views `mts` scores (not owned; required by mts, unused by the others).
+  /// The views `mts` and `nbv` score (not owned; required by them, unused by the others).
   void setViewScorer(const ViewScorer* scorer) { scorer_ = scorer; }
 
   /// Advances one control period and returns the camera-frame twist [v; ω].
@@ -224,7 +263,10 @@ class UnveilTask final : public ServoController {
   double search_time_{0.0};  // s of scan so far
   Eigen::Isometry3d X_WC_{Eigen::Isometry3d::Identity()};
   Eigen::Vector3d down_W_{Eigen::Vector3d::UnitY()};  // the camera's y axis at the reference
-  const ViewScorer* scorer_{nullptr};  // mts
+  const ViewScorer* scorer_{nullptr};  // mts, nbv
+  // nbv:
+  std::optional<Eigen::Vector3d> goal_W_;  // where the camera goes
+  bool converged_{false};                  // no candidate improved
 };
 
 /// Scales `twist` by one factor s ∈ (0, 1] so that ‖v‖ ≤ max_linear and

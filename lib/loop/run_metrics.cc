@@ -21,6 +21,7 @@ void RunMetrics::Add(const StepRecord& s) {
   max_linear_speed = std::max(max_linear_speed, s.twist.head<3>().norm());
   max_angular_speed = std::max(max_angular_speed, s.twist.tail<3>().norm());
   nearest_obstacle = std::min(nearest_obstacle, d.nearest_obstacle);
+  if (!time_to_unveil && s.unveiled.value_or(false)) time_to_unveil = s.t;
   const Eigen::Vector3d position = s.X_WC.translation();
   if (!have_first_) {
     have_first_ = true;

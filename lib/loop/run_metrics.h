@@ -5,6 +5,8 @@
 /// commanded speeds), and those of the final pose (distance to the ROI
 /// centre and θ).
 
+#include <optional>
+
 #include <Eigen/Geometry>
 
 namespace unveil {
@@ -23,6 +25,9 @@ struct RunMetrics {
   /// the optical axis is within 10° of it).
   double max_roll_change{0.0};
   double nearest_obstacle;  ///< nearest obstacle point any cloud showed (m), +∞ if none
+  /// The first time a step's record said `unveiled` (s); none if never, or
+  /// if the sensor does not know.
+  std::optional<double> time_to_unveil;
   RunMetrics();
   void Add(const StepRecord& step);
 

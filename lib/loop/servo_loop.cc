@@ -1,7 +1,10 @@
 #include "lib/loop/servo_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <deque>
 
 #include "lib/common/check.h"
 #include "lib/loop/settle_detector.h"
@@ -19,7 +22,24 @@ void ServoLoopConfig::Validate() const {
   UNVEIL_THROW_UNLESS(std::isfinite(settle_hold) && settle_hold >= 0.0,
                       "--settle-hold must be >= 0 s, got " << settle_hold);
   UNVEIL_THROW_UNLESS(roi_center_W.allFinite(), "the ROI centre must be finite, got " << roi_center_W.transpose());
+  UNVEIL_THROW_UNLESS(std::isfinite(latency_min) && std::isfinite(latency_max) && latency_min >= 0.0 &&
+                          latency_max >= latency_min && latency_max <= 10.0,
+                      "the cloud latency must be 0 <= min <= max <= 10 s, got [" << latency_min << ", "
+                                                                               << latency_max << "]");
 }
+
+namespace {
+
+// A uniform number in [0, 1) from (seed, k): splitmix64's finaliser.
+double Uniform01(std::uint64_t seed, std::uint64_t k) {
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + k + 0x632BE59BD9B4E019ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
 
 bool IsFrameStep(long long step, double camera_rate, double control_rate) {
   if (!(camera_rate < control_rate)) return true;
@@ -41,29 +61,57 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
                                   : static_cast<long long>(std::floor(config.t_max / dt + 1e-9));
   SettleDetector settle = SettleDetector::ForDuration(config.settle_threshold, config.settle_hold, dt);
 
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
   ServoLoopResult result;
   StepRecord record;
+  const bool delayed = config.latency_max > 0.0;
+  std::deque<std::pair<long long, ClassifiedCloud>> in_flight;  // (step it arrives at, cloud)
+  long long captured = 0;
   long long step = 0;
   for (;; ++step) {
     record.step = step;
     record.t = step * dt;
     record.X_WC = robot->X_WC();
-    record.new_frame = IsFrameStep(step, config.camera_rate, control_rate);
+    record.new_frame = false;
     record.frame_period_ends = IsFrameStep(step + 1, config.camera_rate, control_rate);
-    if (record.new_frame) {
+    if (IsFrameStep(step, config.camera_rate, control_rate)) {
       std::optional<ClassifiedCloud> cloud = sensor->Observe(record.X_WC, record.t);
       if (!cloud) {
         result.input_ended = true;
         break;
       }
-      controller->setPointsAt(cloud->X_WC, cloud->ooi_C, cloud->obstacle_C);
+      long long arrival = step;
+      if (delayed) {
+        const double latency = config.latency_min + (config.latency_max - config.latency_min) *
+                                                        Uniform01(config.latency_seed, static_cast<std::uint64_t>(captured));
+        arrival = step + static_cast<long long>(std::ceil(latency / dt - 1e-9));
+        if (!in_flight.empty()) arrival = std::max(arrival, in_flight.back().first);
+      }
+      ++captured;
+      in_flight.emplace_back(arrival, std::move(*cloud));
+    }
+    while (!in_flight.empty() && in_flight.front().first <= step) {
+      const ClassifiedCloud& cloud = in_flight.front().second;
+      const auto start = Clock::now();
+      controller->setPointsAt(cloud.X_WC, cloud.ooi_C, cloud.obstacle_C);
+      const double took = seconds_since(start);
+      result.frame_time_s += took;
+      result.controller_time_s += took;
+      result.frame_time_max_s = std::max(result.frame_time_max_s, took);
+      record.new_frame = true;
       ++result.frames;
+      in_flight.pop_front();
     }
     if (step == max_steps && !config.command_at_t_max) break;
     const Eigen::Vector3d p_r_C = record.X_WC.inverse() * config.roi_center_W;
+    const auto start = Clock::now();
     controller->setRoiCenter(p_r_C);
     controller->setCameraPose(record.X_WC);
     controller->computeControlLaw();
+    result.controller_time_s += seconds_since(start);
     robot->SetVelocity(controller->twist());
 
     record.dist_roi = p_r_C.norm();

@@ -10,8 +10,9 @@
 ///   1. X_WC from the robot;
 ///   2. at a frame step (IsFrameStep: frames at camera_rate on average), the
 ///      sensor's cloud from X_WC goes to the controller (setPoints: v_c2 is
-///      computed and held until the next frame); no cloud = the end of a
-///      recording: the run stops before this step;
+///      computed and held until the next frame), at once or after its
+///      latency; no cloud = the end of a recording: the run stops before
+///      this step;
 ///   3. the ROI centre in the camera frame, p_r = X_CW p_r,W, and
 ///      computeControlLaw(); the twist is commanded to the robot;
 ///   4. the step's record (StepRecord) to the metrics and to on_step;
@@ -22,6 +23,7 @@
 /// The run's duration is when the final quiet stretch began (when it did
 /// not settle: t_max, or the time run when the input ended first).
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 
@@ -49,6 +51,14 @@ struct ServoLoopConfig {
   /// view is seen, nothing more is commanded, the step is not recorded).
   bool command_at_t_max{true};
   Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
+  /// Cloud latency, as over LCM: frame k, captured at its step from that
+  /// step's pose, reaches the controller at the first step at or after its
+  /// capture time + L_k, L_k uniform in [latency_min, latency_max] (drawn
+  /// from latency_seed and k), and never before the frame ahead of it. 0
+  /// (the default): at its own step.
+  double latency_min{0.0};  ///< s
+  double latency_max{0.0};  ///< s
+  std::uint64_t latency_seed{1};
   /// Throws InputError naming the first invalid field.
   void Validate() const;
 };
@@ -58,6 +68,12 @@ struct ServoLoopResult {
   /// the input ended (no cloud for it) or at t_max without command_at_t_max.
   long long steps{0};
   long long frames{0};  ///< clouds given to the controller
+  /// Time spent in the controller (wall clock, s): in setPointsAt() (the
+  /// per-cloud decision, e.g. v_c2, or mts's and nbv's views) and in all;
+  /// and the longest single setPointsAt().
+  double frame_time_s{0.0};
+  double controller_time_s{0.0};
+  double frame_time_max_s{0.0};
   bool settled{false};
   bool input_ended{false};  ///< the sensor's recording ended
   double duration{0.0};     ///< s: when the final quiet stretch began; else t_max, or the time run when the input ended

@@ -56,6 +56,10 @@ FieldTable<Record> MakeStepFields() {
   t.push_back({"cloud_age", "s", 0, [](const Record& r) -> FieldValue { return r.diagnostics.cloud_age; }});
   t.push_back({"visible_ooi_px", "", 0, [](const Record& r) { return Optional(r.visible_ooi_px); }});
   t.push_back({"segmented_ooi_px", "", 0, [](const Record& r) { return Optional(r.segmented_ooi_px); }});
+  t.push_back({"unoccluded_ooi_px", "", 0, [](const Record& r) { return Optional(r.unoccluded_ooi_px); }});
+  t.push_back({"unveiled", "", 0, [](const Record& r) -> FieldValue {
+                 return r.unveiled ? FieldValue(*r.unveiled) : FieldValue(kMissing);
+               }});
   t.push_back({"new_frame", "", 0, [](const Record& r) -> FieldValue { return r.new_frame; }});
   t.push_back({"status", "", 0, [](const Record& r) -> FieldValue { return ToString(r.diagnostics.status); }});
   t.push_back({"sigma_min", "", 0, [](const Record& r) -> FieldValue {

@@ -48,6 +48,10 @@ struct StepRecord {
   std::optional<int> visible;           ///< paper study: OOI samples visible
   std::optional<int> visible_ooi_px;    ///< camera: ground-truth OOI pixels of the last frame
   std::optional<int> segmented_ooi_px;  ///< camera: OOI pixels the segmentation found
+  std::optional<int> unoccluded_ooi_px;  ///< camera: OOI pixels of the same view with nothing in front
+  /// A simulated sensor, which knows the ground truth: the protocol's
+  /// success criterion holds for the last view (the OOI is unveiled).
+  std::optional<bool> unveiled;
   // Recorded input (replay).
   std::optional<int> frame;  ///< position of the input in name order
   std::optional<std::string> file;
@@ -61,7 +65,7 @@ void RecordController(const ServoController& controller, StepRecord* record);
 /// active_pairs, min_r_hat (m), theta (rad), f (m²), dist_roi (m), the twist
 /// vx, vy, vz (m/s), wx, wy, wz (rad/s) and its parts v_c1_* and v_c2_*,
 /// saturation_scale, cloud_age (s), status, new_frame, visible,
-/// visible_ooi_px, segmented_ooi_px, sigma_min, joint_speed_scale,
+/// visible_ooi_px, segmented_ooi_px, unoccluded_ooi_px, unveiled, sigma_min, joint_speed_scale,
 /// at_position_limit, frame, file.
 const FieldTable<StepRecord>& StepFields();
 
