@@ -33,7 +33,7 @@ namespace {
 struct Flags {
   std::string input, out;
   std::optional<std::string> roi, scene;
-  std::optional<double> roi_radius, voxel, min_depth, max_depth, frame_rate;
+  std::optional<double> roi_radius, voxel, depth_edge, min_depth, max_depth, frame_rate;
   std::optional<int> stride;
   std::optional<std::string> params, segmentation, write_clouds, controller;
   bool skip_bad{false};
@@ -73,6 +73,7 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   }
   if (flags.stride) config.cloud.stride = *flags.stride;
   if (flags.voxel) config.cloud.voxel_leaf = *flags.voxel;
+  if (flags.depth_edge) config.cloud.depth_edge_ratio = *flags.depth_edge;
   if (flags.min_depth) config.cloud.min_depth = *flags.min_depth;
   if (flags.max_depth) config.cloud.max_depth = *flags.max_depth;
   if (flags.frame_rate) config.frame_rate = *flags.frame_rate;
@@ -86,6 +87,9 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   UNVEIL_THROW_UNLESS(config.cloud.stride >= 1, "--stride must be >= 1, got " << config.cloud.stride);
   UNVEIL_THROW_UNLESS(config.cloud.voxel_leaf >= 0.0,
                       "--voxel must be >= 0 m, got " << config.cloud.voxel_leaf);
+  UNVEIL_THROW_UNLESS(std::isfinite(config.cloud.depth_edge_ratio) && config.cloud.depth_edge_ratio >= 0.0 &&
+                          config.cloud.depth_edge_ratio < 1.0,
+                      "--depth-edge must be in [0, 1), got " << config.cloud.depth_edge_ratio);
   config.Validate();
   return config;
 }
@@ -160,6 +164,9 @@ int main(int argc, char** argv) {
                  "red segmentation thresholds (YAML; default data/params/red_segmentation.yaml's)");
   app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (default 5, as the paper)");
   app.add_option("--voxel", flags.voxel, "RGB-D frames: voxel-grid leaf (m; 0 = none)");
+  app.add_option("--depth-edge", flags.depth_edge,
+                 "RGB-D frames: drop the pixels at depth edges, where a 4-neighbour differs by more than this "
+                 "fraction of the depth (a real camera's flying pixels; 0 = off, the default)");
   app.add_option("--min-depth", flags.min_depth, "RGB-D frames: nearest depth kept (m, 0.1)");
   app.add_option("--max-depth", flags.max_depth, "RGB-D frames: farthest depth kept (m, 3)");
   app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, 15)");

@@ -67,11 +67,16 @@ class RenderedViewScorer final : public ViewScorer {
 
 class CameraSensor final : public Sensor {
  public:
+  /// `depth_edge_ratio`: the cloud's depth-edge filter
+  /// (CloudOptions::depth_edge_ratio; 0: off).
   CameraSensor(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
-               const RedSegmentationParams& segmentation, const PerceptionFaults& faults = {})
+               const RedSegmentationParams& segmentation, const PerceptionFaults& faults = {},
+               double depth_edge_ratio = 0.0)
       : camera_(primitives, camera), segmentation_(segmentation), faults_(faults),
         cloud_(CameraCloudOptions(camera)) {
     faults_.Validate();
+    cloud_.depth_edge_ratio = depth_edge_ratio;
+    cloud_.Validate();
     for (const Primitive& p : primitives) {
       if (p.ooi) ooi_.push_back(p);
     }

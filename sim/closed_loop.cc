@@ -48,7 +48,8 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step) {
   config.Validate();
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
-  CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation, config.faults);
+  CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation, config.faults,
+                      config.depth_edge_ratio);
   if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
   UnveilTask task(config.TaskParams());
   std::unique_ptr<RenderedViewScorer> views;  // mts's nine views, nbv's candidates: rendered

@@ -107,6 +107,7 @@ nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) 
   p["settle_hold"] = JsonNumber(config.settle_hold);
   p["latency_min"] = JsonNumber(config.latency_min);
   p["latency_max"] = JsonNumber(config.latency_max);
+  p["depth_edge_ratio"] = JsonNumber(config.depth_edge_ratio);
   const PerceptionFaults& f = config.faults;
   p["perception_faults"] = {{"flying_fraction", JsonNumber(f.flying_fraction)},
                             {"edge_jump", JsonNumber(f.edge_jump)},

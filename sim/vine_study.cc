@@ -90,6 +90,9 @@ void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop) {
   loop->faults.seed = seed;
   loop->latency_min = 0.030;
   loop->latency_max = 0.070;
+  // The pipeline as for a real camera: the depth edges dropped, where its
+  // flying pixels are (the clean protocols keep them: they have none).
+  loop->depth_edge_ratio = 0.03;
 }
 
 namespace {

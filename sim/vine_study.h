@@ -51,7 +51,9 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed);
 ///  - segmentation errors: 10 % of the OOI pixels missed, a mean of one
 ///    false 2x2-pixel OOI blob per frame;
 ///  - clouds 30-70 ms late (uniform), as over LCM;
-///  each drawn from `seed`.
+///  each drawn from `seed`. And the cloud's depth-edge filter at 3 % of the
+///  depth (CloudOptions::depth_edge_ratio), as a pipeline for a real camera
+///  would have it.
 void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop);
 
 /// The scene of run `seed`: the base scene with its disc leaves jittered.

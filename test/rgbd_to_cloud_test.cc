@@ -93,6 +93,29 @@ TEST(RgbdToCloud, VoxelGridMajorityLabel) {
   EXPECT_EQ((*cloud)[0].label, kLabelOoi);
 }
 
+// The depth-edge filter: a step from 0.5 m to 1 m between columns 4 and 5
+// drops both columns (and nothing when off, or when the step is under the
+// ratio); a neighbour without a return is no edge.
+TEST(RgbdToCloud, DepthEdgeFilterDropsBothSidesOfAnEdge) {
+  cv::Mat bgr(6, 10, CV_8UC3, cv::Scalar(0, 0, 0)), depth(6, 10, CV_32FC1, cv::Scalar(1.0f));
+  depth(cv::Rect(0, 0, 5, 6)).setTo(0.5f);
+  depth.at<float>(0, 0) = 0.0f;  // a hole: its neighbours keep
+  CloudOptions options;
+  CloudStats stats;
+  EXPECT_EQ(RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats)->size(), 59u);
+  EXPECT_EQ(stats.depth_edge, 0);
+  options.depth_edge_ratio = 0.03;
+  const auto cloud = RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats);
+  EXPECT_EQ(stats.depth_edge, 12);
+  ASSERT_EQ(cloud->size(), 47u);
+  for (const auto& p : cloud->points) EXPECT_TRUE(p.z == 0.5f ? p.x < (4 - 1.5) / 2.0 * 0.5 - 1e-6 : true);
+  options.depth_edge_ratio = 0.99;  // a step of 100 % of 0.5 m, 50 % of 1 m: only the near side goes
+  RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats);
+  EXPECT_EQ(stats.depth_edge, 6);
+  options.depth_edge_ratio = 1.0;
+  EXPECT_THROW(options.Validate(), InputError);
+}
+
 TEST(RgbdToCloud, SizeMismatchIsAnError) {
   cv::Mat bgr(360, 640, CV_8UC3), depth(180, 320, CV_16UC1);
   try {

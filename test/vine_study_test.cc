@@ -106,6 +106,42 @@ TEST(VineStudy, TheSearchFindsAStalkHiddenAtTheStart) {
   const SceneResult mts = run(ControllerKind::kMts);
   std::printf("seed 6: mts %.3f -> %.3f\n", mts.initial_visible, mts.final_visible);
   EXPECT_TRUE(mts.success);
+  // The time to unveil: when the 95 % rule first held (a frame's view).
+  ASSERT_TRUE(plus.time_to_unveil.has_value());
+  EXPECT_GT(*plus.time_to_unveil, 0.0);
+  EXPECT_LE(*plus.time_to_unveil, plus.duration);
+  EXPECT_FALSE(paper.time_to_unveil.has_value());
+}
+
+// vine-noisy: its perception is set (a RealSense's depth noise, flying
+// pixels, segmentation errors, 30-70 ms latency, the depth-edge filter),
+// and a run is repeatable: the same seed gives the same figures, another
+// seed others.
+TEST(VineStudy, NoisyPerceptionIsSeeded) {
+  ClosedLoopConfig loop;
+  NoisyPerception(7, &loop);
+  EXPECT_NEAR(loop.scene.camera.depth_noise * 1.0 * 1.0, 0.1 / (loop.scene.camera.intrinsics.fx * 0.05), 1e-15);
+  EXPECT_GT(loop.faults.flying_fraction, 0.0);
+  EXPECT_GT(loop.faults.miss_fraction, 0.0);
+  EXPECT_GT(loop.faults.false_blobs, 0.0);
+  EXPECT_EQ(loop.faults.seed, 7u);
+  EXPECT_EQ(loop.latency_min, 0.030);
+  EXPECT_EQ(loop.latency_max, 0.070);
+  EXPECT_GT(loop.depth_edge_ratio, 0.0);
+
+  VineStudyConfig config;
+  config.scene_path = kVine;
+  config.noisy = true;
+  config.loop.t_max = 1.0;
+  config.loop.task.controller = ControllerKind::kUnveilPlus;
+  const SceneDescription base = LoadSceneFile(kVine);
+  const SceneResult a = RunVineScene(config, base, 3), b = RunVineScene(config, base, 3);
+  EXPECT_EQ(a.path_length, b.path_length);
+  EXPECT_EQ(a.final_visible, b.final_visible);
+  EXPECT_EQ(a.frames, b.frames);
+  VineStudyConfig clean = config;
+  clean.noisy = false;
+  EXPECT_NE(RunVineScene(clean, base, 3).path_length, a.path_length);
 }
 
 }  // namespace

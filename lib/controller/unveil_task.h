@@ -112,8 +112,8 @@ struct UnveilPlusParams {
   /// much per period, up to twice it: the camera spirals out round the ROI
   /// centre until an OOI point appears.
   bool search{true};
-  double search_speed{0.2};   ///< rad/s, at the start of the scan
-  double search_period{4.0};  ///< s
+  double search_speed{0.6};   ///< rad/s, at the start of the scan
+  double search_period{3.0};  ///< s
   /// (c) The camera's roll held within roll_tolerance of its first pose's
   /// by ω_z = −k_roll·sign(φ)·max(0, |φ| − roll_tolerance) (a tolerance, so
   /// that a small roll does not keep the camera from settling).

@@ -19,6 +19,8 @@ void CloudOptions::Validate() const {
   UNVEIL_THROW_UNLESS(stride >= 1, "stride must be >= 1, got " << stride);
   UNVEIL_THROW_UNLESS(std::isfinite(voxel_leaf) && voxel_leaf >= 0.0,
                       "voxel_leaf must be >= 0, got " << voxel_leaf);
+  UNVEIL_THROW_UNLESS(std::isfinite(depth_edge_ratio) && depth_edge_ratio >= 0.0 && depth_edge_ratio < 1.0,
+                      "depth_edge_ratio must be in [0, 1), got " << depth_edge_ratio);
 }
 
 ClassifiedPoints SplitByLabel(const LabelledCloud& cloud) {
@@ -69,6 +71,18 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
   const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
   const float z_min = static_cast<float>(options.min_depth);
   const float z_max = static_cast<float>(options.max_depth);
+  const float edge_ratio = static_cast<float>(options.depth_edge_ratio);
+  // The depth-edge filter (CloudOptions::depth_edge_ratio).
+  auto at_depth_edge = [&](int v, int u, float z) {
+    const int dv[4] = {-s, s, 0, 0}, du[4] = {0, 0, -s, s};
+    for (int k = 0; k < 4; ++k) {
+      const int vv = v + dv[k], uu = u + du[k];
+      if (vv < 0 || vv >= bgr.rows || uu < 0 || uu >= bgr.cols) continue;
+      const float n = millimetres ? static_cast<float>(depth.at<std::uint16_t>(vv, uu)) * scale : depth.at<float>(vv, uu);
+      if (n > 0.0f && std::isfinite(n) && std::abs(n - z) > edge_ratio * z) return true;
+    }
+    return false;
+  };
   for (int v = 0; v < bgr.rows; v += s) {
     const cv::Vec3b* color = bgr.ptr<cv::Vec3b>(v);
     const std::uint8_t* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
@@ -84,6 +98,10 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
       }
       if (z < z_min || z > z_max) {
         ++stats.out_of_range;
+        continue;
+      }
+      if (edge_ratio > 0.0f && at_depth_edge(v, u, z)) {
+        ++stats.depth_edge;
         continue;
       }
       pcl::PointXYZRGBL& p = out[count++];
