@@ -31,20 +31,24 @@ def main(argv):
     protocols = list(dict.fromkeys(r["protocol"] for r in rows))
     controllers = list(dict.fromkeys(r["controller"] for r in rows))
     panels = [("success_rate", "success rate (%)", 100.0),
+              ("time_to_unveil_mean_s", "mean time to unveil (s)", 1.0),
               ("path_length_mean", "mean camera path (m)", 1.0),
               ("max_roll_change", "largest roll change (deg)", 180.0 / math.pi)]
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.0 * len(panels), 3.4))
     width = 0.8 / max(1, len(controllers))
     for ax, (column, label, scale) in zip(axes, panels):
         for k, controller in enumerate(controllers):
             values = []
             for protocol in protocols:
                 match = [r for r in rows if r["protocol"] == protocol and r["controller"] == controller]
-                values.append(float(match[0][column]) * scale if match else 0.0)
+                # A cell not run (mts, nbv on the paper's protocols) or a
+                # missing value (no scene unveiled): no bar.
+                cell = match[0][column] if match else ""
+                values.append(float(cell) * scale if cell != "" else math.nan)
             xs = [i + (k - (len(controllers) - 1) / 2) * width for i in range(len(protocols))]
             ax.bar(xs, values, width, label=controller)
         ax.set_xticks(range(len(protocols)))
-        ax.set_xticklabels(protocols)
+        ax.set_xticklabels(protocols, fontsize=8)
         ax.set_ylabel(label)
         ax.grid(axis="y", alpha=0.3)
     scenes = rows[0]["scenes"] if rows else "?"

@@ -152,7 +152,7 @@ const FieldTable<ComparisonRow>& ComparisonFields() {
         {"protocol", "", 0, [](const C& c) -> FieldValue { return c.protocol; }},
         {"controller", "", 0, [](const C& c) -> FieldValue { return c.controller; }},
     };
-    for (const char* name : {"scenes", "success_rate", "final_visible_mean", "time_to_unveil_mean_s",
+    for (const char* name : {"scenes", "success_rate", "final_visible_mean", "scenes_unveiled", "time_to_unveil_mean_s",
                              "duration_mean_s", "unsettled", "path_length_mean", "max_roll_change",
                              "nearest_obstacle", "compute_step_mean_ms", "compute_frame_mean_ms",
                              "compute_frame_max_ms", "wall_time_s"}) {

@@ -63,7 +63,7 @@ struct ComparisonRow {
 };
 /// comparison.csv's columns (numbers to 4 significant digits; each study's
 /// summary.json has them exactly): protocol, controller, scenes, success_rate,
-/// final_visible_mean, time_to_unveil_mean_s (s), duration_mean_s (s),
+/// final_visible_mean, scenes_unveiled, time_to_unveil_mean_s (s), duration_mean_s (s),
 /// unsettled, path_length_mean (m), max_roll_change (rad), nearest_obstacle
 /// (m), compute_step_mean_ms, compute_frame_mean_ms, compute_frame_max_ms
 /// (ms), wall_time_s (s).

@@ -19,6 +19,11 @@
 //   loop/vine_256x144: control cycles of the experiment, each with a new
 //     frame (render, segment, control, arm): the servo loop over 10 steps
 //     with the camera at every step; counter time_per_cycle (s).
+//   decision/paper_256x144, decision/mts_256x144, decision/nbv_256x144: one
+//     per-cloud decision of the controller (setPointsAt) at the start pose,
+//     with its cloud at stride 5: paper's v_c2; mts's nine views and nbv's
+//     current view and 16 candidates, each rendered from the scene (a new
+//     task each iteration, so that nbv decides every time).
 #include <map>
 #include <vector>
 
@@ -177,8 +182,37 @@ void Loop(benchmark::State& state) {
   state.counters["m"] = camera.last().n_obstacle;
 }
 
+void Decision(benchmark::State& state, unveil::ControllerKind kind) {
+  const unveil::ClosedLoopConfig& config = Experiment();
+  const Cloud& cloud = VineClouds(5).front();
+  const unveil::RenderedViewScorer views(config.scene.primitives, config.scene.camera);
+  unveil::UnveilTaskParams params = config.TaskParams();
+  params.controller = kind;
+  const Eigen::Isometry3d X_WC = StartPose();
+  for (auto _ : state) {
+    unveil::UnveilTask task(params);
+    task.setViewScorer(&views);
+    task.setRoiCenter(X_WC.inverse() * config.scene.roi_center_W);
+    task.setCameraPose(X_WC);
+    task.setPointsAt(X_WC, cloud.ooi, cloud.obstacles);
+    benchmark::DoNotOptimize(task.v_c2().data());
+  }
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(Decision, paper_256x144, unveil::ControllerKind::kPaper)
+    ->Name("decision/paper_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(Decision, mts_256x144, unveil::ControllerKind::kMts)
+    ->Name("decision/mts_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(Decision, nbv_256x144, unveil::ControllerKind::kNbv)
+    ->Name("decision/nbv_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(Vc2Reference, vine_256x144, 5)->Name("vc2/reference/vine_256x144")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Vc2Fast, vine_256x144, 5)->Name("vc2/fast/vine_256x144")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Vc2Reference, vine_1280x720, 1)

@@ -44,11 +44,13 @@ TEST(Controllers, ReachIsRegionReachingAlone) {
 // view, none remembered is hidden, the roll is at its reference and no
 // obstacle is within the margin: here over 50 cycles with the camera still,
 // two clouds, the second showing the same OOI points.
-// (The trimmed rays (e) are never idle: they move every pivot; and a point
-// seen once is remembered here, so that the memory is exercised.)
+// (The trimmed rays (e) are never idle: they move every pivot, and the roll
+// hold (c) always replaces v_c2's ω_z; a point seen once is remembered
+// here, so that the memory is exercised.)
 TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
   UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
   params.plus.trim = false;
+  params.plus.roll = false;
   params.plus.memory_sightings = 1;
   UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
   const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
@@ -353,6 +355,27 @@ TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
   EXPECT_EQ(task.v_c2(), Twist::Zero());
   task.setPointsAt(there, Points3(3, 0), Points3(3, 0));
   EXPECT_EQ(scorer.calls, 2 * (1 + params.nbv.candidates));  // converged: no more decisions
+}
+
+// (c) With the roll hold on, v_c2's own rotation about the optical axis is
+// the hold's alone (here 0: the roll is within its tolerance); the rest of
+// the twist is the same as with the hold off.
+TEST(Controllers, RollHoldReplacesTheRollOfVc2) {
+  auto v_c2 = [](bool roll) {
+    UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
+    params.plus.roll = roll;
+    UnveilTask task(params);
+    const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
+    task.setCameraPose(X_WC);
+    task.setPointsAt(X_WC, kOoi, kObstacles);
+    task.setRoiCenter(kRoi);
+    task.computeControlLaw();
+    return Twist(task.v_c2());
+  };
+  const Twist free = v_c2(false), held = v_c2(true);
+  ASSERT_NE(free[5], 0.0);
+  EXPECT_EQ(held[5], 0.0);
+  EXPECT_TRUE(held.head<5>() == free.head<5>()) << held.transpose() << "\n" << free.transpose();
 }
 
 }  // namespace

@@ -190,7 +190,9 @@ TEST(ServoLoop, LatencyDelaysEachCloud) {
     const int delay = late[k] - static_cast<int>(std::lround(captured[k] / 0.01));
     EXPECT_GE(delay, 3) << k;
     EXPECT_LE(delay, 7) << k;
-    if (k > 0) EXPECT_GE(late[k], late[k - 1]) << k;
+    if (k > 0) {
+      EXPECT_GE(late[k], late[k - 1]) << k;
+    }
     delays.push_back(delay);
   }
   EXPECT_GT(*std::max_element(delays.begin(), delays.end()), *std::min_element(delays.begin(), delays.end()));

@@ -11,7 +11,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 "$bin/unveil-study" --compare --scenes 3 --seed 2 --controllers reach,unveil+ --protocols calibrated,vine \
   --out "$work/c" --no-plots > /dev/null
 csv="$work/c/comparison.csv"
-[ "$(head -1 "$csv")" = "protocol,controller,scenes,success_rate,final_visible_mean,time_to_unveil_mean_s,duration_mean_s,unsettled,path_length_mean,max_roll_change,nearest_obstacle,compute_step_mean_ms,compute_frame_mean_ms,compute_frame_max_ms,wall_time_s" ] \
+[ "$(head -1 "$csv")" = "protocol,controller,scenes,success_rate,final_visible_mean,scenes_unveiled,time_to_unveil_mean_s,duration_mean_s,unsettled,path_length_mean,max_roll_change,nearest_obstacle,compute_step_mean_ms,compute_frame_mean_ms,compute_frame_max_ms,wall_time_s" ] \
   || { echo "FAIL: header $(head -1 "$csv")"; exit 1; }
 [ "$(wc -l < "$csv")" -eq 5 ] || { echo "FAIL: $(wc -l < "$csv") lines in $csv"; exit 1; }
 [ "$(wc -l < "$work/c/comparison.md")" -eq 6 ] || { echo "FAIL: comparison.md"; exit 1; }

@@ -384,11 +384,20 @@ vpColVector UnveilTask::computeControlLaw() {
         v_c2_ += ScanTwist(p_r_C_, search_time_, plus.search_speed, plus.search_period);
         search_time_ += params_.control_period;
       }
-      if (plus.roll && have_pose_) {  // (c)
-        v_c2_ += RollHoldTwist(X_WC_.linear(), down_W_, plus.k_roll, plus.roll_tolerance, &diagnostics_.roll);
-      }
     }
-    u_c_ = v_c1_ + v_c2_;  // eq. (superimposition)
+    // (c) The roll hold: the roll is the hold's alone. v_c2's own ω_z is
+    // removed (a rotation about the optical axis through the camera centre
+    // moves no ray from it, so the unveiling loses nothing), and the hold is
+    // added after the saturation of the parts and after the filter, so that
+    // neither a barrier spike's scaling nor the filter's lag can take it
+    // away: it acts on the roll measured this cycle.
+    Twist roll_hold = Twist::Zero();
+    if (params_.controller == ControllerKind::kUnveilPlus && params_.plus.roll && have_pose_) {
+      const UnveilPlusParams& plus = params_.plus;
+      roll_hold = RollHoldTwist(X_WC_.linear(), down_W_, plus.k_roll, plus.roll_tolerance, &diagnostics_.roll);
+      v_c2_[5] = 0.0;
+    }
+    u_c_ = v_c1_ + v_c2_ + roll_hold;  // eq. (superimposition)
     // Each part is limited on its own first, so that a barrier spike in v_c2
     // (or a far ROI in v_c1) cannot scale the other part away, then the sum.
     double scale_1 = 1.0, scale_2 = 1.0;
@@ -397,7 +406,14 @@ vpColVector UnveilTask::computeControlLaw() {
     const Twist limited = Saturate(limited_parts, &scale_sum);
     diagnostics_.saturation_scale = std::min({scale_1, scale_2, scale_sum});
     filtered_ += filter_alpha_ * (limited - filtered_);
-    output_ = Saturate(filtered_, nullptr);
+    if (roll_hold[5] == 0.0) {
+      output_ = Saturate(filtered_, nullptr);
+    } else {
+      double scale_out = 1.0;
+      output_ = Saturate(filtered_ + roll_hold, &scale_out);
+      diagnostics_.saturation_scale = std::min(diagnostics_.saturation_scale, scale_out);
+    }
+    v_c2_ += roll_hold;  // (as recorded: the second term with its roll)
   }
   diagnostics_.cloud_age = cloud_age_;
   roi_age_ += params_.control_period;

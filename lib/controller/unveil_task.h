@@ -15,7 +15,9 @@
 /// saturated (v_c1 and v_c2 each on its own, then their sum, each time by one
 /// factor that keeps the direction), then low-pass filtered, and the filter
 /// output is saturated again (a no-op in exact arithmetic: the filter output
-/// is a convex combination of saturated twists).
+/// is a convex combination of saturated twists). unveil+'s roll hold is the
+/// exception: it is added to the filter's output, then saturated
+/// (UnveilPlusParams::roll).
 ///
 /// Safety rules: the output is always finite and within the limits. When the
 /// ROI centre is non-finite, or either input is older than input_timeout (or
@@ -116,7 +118,11 @@ struct UnveilPlusParams {
   double search_period{3.0};  ///< s
   /// (c) The camera's roll held within roll_tolerance of its first pose's
   /// by ω_z = −k_roll·sign(φ)·max(0, |φ| − roll_tolerance) (a tolerance, so
-  /// that a small roll does not keep the camera from settling).
+  /// that a small roll does not keep the camera from settling), which
+  /// replaces the ω_z of the other terms of v_c2 (a roll moves no ray from
+  /// the camera centre: the unveiling does not need it) and is added after
+  /// the saturation of the parts and the filter (neither a barrier spike's
+  /// scaling nor the filter's lag holds it back).
   bool roll{true};
   double k_roll{4.0};             ///< 1/s
   double roll_tolerance{0.035};   ///< rad (2°)
