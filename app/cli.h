@@ -4,6 +4,7 @@
 /// turn every failure into one line "NAME: error: ..." on stderr.
 /// Exit codes: 0 success, 2 a bad flag or bad input, 1 anything else.
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -67,15 +68,40 @@ inline void AddControllerFlag(CLI::App& app, std::optional<std::string>* name) {
   app.add_option("--controller", *name,
                  "reach (v_c1 alone), paper (v_c1 + v_c2: the default), unveil+ (the paper's extended: "
                  "memory, search, roll hold, margin, trimmed rays), mts (3D-Move-to-See-style) or nbv (local "
-                 "next-best-view; mts and nbv in simulated scenes only); "
+                 "next-best-view; mts and nbv in simulated scenes only); unveil+-PART[-PART...]: unveil+ with "
+                 "those parts off (memory, search, roll, margin, trim); "
                  "README \"Controllers\"");
 }
 
-/// Sets the task's controller from --controller, if given.
+/// Sets the task's controller from --controller, if given. "unveil+-PART"
+/// (and "unveil+-PART-PART...") is unveil+ with those parts off: memory,
+/// search, roll, margin, trim (the ablation).
 inline void ApplyControllerFlag(const std::optional<std::string>& name, UnveilTaskParams* params) {
   if (!name) return;
+  const std::string plus = "unveil+";
+  if (name->size() > plus.size() && name->compare(0, plus.size() + 1, plus + "-") == 0) {
+    params->controller = ControllerKind::kUnveilPlus;
+    std::size_t at = plus.size();
+    while (at < name->size()) {
+      const std::size_t next = std::min(name->find('-', at + 1), name->size());
+      const std::string part = name->substr(at + 1, next - at - 1);
+      UnveilPlusParams& p = params->plus;
+      bool* off = part == "memory" ? &p.memory
+                  : part == "search" ? &p.search
+                  : part == "roll"   ? &p.roll
+                  : part == "margin" ? &p.margin
+                  : part == "trim"   ? &p.trim
+                                     : nullptr;
+      UNVEIL_THROW_UNLESS(off != nullptr, "--controller " << *name << ": unveil+ has no part '" << part
+                                                          << "' (memory, search, roll, margin, trim)");
+      *off = false;
+      at = next;
+    }
+    return;
+  }
   const std::optional<ControllerKind> kind = ParseControllerKind(*name);
-  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper, unveil+, mts or nbv, got '" << *name << "'");
+  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper, unveil+, mts or nbv (or unveil+-PART: unveil+ "
+                            "without a part), got '" << *name << "'");
   params->controller = *kind;
 }
 

@@ -292,8 +292,10 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
   const std::vector<std::string> controllers = unveil::SplitAtCommas(flags.controllers),
                                  protocols = unveil::SplitAtCommas(flags.protocols);
   for (const std::string& c : controllers) {
-    UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c), "--controllers: no controller '" << c
-                                                          << "' (reach, paper, unveil+, mts, nbv)");
+    UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c) || c.rfind("unveil+-", 0) == 0,
+                        "--controllers: no controller '" << c << "' (reach, paper, unveil+, mts, nbv, unveil+-PART)");
+    unveil::UnveilTaskParams check;
+    unveil::ApplyControllerFlag(c, &check);  // a bad part is refused before any study runs
   }
   for (const std::string& p : protocols) {
     UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || IsVineProtocol(p),
