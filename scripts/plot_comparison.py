@@ -52,9 +52,10 @@ def main(argv):
         ax.set_ylabel(label)
         ax.grid(axis="y", alpha=0.3)
     scenes = rows[0]["scenes"] if rows else "?"
-    axes[0].legend(fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=len(controllers), fontsize=8, bbox_to_anchor=(0.5, 0.92))
     fig.suptitle(f"unveil-study --compare ({scenes} scenes per cell)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.84))
     fig.savefig(out / "comparison.png", dpi=110)
     print(f"plot_comparison.py: wrote {out / 'comparison.png'}")
     return 0

@@ -44,7 +44,14 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
 }
 
 double RenderedViewScorer::Score(const Eigen::Isometry3d& X_WC) const {
-  return cv::countNonZero(camera_.Render(X_WC).ooi_mask);
+  RenderedFrame frame = camera_.Render(X_WC);
+  if (!segmentation_) return cv::countNonZero(frame.ooi_mask);
+  cv::Mat mask = SegmentRed(frame.bgr, *segmentation_);
+  // (Its own stream of faults: the views are not the camera's frames.)
+  PerceptionFaults faults = faults_;
+  faults.seed = faults_.seed ^ 0x5EED5EEDULL;
+  AddSegmentationErrors(faults, views_++, frame.depth, &mask);
+  return cv::countNonZero(mask);
 }
 
 std::optional<ClassifiedCloud> CameraSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {

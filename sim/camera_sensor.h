@@ -52,17 +52,25 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
                            const RedSegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles);
 
-/// The views of the `mts` baseline scored by rendering the scene: the OOI
-/// pixels of the ground-truth mask (a real camera array would segment its
-/// images; here the segmentation's errors are left out of the baseline).
+/// Views scored by rendering the scene: the OOI pixels of the ground-truth
+/// mask (nbv's oracle), or, given a segmentation, the OOI pixels it finds
+/// in the rendered image, with `faults`' segmentation errors (mts: a real
+/// camera array segments its images, through the same imperfect
+/// perception as the camera's).
 class RenderedViewScorer final : public ViewScorer {
  public:
   RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera)
       : camera_(primitives, camera) {}
+  RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
+                     const RedSegmentationParams& segmentation, const PerceptionFaults& faults)
+      : camera_(primitives, camera), segmentation_(segmentation), faults_(faults) {}
   double Score(const Eigen::Isometry3d& X_WC) const override;
 
  private:
   mutable RaycastCamera camera_;  // (Render() counts frames)
+  std::optional<RedSegmentationParams> segmentation_;
+  PerceptionFaults faults_;
+  mutable std::uint64_t views_{0};  // the faults' frame number
 };
 
 class CameraSensor final : public Sensor {

@@ -53,9 +53,19 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
   UnveilTask task(config.TaskParams());
   std::unique_ptr<RenderedViewScorer> views;  // mts's nine views, nbv's candidates: rendered
-  if (config.task.controller == ControllerKind::kMts || config.task.controller == ControllerKind::kNbv) {
+  std::unique_ptr<ManipulabilityViewScorer> with_arm;  // mts: and the arm's manipulability
+  if (config.task.controller == ControllerKind::kNbv) {  // an oracle's score: the true mask
     views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera);
     task.setViewScorer(views.get());
+  }
+  if (config.task.controller == ControllerKind::kMts) {  // what its cameras' segmentation finds
+    views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera, config.segmentation,
+                                                 config.faults);
+    task.setViewScorer(views.get());
+  }
+  if (config.task.controller == ControllerKind::kMts && config.task.mts.manipulability_weight > 0.0) {
+    with_arm = std::make_unique<ManipulabilityViewScorer>(views.get(), &arm, config.task.mts.manipulability_weight);
+    task.setViewScorer(with_arm.get());
   }
   ClosedLoopResult result;
   result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step);

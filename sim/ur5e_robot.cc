@@ -1,8 +1,32 @@
 #include "sim/ur5e_robot.h"
 
+#include <cmath>
+
+#include <Eigen/LU>
+
 #include "lib/loop/step_record.h"
 
 namespace unveil {
+
+double Manipulability(const Ur5eModel& model, const Joints& q) {
+  return std::abs(CameraJacobian(model, q).determinant());
+}
+
+double ManipulabilityViewScorer::Score(const Eigen::Isometry3d& X_WC) const {
+  const Ur5eModel& model = arm_->model();
+  const Joints& q = arm_->q();
+  const Eigen::Isometry3d X_now = CameraPose(model, q);
+  Eigen::Matrix<double, 6, 1> dx;
+  dx.head<3>() = X_WC.translation() - X_now.translation();
+  const Eigen::AngleAxisd turn(X_WC.linear() * X_now.linear().transpose());
+  dx.tail<3>() = turn.angle() * turn.axis();
+  const Jacobian6 J = CameraJacobian(model, q);
+  const Jacobian6 normal = J.transpose() * J + 1e-6 * Jacobian6::Identity();
+  const Joints q_view = q + normal.ldlt().solve(J.transpose() * dx);
+  const double now = Manipulability(model, q);
+  const double ratio = now > 0.0 ? Manipulability(model, q_view) / now : 1.0;
+  return views_->Score(X_WC) + weight_ * ratio;
+}
 
 void SimulatedUr5e::Record(StepRecord* record) const {
   ArmStep arm;

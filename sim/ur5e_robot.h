@@ -5,6 +5,7 @@
 /// the joint limits (sim/ur5e.h), integrated over each control period. The
 /// in-process experiment and unveil-sim's LCM node drive the same arm.
 
+#include "lib/controller/view_scorer.h"
 #include "lib/loop/robot.h"
 #include "sim/ur5e.h"
 
@@ -30,6 +31,28 @@ class SimulatedUr5e final : public Robot {
   Ur5eModel model_;
   Joints q_;
   JointCommand command_;
+};
+
+/// The manipulability |det J(q)| of the arm at joints q (J: the camera
+/// Jacobian, 6x6).
+double Manipulability(const Ur5eModel& model, const Joints& q);
+
+/// mts's objective where the UR5e is simulated (3D Move to See's second
+/// term): a view's score plus weight·m(q_X)/m(q), the manipulability at the
+/// joints that reach view X_WC relative to the arm's now. q_X is the
+/// first-order step from the arm's q, δq = (JᵀJ + 10⁻⁶I)⁻¹Jᵀ·δx, δx the
+/// view's offset from the camera in the world ([δp; log(R_X R_Cᵀ)]). The
+/// arm and the views are not owned.
+class ManipulabilityViewScorer final : public ViewScorer {
+ public:
+  ManipulabilityViewScorer(const ViewScorer* views, const SimulatedUr5e* arm, double weight)
+      : views_(views), arm_(arm), weight_(weight) {}
+  double Score(const Eigen::Isometry3d& X_WC) const override;
+
+ private:
+  const ViewScorer* views_;
+  const SimulatedUr5e* arm_;
+  double weight_;
 };
 
 }  // namespace unveil

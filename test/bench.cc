@@ -21,9 +21,10 @@
 //     with the camera at every step; counter time_per_cycle (s).
 //   decision/paper_256x144, decision/mts_256x144, decision/nbv_256x144: one
 //     per-cloud decision of the controller (setPointsAt) at the start pose,
-//     with its cloud at stride 5: paper's v_c2; mts's nine views and nbv's
-//     current view and 16 candidates, each rendered from the scene (a new
-//     task each iteration, so that nbv decides every time).
+//     with its cloud at stride 5: paper's v_c2; mts's nine views (rendered
+//     and segmented; the free camera's, no manipulability term) and nbv's
+//     current view and 16 candidates (rendered), from the scene (a new task
+//     each iteration, so that nbv decides every time).
 #include <map>
 #include <vector>
 
@@ -185,7 +186,11 @@ void Loop(benchmark::State& state) {
 void Decision(benchmark::State& state, unveil::ControllerKind kind) {
   const unveil::ClosedLoopConfig& config = Experiment();
   const Cloud& cloud = VineClouds(5).front();
-  const unveil::RenderedViewScorer views(config.scene.primitives, config.scene.camera);
+  // As the closed loop scores them: nbv by the true mask, mts by segmenting its views.
+  const unveil::RenderedViewScorer truth(config.scene.primitives, config.scene.camera);
+  const unveil::RenderedViewScorer segmented(config.scene.primitives, config.scene.camera, config.segmentation,
+                                             config.faults);
+  const unveil::ViewScorer& views = kind == unveil::ControllerKind::kMts ? segmented : truth;
   unveil::UnveilTaskParams params = config.TaskParams();
   params.controller = kind;
   const Eigen::Isometry3d X_WC = StartPose();

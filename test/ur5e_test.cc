@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/se3.h"
+#include "sim/ur5e_robot.h"
 
 namespace unveil {
 namespace {
@@ -176,6 +177,35 @@ TEST(Ur5e, PositionLimitHoldsTheJoint) {
   EXPECT_TRUE(c.at_position_limit);
   EXPECT_EQ(c.qdot[0], 0.0);
   EXPECT_LE(q[0], 0.1);
+}
+
+// mts's manipulability term: at the arm's own pose a view scores its
+// pixels + weight (the ratio is 1); a view aside scores pixels + weight·m(q')/m(q)
+// with q' the first-order joints reaching it, which is neither 1 nor the
+// same on both sides of the camera; a weight of 0 leaves the pixels alone.
+class ConstantScorer final : public ViewScorer {
+ public:
+  double Score(const Eigen::Isometry3d&) const override { return 5.0; }
+};
+
+TEST(Ur5e, ManipulabilityViewScorer) {
+  const Ur5eModel model = ModelWithMountAndBase();
+  Joints q;
+  q << 0.3, -1.2, 1.5, -1.9, -1.4, 0.2;
+  const SimulatedUr5e arm(model, q);
+  const ConstantScorer pixels;
+  const ManipulabilityViewScorer scorer(&pixels, &arm, 2.0);
+  const Eigen::Isometry3d X_WC = arm.X_WC();
+  EXPECT_NEAR(scorer.Score(X_WC), 7.0, 1e-12);
+  const Eigen::Isometry3d left = X_WC * Eigen::Translation3d(-0.03, 0.0, 0.0);
+  const Eigen::Isometry3d right = X_WC * Eigen::Translation3d(0.03, 0.0, 0.0);
+  EXPECT_NE(scorer.Score(left), 7.0);
+  EXPECT_NE(scorer.Score(left), scorer.Score(right));
+  // First order: the two sides move the ratio by opposite amounts (to 25 %: 3 cm
+  // is not infinitesimal).
+  EXPECT_NEAR(scorer.Score(left) - 7.0, -(scorer.Score(right) - 7.0), 0.25 * std::abs(scorer.Score(right) - 7.0));
+  EXPECT_EQ(ManipulabilityViewScorer(&pixels, &arm, 0.0).Score(left), 5.0);
+  EXPECT_NEAR(Manipulability(model, q), std::abs(CameraJacobian(model, q).determinant()), 0.0);
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       // mts (--controller mts).
       {"mts_spacing", &p->mts.spacing},
       {"mts_speed", &p->mts.speed},
+      {"mts_manipulability_weight", &p->mts.manipulability_weight},
       // nbv (--controller nbv).
       {"nbv_candidates", &p->nbv.candidates},
       {"nbv_cone", &p->nbv.cone},

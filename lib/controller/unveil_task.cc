@@ -166,6 +166,8 @@ void UnveilTaskParams::Validate() const {
                       "plus_memory_sightings must be in [1, 1000], got " << plus.memory_sightings);
   positive("mts_spacing", mts.spacing);
   positive("mts_speed", mts.speed);
+  UNVEIL_THROW_UNLESS(std::isfinite(mts.manipulability_weight) && mts.manipulability_weight >= 0.0,
+                      "mts_manipulability_weight must be >= 0, got " << mts.manipulability_weight);
   UNVEIL_THROW_UNLESS(nbv.candidates >= 1 && nbv.candidates <= 1000,
                       "nbv_candidates must be in [1, 1000], got " << nbv.candidates);
   UNVEIL_THROW_UNLESS(nbv.cone > 0.0 && nbv.cone < M_PI, "nbv_cone must be in (0, pi) rad, got " << nbv.cone);

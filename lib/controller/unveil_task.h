@@ -62,6 +62,11 @@ enum class ControllerKind {
 struct MtsParams {
   double spacing{0.03};  ///< m between the grid's views
   double speed{0.1};     ///< m/s along the gradient
+  /// Where the UR5e is simulated, each view's score also counts
+  /// manipulability_weight·m(q_view)/m(q) (ManipulabilityViewScorer in
+  /// sim/ur5e_robot.h): with no OOI pixel in any view, the camera climbs the
+  /// arm's manipulability; 0: the OOI pixels alone.
+  double manipulability_weight{1.0};  ///< score (OOI pixels) at the current manipulability
 };
 /// The `nbv` baseline, a local next-best-view planner (after the sampling-
 /// based local NBV of Burusa et al. 2024): at a decision, `candidates`
