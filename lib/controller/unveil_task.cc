@@ -264,7 +264,8 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
       UNVEIL_THROW_UNLESS(scorer_ != nullptr, "the nbv controller needs views to score (a simulated scene)");
       const bool reached = goal_W_ && (*goal_W_ - X_WC.translation()).norm() <= params_.nbv.reached;
       if (have_roi_ && roi_valid_ && !converged_ && (!goal_W_ || reached)) {  // a decision
-        const Eigen::Vector3d center_W = X_WC * p_r_C_;
+        // The ROI centre was given in the latest pose's frame (the cloud's may be older).
+        const Eigen::Vector3d center_W = (have_pose_ ? X_WC_ : X_WC) * p_r_C_;
         const double current = scorer_->Score(X_WC);
         double best = -std::numeric_limits<double>::infinity();
         Eigen::Vector3d best_W = X_WC.translation();
