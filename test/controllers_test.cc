@@ -17,6 +17,17 @@ const Eigen::Vector3d kRoi(0.4, -0.2, 3.0);
 const Points3 kOoi = Cols({{0, 0, 2}, {0.1, 0.05, 2.2}});
 const Points3 kObstacles = Cols({{0.15, 0, 1}, {0.2, 0.1, 1.3}});
 
+// unveil+ without the parts that always act (the trimmed rays move every
+// pivot, the roll hold replaces v_c2's ω_z), and remembering a point at its
+// first sighting: the memory, search and margin against the paper's twist.
+UnveilTaskParams PlusWithoutTrimOrRoll() {
+  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
+  params.plus.trim = false;
+  params.plus.roll = false;
+  params.plus.memory_sightings = 1;
+  return params;
+}
+
 TEST(Controllers, NamesRoundTrip) {
   for (const ControllerKind k :
        {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus, ControllerKind::kMts,
@@ -44,15 +55,9 @@ TEST(Controllers, ReachIsRegionReachingAlone) {
 // view, none remembered is hidden, the roll is at its reference and no
 // obstacle is within the margin: here over 50 cycles with the camera still,
 // two clouds, the second showing the same OOI points.
-// (The trimmed rays (e) are never idle: they move every pivot, and the roll
-// hold (c) always replaces v_c2's ω_z; a point seen once is remembered
-// here, so that the memory is exercised.)
+// (PlusWithoutTrimOrRoll(): those two are never idle.)
 TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
-  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
-  params.plus.trim = false;
-  params.plus.roll = false;
-  params.plus.memory_sightings = 1;
-  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
+  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(PlusWithoutTrimOrRoll());
   const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
   for (UnveilTask* task : {&paper, &plus}) {
     for (int cycle = 0; cycle < 50; ++cycle) {
@@ -74,10 +79,7 @@ TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
 // keeps the remembered point as a pivot, in the new camera frame, and v_c2
 // acts as the paper's would on that point.
 TEST(Controllers, MemoryCarriesAPointThroughAnOcclusion) {
-  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
-  params.plus.roll = false;
-  params.plus.trim = false;
-  params.plus.memory_sightings = 1;
+  const UnveilTaskParams params = PlusWithoutTrimOrRoll();
   UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
   const Eigen::Isometry3d X_0 = Eigen::Isometry3d::Identity();
   const Eigen::Isometry3d X_1 = Eigen::Translation3d(0.05, 0.0, 0.0) * Eigen::Isometry3d::Identity();  // moved 5 cm
