@@ -15,6 +15,31 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(UNVEIL_BUILD_TESTS "Build the unit tests" ON)
 option(UNVEIL_BUILD_BENCHMARKS "Build the Google benchmarks" ON)
+# Sanitizer builds (CMakePresets.json: asan, tsan). Every target of the project
+# is instrumented; the Debian libraries it links are not.
+set(UNVEIL_SANITIZE "" CACHE STRING
+    "Sanitizers for every target: empty, 'address,undefined' or 'thread'")
+# libFuzzer (clang only): the fuzz targets in test/fuzz become fuzzers. Without
+# it they are built with a driver that replays their corpus, as a ctest test.
+option(UNVEIL_FUZZ "Build test/fuzz's targets as libFuzzer fuzzers (clang)" OFF)
+if(UNVEIL_SANITIZE)
+  if(NOT UNVEIL_SANITIZE MATCHES "^(address,undefined|address|undefined|thread)$")
+    message(FATAL_ERROR "unveil: UNVEIL_SANITIZE='${UNVEIL_SANITIZE}': expected "
+                        "'address,undefined', 'address', 'undefined' or 'thread'")
+  endif()
+  # Any finding stops the program (a test fails rather than prints and goes on).
+  add_compile_options(-fsanitize=${UNVEIL_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${UNVEIL_SANITIZE})
+endif()
+if(UNVEIL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "unveil: UNVEIL_FUZZ needs clang (libFuzzer); "
+                        "configure with -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 "
+                        "(Debian packages clang-14 libclang-rt-14-dev) or use the preset 'asan'")
+  endif()
+  # Coverage for the fuzzers in every library they reach.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Every library the system is fixed to is found here, at configure time, so a
 # missing Debian package fails now with its name rather than later in the build.

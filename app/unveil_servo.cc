@@ -88,8 +88,9 @@ int Run(const Flags& flags) {
   }
   const auto& c = servo.counters();
   std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds, %lld statuses; refused %lld clouds, "
-              "%lld states%s\n",
-              c.twists, c.states, c.clouds, c.statuses, c.bad_clouds, c.bad_states,
+              "%lld states; ignored %lld clouds out of order; %lld robot clock resets%s\n",
+              c.twists, c.states, c.clouds, c.statuses, c.bad_clouds, c.bad_states, c.out_of_order_clouds,
+              c.clock_resets,
               c.last_error.empty() ? "" : (" (last: " + c.last_error + ")").c_str());
   return 0;
 }

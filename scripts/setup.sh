@@ -1,9 +1,21 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages unveil needs (only if some are missing), then
 # configures a Release build in build/ (ccache when present) and builds it.
-# Works as root or through sudo. Usage: scripts/setup.sh [--no-build]
+# Works as root or through sudo.
+# Usage: scripts/setup.sh [--no-build] [--sanitizers]
+#   --no-build    install only
+#   --sanitizers  also clang 14, its sanitizer runtimes and libFuzzer, and
+#                 OpenMP for clang (ViSP's flags use it), for scripts/sanitize.sh
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build=1 sanitizers=0
+for arg in "$@"; do
+  case "$arg" in
+    --no-build) build=0 ;;
+    --sanitizers) sanitizers=1 ;;
+    *) echo "setup: unknown option '$arg' (usage: scripts/setup.sh [--no-build] [--sanitizers])" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake pkg-config ccache
@@ -13,6 +25,9 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   python3 python3-matplotlib
 )
+if [ "$sanitizers" -eq 1 ]; then
+  packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -38,7 +53,7 @@ else
   echo "setup: all ${#packages[@]} Debian packages already installed"
 fi
 
-[ "${1:-}" = "--no-build" ] && exit 0
+[ "$build" -eq 0 ] && exit 0
 
 launcher=()
 if command -v ccache >/dev/null 2>&1; then

@@ -216,7 +216,9 @@ struct CollectLeaves : btDbvt::ICollide {
 // (Bullet's classification of a box against a plane sets its two corners in
 // a switch that GCC cannot see is exhaustive.)
 #pragma GCC diagnostic push
+#if defined(__GNUC__) && !defined(__clang__)  // (clang has no such warning)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 __attribute__((noinline)) void LeavesInRegion(const btDbvt& tree, const btVector3* normals, const btScalar* offsets,
                                               int count, std::vector<int>* leaves) {
   leaves->clear();

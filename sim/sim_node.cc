@@ -91,12 +91,12 @@ void SimNode::FinishFrame() {
 
 void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {
   twist_t message;
-  const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
+  std::string why;
+  const bool decoded = DecodeMessage(buffer->data, buffer->data_size, &message, &why);
   const auto twist = decoded ? FromTwistMessage(message) : std::nullopt;
   if (!twist) {
     ++counters_.bad_twists;
-    counters_.last_error = decoded ? "UNVEIL_TWIST: a field is not finite"
-                                   : "UNVEIL_TWIST: does not decode as twist_t (wrong type or truncated)";
+    counters_.last_error = "UNVEIL_TWIST: " + (decoded ? std::string("a field is not finite") : why);
     return;
   }
   ++counters_.twists;

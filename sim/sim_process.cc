@@ -19,14 +19,14 @@ struct ServoMonitor {
   std::optional<ServoParams> params;
   void HandleStatus(const lcm::ReceiveBuffer* buffer, const std::string&) {
     servo_status_t m;
-    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
     std::string why;
+    if (!DecodeMessage(buffer->data, buffer->data_size, &m, &why)) return;
     if (auto s = FromStatusMessage(m, &why)) last = *s;
   }
   void HandleParams(const lcm::ReceiveBuffer* buffer, const std::string&) {
     servo_params_t m;
-    if (m.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) return;
     std::string why;
+    if (!DecodeMessage(buffer->data, buffer->data_size, &m, &why)) return;
     if (auto p = FromParamsMessage(m, &why)) params = *p;
   }
 };

@@ -1,11 +1,24 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests of the threaded parts, labelled "threads": the study's workers
+# (study_test), the camera's worker thread and render threads (lcm_loop_test,
+# raycast_camera_test, closed_loop_test), the helper thread of the LCM
+# processes, the parallel exact v_c2. ThreadSanitizer runs them (preset tsan,
+# scripts/sanitize.sh builds only these: target unveil_threaded_tests).
+set(UNVEIL_THREADED_TESTS helper_thread_test occlusion_field_fast_test raycast_camera_test closed_loop_test
+    study_test lcm_loop_test)
+
 function(unveil_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main unveil_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  set(labels "")
+  if(name IN_LIST UNVEIL_THREADED_TESTS)
+    set(labels threads)
+  endif()
+  # Sanitized builds run several times slower: a longer discovery timeout.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}")
 endfunction()
 
 unveil_test(region_reaching_test unveil)
@@ -61,6 +74,11 @@ unveil_test(scene_world_test unveil_sim)
 unveil_test(paper_scenes_test unveil_sim)
 unveil_test(study_test unveil_sim)
 unveil_test(paper_sensor_test unveil_sim)
+
+add_custom_target(unveil_threaded_tests DEPENDS ${UNVEIL_THREADED_TESTS})
+
+# Every parser of outside data, fuzzed: the targets replay their corpus.
+add_subdirectory(fuzz)
 
 # The executable's command line: bad flags give one error line.
 add_test(NAME unveil_study_cli COMMAND ${CMAKE_COMMAND}

@@ -183,6 +183,47 @@ TEST_F(LcmLoop, BadMessagesAreCountedAndIgnored) {
   EXPECT_TRUE(servo_->task().twist().allFinite());
 }
 
+// A cloud whose exposure utime is not after the last one's (reordered on the
+// bus, sent twice) is refused, counted and said: the servo keeps the newer
+// view. A robot clock that goes back (a restarted robot) starts the order again.
+TEST_F(LcmLoop, CloudsWhoseTimestampsGoBackAreRefused) {
+  Run(100);
+  const long long clouds = servo_->counters().clouds;
+  ASSERT_GT(clouds, 2);
+  // A cloud from the past, with an obstacle on the ray of its one OOI point:
+  // taken, it would give a v_c2 of its own.
+  StampedCloud old;
+  old.utime = 1;  // before every cloud of the run but its first
+  old.X_WC = sim_->X_WC();
+  old.points.ooi_C = Eigen::Vector3d(0.0, 0.0, 0.5);
+  old.points.obstacle_C = Eigen::Vector3d(0.003, 0.0, 0.25);
+  const std::vector<char> bytes = Encode(ToCloudMessage(old));
+  const Twist v_c2 = servo_->task().v_c2();
+  bus_.publish(kCloudChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  bus_.publish(kCloudChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  Drain();
+  EXPECT_EQ(servo_->counters().out_of_order_clouds, 2);
+  EXPECT_EQ(servo_->counters().clouds, clouds);
+  EXPECT_EQ(servo_->task().v_c2(), v_c2);
+  EXPECT_NE(servo_->counters().last_error.find("is not after the last cloud's"), std::string::npos)
+      << servo_->counters().last_error;
+
+  // The robot restarts: its clock begins again, and so do the clouds'.
+  RobotState restarted;
+  restarted.utime = 1000;
+  restarted.q = sim_->q();
+  restarted.X_WC = sim_->X_WC();
+  const std::vector<char> state = Encode(ToRobotStateMessage(restarted));
+  bus_.publish(kRobotStateChannel, state.data(), static_cast<unsigned>(state.size()));
+  Drain();
+  EXPECT_EQ(servo_->counters().clock_resets, 1);
+  bus_.publish(kCloudChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  Drain();
+  EXPECT_EQ(servo_->counters().clouds, clouds + 1);
+  EXPECT_NE(servo_->task().v_c2(), v_c2);  // the same cloud is taken now
+  EXPECT_TRUE(servo_->task().v_c2().allFinite());
+}
+
 // Clouds lost (30 %) and late (200 ms) on the way: the servo keeps its
 // limits, commands zero while its cloud is stale, and still unveils.
 TEST_F(LcmLoop, LostAndLateCloudsAreSurvived) {

@@ -144,5 +144,80 @@ TEST(Translators, StatusFromTheTask) {
   EXPECT_FALSE(FromStatusMessage(bad, &why).has_value());
 }
 
+// The generated decoders trust the counts a message declares. A cloud whose
+// num_points is negative made labelled_cloud_t::decode throw std::length_error
+// (out of the servo's LCM handler: the process ended), and one of 2^31 - 1
+// allocated 8 GB per coordinate before finding the bytes missing. A
+// parameters message with a string of length 0 threw the same way in the
+// simulator's monitor. DecodeMessage checks the counts first.
+std::vector<char> WithInt32At(std::vector<char> bytes, std::size_t offset, std::int32_t value) {
+  const auto u = static_cast<std::uint32_t>(value);
+  for (int i = 0; i < 4; ++i) bytes[offset + static_cast<std::size_t>(i)] = static_cast<char>(u >> (24 - 8 * i));
+  return bytes;
+}
+StampedCloud ThreePoints() {
+  StampedCloud c;
+  c.points.ooi_C = Eigen::Matrix3Xd::Constant(3, 1, 0.5);
+  c.points.obstacle_C = Eigen::Matrix3Xd::Constant(3, 2, 0.25);
+  return c;
+}
+
+TEST(DecodeMessage, TakesWhatEncodeWrites) {
+  const std::vector<char> bytes = Encode(ToCloudMessage(ThreePoints()));
+  ASSERT_EQ(bytes.size(), 124u + 13u * 3u);  // the layout CountsFit() reads
+  labelled_cloud_t m;
+  std::string why;
+  ASSERT_TRUE(DecodeMessage(bytes.data(), bytes.size(), &m, &why)) << why;
+  EXPECT_EQ(m.num_points, 3);
+  // num_points is where DecodeMessage looks for it.
+  const std::vector<char> four = WithInt32At(bytes, 120, 4);
+  EXPECT_FALSE(DecodeMessage(four.data(), four.size(), &m, &why));
+  EXPECT_NE(why.find("num_points 4 does not match the message's 163 bytes"), std::string::npos) << why;
+}
+
+TEST(DecodeMessage, NegativePointCountIsRefusedBeforeDecoding) {
+  const std::vector<char> bytes = WithInt32At(Encode(ToCloudMessage(ThreePoints())), 120, -3);
+  labelled_cloud_t m;
+  std::string why;
+  EXPECT_FALSE(DecodeMessage(bytes.data(), bytes.size(), &m, &why));
+  EXPECT_NE(why.find("num_points -3"), std::string::npos) << why;
+}
+
+TEST(DecodeMessage, HugePointCountIsRefusedBeforeDecoding) {
+  const std::vector<char> bytes =
+      WithInt32At(Encode(ToCloudMessage(ThreePoints())), 120, std::numeric_limits<std::int32_t>::max());
+  labelled_cloud_t m;
+  std::string why;
+  EXPECT_FALSE(DecodeMessage(bytes.data(), bytes.size(), &m, &why));
+  EXPECT_TRUE(m.x.empty());  // nothing was allocated for it
+}
+
+TEST(DecodeMessage, ParamsStringOfLengthZeroIsRefused) {
+  ServoParams params;
+  const std::vector<char> good = Encode(ToParamsMessage(params));
+  servo_params_t m;
+  std::string why;
+  ASSERT_TRUE(DecodeMessage(good.data(), good.size(), &m, &why)) << why;
+  for (const std::int32_t length : {0, -1, 1 << 30}) {
+    const std::vector<char> bad = WithInt32At(good, 16, length);  // the controller's length
+    EXPECT_FALSE(DecodeMessage(bad.data(), bad.size(), &m, &why)) << length;
+    EXPECT_NE(why.find("controller has length " + std::to_string(length)), std::string::npos) << why;
+  }
+}
+
+TEST(DecodeMessage, TruncatedOrLongerOrOtherTypeIsRefused) {
+  const std::vector<char> bytes = Encode(ToRobotStateMessage(RobotState()));
+  robot_state_t m;
+  std::string why;
+  EXPECT_FALSE(DecodeMessage(bytes.data(), bytes.size() - 1, &m, &why));
+  EXPECT_NE(why.find("does not decode as robot_state_t"), std::string::npos) << why;
+  std::vector<char> longer = bytes;
+  longer.push_back(0);
+  EXPECT_FALSE(DecodeMessage(longer.data(), longer.size(), &m, &why));
+  twist_t t;
+  EXPECT_FALSE(DecodeMessage(bytes.data(), bytes.size(), &t, &why));
+  EXPECT_NE(why.find("does not decode as twist_t"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace unveil

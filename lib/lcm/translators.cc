@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace unveil {
@@ -51,7 +52,72 @@ bool Finite(std::initializer_list<double> values) {
   return true;
 }
 
+// A big-endian int32 at `offset` of `bytes` (LCM's encoding), if there.
+std::optional<std::int32_t> Int32At(const unsigned char* bytes, std::size_t size, std::size_t offset) {
+  if (offset + 4 > size) return std::nullopt;
+  const std::uint32_t u = (std::uint32_t{bytes[offset]} << 24) | (std::uint32_t{bytes[offset + 1]} << 16) |
+                          (std::uint32_t{bytes[offset + 2]} << 8) | std::uint32_t{bytes[offset + 3]};
+  return static_cast<std::int32_t>(u);
+}
+
+// The counts a message's bytes declare, checked against the bytes, before
+// the generated decoder trusts them.
+bool CountsFit(const labelled_cloud_t&, const unsigned char* bytes, std::size_t size, std::string* why) {
+  // hash, utime, frame, p_WC[3], q_WC[4], fx, fy, cx, cy, width, height: 120
+  // bytes, then num_points, then 4 + 4 + 4 + 1 bytes a point.
+  constexpr std::size_t kCountOffset = 120, kHeader = kCountOffset + 4, kPerPoint = 13;
+  const std::optional<std::int32_t> n = Int32At(bytes, size, kCountOffset);
+  if (!n) return true;  // too short: the decoder says so
+  if (*n < 0 || size != kHeader + kPerPoint * static_cast<std::size_t>(*n)) {
+    *why = "labelled_cloud_t: num_points " + std::to_string(*n) + " does not match the message's " +
+           std::to_string(size) + " bytes";
+    return false;
+  }
+  return true;
+}
+bool CountsFit(const servo_params_t&, const unsigned char* bytes, std::size_t size, std::string* why) {
+  std::size_t offset = 16;  // hash, utime
+  for (const char* field : {"controller", "parameters_json"}) {
+    const std::optional<std::int32_t> length = Int32At(bytes, size, offset);  // with its '\0'
+    if (!length) return true;
+    offset += 4;
+    if (*length < 1 || static_cast<std::size_t>(*length) > size - offset ||
+        bytes[offset + static_cast<std::size_t>(*length) - 1] != 0) {
+      *why = std::string("servo_params_t: ") + field + " has length " + std::to_string(*length) +
+             ", not a terminated string within the message's " + std::to_string(size) + " bytes";
+      return false;
+    }
+    offset += static_cast<std::size_t>(*length);
+  }
+  return true;
+}
+// Fixed-size messages: the decoder reads exactly their size.
+template <typename Message>
+bool CountsFit(const Message&, const unsigned char*, std::size_t, std::string*) {
+  return true;
+}
+
 }  // namespace
+
+template <typename Message>
+bool DecodeMessage(const void* data, std::size_t size, Message* message, std::string* why) {
+  std::string reason;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  const bool decoded = size <= static_cast<std::size_t>(std::numeric_limits<int>::max()) &&
+                       CountsFit(*message, bytes, size, &reason) &&
+                       message->decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
+  if (!decoded && why) {
+    *why = !reason.empty() ? reason
+                           : std::string("does not decode as ") + Message::getTypeName() + " (wrong type, " +
+                                 std::to_string(size) + " bytes: truncated or with bytes left over)";
+  }
+  return decoded;
+}
+template bool DecodeMessage(const void*, std::size_t, labelled_cloud_t*, std::string*);
+template bool DecodeMessage(const void*, std::size_t, robot_state_t*, std::string*);
+template bool DecodeMessage(const void*, std::size_t, servo_params_t*, std::string*);
+template bool DecodeMessage(const void*, std::size_t, servo_status_t*, std::string*);
+template bool DecodeMessage(const void*, std::size_t, twist_t*, std::string*);
 
 labelled_cloud_t ToCloudMessage(const StampedCloud& c) {
   labelled_cloud_t m;
@@ -94,6 +160,11 @@ std::optional<StampedCloud> FromCloudMessage(const labelled_cloud_t& m, std::str
   c.intrinsics = CameraIntrinsics{m.fx, m.fy, m.cx, m.cy, 0.001};
   c.width = m.width;
   c.height = m.height;
+  const std::size_t n = m.num_points < 0 ? 0 : static_cast<std::size_t>(m.num_points);
+  if (m.num_points < 0 || m.x.size() != n || m.y.size() != n || m.z.size() != n || m.label.size() != n) {
+    if (why) *why = "num_points " + std::to_string(m.num_points) + " does not match the arrays' sizes";
+    return std::nullopt;
+  }
   Eigen::Index n_ooi = 0;
   for (std::int32_t i = 0; i < m.num_points; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);

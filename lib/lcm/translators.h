@@ -17,6 +17,7 @@
 #include <unveil/robot_state_t.hpp>
 #include <unveil/servo_params_t.hpp>
 #include <unveil/servo_status_t.hpp>
+#include <unveil/twist_t.hpp>
 
 #include "lib/controller/unveil_task.h"
 #include "lib/perception/intrinsics.h"
@@ -32,6 +33,16 @@ std::vector<char> Encode(const Message& message) {
   message.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
   return bytes;
 }
+
+/// Decodes `size` received bytes as one `Message` (labelled_cloud_t,
+/// robot_state_t, servo_params_t, servo_status_t or twist_t). False, with
+/// why, for bytes that are not exactly one: another type, too few or too many
+/// bytes, or a count the bytes cannot hold. The counts (a cloud's num_points,
+/// the lengths of a parameters message's strings) are checked before the
+/// generated decoder runs: it would allocate whatever a count says, and
+/// throws for a negative one.
+template <typename Message>
+bool DecodeMessage(const void* data, std::size_t size, Message* message, std::string* why);
 
 /// A classified cloud with where and how it was taken.
 struct StampedCloud {

@@ -9,6 +9,7 @@
 
 #include "lib/common/check.h"
 #include "lib/lcm/channels.h"
+#include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 #include "lib/loop/step_record.h"
 
@@ -51,7 +52,9 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
     }
     if (event->channel == kTwistChannel) {
       twist_t m;
-      if (m.decode(event->data, 0, event->datalen) >= 0) logged[m.utime] = m;
+      if (event->datalen >= 0 && DecodeMessage(event->data, static_cast<std::size_t>(event->datalen), &m, nullptr)) {
+        logged[m.utime] = m;
+      }
       continue;
     }
     if (event->channel != kCloudChannel && event->channel != kRobotStateChannel) continue;

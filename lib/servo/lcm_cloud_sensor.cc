@@ -6,10 +6,7 @@ namespace unveil {
 
 bool LcmCloudSensor::Receive(const lcm::ReceiveBuffer& buffer, std::string* why) {
   labelled_cloud_t message;
-  if (message.decode(buffer.data, 0, static_cast<int>(buffer.data_size)) < 0) {
-    *why = "does not decode as labelled_cloud_t (wrong type or truncated)";
-    return false;
-  }
+  if (!DecodeMessage(buffer.data, buffer.data_size, &message, why)) return false;
   std::optional<StampedCloud> cloud = FromCloudMessage(message, why);
   if (!cloud) return false;
   last_ = std::move(cloud);

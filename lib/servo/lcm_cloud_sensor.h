@@ -5,6 +5,7 @@
 /// and takes the cloud with Observe(), as the servo loop takes a camera's.
 /// What a cloud says of itself (its capture time and pose) is kept.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -25,6 +26,10 @@ class LcmCloudSensor final : public Sensor {
   /// its points are moved out, not copied), or an empty cloud when none has
   /// come since the last Observe().
   std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
+  /// The exposure utime (µs) of the cloud waiting to be observed, if any.
+  std::optional<std::int64_t> pending_utime() const {
+    return last_ ? std::optional<std::int64_t>(last_->utime) : std::nullopt;
+  }
 
  private:
   std::optional<StampedCloud> last_;

@@ -57,17 +57,27 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
     counters_.last_error = std::string(kCloudChannel) + ": " + why;
     return;
   }
-  ++counters_.clouds;
+  // A cloud exposed no later than the one in use is older news (reordered
+  // on the bus, or sent twice): taking it would turn v_c2 back to a past view.
+  const std::int64_t utime = *clouds_.pending_utime();
   // The message carries its own capture time and pose: the arguments are unused.
   const std::optional<ClassifiedCloud> cloud = clouds_.Observe(Eigen::Isometry3d::Identity(), 0.0);
+  if (cloud_utime_ && utime <= *cloud_utime_) {
+    ++counters_.out_of_order_clouds;
+    counters_.last_error = std::string(kCloudChannel) + ": utime " + std::to_string(utime) +
+                           " is not after the last cloud's " + std::to_string(*cloud_utime_) + " (late or repeated)";
+    return;
+  }
+  cloud_utime_ = utime;
+  ++counters_.clouds;
   task_.setPointsAt(cloud->X_WC, cloud->ooi_C, cloud->obstacle_C);
 }
 
 void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
   if (recorder_) recorder_(channel, buffer->data, static_cast<int>(buffer->data_size));
   robot_state_t message;
-  std::string why = "does not decode as robot_state_t (wrong type or truncated)";
-  const bool decoded = message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) >= 0;
+  std::string why;
+  const bool decoded = DecodeMessage(buffer->data, buffer->data_size, &message, &why);
   const auto state = decoded ? FromRobotStateMessage(message, &why) : std::nullopt;
   if (!state) {
     ++counters_.bad_states;
@@ -75,6 +85,14 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
     return;  // no cycle: the arm stops by itself when commands stop coming
   }
   ++counters_.states;
+  if (state_utime_ && state->utime < *state_utime_) {
+    // The robot's clock went back: it (or the simulator) restarted. Clouds
+    // stamped by the new clock are then older than the last one; the first
+    // to come sets the order again.
+    ++counters_.clock_resets;
+    cloud_utime_.reset();
+  }
+  state_utime_ = state->utime;
   const Eigen::Vector3d p_r_C = state->X_WC.inverse() * config_.roi_center_W;
   task_.setRoiCenter(p_r_C);
   task_.setCameraPose(state->X_WC);

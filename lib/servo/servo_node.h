@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,12 @@ struct ServoNodeConfig {
 struct ServoNodeCounters {
   long long clouds{0}, states{0}, twists{0}, statuses{0}, params{0};
   long long bad_clouds{0}, bad_states{0};  ///< undecodable or invalid, ignored
+  /// Clouds not newer than the last one taken (late, repeated: their utime,
+  /// the exposure's, went back), ignored: the servo keeps the newer view.
+  long long out_of_order_clouds{0};
+  /// Robot states whose utime went back (a restarted robot or simulator):
+  /// the clouds' order starts again from the next cloud.
+  long long clock_resets{0};
   std::string last_error;
 };
 
@@ -87,6 +94,8 @@ class ServoNode {
   std::int64_t quiet_since_utime_{-1};
   std::int64_t status_utime_{-1};  // utime of the last status published, < 0: none
   std::int64_t params_utime_{-1};  // utime of the last parameters published
+  std::optional<std::int64_t> cloud_utime_;  // of the last cloud taken (none after a clock reset)
+  std::optional<std::int64_t> state_utime_;  // of the last robot state taken
   std::string params_json_;        // ParametersJson(), dumped once
 };
 

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer targets of an asan build (cmake --preset asan) for a
+# while each, from a copy of their corpus (test/fuzz/corpus/NAME), and prints
+# one line per target: its time, executions and findings. A finding (a crash,
+# a sanitizer report, a leak, a timeout, running out of memory) leaves its
+# input in OUT/NAME/ and makes the script fail.
+#
+# Usage: scripts/fuzz.sh [--seconds N] [--build DIR] [--out DIR] [--keep] [NAME...]
+#   --seconds N  fuzzing time per target (default 30)
+#   --build DIR  the asan build (default build-asan)
+#   --out DIR    logs and findings (default out/fuzz)
+#   --keep       merge the inputs that add coverage into test/fuzz/corpus
+#   NAME         targets to run (default: every build/fuzz/fuzz_* fuzzer)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds=30 build="$here/build-asan" out="$here/out/fuzz" keep=0 names=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seconds) seconds="$2"; shift 2 ;;
+    --build) build="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --keep) keep=1; shift ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+    *) names+=("$1"); shift ;;
+  esac
+done
+case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: --seconds must be a whole number of seconds, got '$seconds'" >&2; exit 2 ;; esac
+if [ "${#names[@]}" -eq 0 ]; then
+  for f in "$build"/fuzz/fuzz_*; do [ -x "$f" ] && names+=("$(basename "$f" | sed 's/^fuzz_//')"); done
+fi
+if [ "${#names[@]}" -eq 0 ]; then
+  echo "fuzz.sh: no fuzzer in $build/fuzz; build them first: cmake --preset asan && cmake --build --preset asan" >&2
+  exit 2
+fi
+corpus_root="$here/test/fuzz/corpus"
+mkdir -p "$out"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failed=0
+printf '%-20s %8s %12s %10s %s\n' target seconds executions exec/s result
+for name in "${names[@]}"; do
+  fuzzer="$build/fuzz/fuzz_$name"
+  if ! "$fuzzer" -help=1 2>&1 | grep -q 'max_total_time'; then
+    echo "fuzz.sh: $fuzzer is not a libFuzzer fuzzer (configure with --preset asan)" >&2
+    exit 2
+  fi
+  mkdir -p "$work/$name" "$out/$name"
+  log="$out/$name.log"
+  # New inputs go to the work folder; the corpus is only read.
+  status=0
+  (cd "$work" && TMPDIR="$work" "$fuzzer" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2560 \
+     -print_final_stats=1 -artifact_prefix="$out/$name/" "$work/$name" "$corpus_root/$name") >"$log" 2>&1 || status=$?
+  runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
+  rate="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)"
+  if [ "$status" -eq 0 ]; then
+    result="no finding"
+  else
+    result="FINDING (exit $status): $(ls "$out/$name" | head -1); see $log"
+    failed=1
+  fi
+  printf '%-20s %8s %12s %10s %s\n' "$name" "$seconds" "${runs:-?}" "${rate:-?}" "$result"
+  if [ "$keep" -eq 1 ] && [ "$status" -eq 0 ]; then
+    (cd "$work" && TMPDIR="$work" "$fuzzer" -merge=1 "$corpus_root/$name" "$work/$name") >>"$log" 2>&1
+  fi
+done
+exit "$failed"

@@ -1,0 +1,156 @@
+// Writes the fuzz targets' seed inputs (test/fuzz/corpus/TARGET/seed_*):
+// small valid files of every kind the parsers read, made by unveil's own
+// writers, so that the fuzzers start from inputs that parse. Usage:
+//   write_seeds CORPUS_DIR DATA_DIR   (DATA_DIR: the repository's data/)
+// The rest of each corpus is what the fuzzers kept (scripts/fuzz.sh --keep).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include "lib/controller/task_params_file.h"
+#include "lib/lcm/channels.h"
+#include "lib/lcm/log_event.h"
+#include "lib/lcm/translators.h"
+#include "lib/lcm/twist_translator.h"
+#include "lib/perception/pcd_file.h"
+#include "lib/perception/red_segmenter.h"
+#include "lib/perception/rgbd_frame_file.h"
+#include "test/fuzz/fuzz_input.h"
+
+namespace fs = std::filesystem;
+using namespace unveil;
+
+namespace {
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+void Write(const fs::path& path, const std::string& bytes) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+void Copy(const fs::path& from, const fs::path& to) { Write(to, Read(from)); }
+template <typename Message>
+std::string Bytes(const Message& m) {
+  const std::vector<char> b = Encode(m);
+  return std::string(b.begin(), b.end());
+}
+
+LabelledCloud SmallCloud() {
+  LabelledCloud cloud;
+  for (int i = 0; i < 4; ++i) {
+    pcl::PointXYZRGBL p;
+    p.x = 0.01f * static_cast<float>(i);
+    p.y = -0.02f;
+    p.z = 0.5f + 0.1f * static_cast<float>(i);
+    p.r = i == 0 ? 230 : 20;
+    p.g = p.b = 20;
+    p.label = i == 0 ? kLabelOoi : kLabelOther;
+    cloud.push_back(p);
+  }
+  return cloud;
+}
+
+StampedCloud SmallStampedCloud() {
+  StampedCloud c;
+  c.utime = 2000;
+  c.frame = 3;
+  c.width = 256;
+  c.height = 144;
+  c.intrinsics = CameraIntrinsics{182.0, 182.0, 128.0, 72.0, 0.001};
+  c.points.ooi_C = Eigen::Matrix3Xd::Constant(3, 2, 0.5);
+  c.points.obstacle_C = Eigen::Matrix3Xd::Constant(3, 3, 0.25);
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s CORPUS_DIR DATA_DIR\n", argv[0]);
+    return 2;
+  }
+  const fs::path corpus(argv[1]), data(argv[2]), tmp = fs::temp_directory_path() / "unveil_write_seeds";
+  fs::create_directories(tmp);
+
+  // PCD, the three encodings.
+  const LabelledCloud cloud = SmallCloud();
+  SaveLabelledPcd((tmp / "a.pcd").string(), cloud, PcdFormat::kAscii);
+  SaveLabelledPcd((tmp / "b.pcd").string(), cloud, PcdFormat::kBinary);
+  pcl::PCDWriter().writeBinaryCompressed((tmp / "c.pcd").string(), cloud);
+  Copy(tmp / "a.pcd", corpus / "pcd_file" / "seed_ascii.pcd");
+  Copy(tmp / "b.pcd", corpus / "pcd_file" / "seed_binary.pcd");
+  Copy(tmp / "c.pcd", corpus / "pcd_file" / "seed_binary_compressed.pcd");
+
+  // An RGB-D frame of 8x6 pixels: colour, depth, intrinsics, in one input.
+  RgbdFrame frame;
+  frame.bgr = cv::Mat(6, 8, CV_8UC3, cv::Scalar(20, 20, 230));
+  frame.depth = cv::Mat(6, 8, CV_16UC1, cv::Scalar(500));
+  frame.depth.at<std::uint16_t>(2, 3) = 900;
+  frame.intrinsics = CameraIntrinsics{6.0, 6.0, 4.0, 3.0, 0.001};
+  const RgbdFramePaths paths{(tmp / "c.png").string(), (tmp / "d.png").string(), (tmp / "i.yaml").string()};
+  SaveRgbdFrame(paths, frame);
+  SaveIntrinsics(paths.intrinsics, frame.intrinsics);
+  Write(corpus / "rgbd_frame" / "seed_frame",
+        Read(paths.color) + fuzz::kSeparator + Read(paths.depth) + fuzz::kSeparator + Read(paths.intrinsics));
+  Copy(paths.intrinsics, corpus / "intrinsics_yaml" / "seed_intrinsics.yaml");
+  Copy(data / "samples" / "frames" / "vine_000_intrinsics.yaml", corpus / "intrinsics_yaml" / "seed_vine.yaml");
+
+  // Parameter files: the shipped ones and the writers' own.
+  for (const char* name : {"paper_experiment.yaml", "paper_simulation.yaml"}) {
+    Copy(data / "params" / name, corpus / "task_params_yaml" / (std::string("seed_") + name));
+  }
+  SaveTaskParams((tmp / "p.yaml").string(), UnveilTaskParams::PaperExperiment());
+  Copy(tmp / "p.yaml", corpus / "task_params_yaml" / "seed_written.yaml");
+  for (const char* name : {"red_segmentation.yaml", "red_segmentation_sim.yaml"}) {
+    Copy(data / "params" / name, corpus / "segmentation_yaml" / (std::string("seed_") + name));
+  }
+  Copy(data / "scenes" / "vine.yaml", corpus / "scene_yaml" / "seed_vine.yaml");
+  Copy(data / "scenes" / "vine.yaml", corpus / "roi_yaml" / "seed_vine.yaml");
+  Copy(data / "params" / "paper_experiment.yaml", corpus / "roi_yaml" / "seed_experiment.yaml");
+
+  // One message of each type, behind its selector byte (fuzz_lcm_messages.cc).
+  RobotState state;
+  state.utime = 3000;
+  state.q << 0.25, -1.0, 1.2, -1.5, -1.57, 0.0;
+  Twist V;
+  V << 0.1, -0.2, 0.3, -0.4, 0.5, -0.6;
+  ServoStatus status;
+  status.utime = 4000;
+  ServoParams params;
+  params.utime = 5000;
+  params.parameters_json = TaskParamsJson(UnveilTaskParams::PaperExperiment()).dump();
+  const std::string messages[5] = {Bytes(ToCloudMessage(SmallStampedCloud())), Bytes(ToRobotStateMessage(state)),
+                                   Bytes(ToTwistMessage(V, 1000)), Bytes(ToStatusMessage(status)),
+                                   Bytes(ToParamsMessage(params))};
+  const char* names[5] = {"cloud", "robot_state", "twist", "status", "params"};
+  for (int k = 0; k < 5; ++k) {
+    Write(corpus / "lcm_messages" / (std::string("seed_") + names[k]), std::string(1, static_cast<char>(k)) + messages[k]);
+  }
+
+  // An LCM log of a short run: a cloud, then robot states and the twists.
+  {
+    lcm::LogFile log((tmp / "run.lcm").string(), "w");
+    WriteLogEvent(&log, kCloudChannel, messages[0].data(), static_cast<int>(messages[0].size()), 2000);
+    for (int i = 0; i < 3; ++i) {
+      state.utime = 3000 + 2000 * i;
+      const std::string s = Bytes(ToRobotStateMessage(state));
+      WriteLogEvent(&log, kRobotStateChannel, s.data(), static_cast<int>(s.size()), state.utime);
+      const std::string t = Bytes(ToTwistMessage(V, state.utime));
+      WriteLogEvent(&log, kTwistChannel, t.data(), static_cast<int>(t.size()), state.utime + 100);
+    }
+  }
+  Copy(tmp / "run.lcm", corpus / "lcm_log" / "seed_run.lcm");
+  fs::remove_all(tmp);
+  std::printf("seeds written to %s\n", corpus.string().c_str());
+  return 0;
+}
