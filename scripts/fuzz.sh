@@ -41,10 +41,12 @@ failed=0
 printf '%-20s %8s %12s %10s %s\n' target seconds executions exec/s result
 for name in "${names[@]}"; do
   fuzzer="$build/fuzz/fuzz_$name"
-  if ! "$fuzzer" -help=1 2>&1 | grep -q 'max_total_time'; then
+  help="$("$fuzzer" -help=1 2>&1 || true)"
+  if [[ "$help" != *max_total_time* ]]; then
     echo "fuzz.sh: $fuzzer is not a libFuzzer fuzzer (configure with --preset asan)" >&2
     exit 2
   fi
+  rm -rf "$out/$name"
   mkdir -p "$work/$name" "$out/$name"
   log="$out/$name.log"
   # New inputs go to the work folder; the corpus is only read.

@@ -25,5 +25,13 @@ TEST(Check, PrintsTheMessageAndTheFailedCondition) {
   EXPECT_NO_THROW(UNVEIL_THROW_UNLESS(radius < 0.0, "never"));
 }
 
+// Fuzzing found refusals that quoted a newline of the file (a YAML error's
+// text, a value that is not a number): what() is always one line.
+TEST(Check, FuzzFindingNewlineInAMessageIsEscaped) {
+  const InputError e("a.yaml:3: k: expected a number, got '96\n\r\t\x01'", "ok\n");
+  EXPECT_EQ(e.message(), "a.yaml:3: k: expected a number, got '96\\n\\r\\t\\x01'");
+  EXPECT_STREQ(e.what(), "a.yaml:3: k: expected a number, got '96\\n\\r\\t\\x01' [check failed: ok\\n]");
+}
+
 }  // namespace
 }  // namespace unveil

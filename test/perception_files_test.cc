@@ -177,6 +177,65 @@ TEST_F(CloudIo, MalformedDataAndFieldTypes) {
             Path("b.pcd") + ": 20 bytes after the 3 declared points");
 }
 
+// Fuzzing found a header for which PCL's readHeader throws (a DATA line
+// without its space, as fuzz_pcd_file's corpus/pcd_file/finding_header_throws.pcd
+// has it): it ended the program. It is refused with the others' line.
+TEST_F(CloudIo, FuzzFindingHeaderThatMakesPclThrow) {
+  std::string text = Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1", 1, "ascii");
+  text.replace(text.find("DATA ascii"), 10, "DATA(\x10inary_compressed");
+  std::ofstream(Path("throws.pcd"), std::ios::binary) << text << std::string(12, '\0');
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("throws.pcd")); }),
+            Path("throws.pcd") + ": not a PCD file (its header does not parse)");
+}
+
+// Fuzzing found a 267-byte binary_compressed file whose block said it
+// unpacks to 4 GB, which PCL allocated before reading on: the sizes are
+// checked against the header first.
+TEST_F(CloudIo, FuzzFindingCompressedBlockOf4GbIsRefused) {
+  pcl::PCDWriter().writeBinaryCompressed(Path("c.pcd"), ThreePoints());
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("c.pcd")); }), "no error");
+  std::string bytes;
+  {
+    std::ifstream in(Path("c.pcd"), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t block = bytes.find("binary_compressed\n") + 18;
+  const std::uint32_t huge = 0xffff0050u;
+  std::string bad = bytes;
+  std::memcpy(&bad[block + 4], &huge, 4);
+  std::ofstream(Path("huge.pcd"), std::ios::binary) << bad;
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("huge.pcd")); }),
+            Path("huge.pcd") + ": corrupt data: the compressed block unpacks to 4294901840 bytes, "
+                               "the header's 3 points take 60");
+  std::ofstream(Path("cut.pcd"), std::ios::binary) << bytes.substr(0, bytes.size() - 5);
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("cut.pcd")); }).find(Path("cut.pcd") + ": truncated or corrupt data"),
+            0u);
+}
+
+// Fuzzing found a header whose SIZE (4222...2) made PCL's readHeader
+// allocate 8 GB: the header's numbers are checked before PCL reads it.
+TEST_F(CloudIo, FuzzFindingHeaderSizesOf8GbAreRefused) {
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(Path(name)) << text << "0 0 1 255 1\n";
+    return Path(name);
+  };
+  EXPECT_EQ(ErrorOf([&] {
+              LoadLabelledPcd(write("size.pcd", Header("x y z rgba label", "4 4 4222222222222 4 4", "F F F U U",
+                                                       "1 1 1 1 1", 1, "binary_compressed")));
+            }),
+            Path("size.pcd") + ":4: SIZE: '4222222222222' is not a whole number below 2^32");
+  EXPECT_EQ(ErrorOf([&] {
+              LoadLabelledPcd(write("size3.pcd", Header("x y z rgba label", "4 4 3 4 4", "F F F U U",
+                                                        "1 1 1 1 1", 1, "ascii")));
+            }),
+            Path("size3.pcd") + ":4: SIZE: 3 is not 1, 2, 4 or 8");
+  const std::string many = write("many.pcd", Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1",
+                                                    100000000, "binary"));
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(many); }),
+            many + ": the header declares 100000000x1 points of 20 bytes, more than its " +
+                std::to_string(fs::file_size(many)) + " bytes can hold");
+}
+
 // A float "rgb" field has no alpha: the points are made opaque.
 TEST_F(CloudIo, RgbFieldGivesOpaquePoints) {
   std::ofstream(Path("rgb.pcd")) << Header("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1", 1, "ascii")

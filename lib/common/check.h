@@ -10,16 +10,45 @@
 
 namespace unveil {
 
+namespace internal {
+/// `text` with its control characters written as escapes (\n, \r, \t,
+/// \xHH), so that a message quoting a file's bytes stays one line (fuzzing
+/// found YAML and number errors that quoted a newline of the file).
+inline std::string OneLine(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+}  // namespace internal
+
 /// Thrown for invalid input: a bad parameter, a malformed file, a bad flag.
 /// Its what() is one line: the message, which names the file, the field and
 /// the offending value, then the check that failed:
 ///   "vine.yaml:24: roi: radius must be > 0, got -1 [check failed: roi.radius > 0.0]"
-/// message() is the first part alone.
+/// message() is the first part alone. Control characters in either part
+/// (a newline quoted from a file) are escaped: what() is always one line.
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message, const std::string& check = "")
-      : std::runtime_error(check.empty() ? message : message + " [check failed: " + check + "]"),
-        message_(message), check_(check) {}
+      : std::runtime_error(internal::OneLine(check.empty() ? message : message + " [check failed: " + check + "]")),
+        message_(internal::OneLine(message)), check_(check) {}
   const std::string& message() const { return message_; }
   /// The condition that failed, as written in the code ("" when none).
   const std::string& check() const { return check_; }

@@ -1,9 +1,13 @@
 #include "lib/perception/pcd_file.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
+#include <vector>
 
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -20,6 +24,56 @@ namespace {
 void SilencePcl() {
   static std::once_flag once;
   std::call_once(once, []() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
+}
+
+// PCL's readHeader trusts the sizes a header declares and allocates their
+// product before it reads the data (fuzzing found an 8 GB allocation from a
+// SIZE of 4222...2 in a 267-byte file). The header's numbers are checked
+// here first: SIZE 1, 2, 4 or 8, COUNT, WIDTH, HEIGHT and POINTS whole
+// numbers below 2^32, and the data they declare no more than the file can
+// hold (LZF unpacks to at most about 100 times its size; the other encodings
+// take at least a byte per byte).
+void CheckHeaderSizes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  int line_number = 0;
+  std::vector<unsigned long long> sizes, counts;
+  unsigned long long width = 1, height = 1;
+  while (std::getline(in, line) && line_number < 64) {
+    ++line_number;
+    std::istringstream tokens(line);
+    std::string key;
+    tokens >> key;
+    if (key == "DATA") break;
+    if (key != "SIZE" && key != "COUNT" && key != "WIDTH" && key != "HEIGHT" && key != "POINTS") continue;
+    std::vector<unsigned long long> values;
+    std::string token;
+    while (tokens >> token) {
+      const bool digits = !token.empty() && token.size() <= 10 &&
+                          token.find_first_not_of("0123456789") == std::string::npos;
+      const unsigned long long value = digits ? std::stoull(token) : 0;
+      UNVEIL_THROW_UNLESS(digits && value <= std::numeric_limits<std::uint32_t>::max(),
+                          path << ":" << line_number << ": " << key << ": '" << token
+                               << "' is not a whole number below 2^32");
+      UNVEIL_THROW_UNLESS(key != "SIZE" || value == 1 || value == 2 || value == 4 || value == 8,
+                          path << ":" << line_number << ": SIZE: " << value << " is not 1, 2, 4 or 8");
+      values.push_back(value);
+    }
+    if (key == "SIZE") sizes = values;
+    if (key == "COUNT") counts = values;
+    if (key == "WIDTH" && !values.empty()) width = values[0];
+    if (key == "HEIGHT" && !values.empty()) height = values[0];
+  }
+  long double step = 0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    step += static_cast<long double>(sizes[i]) * static_cast<long double>(i < counts.size() ? std::max(1ULL, counts[i]) : 1ULL);
+  }
+  const long double bytes = step * static_cast<long double>(width) * static_cast<long double>(height);
+  const auto file = static_cast<long double>(fs::file_size(path));
+  UNVEIL_THROW_UNLESS(bytes <= 100.0L * file,
+                      path << ": the header declares " << width << "x" << height << " points of "
+                           << static_cast<double>(step) << " bytes, more than its " << fs::file_size(path)
+                           << " bytes can hold");
 }
 
 std::string FieldList(const pcl::PCLPointCloud2& header) {
@@ -76,9 +130,32 @@ void CheckFieldTypes(const std::string& path, const pcl::PCLPointCloud2& header)
 void CheckData(const std::string& path, const pcl::PCLPointCloud2& header, int data_type,
                unsigned int data_index) {
   const std::size_t points = static_cast<std::size_t>(header.width) * header.height;
-  if (data_type == 1) {  // binary: exactly points × point_step bytes
-    std::size_t step = 0;
-    for (const auto& f : header.fields) step += pcl::getFieldSize(f.datatype) * std::max<std::uint32_t>(1, f.count);
+  std::size_t step = 0;
+  for (const auto& f : header.fields) step += pcl::getFieldSize(f.datatype) * std::max<std::uint32_t>(1, f.count);
+  // (No file of 4 GB of points is a cloud of one camera frame.)
+  UNVEIL_THROW_UNLESS(points <= std::numeric_limits<std::uint32_t>::max() / std::max<std::size_t>(step, 1),
+                      path << ": the header declares " << points << " points of " << step
+                           << " bytes: over 4 GB");
+  if (data_type == 2) {
+    // binary_compressed: the compressed and uncompressed sizes (uint32, the
+    // machine's order, as PCL writes them), then the LZF data. PCL allocates
+    // the uncompressed size it reads before it looks further (fuzzing found
+    // a 4 GB allocation from a 267-byte file): it must be the header's
+    // points × point_step, and the compressed data must be in the file.
+    const std::size_t size = fs::file_size(path);
+    std::uint32_t sizes[2] = {0, 0};
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(data_index));
+    in.read(reinterpret_cast<char*>(sizes), sizeof(sizes));
+    UNVEIL_THROW_UNLESS(in.good() && data_index + sizeof(sizes) <= size,
+                        path << ": truncated or corrupt data (no compressed block after the header)");
+    UNVEIL_THROW_UNLESS(sizes[1] == points * step,
+                        path << ": corrupt data: the compressed block unpacks to " << sizes[1]
+                             << " bytes, the header's " << points << " points take " << points * step);
+    UNVEIL_THROW_UNLESS(sizes[0] <= size - data_index - sizeof(sizes),
+                        path << ": truncated or corrupt data (the compressed block of " << sizes[0]
+                             << " bytes is longer than the file)");
+  } else if (data_type == 1) {  // binary: exactly points × point_step bytes
     const std::size_t size = fs::file_size(path);
     const std::size_t expected = data_index + points * step;
     UNVEIL_THROW_UNLESS(size >= expected, path << ": truncated or corrupt data (the header declares "
@@ -130,10 +207,16 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned int data_index = 0;
-  // PCL's readHeader accepts some garbage with no fields at all.
-  UNVEIL_THROW_UNLESS(reader.readHeader(path, header, origin, orientation, version, data_type,
-                                        data_index) == 0 &&
-                          !header.fields.empty(),
+  CheckHeaderSizes(path);
+  // PCL's readHeader accepts some garbage with no fields at all, and throws
+  // for other garbage (a DATA line without its space: found by fuzzing).
+  int header_status = -1;
+  try {
+    header_status = reader.readHeader(path, header, origin, orientation, version, data_type, data_index);
+  } catch (const std::exception&) {
+    header_status = -1;
+  }
+  UNVEIL_THROW_UNLESS(header_status == 0 && !header.fields.empty(),
                       path << ": not a PCD file (its header does not parse)");
   for (const char* name : {"x", "y", "z", "label"}) {
     UNVEIL_THROW_UNLESS(HasField(header, name), path << ": missing field '" << name
