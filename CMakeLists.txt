@@ -30,6 +30,9 @@ if(UNVEIL_SANITIZE)
   # Any finding stops the program (a test fails rather than prints and goes on).
   add_compile_options(-fsanitize=${UNVEIL_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${UNVEIL_SANITIZE})
+  # Their options and suppressions, in every executable (test/sanitizers/defaults.cc).
+  add_library(unveil_sanitizer_defaults OBJECT test/sanitizers/defaults.cc)
+  link_libraries(unveil_sanitizer_defaults)
 endif()
 if(UNVEIL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

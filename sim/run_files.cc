@@ -42,6 +42,9 @@ const FieldTable<RunSummary>& RunSummaryFields() {
       {"frames", "", 0, [](const S& s) -> FieldValue { return s.frames; }},
       {"steps", "", 0, [](const S& s) -> FieldValue { return s.steps; }},
       {"wall_time_s", "s", 0, [](const S& s) -> FieldValue { return s.wall_time_s; }},
+      {"late_steps", "", 0,
+       [](const S& s) -> FieldValue { return s.late_steps ? FieldValue(*s.late_steps) : FieldValue(kMissing); }},
+      MemberField<S>("max_lag_s", "s", &S::max_lag_s),
   };
   return table;
 }

@@ -28,6 +28,11 @@ struct RunSummary {
   bool settled{false};
   long long frames{0}, steps{0};
   double wall_time_s{0.0};
+  /// A run paced in real time (unveil-sim): the steps that started over a
+  /// period behind the wall clock, and the most any step was behind (s).
+  /// Missing for a run that is not paced (the in-process experiment).
+  std::optional<long long> late_steps;
+  std::optional<double> max_lag_s;
 };
 const FieldTable<RunSummary>& RunSummaryFields();
 /// The summary of a run from its first and last frames and the loop's

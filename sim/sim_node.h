@@ -79,6 +79,9 @@ class SimNode {
   const Joints& q() const { return arm_.q(); }
   Eigen::Isometry3d X_WC() const;
   bool stopped() const { return stopped_; }
+  /// Clouds captured and not yet published (cloud_delay), and whether a
+  /// frame is rendering (async_camera): what the node holds in flight.
+  std::size_t clouds_in_flight() const { return delayed_.size() + (rendering_.valid() ? 1 : 0); }
   /// The twist executed in the last Advance() (zero when stopped) and what
   /// the arm made of it.
   const Twist& executed_twist() const { return executed_; }

@@ -50,6 +50,7 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   double settled_at = -1.0;  // when the servo first said "settled"
   double quiet_since = -1.0; // ... and since when, by its settle detector (s)
   long long late_steps = 0;  // steps that started over a period behind the wall clock
+  double max_lag_s = 0.0;    // the most a step was behind its schedule
   while (!stop_requested() && sim->time() < options.t_max) {
     sim->Publish();
     while (bus->handleTimeout(0) > 0) {
@@ -92,6 +93,7 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
     const auto step = std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     next += step;
     const auto now = std::chrono::steady_clock::now();
+    max_lag_s = std::max(max_lag_s, std::chrono::duration<double>(now - next).count());
     if (now - next > step) {
       next = now;
       ++late_steps;
@@ -105,16 +107,19 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   result.time = sim->time();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.late_steps = late_steps;
+  result.max_lag_s = max_lag_s;
   result.settled_at = settled_at;
   result.quiet_since = quiet_since;
   result.have_servo_params = monitor.params.has_value();
   result.final_pose = ComputeFinalPose(sim->X_WC(), config.scene.roi_center_W);
   if (writer) {
     const bool settled = settled_at >= 0.0;
-    const RunSummary summary =
+    RunSummary summary =
         SummarizeRun(sim->first_frame(), sim->last_frame(), result.final_pose, settled,
                      settled ? quiet_since : options.t_max, sim->counters().frames, sim->counters().states,
                      result.wall_time_s);
+    summary.late_steps = late_steps;
+    summary.max_lag_s = max_lag_s;
     // The parameters the servo ran with, as it published them; the rates are the simulator's.
     nlohmann::ordered_json parameters = {{"camera_rate", JsonNumber(config.camera_rate)},
                                          {"control_rate", JsonNumber(config.control_rate)},

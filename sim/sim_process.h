@@ -33,6 +33,7 @@ struct SimProcessResult {
   double time{0.0};         ///< s simulated
   double wall_time_s{0.0};
   long long late_steps{0};  ///< steps that started over a period behind the wall clock
+  double max_lag_s{0.0};    ///< the most a step started behind its schedule (s)
   double settled_at{-1.0};  ///< when the servo first said "settled" (s), < 0: never
   double quiet_since{-1.0}; ///< ... and since when its twist was quiet, by its settle detector (s)
   bool have_servo_params{false};

@@ -147,6 +147,15 @@ add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_process
          "${Java_JAVA_EXECUTABLE} -Djava.net.preferIPv4Stack=true -cp ${LCM_JAR}:${UNVEIL_TYPES_JAR}:${UNVEIL_DECODE_JAR}")
 set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
+# The soak: simulator and servo nodes for simulated minutes (the full 30:
+# build/test/lcm_soak --minutes 30; README "Robustness").
+add_executable(lcm_soak lcm_soak.cc)
+target_link_libraries(lcm_soak PRIVATE unveil_sim unveil_servo unveil_warnings)
+target_compile_definitions(lcm_soak PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+set_target_properties(lcm_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+add_test(NAME lcm_soak_short COMMAND lcm_soak --minutes 2)
+set_tests_properties(lcm_soak_short PROPERTIES TIMEOUT 600)
+
 # README command (1): the LCM demo script writes the experiment's files and figures.
 add_test(NAME lcm_demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_demo_script_test.sh
          ${CMAKE_BINARY_DIR}/test/lcm_demo ${CMAKE_BINARY_DIR}/bin)

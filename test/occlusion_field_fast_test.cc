@@ -120,6 +120,26 @@ TEST(OcclusionFieldFast, EqualsTheReferenceInTheDegenerateCases) {
   ExpectSame(params, distant, obstacles, &ws, "distant pivot");
 }
 
+// Fuzzing (fuzz_lcm_log, under UBSan) found an OOI point so far beyond the
+// obstacles' grid that its cell coordinate (2·10^32) was cast to an integer:
+// undefined. (With no obstacle near a ray, min r̂ is searched in a grid of
+// the whole cloud, which the far ray crosses.) Cell coordinates are clamped
+// as doubles first.
+TEST(OcclusionFieldFast, FuzzFindingOoiPointFarBeyondTheGrid) {
+  const OcclusionFieldParams params = Experiment();
+  OcclusionFieldWorkspace ws;
+  Points3 obstacles(3, 3);  // far from every ray
+  obstacles << Eigen::Vector3d(0.3, 0.2, 0.5), Eigen::Vector3d(-0.2, 0.3, 0.6), Eigen::Vector3d(0.25, -0.3, 0.4);
+  for (const double far : {1e30, -3e32, 1e300}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      Points3 ooi(3, 2);
+      ooi << Eigen::Vector3d(0.0, 0.0, 0.4), Eigen::Vector3d(0.01, 0.0, 0.5);
+      ooi(axis, 1) = far;
+      ExpectSame(params, ooi, obstacles, &ws, "OOI point at " + std::to_string(far) + " on axis " + std::to_string(axis));
+    }
+  }
+}
+
 // No obstacle point within d_0 of any ray: min r̂ comes from the search
 // beyond the capsules (blocks nearest first, pruned by the best so far),
 // over clouds spread on both sides of the camera, near and far.

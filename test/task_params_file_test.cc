@@ -84,6 +84,8 @@ TEST_F(TaskParamsFile, BadInputNamesFileLineFieldAndValue) {
             path_ + ":1: filter_pole must be < 0 (or -inf for no filter), got 3");
   EXPECT_EQ(ErrorOf("- 1\n- 2\n"), path_ + ": expected a map of parameter fields");
   EXPECT_EQ(ErrorOf("k: [1, 2\n").rfind(path_ + ":", 0), 0u);  // not YAML
+  // A key that is a map (a fuzz finding: yaml-cpp's exception ended the program).
+  EXPECT_EQ(ErrorOf("k: 0.07\n? {f: 1}\n: 2\n"), path_ + ":2: a field name must be a plain word");
   // A value with a newline in it is quoted escaped: one line (a fuzz finding).
   EXPECT_EQ(ErrorOf("k: \"0.1\\n2\"\n"), path_ + ":1: k: expected a number, got '0.1\\n2'");
   try {

@@ -34,7 +34,10 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
     UNVEIL_THROW_UNLESS(root[name].IsDefined(), path << ": missing field '" << name << "'");
   }
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
+    // A key that is a map or a list ("? {a: 1}": fuzzing found it) is no
+    // field name; as<std::string>() would throw yaml-cpp's own exception.
+    UNVEIL_THROW_UNLESS(entry.first.IsScalar(), Where(path, entry.first) << ": a field name must be a plain word");
+    const std::string key = entry.first.Scalar();
     const YamlField* field = nullptr;
     for (const YamlField& f : fields) {
       if (key == f.name) field = &f;

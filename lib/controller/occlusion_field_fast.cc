@@ -20,6 +20,14 @@ constexpr double kCellRadii = 2.0;  // the smallest cell side, in capsule radii 
 constexpr Eigen::Index kShareFrom = Eigen::Index{1} << 16;  // obstacle points from which two threads share
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The cell of coordinate k (in cells from the grid's origin), clamped to
+// [0, last]. k can be far outside (an OOI point 10^30 m away: fuzzing found
+// k = 2·10^32), where casting it to an integer would be undefined.
+std::int64_t ClampCell(double k, std::int64_t last) {
+  if (!(k > 0.0)) return 0;
+  return k >= static_cast<double>(last) ? last : static_cast<std::int64_t>(k);
+}
+
 // A dense grid of cubic cells over a box (the near box, or the finite
 // obstacle points' bounding box) holding every point binned in it, x fastest. A point's cell is floor((q − origin)/side) on each axis: the
 // same rounding, monotone in q, as the cell ranges a capsule visits.
@@ -37,7 +45,7 @@ struct Grid {
     if (single) return 0;
     std::int64_t c[3];
     // q ≥ origin: the truncation is the floor (and no call to floor()).
-    for (int a = 0; a < 3; ++a) c[a] = std::min(dims[a] - 1, static_cast<std::int64_t>((q[a] - origin[a]) * inv_side));
+    for (int a = 0; a < 3; ++a) c[a] = ClampCell((q[a] - origin[a]) * inv_side, dims[a] - 1);
     return static_cast<std::uint32_t>(Index(c[0], c[1], c[2]));
   }
 };
@@ -90,8 +98,7 @@ void VisitCapsule(const Grid& g, const std::vector<std::uint32_t>& cell_start, c
   const int b = (a + 1) % 3, c = (a + 2) % 3;
   const double k_lo = g.Coordinate(std::min(0.0, p[a]) - r, a), k_hi = g.Coordinate(std::max(0.0, p[a]) + r, a);
   if (k_hi < 0.0 || k_lo > static_cast<double>(g.dims[a] - 1)) return;
-  const std::int64_t k0 = k_lo < 0.0 ? 0 : static_cast<std::int64_t>(k_lo);
-  const std::int64_t k1 = std::min(g.dims[a] - 1, static_cast<std::int64_t>(k_hi));
+  const std::int64_t k0 = ClampCell(k_lo, g.dims[a] - 1), k1 = ClampCell(k_hi, g.dims[a] - 1);
   std::int64_t lo[3], hi[3];
   for (std::int64_t k = k0; k <= k1; ++k) {
     // The part t ∈ [t0, t1] of the segment t·p within r of the slab.
@@ -111,8 +118,8 @@ void VisitCapsule(const Grid& g, const std::vector<std::uint32_t>& cell_start, c
         empty = true;
         break;
       }
-      lo[x] = x_lo < 0.0 ? 0 : static_cast<std::int64_t>(x_lo);
-      hi[x] = std::min(g.dims[x] - 1, static_cast<std::int64_t>(x_hi));
+      lo[x] = ClampCell(x_lo, g.dims[x] - 1);
+      hi[x] = ClampCell(x_hi, g.dims[x] - 1);
     }
     if (empty) continue;
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
