@@ -69,8 +69,9 @@ int Run(const Flags& flags) {
   } else {
     std::printf("  settled                no (by --t-max)\n");
   }
-  std::printf("  commands received      %lld (%lld refused), arm stopped for %lld of %lld steps\n",
-              sim.counters().twists, sim.counters().bad_twists, sim.counters().stopped_steps, sim.counters().states);
+  std::printf("  commands received      %lld (%lld refused, %lld stale), arm stopped for %lld of %lld steps\n",
+              sim.counters().twists, sim.counters().bad_twists, sim.counters().stale_twists,
+              sim.counters().stopped_steps, sim.counters().states);
   std::printf("  real time              %.1f s wall for %.1f s simulated (x%.2f), %lld steps over a period late, "
               "at most %.1f ms behind\n",
               r.wall_time_s, r.time, r.time / r.wall_time_s, r.late_steps, r.max_lag_s * 1e3);

@@ -99,6 +99,15 @@ void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {
     counters_.last_error = "UNVEIL_TWIST: " + (decoded ? std::string("a field is not finite") : why);
     return;
   }
+  // The twist's utime is the robot state it was computed from. A command for
+  // a state older than the timeout would move the arm as it was then.
+  const double age = time() - static_cast<double>(message.utime) * 1e-6;
+  if (!(age >= -1e-6 && age <= config_.command_timeout + 1e-9)) {
+    ++counters_.stale_twists;
+    counters_.last_error = "UNVEIL_TWIST: computed for the state at utime " + std::to_string(message.utime) +
+                           ", " + std::to_string(age) + " s ago: stale, not executed";
+    return;
+  }
   ++counters_.twists;
   command_ = *twist;
   command_time_ = time();

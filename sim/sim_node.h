@@ -53,6 +53,10 @@ struct SimNodeConfig {
 
 struct SimNodeCounters {
   long long frames{0}, states{0}, twists{0}, bad_twists{0}, stopped_steps{0};
+  /// Twists computed for a robot state older than command_timeout (a servo
+  /// that stalled and works through its backlog), or for a state of another
+  /// clock (stamped later than now): not executed.
+  long long stale_twists{0};
   long long clouds_lost{0}, clouds_published{0};
   long long frames_skipped{0};  ///< async_camera: due while the last one was rendering
   std::string last_error;

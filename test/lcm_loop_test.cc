@@ -224,6 +224,28 @@ TEST_F(LcmLoop, CloudsWhoseTimestampsGoBackAreRefused) {
   EXPECT_TRUE(servo_->task().v_c2().allFinite());
 }
 
+// A twist computed for a robot state older than the command timeout (a
+// servo that stalled and works through its backlog), or stamped later than
+// the robot's clock, is not executed: counted and said.
+TEST_F(LcmLoop, StaleTwistsAreNotExecuted) {
+  Run(200);
+  const long long twists = sim_->counters().twists;
+  Twist V;
+  V << 0.5, 0, 0, 0, 0, 0;
+  for (const std::int64_t utime : {sim_->utime() - 150000, sim_->utime() + 150000}) {
+    const twist_t old = ToTwistMessage(V, utime);
+    bus_.publish(kTwistChannel, &old);
+    Drain();
+  }
+  EXPECT_EQ(sim_->counters().stale_twists, 2);
+  EXPECT_EQ(sim_->counters().twists, twists);
+  EXPECT_NE(sim_->counters().last_error.find("stale, not executed"), std::string::npos) << sim_->counters().last_error;
+  const twist_t fresh = ToTwistMessage(V, sim_->utime());  // the current state's: executed
+  bus_.publish(kTwistChannel, &fresh);
+  Drain();
+  EXPECT_EQ(sim_->counters().twists, twists + 1);
+}
+
 // Clouds lost (30 %) and late (200 ms) on the way: the servo keeps its
 // limits, commands zero while its cloud is stale, and still unveils.
 TEST_F(LcmLoop, LostAndLateCloudsAreSurvived) {

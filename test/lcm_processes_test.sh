@@ -124,7 +124,7 @@ cat "$work/sim2.err" "$work/sim2.out" "$work/servo3.out"
 grep -q "stopped" "$work/sim2.err" || { echo "FAIL: the arm never stopped after kill -9"; exit 1; }
 last=$(grep "unveil-sim: t" "$work/sim2.err" | tail -1)
 echo "$last" | grep -q "moving" || { echo "FAIL: the arm did not move again with a new servo: $last"; exit 1; }
-grep -q "(3 refused)" "$work/sim2.out" || { echo "FAIL: the simulator did not refuse the 3 bad twists"; exit 1; }
+grep -q "(3 refused, " "$work/sim2.out" || { echo "FAIL: the simulator did not refuse the 3 bad twists"; exit 1; }
 grep -q "refused 3 clouds, 3 states" "$work/servo3.out" ||
   { echo "FAIL: the servo did not refuse the 3 bad clouds and 3 bad states"; exit 1; }
 echo "1 passed, 0 failed"

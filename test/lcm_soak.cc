@@ -49,7 +49,7 @@ struct Delivered {
 };
 
 struct SimTotals {
-  long long states{0}, frames{0}, clouds_published{0}, clouds_lost{0}, twists{0}, bad_twists{0};
+  long long states{0}, frames{0}, clouds_published{0}, clouds_lost{0}, twists{0}, bad_twists{0}, stale_twists{0};
   void Add(const SimNodeCounters& c) {
     states += c.states;
     frames += c.frames;
@@ -57,6 +57,7 @@ struct SimTotals {
     clouds_lost += c.clouds_lost;
     twists += c.twists;
     bad_twists += c.bad_twists;
+    stale_twists += c.stale_twists;
   }
 };
 
@@ -135,8 +136,9 @@ int Run(double minutes, double rss_growth_mb, const std::string& scene_path) {
               "%lld taken, %lld refused, %lld out of order\n",
               sims.frames, sims.clouds_lost, sims.clouds_published, delivered[1].count, c.clouds, c.bad_clouds,
               c.out_of_order_clouds);
-  std::printf("  twists                 %lld published, %lld delivered, %lld taken by the simulators, %lld refused\n",
-              c.twists, delivered[2].count, sims.twists, sims.bad_twists);
+  std::printf("  twists                 %lld published, %lld delivered, %lld taken by the simulators, %lld refused, "
+              "%lld stale\n",
+              c.twists, delivered[2].count, sims.twists, sims.bad_twists, sims.stale_twists);
   std::printf("  statuses, parameters   %lld and %lld published, %lld and %lld delivered\n", c.statuses, c.params,
               delivered[3].count, delivered[4].count);
   std::printf("  queues                 at most %d messages handled in a step, %zu clouds in flight; "
@@ -158,8 +160,8 @@ int Run(double minutes, double rss_growth_mb, const std::string& scene_path) {
     return Fail("clouds do not add up");
   }
   // One twist per state; each reaches the simulator of its time.
-  if (c.twists != c.states || delivered[2].count != c.twists || sims.twists + sims.bad_twists != c.twists ||
-      sims.bad_twists != 0) {
+  if (c.twists != c.states || delivered[2].count != c.twists ||
+      sims.twists + sims.bad_twists + sims.stale_twists != c.twists || sims.bad_twists + sims.stale_twists != 0) {
     return Fail("twists do not add up");
   }
   if (delivered[3].count != c.statuses || delivered[4].count != c.params) return Fail("statuses do not add up");
