@@ -156,6 +156,11 @@ set_target_properties(lcm_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 add_test(NAME lcm_soak_short COMMAND lcm_soak --minutes 2)
 set_tests_properties(lcm_soak_short PROPERTIES TIMEOUT 600)
 
+# The two processes with every core busy (a CPU hog of the test's own).
+add_test(NAME lcm_load COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_load_test.sh
+         ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml ${CMAKE_BINARY_DIR}/test/lcm_load)
+set_tests_properties(lcm_load PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
 # README command (1): the LCM demo script writes the experiment's files and figures.
 add_test(NAME lcm_demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_demo_script_test.sh
          ${CMAKE_BINARY_DIR}/test/lcm_demo ${CMAKE_BINARY_DIR}/bin)
