@@ -236,6 +236,23 @@ TEST_F(CloudIo, FuzzFindingHeaderSizesOf8GbAreRefused) {
                 std::to_string(fs::file_size(many)) + " bytes can hold");
 }
 
+// Fuzzing found a header from which PCL made so many points that its 32-bit
+// width x height wrapped and its copy ran past the data (UBSan: a reference
+// to a null point). The sizes PCL parsed are checked before it converts.
+TEST_F(CloudIo, FuzzFindingWidthTimesHeightThatWraps) {
+  const std::string bytes("# \x01""\x00""`\xb0""\x00""\x0b""\x81""%.PCD v0.7 - Point Cloud D,ata file format\x0a""VERSION 0.7\x0a""FIELDS x y z rgba label\x0a""SIZE 4 4 4 4 4\x0a""TYPE F F F U U\x0a""DATAT 1 1 1 1\xa0""9999999 4279505940NT 1 1 1 1 9999999 440 0\x0a""", 175);
+  std::ofstream(Path("wraps.pcd"), std::ios::binary) << bytes;
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("wraps.pcd")); }),
+            Path("wraps.pcd") + ": the header has no WIDTH line of one number");
+  // A cloud of no point loads as an empty cloud (PCL is not asked to convert it).
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  };
+  EXPECT_EQ(LoadLabelledPcd(write("empty.pcd", Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1", 0,
+                                                      "ascii")))->size(), 0u);
+}
+
 // A float "rgb" field has no alpha: the points are made opaque.
 TEST_F(CloudIo, RgbFieldGivesOpaquePoints) {
   std::ofstream(Path("rgb.pcd")) << Header("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1", 1, "ascii")

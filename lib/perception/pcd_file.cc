@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -32,19 +33,29 @@ void SilencePcl() {
 // here first: SIZE 1, 2, 4 or 8, COUNT, WIDTH, HEIGHT and POINTS whole
 // numbers below 2^32, and the data they declare no more than the file can
 // hold (LZF unpacks to at most about 100 times its size; the other encodings
-// take at least a byte per byte).
+// take at least a byte per byte). WIDTH, HEIGHT, POINTS (= WIDTH x HEIGHT)
+// and DATA must all be there: PCL makes a cloud of no point of a header
+// without them (fuzzing found one).
 void CheckHeaderSizes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   int line_number = 0;
   std::vector<unsigned long long> sizes, counts;
-  unsigned long long width = 1, height = 1;
+  std::optional<unsigned long long> width, height, points;
+  bool data = false;
   while (std::getline(in, line) && line_number < 64) {
     ++line_number;
     std::istringstream tokens(line);
     std::string key;
     tokens >> key;
-    if (key == "DATA") break;
+    // PCL takes a line by its first letters ("DATAT" is a DATA line).
+    for (const char* name : {"DATA", "SIZE", "COUNT", "WIDTH", "HEIGHT", "POINTS"}) {
+      if (key.rfind(name, 0) == 0) key = name;
+    }
+    if (key == "DATA") {
+      data = true;
+      break;
+    }
     if (key != "SIZE" && key != "COUNT" && key != "WIDTH" && key != "HEIGHT" && key != "POINTS") continue;
     std::vector<unsigned long long> values;
     std::string token;
@@ -61,17 +72,24 @@ void CheckHeaderSizes(const std::string& path) {
     }
     if (key == "SIZE") sizes = values;
     if (key == "COUNT") counts = values;
-    if (key == "WIDTH" && !values.empty()) width = values[0];
-    if (key == "HEIGHT" && !values.empty()) height = values[0];
+    if (key == "WIDTH" && values.size() == 1) width = values[0];
+    if (key == "HEIGHT" && values.size() == 1) height = values[0];
+    if (key == "POINTS" && values.size() == 1) points = values[0];
   }
+  if (!data) return;  // not a PCD header (or a header of over 64 lines): PCL refuses it
+  for (const auto& [key, value] : {std::pair{"WIDTH", width}, std::pair{"HEIGHT", height}, std::pair{"POINTS", points}}) {
+    UNVEIL_THROW_UNLESS(value.has_value(), path << ": the header has no " << key << " line of one number");
+  }
+  UNVEIL_THROW_UNLESS(*points == *width * *height, path << ": the header declares POINTS " << *points << ", not WIDTH x HEIGHT = "
+                                                        << *width << " x " << *height);
   long double step = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     step += static_cast<long double>(sizes[i]) * static_cast<long double>(i < counts.size() ? std::max(1ULL, counts[i]) : 1ULL);
   }
-  const long double bytes = step * static_cast<long double>(width) * static_cast<long double>(height);
+  const long double bytes = step * static_cast<long double>(*width) * static_cast<long double>(*height);
   const auto file = static_cast<long double>(fs::file_size(path));
   UNVEIL_THROW_UNLESS(bytes <= 100.0L * file,
-                      path << ": the header declares " << width << "x" << height << " points of "
+                      path << ": the header declares " << *width << "x" << *height << " points of "
                            << static_cast<double>(step) << " bytes, more than its " << fs::file_size(path)
                            << " bytes can hold");
 }
@@ -218,6 +236,18 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
   }
   UNVEIL_THROW_UNLESS(header_status == 0 && !header.fields.empty(),
                       path << ": not a PCD file (its header does not parse)");
+  // The sizes PCL made of the header, whatever lines it took them from:
+  // its conversion to points multiplies width by height in 32 bits and
+  // copies point by point from there (fuzzing found a header it read as
+  // 9999999 x 440 points: the product wraps, the copy runs past the data),
+  // and takes the address of the first point of an empty cloud.
+  const unsigned long long declared = static_cast<unsigned long long>(header.width) * header.height;
+  UNVEIL_THROW_UNLESS(declared <= std::numeric_limits<std::uint32_t>::max() &&
+                          static_cast<long double>(declared) * header.point_step <=
+                              100.0L * static_cast<long double>(fs::file_size(path)),
+                      path << ": the header declares " << header.width << "x" << header.height << " points of "
+                           << header.point_step << " bytes, more than its " << fs::file_size(path)
+                           << " bytes can hold");
   for (const char* name : {"x", "y", "z", "label"}) {
     UNVEIL_THROW_UNLESS(HasField(header, name), path << ": missing field '" << name
                                                      << "' (fields: " << FieldList(header) << ")");
@@ -227,6 +257,7 @@ LabelledCloudPtr LoadLabelledPcd(const std::string& path) {
   CheckFieldTypes(path, header);
   CheckData(path, header, data_type, data_index);
   auto cloud = std::make_shared<LabelledCloud>();
+  if (declared == 0) return cloud;  // a frame in which nothing was seen
   int status = -1;
   try {
     status = reader.read(path, *cloud);
