@@ -9,7 +9,9 @@
 #   --seconds N  fuzzing time per target (default 30)
 #   --build DIR  the asan build (default build-asan)
 #   --out DIR    logs and findings (default out/fuzz)
-#   --keep       merge the inputs that add coverage into test/fuzz/corpus
+#   --keep       keep in test/fuzz/corpus the fewest inputs that cover the edges
+#                the corpus and this run's inputs cover (its seed_* and
+#                finding_* files always stay)
 #   NAME         targets to run (default: every build/fuzz/fuzz_* fuzzer)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -34,6 +36,21 @@ if [ "${#names[@]}" -eq 0 ]; then
   exit 2
 fi
 corpus_root="$here/test/fuzz/corpus"
+
+# keep_corpus FUZZER CORPUS NEW: CORPUS becomes its seeds and findings plus
+# the fewest inputs of CORPUS and NEW that cover the same edges (hit counts
+# not counted: the corpus stays small).
+keep_corpus() {
+  local merged="$work/merged" f
+  rm -rf "$merged" && mkdir -p "$merged"
+  (cd "$work" && TMPDIR="$work" "$1" -merge=1 -use_counters=0 "$merged" "$2" "$3") || return 1
+  find "$2" -maxdepth 1 -type f ! -name 'seed_*' ! -name 'finding_*' -delete
+  local kept=" "
+  for f in "$2"/seed_* "$2"/finding_*; do [ -f "$f" ] && kept+="$(sha1sum < "$f" | cut -c1-40) "; done
+  for f in "$merged"/*; do
+    [[ "$kept" == *" $(basename "$f") "* ]] || cp "$f" "$2/"
+  done
+}
 mkdir -p "$out"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -63,7 +80,7 @@ for name in "${names[@]}"; do
   fi
   printf '%-20s %8s %12s %10s %s\n' "$name" "$seconds" "${runs:-?}" "${rate:-?}" "$result"
   if [ "$keep" -eq 1 ] && [ "$status" -eq 0 ]; then
-    (cd "$work" && TMPDIR="$work" "$fuzzer" -merge=1 "$corpus_root/$name" "$work/$name") >>"$log" 2>&1
+    keep_corpus "$fuzzer" "$corpus_root/$name" "$work/$name" >>"$log" 2>&1
   fi
 done
 exit "$failed"
