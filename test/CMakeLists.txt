@@ -153,7 +153,12 @@ add_executable(lcm_soak lcm_soak.cc)
 target_link_libraries(lcm_soak PRIVATE unveil_sim unveil_servo unveil_warnings)
 target_compile_definitions(lcm_soak PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 set_target_properties(lcm_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-add_test(NAME lcm_soak_short COMMAND lcm_soak --minutes 2)
+if(UNVEIL_SANITIZE)
+  # Instrumented, it runs about 35 times slower: 12 simulated seconds, restarts every 4.
+  add_test(NAME lcm_soak_short COMMAND lcm_soak --minutes 0.2 --restart-every 4)
+else()
+  add_test(NAME lcm_soak_short COMMAND lcm_soak --minutes 2)
+endif()
 set_tests_properties(lcm_soak_short PROPERTIES TIMEOUT 600)
 
 # The two processes with every core busy (a CPU hog of the test's own).

@@ -3,22 +3,25 @@
 // (memq://), in lock step at 500 Hz and as fast as the machine goes, for
 // --minutes of simulated time. Every camera frame is rendered (15 Hz: in
 // lock step, faster than real time, a worker thread would skip most), and
-// 10 % of the clouds are lost and the rest 30 ms late on the way. Every simulated minute the simulator restarts (a new SimNode: a
+// 10 % of the clouds are lost and the rest 30 ms late on the way. Every
+// simulated minute (--restart-every) the simulator restarts (a new SimNode: a
 // robot whose clock begins again); the servo runs throughout, as a
 // long-lived process would.
 //
 // Checked, with one line per simulated minute and a summary:
 // - resident memory is flat: from the end of the first minute (caches warm)
-//   to the end, it grows by no more than --rss-growth-mb;
+//   to the end, it grows by no more than --rss-growth-mb (not in a sanitizer
+//   build, whose runtime keeps memory by design);
 // - no queue grows: the bus is empty after every step, no step handles more
 //   than the five messages a step can cause, and the simulator never holds
 //   more than two clouds in flight;
 // - every message is accounted for, on every channel: what was published was
 //   received, and what was received was taken or refused with a count.
 // Exit 0 when every check holds, 1 otherwise (the line says which), 2 for a
-// bad flag. Usage: lcm_soak [--minutes M] [--rss-growth-mb MB] [--scene FILE]
+// bad flag. Usage: lcm_soak [--minutes M] [--rss-growth-mb MB] [--restart-every S] [--scene FILE]
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +37,23 @@
 
 namespace unveil {
 namespace {
+
+// Under a sanitizer, resident memory grows by design (ASan keeps freed
+// blocks in quarantine, TSan its shadow of every access): the check of it is
+// skipped there, and LeakSanitizer looks for leaks instead.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define UNVEIL_SOAK_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define UNVEIL_SOAK_SANITIZED 1
+#endif
+#ifdef UNVEIL_SOAK_SANITIZED
+constexpr bool kResidentMemoryIsChecked = false;
+#else
+constexpr bool kResidentMemoryIsChecked = true;
+#endif
 
 double ResidentMb() {
   std::ifstream statm("/proc/self/statm");
@@ -66,7 +86,7 @@ int Fail(const std::string& what) {
   return 1;
 }
 
-int Run(double minutes, double rss_growth_mb, const std::string& scene_path) {
+int Run(double minutes, double rss_growth_mb, double restart_every, const std::string& scene_path) {
   lcm::LCM bus("memq://");
   if (!bus.good()) return Fail("memq:// LCM failed");
   SimNodeConfig sim_config;
@@ -84,16 +104,17 @@ int Run(double minutes, double rss_growth_mb, const std::string& scene_path) {
 
   const long long steps_per_minute = static_cast<long long>(60.0 * sim_config.control_rate);
   const long long total_steps = static_cast<long long>(minutes * static_cast<double>(steps_per_minute));
+  const long long steps_per_restart = std::max(1LL, static_cast<long long>(restart_every * sim_config.control_rate));
   SimTotals sims;
   std::unique_ptr<SimNode> sim;
   int most_events = 0;
   std::size_t most_in_flight = 0;
   double rss_start = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
-  std::printf("lcm_soak: %.1f simulated minutes at %.0f Hz, %s, the simulator restarted every minute\n", minutes,
-              sim_config.control_rate, scene_path.c_str());
+  std::printf("lcm_soak: %.1f simulated minutes at %.0f Hz, %s, the simulator restarted every %g s\n", minutes,
+              sim_config.control_rate, scene_path.c_str(), restart_every);
   for (long long step = 0; step < total_steps; ++step) {
-    if (step % steps_per_minute == 0) {
+    if (step % steps_per_restart == 0) {
       if (sim) {
         sim->FinishFrame();
         sims.Add(sim->counters());
@@ -144,8 +165,10 @@ int Run(double minutes, double rss_growth_mb, const std::string& scene_path) {
   std::printf("  queues                 at most %d messages handled in a step, %zu clouds in flight; "
               "%lld robot clock resets\n",
               most_events, most_in_flight, c.clock_resets);
-  const long long restarts = (total_steps + steps_per_minute - 1) / steps_per_minute - 1;
-  if (minutes >= 2.0 && rss_end - rss_start > rss_growth_mb) {
+  const long long restarts = (total_steps + steps_per_restart - 1) / steps_per_restart - 1;
+  if (!kResidentMemoryIsChecked) {
+    std::printf("  (a sanitizer build: resident memory is not checked; LeakSanitizer checks for leaks)\n");
+  } else if (minutes >= 2.0 && rss_end - rss_start > rss_growth_mb) {
     return Fail("resident memory grew by " + std::to_string(rss_end - rss_start) + " MB, over " +
                 std::to_string(rss_growth_mb));
   }
@@ -179,11 +202,12 @@ int Run(double minutes, double rss_growth_mb, const std::string& scene_path) {
 }  // namespace unveil
 
 int main(int argc, char** argv) {
-  double minutes = 30.0, rss_growth_mb = 16.0;
+  double minutes = 30.0, rss_growth_mb = 16.0, restart_every = 60.0;
   std::string scene = UNVEIL_DATA_DIR "/scenes/vine.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if ((flag == "--minutes" || flag == "--rss-growth-mb" || flag == "--scene") && i + 1 < argc) {
+    if ((flag == "--minutes" || flag == "--rss-growth-mb" || flag == "--restart-every" || flag == "--scene") &&
+        i + 1 < argc) {
       const std::string value = argv[++i];
       char* end = nullptr;
       if (flag == "--scene") {
@@ -195,15 +219,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "lcm_soak: %s must be a number > 0, got '%s'\n", flag.c_str(), value.c_str());
         return 2;
       }
-      (flag == "--minutes" ? minutes : rss_growth_mb) = v;
+      (flag == "--minutes" ? minutes : flag == "--restart-every" ? restart_every : rss_growth_mb) = v;
     } else {
       std::fprintf(stderr, "lcm_soak: unknown or incomplete flag '%s' (usage: lcm_soak [--minutes M] "
-                           "[--rss-growth-mb MB] [--scene FILE])\n", flag.c_str());
+                           "[--rss-growth-mb MB] [--restart-every S] [--scene FILE])\n", flag.c_str());
       return 2;
     }
   }
   try {
-    return unveil::Run(minutes, rss_growth_mb, scene);
+    return unveil::Run(minutes, rss_growth_mb, restart_every, scene);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lcm_soak: %s\n", e.what());
     return 2;
