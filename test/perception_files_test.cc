@@ -253,6 +253,16 @@ TEST_F(CloudIo, FuzzFindingWidthTimesHeightThatWraps) {
                                                       "ascii")))->size(), 0u);
 }
 
+// Fuzzing found a header with a second SIZE line (PCL read it as "SIZET"):
+// PCL laid the points out by one SIZE and typed the fields by the other,
+// and copied past the end of its data (ASan: heap-buffer-overflow).
+TEST_F(CloudIo, FuzzFindingSecondSizeLine) {
+  std::string text = Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1", 1, "ascii");
+  text.insert(text.find("COUNT"), "SIZET 1 1 1 1 1\n");
+  std::ofstream(Path("two.pcd")) << text << "0 0 1 255 1\n";
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("two.pcd")); }), Path("two.pcd") + ":6: a second SIZE line");
+}
+
 // A float "rgb" field has no alpha: the points are made opaque.
 TEST_F(CloudIo, RgbFieldGivesOpaquePoints) {
   std::ofstream(Path("rgb.pcd")) << Header("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1", 1, "ascii")

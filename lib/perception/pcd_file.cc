@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -42,6 +43,7 @@ void CheckHeaderSizes(const std::string& path) {
   int line_number = 0;
   std::vector<unsigned long long> sizes, counts;
   std::optional<unsigned long long> width, height, points;
+  std::set<std::string> seen;
   bool data = false;
   while (std::getline(in, line) && line_number < 64) {
     ++line_number;
@@ -49,12 +51,18 @@ void CheckHeaderSizes(const std::string& path) {
     std::string key;
     tokens >> key;
     // PCL takes a line by its first letters ("DATAT" is a DATA line).
-    for (const char* name : {"DATA", "SIZE", "COUNT", "WIDTH", "HEIGHT", "POINTS"}) {
+    for (const char* name : {"DATA", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "POINTS"}) {
       if (key.rfind(name, 0) == 0) key = name;
     }
     if (key == "DATA") {
       data = true;
       break;
+    }
+    // PCL takes the last of two such lines, and computes the layout from one
+    // SIZE line and the fields' types from another (fuzzing found it).
+    if (key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT" || key == "WIDTH" || key == "HEIGHT" ||
+        key == "POINTS") {
+      UNVEIL_THROW_UNLESS(seen.insert(key).second, path << ":" << line_number << ": a second " << key << " line");
     }
     if (key != "SIZE" && key != "COUNT" && key != "WIDTH" && key != "HEIGHT" && key != "POINTS") continue;
     std::vector<unsigned long long> values;
@@ -123,6 +131,17 @@ std::string PcdType(const pcl::PCLPointField& f) {
 
 // PCL fills a field it cannot match with zeros, silently: check the types.
 void CheckFieldTypes(const std::string& path, const pcl::PCLPointCloud2& header) {
+  // The layout PCL copies by: each field where the ones before it end, the
+  // point as long as its fields (a type whose SIZE disagrees would be copied
+  // past the end of the data).
+  std::size_t offset = 0;
+  for (const auto& f : header.fields) {
+    UNVEIL_THROW_UNLESS(pcl::getFieldSize(f.datatype) > 0 && f.offset == offset,
+                        path << ": field '" << f.name << "' has no valid SIZE and TYPE");
+    offset += pcl::getFieldSize(f.datatype) * std::max<std::uint32_t>(1, f.count);
+  }
+  UNVEIL_THROW_UNLESS(offset == header.point_step, path << ": the fields take " << offset << " bytes, the point "
+                                                        << header.point_step);
   for (const auto& f : header.fields) {
     std::string expected;
     bool ok = true;
