@@ -263,6 +263,16 @@ TEST_F(CloudIo, FuzzFindingSecondSizeLine) {
   EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("two.pcd")); }), Path("two.pcd") + ":6: a second SIZE line");
 }
 
+// Fuzzing found a header with no DATA line and a POINTS of 4279505940, for
+// which PCL's readHeader, reading to the end of the file, allocated 85 GB.
+TEST_F(CloudIo, FuzzFindingHeaderWithoutData) {
+  std::string text = Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1", 1, "ascii");
+  text = text.substr(0, text.find("POINTS")) + "POINTS 4279505940\n0 0 1 255 1\n";
+  std::ofstream(Path("nodata.pcd")) << text;
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("nodata.pcd")); }),
+            Path("nodata.pcd") + ": not a PCD file (its header does not parse)");
+}
+
 // A float "rgb" field has no alpha: the points are made opaque.
 TEST_F(CloudIo, RgbFieldGivesOpaquePoints) {
   std::ofstream(Path("rgb.pcd")) << Header("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1", 1, "ascii")

@@ -35,8 +35,8 @@ void SilencePcl() {
 // numbers below 2^32, and the data they declare no more than the file can
 // hold (LZF unpacks to at most about 100 times its size; the other encodings
 // take at least a byte per byte). WIDTH, HEIGHT, POINTS (= WIDTH x HEIGHT)
-// and DATA must all be there: PCL makes a cloud of no point of a header
-// without them (fuzzing found one).
+// and DATA must all be there, in the first 64 lines: PCL makes a cloud of no
+// point of a header without them (fuzzing found one).
 void CheckHeaderSizes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -84,7 +84,9 @@ void CheckHeaderSizes(const std::string& path) {
     if (key == "HEIGHT" && values.size() == 1) height = values[0];
     if (key == "POINTS" && values.size() == 1) points = values[0];
   }
-  if (!data) return;  // not a PCD header (or a header of over 64 lines): PCL refuses it
+  // (PCL reads a header without one to the end of the file, and allocates
+  // for its POINTS all the same: fuzzing found 85 GB.)
+  UNVEIL_THROW_UNLESS(data, path << ": not a PCD file (its header does not parse)");
   for (const auto& [key, value] : {std::pair{"WIDTH", width}, std::pair{"HEIGHT", height}, std::pair{"POINTS", points}}) {
     UNVEIL_THROW_UNLESS(value.has_value(), path << ": the header has no " << key << " line of one number");
   }
