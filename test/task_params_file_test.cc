@@ -72,6 +72,14 @@ TEST_F(TaskParamsFile, AbsentFieldsKeepTheBase) {
   EXPECT_EQ(p.reaching.k_o, 200.0);
 }
 
+// Fuzzing (fuzz_intrinsics_yaml, on the flat parameter files all of these
+// share) found a key that is a map, whose yaml-cpp exception ended the
+// program, and values whose newline went into the error: one line now.
+TEST_F(TaskParamsFile, FuzzFindingKeyThatIsAMapAndANewlineInAValue) {
+  EXPECT_EQ(ErrorOf("k: 0.07\n? {f: 1}\n: 2\n"), path_ + ":2: a field name must be a plain word");
+  EXPECT_EQ(ErrorOf("k: \"0.1\\n2\"\n"), path_ + ":1: k: expected a number, got '0.1\\n2'");
+}
+
 TEST_F(TaskParamsFile, BadInputNamesFileLineFieldAndValue) {
   EXPECT_EQ(ErrorOf("d_c: 0.1\nd_0: -0.3\n"),
             path_ + ":2: d_0 must be a finite number > 0, got -0.3");
@@ -84,10 +92,6 @@ TEST_F(TaskParamsFile, BadInputNamesFileLineFieldAndValue) {
             path_ + ":1: filter_pole must be < 0 (or -inf for no filter), got 3");
   EXPECT_EQ(ErrorOf("- 1\n- 2\n"), path_ + ": expected a map of parameter fields");
   EXPECT_EQ(ErrorOf("k: [1, 2\n").rfind(path_ + ":", 0), 0u);  // not YAML
-  // A key that is a map (a fuzz finding: yaml-cpp's exception ended the program).
-  EXPECT_EQ(ErrorOf("k: 0.07\n? {f: 1}\n: 2\n"), path_ + ":2: a field name must be a plain word");
-  // A value with a newline in it is quoted escaped: one line (a fuzz finding).
-  EXPECT_EQ(ErrorOf("k: \"0.1\\n2\"\n"), path_ + ":1: k: expected a number, got '0.1\\n2'");
   try {
     LoadTaskParams("/nonexistent/params.yaml", UnveilTaskParams());
     FAIL();
