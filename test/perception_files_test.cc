@@ -271,6 +271,12 @@ TEST_F(CloudIo, FuzzFindingHeaderWithoutData) {
   std::ofstream(Path("nodata.pcd")) << text;
   EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("nodata.pcd")); }),
             Path("nodata.pcd") + ": not a PCD file (its header does not parse)");
+  // ... and one with the POINTS line after its DATA line, which PCL reads too.
+  std::string after = Header("x y z rgba label", "4 4 4 4 4", "F F F U U", "1 1 1 1 1", 1, "ascii");
+  after += "# a comment\nPOINTS 4279505940\n0 0 1 255 1\n";
+  std::ofstream(Path("after.pcd")) << after;
+  EXPECT_EQ(ErrorOf([&] { LoadLabelledPcd(Path("after.pcd")); }),
+            Path("after.pcd") + ":13: a POINTS line after the DATA line");
 }
 
 // A float "rgb" field has no alpha: the points are made opaque.

@@ -37,6 +37,16 @@ void SilencePcl() {
 // take at least a byte per byte). WIDTH, HEIGHT, POINTS (= WIDTH x HEIGHT)
 // and DATA must all be there, in the first 64 lines: PCL makes a cloud of no
 // point of a header without them (fuzzing found one).
+// The header line a first word starts, as PCL reads it (by its first
+// letters: "DATAT" is a DATA line; COLUMNS is FIELDS), or "" for none.
+std::string HeaderKey(const std::string& word) {
+  for (const char* name : {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                           "POINTS", "DATA"}) {
+    if (word.rfind(name, 0) == 0) return std::string(name) == "COLUMNS" ? "FIELDS" : name;
+  }
+  return "";
+}
+
 void CheckHeaderSizes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -51,9 +61,7 @@ void CheckHeaderSizes(const std::string& path) {
     std::string key;
     tokens >> key;
     // PCL takes a line by its first letters ("DATAT" is a DATA line).
-    for (const char* name : {"DATA", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "POINTS"}) {
-      if (key.rfind(name, 0) == 0) key = name;
-    }
+    key = HeaderKey(key);
     if (key == "DATA") {
       data = true;
       break;
@@ -87,6 +95,17 @@ void CheckHeaderSizes(const std::string& path) {
   // (PCL reads a header without one to the end of the file, and allocates
   // for its POINTS all the same: fuzzing found 85 GB.)
   UNVEIL_THROW_UNLESS(data, path << ": not a PCD file (its header does not parse)");
+  // PCL goes on reading header lines after DATA, up to the first line that
+  // is none (fuzzing found a POINTS line of 4279505940 there: 85 GB).
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::istringstream tokens(line);
+    std::string word;
+    if (!(tokens >> word) || word[0] == '#') continue;
+    UNVEIL_THROW_UNLESS(HeaderKey(word).empty(), path << ":" << line_number << ": a " << HeaderKey(word)
+                                                      << " line after the DATA line");
+    break;
+  }
   for (const auto& [key, value] : {std::pair{"WIDTH", width}, std::pair{"HEIGHT", height}, std::pair{"POINTS", points}}) {
     UNVEIL_THROW_UNLESS(value.has_value(), path << ": the header has no " << key << " line of one number");
   }
