@@ -15,3 +15,6 @@ add_executable(unveil-sim unveil_sim.cc)
 target_link_libraries(unveil-sim PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
 add_executable(unveil-servo unveil_servo.cc)
 target_link_libraries(unveil-servo PRIVATE unveil_servo CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-fit-segmentation unveil_fit_segmentation.cc)
+target_link_libraries(unveil-fit-segmentation PRIVATE unveil_segmentation_fit CLI11::CLI11 unveil_warnings)

@@ -36,7 +36,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   config.scene = unveil::LoadSceneFile(flags.scene);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
-  if (flags.segmentation) config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
+  if (flags.segmentation) config.segmentation = unveil::LoadSegmentationParams(*flags.segmentation);
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;

@@ -13,7 +13,7 @@
 #include "lib/common/check.h"
 #include "lib/perception/pcd_file.h"
 #include "lib/perception/rgbd_frame_file.h"
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_to_cloud.h"
 #include "sim/synthetic_frames.h"
 
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
                             frame);
       unveil::CloudOptions options;
       options.stride = 5;
-      const cv::Mat mask = unveil::SegmentRed(frame.bgr, unveil::RedSegmentationParams());
+      const cv::Mat mask = unveil::Segment(frame.bgr, unveil::SegmentationParams());
       const auto cloud = unveil::RgbdToCloud(frame.bgr, frame.depth, mask, frame.intrinsics, options);
       unveil::SaveLabelledPcd(dir + "/pcd/" + stem + ".pcd", *cloud,
                               i < 2 ? unveil::PcdFormat::kBinary : unveil::PcdFormat::kAscii);

@@ -69,7 +69,7 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   unveil::RequireScoredViews(config.task, "unveil-replay");
   if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
   if (flags.segmentation) {
-    config.segmentation = unveil::LoadRedSegmentationParams(*flags.segmentation);
+    config.segmentation = unveil::LoadSegmentationParams(*flags.segmentation);
   }
   if (flags.stride) config.cloud.stride = *flags.stride;
   if (flags.voxel) config.cloud.voxel_leaf = *flags.voxel;

@@ -33,7 +33,7 @@ target_link_libraries(unveil_lcm PUBLIC unveil unveil_lcm_types PRIVATE unveil_w
 # do not).
 add_library(unveil_perception
   perception/intrinsics.cc
-  perception/red_segmenter.cc
+  perception/segmentation.cc
   perception/rgbd_to_cloud.cc
   perception/pcd_file.cc
   perception/rgbd_frame_file.cc
@@ -44,6 +44,11 @@ target_compile_definitions(unveil_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(unveil_perception
   PUBLIC unveil opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE pcl_common pcl_io pcl_filters unveil_warnings)
+
+# Fitting the segmentation's colour model to labelled images
+# (unveil-fit-segmentation).
+add_library(unveil_segmentation_fit perception/segmentation_fit.cc)
+target_link_libraries(unveil_segmentation_fit PUBLIC unveil_perception PRIVATE unveil_warnings)
 
 # Offline replay of recorded frames through perception and the servo loop
 # (no LCM, no simulator).

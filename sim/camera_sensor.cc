@@ -14,13 +14,13 @@ CloudOptions CameraCloudOptions(const RaycastCameraParams& camera) {
   return options;
 }
 
-ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation,
+ObservedFrame PerceiveFrame(RenderedFrame frame, const SegmentationParams& segmentation,
                             const CloudOptions& options, Points3* ooi, Points3* obstacles,
                             const PerceptionFaults* faults, std::uint64_t frame_number) {
   ObservedFrame o;
   o.frame = std::move(frame);
   if (faults != nullptr) AddFlyingPixels(*faults, frame_number, &o.frame.depth);
-  o.segmentation = SegmentRed(o.frame.bgr, segmentation);
+  o.segmentation = Segment(o.frame.bgr, segmentation);
   if (faults != nullptr) AddSegmentationErrors(*faults, frame_number, o.frame.depth, &o.segmentation);
   const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options);
   ClassifiedPoints points = SplitByLabel(*cloud);
@@ -34,7 +34,7 @@ ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& se
 }
 
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
-                           const RedSegmentationParams& segmentation, double t, Points3* ooi,
+                           const SegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles) {
   ObservedFrame o = PerceiveFrame(camera->Render(X_WC), segmentation, CameraCloudOptions(camera->params()), ooi,
                                   obstacles);
@@ -46,7 +46,7 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
 double RenderedViewScorer::Score(const Eigen::Isometry3d& X_WC) const {
   RenderedFrame frame = camera_.Render(X_WC);
   if (!segmentation_) return cv::countNonZero(frame.ooi_mask);
-  cv::Mat mask = SegmentRed(frame.bgr, *segmentation_);
+  cv::Mat mask = Segment(frame.bgr, *segmentation_);
   // (Its own stream of faults: the views are not the camera's frames.)
   PerceptionFaults faults = faults_;
   faults.seed = faults_.seed ^ 0x5EED5EEDULL;

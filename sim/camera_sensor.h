@@ -12,7 +12,7 @@
 
 #include "lib/controller/view_scorer.h"
 #include "lib/loop/sensor.h"
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_to_cloud.h"
 #include "sim/perception_faults.h"
 #include "sim/primitive.h"
@@ -40,7 +40,7 @@ struct ObservedFrame {
 /// With `faults`, frame number `frame_number`'s flying pixels go into the
 /// depth before the segmentation, and its segmentation errors into the
 /// mask after it.
-ObservedFrame PerceiveFrame(RenderedFrame frame, const RedSegmentationParams& segmentation,
+ObservedFrame PerceiveFrame(RenderedFrame frame, const SegmentationParams& segmentation,
                             const CloudOptions& cloud, Points3* ooi, Points3* obstacles,
                             const PerceptionFaults* faults = nullptr, std::uint64_t frame_number = 0);
 
@@ -49,7 +49,7 @@ CloudOptions CameraCloudOptions(const RaycastCameraParams& camera);
 
 /// Renders the view from X_WC and perceives it (PerceiveFrame()).
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
-                           const RedSegmentationParams& segmentation, double t, Points3* ooi,
+                           const SegmentationParams& segmentation, double t, Points3* ooi,
                            Points3* obstacles);
 
 /// Views scored by rendering the scene: the OOI pixels of the ground-truth
@@ -62,13 +62,13 @@ class RenderedViewScorer final : public ViewScorer {
   RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera)
       : camera_(primitives, camera) {}
   RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
-                     const RedSegmentationParams& segmentation, const PerceptionFaults& faults)
+                     const SegmentationParams& segmentation, const PerceptionFaults& faults)
       : camera_(primitives, camera), segmentation_(segmentation), faults_(faults) {}
   double Score(const Eigen::Isometry3d& X_WC) const override;
 
  private:
   mutable RaycastCamera camera_;  // (Render() counts frames)
-  std::optional<RedSegmentationParams> segmentation_;
+  std::optional<SegmentationParams> segmentation_;
   PerceptionFaults faults_;
   mutable std::uint64_t views_{0};  // the faults' frame number
 };
@@ -78,7 +78,7 @@ class CameraSensor final : public Sensor {
   /// `depth_edge_ratio`: the cloud's depth-edge filter
   /// (CloudOptions::depth_edge_ratio; 0: off).
   CameraSensor(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
-               const RedSegmentationParams& segmentation, const PerceptionFaults& faults = {},
+               const SegmentationParams& segmentation, const PerceptionFaults& faults = {},
                double depth_edge_ratio = 0.0)
       : camera_(primitives, camera), segmentation_(segmentation), faults_(faults),
         cloud_(CameraCloudOptions(camera)) {
@@ -105,7 +105,7 @@ class CameraSensor final : public Sensor {
   std::vector<Primitive> ooi_;                  // the OOI's primitives alone
   std::unique_ptr<RaycastCamera> unoccluded_;   // their camera, with JudgeUnveiling()
   double success_ratio_{1.0};
-  RedSegmentationParams segmentation_;
+  SegmentationParams segmentation_;
   PerceptionFaults faults_;
   CloudOptions cloud_;
   std::uint64_t frames_{0};

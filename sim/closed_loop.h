@@ -13,7 +13,7 @@
 
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/servo_loop.h"
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "sim/camera_sensor.h"
 #include "sim/perception_faults.h"
 #include "sim/scene_file.h"
@@ -26,7 +26,7 @@ struct ClosedLoopConfig {
   /// The thresholds of data/params/red_segmentation_sim.yaml: the camera
   /// renders every stride-th pixel, where the 8 mm stalk is ~2 pixels wide,
   /// so no opening (it would erase it) and blobs of 2 pixels are kept.
-  RedSegmentationParams segmentation{8, 172, 120, 50, 1, 3, 2};
+  SegmentationParams segmentation{SegmentationParams::Hsv(8, 172, 120, 50, 1, 3, 2)};
   double camera_rate{15.0};   ///< Hz
   double control_rate{500.0}; ///< Hz (robot, v_c1)
   double t_max{30.0};         ///< s

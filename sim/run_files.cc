@@ -72,7 +72,7 @@ RunSummary SummarizeRun(const ClosedLoopResult& r) {
                       loop.wall_time_s);
 }
 
-nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const RedSegmentationParams& g) {
+nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const SegmentationParams& g) {
   const Eigen::Isometry3d& X = scene.X_EC;
   const Eigen::Quaterniond q(X.linear());
   const RaycastCameraParams& c = scene.camera;
@@ -94,10 +94,18 @@ nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const 
                     {"depth_noise", JsonNumber(c.depth_noise)},
                     {"color_noise", JsonNumber(c.color_noise)},
                     {"seed", c.seed}};
-  json["segmentation"] = {{"hue_low_max", g.hue_low_max},   {"hue_high_min", g.hue_high_min},
-                          {"saturation_min", g.saturation_min}, {"value_min", g.value_min},
-                          {"open_kernel", g.open_kernel},   {"close_kernel", g.close_kernel},
-                          {"min_blob_area", g.min_blob_area}};
+  nlohmann::ordered_json& seg = json["segmentation"];
+  seg["model"] = g.model;
+  if (g.model == "gmm") {
+    seg["gmm"] = {{"log_ratio_min", JsonNumber(g.gmm.log_ratio_min)},
+                  {"object_components", g.gmm.object.size()},
+                  {"other_components", g.gmm.other.size()}};
+  } else {
+    seg.update({{"hue_low_max", g.hue_low_max},       {"hue_high_min", g.hue_high_min},
+                {"saturation_min", g.saturation_min}, {"saturation_max", g.saturation_max},
+                {"value_min", g.value_min},           {"value_max", g.value_max}});
+  }
+  seg.update({{"open_kernel", g.open_kernel}, {"close_kernel", g.close_kernel}, {"min_blob_area", g.min_blob_area}});
   return json;
 }
 

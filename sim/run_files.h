@@ -43,7 +43,7 @@ RunSummary SummarizeRun(const ObservedFrame& first, const ObservedFrame& last, c
 RunSummary SummarizeRun(const ClosedLoopResult& result);
 
 /// The scene, the camera mount, the camera and the segmentation of a run.
-nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const RedSegmentationParams& segmentation);
+nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const SegmentationParams& segmentation);
 /// The in-process experiment's parameters: rates, time limit, settling and the task's.
 nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config);
 

@@ -40,7 +40,7 @@ namespace unveil {
 
 struct SimNodeConfig {
   SceneDescription scene;
-  RedSegmentationParams segmentation{8, 172, 120, 50, 1, 3, 2};  ///< see ClosedLoopConfig
+  SegmentationParams segmentation{SegmentationParams::Hsv(8, 172, 120, 50, 1, 3, 2)};  ///< see ClosedLoopConfig
   double camera_rate{15.0};      ///< Hz
   double control_rate{500.0};    ///< Hz
   double command_timeout{0.1};   ///< s without a valid command: stop

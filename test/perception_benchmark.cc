@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_to_cloud.h"
 #include "sim/synthetic_frames.h"
 
@@ -24,7 +24,7 @@ const unveil::SyntheticFrame& Frame() {
     spec.noise_sigma = 6.0;
     unveil::SyntheticFrame f = unveil::RenderSyntheticFrame(spec);
     // Build the colour table (once per thresholds, ~0.1 s) outside the timing.
-    unveil::SegmentRed(f.bgr, unveil::RedSegmentationParams());
+    unveil::Segment(f.bgr, unveil::SegmentationParams());
     return f;
   }();
   return frame;
@@ -40,12 +40,12 @@ void BM_Baseline_CvtColorHsv(benchmark::State& state) {
 }
 BENCHMARK(BM_Baseline_CvtColorHsv)->Unit(benchmark::kMillisecond);
 
-void BM_SegmentRed(benchmark::State& state) {
+void BM_Segment(benchmark::State& state) {
   const auto& frame = Frame();
-  const unveil::RedSegmentationParams params;
-  for (auto _ : state) benchmark::DoNotOptimize(unveil::SegmentRed(frame.bgr, params).data);
+  const unveil::SegmentationParams params;
+  for (auto _ : state) benchmark::DoNotOptimize(unveil::Segment(frame.bgr, params).data);
 }
-BENCHMARK(BM_SegmentRed)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Segment)->Unit(benchmark::kMillisecond);
 
 void BM_RgbdToCloud(benchmark::State& state) {
   const auto& frame = Frame();
@@ -63,10 +63,10 @@ void BM_SegmentAndConvert(benchmark::State& state) {
   const auto& frame = Frame();
   unveil::CloudOptions options;
   options.stride = static_cast<int>(state.range(0));
-  const unveil::RedSegmentationParams params;
+  const unveil::SegmentationParams params;
   const unveil::CameraIntrinsics k{910.0, 910.0, 640.0, 360.0, 0.001};
   for (auto _ : state) {
-    const cv::Mat mask = unveil::SegmentRed(frame.bgr, params);
+    const cv::Mat mask = unveil::Segment(frame.bgr, params);
     benchmark::DoNotOptimize(unveil::RgbdToCloud(frame.bgr, frame.depth, mask, k, options));
   }
 }

@@ -69,7 +69,7 @@ TEST(Replay, AgreesWithTheTaskCalledDirectly) {
     const std::string stem = kFrames + "/vine_00" + std::to_string(i);
     const RgbdFrame frame =
         LoadRgbdFrame({stem + "_color.png", stem + "_depth.png", stem + "_intrinsics.yaml"});
-    const cv::Mat mask = SegmentRed(frame.bgr, RedSegmentationParams());
+    const cv::Mat mask = Segment(frame.bgr, SegmentationParams());
     const auto cloud = RgbdToCloud(frame.bgr, frame.depth, mask, frame.intrinsics, config.cloud);
     const ClassifiedPoints points = SplitByLabel(*cloud);
     task.setPoints(points.ooi_C, points.obstacle_C);

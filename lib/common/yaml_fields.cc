@@ -45,21 +45,28 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
     UNVEIL_THROW_UNLESS(field != nullptr,
                         Where(path, entry.first) << ": unknown field '" << key << "'");
     const YAML::Node& value = entry.second;
-    const bool is_int = std::holds_alternative<int*>(field->target);
-    const bool is_bool = std::holds_alternative<bool*>(field->target);
-    const char* expected = is_bool ? "true or false" : is_int ? "an integer" : "a number";
-    UNVEIL_THROW_UNLESS(value.IsScalar(), Where(path, value) << ": " << key << ": expected " << expected);
-    try {
-      if (is_bool) {
-        *std::get<bool*>(field->target) = value.as<bool>();
-      } else if (is_int) {
-        *std::get<int*>(field->target) = value.as<int>();
-      } else {
-        *std::get<double*>(field->target) = value.as<double>();
+    if (std::holds_alternative<const YamlBlock*>(field->target)) {
+      std::get<const YamlBlock*>(field->target)->read(value, path);
+    } else {
+      const bool is_int = std::holds_alternative<int*>(field->target);
+      const bool is_bool = std::holds_alternative<bool*>(field->target);
+      const bool is_word = std::holds_alternative<std::string*>(field->target);
+      const char* expected = is_bool ? "true or false" : is_int ? "an integer" : is_word ? "a word" : "a number";
+      UNVEIL_THROW_UNLESS(value.IsScalar(), Where(path, value) << ": " << key << ": expected " << expected);
+      try {
+        if (is_bool) {
+          *std::get<bool*>(field->target) = value.as<bool>();
+        } else if (is_int) {
+          *std::get<int*>(field->target) = value.as<int>();
+        } else if (is_word) {
+          *std::get<std::string*>(field->target) = value.Scalar();
+        } else {
+          *std::get<double*>(field->target) = value.as<double>();
+        }
+      } catch (const YAML::Exception&) {
+        UNVEIL_THROW_UNLESS(false, Where(path, value) << ": " << key << ": expected " << expected << ", got '"
+                                                      << value.Scalar() << "'");
       }
-    } catch (const YAML::Exception&) {
-      UNVEIL_THROW_UNLESS(false, Where(path, value) << ": " << key << ": expected " << expected << ", got '"
-                                                    << value.Scalar() << "'");
     }
     // Validate as each field is read, so the error carries its line. An
     // error about another field (invalid in the base) is left for the end.
@@ -81,9 +88,16 @@ void WriteYamlFields(const std::string& path, const std::vector<YamlField>& fiel
   UNVEIL_THROW_UNLESS(out.good(), path << ": cannot open for writing");
   out << std::setprecision(17);
   for (const YamlField& field : fields) {
+    if (std::holds_alternative<const YamlBlock*>(field.target)) {
+      out << field.name << ":\n";
+      std::get<const YamlBlock*>(field.target)->write(out);
+      continue;
+    }
     out << field.name << ": ";
     if (std::holds_alternative<bool*>(field.target)) {
       out << (*std::get<bool*>(field.target) ? "true" : "false");
+    } else if (std::holds_alternative<std::string*>(field.target)) {
+      out << *std::get<std::string*>(field.target);
     } else if (std::holds_alternative<int*>(field.target)) {
       out << *std::get<int*>(field.target);
     } else {

@@ -1,22 +1,37 @@
 #pragma once
 /// @file
-/// Flat YAML parameter files: a map of named fields (numbers, integers,
-/// true/false), each bound to a
+/// YAML parameter files: a map of named fields (numbers, integers,
+/// true/false, words, or a block of their own), each bound to a
 /// member of a parameter struct, validated as it is read so that every error
 /// is one line naming the file, the line, the field and the value:
 ///   "data/params/x.yaml:4: d_0 must be a finite number > 0, got -0.3"
 
 #include <functional>
+#include <ostream>
 #include <string>
 #include <variant>
 #include <vector>
 
+namespace YAML {
+class Node;
+}  // namespace YAML
+
 namespace unveil {
 
-/// One field of a file, bound to where its value goes.
+/// A field whose value is a structure of its own (a map or a list): read and
+/// written by the owner of the struct. `read` gets the value's node and the
+/// file's path (for YamlReader) and throws InputError; `write` writes the
+/// value's lines after "name:\n", each indented by two spaces.
+struct YamlBlock {
+  std::function<void(const YAML::Node& value, const std::string& path)> read;
+  std::function<void(std::ostream& out)> write;
+};
+
+/// One field of a file, bound to where its value goes. A std::string is a
+/// plain word (a model's name, say).
 struct YamlField {
   const char* name;
-  std::variant<double*, int*, bool*> target;
+  std::variant<double*, int*, bool*, std::string*, const YamlBlock*> target;
 };
 
 /// Reads the flat map in `path` into `fields` (absent fields keep their

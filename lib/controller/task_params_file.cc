@@ -79,8 +79,14 @@ nlohmann::ordered_json TaskParamsJson(const UnveilTaskParams& params) {
   for (const YamlField& field : Fields(&copy)) {
     const FieldValue value = std::visit(
         [](auto* target) {
-          using T = std::remove_pointer_t<decltype(target)>;
-          return std::is_same_v<T, int> ? FieldValue(static_cast<long long>(*target)) : FieldValue(*target);
+          using T = std::remove_cv_t<std::remove_pointer_t<decltype(target)>>;
+          if constexpr (std::is_same_v<T, int>) {
+            return FieldValue(static_cast<long long>(*target));
+          } else if constexpr (std::is_same_v<T, YamlBlock>) {
+            return FieldValue();  // (the task's fields have no block)
+          } else {
+            return FieldValue(*target);
+          }
         },
         field.target);
     json[field.name] = ToJson(value, 0);

@@ -14,7 +14,7 @@ namespace {
 LabelledCloudPtr MakeCloud(const ReplayInput& input, const RecordedFramesOptions& options) {
   if (input.is_pcd) return LoadLabelledPcd(input.pcd);
   const RgbdFrame frame = LoadRgbdFrame(input.rgbd);
-  const cv::Mat mask = SegmentRed(frame.bgr, options.segmentation);
+  const cv::Mat mask = Segment(frame.bgr, options.segmentation);
   return RgbdToCloud(frame.bgr, frame.depth, mask, frame.intrinsics, options.cloud);
 }
 

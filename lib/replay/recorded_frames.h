@@ -11,14 +11,14 @@
 
 #include "lib/loop/sensor.h"
 #include "lib/perception/labelled_cloud.h"
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/replay_inputs.h"
 #include "lib/perception/rgbd_to_cloud.h"
 
 namespace unveil {
 
 struct RecordedFramesOptions {
-  RedSegmentationParams segmentation;  ///< for RGB-D frames
+  SegmentationParams segmentation;  ///< for RGB-D frames
   CloudOptions cloud;                  ///< for RGB-D frames
   std::string write_clouds_dir;        ///< when set: each frame's labelled cloud, as PCD
   bool skip_bad{false};                ///< go on past a bad frame (counted), else throw

@@ -22,7 +22,7 @@
 
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/step_record.h"
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_to_cloud.h"
 
 namespace unveil {
@@ -31,7 +31,7 @@ struct ReplayConfig {
   std::string input;                 ///< a .pcd, or a folder of .pcd or RGB-D frames
   Eigen::Vector3d roi_center_C{0.0, 0.0, 0.5};  ///< p_r, camera frame (m)
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};
-  RedSegmentationParams segmentation;
+  SegmentationParams segmentation;
   CloudOptions cloud{0.1, 3.0, 5, 0.0};  ///< for RGB-D frames; stride 5 as the paper
   double frame_rate{15.0};           ///< Hz: clouds per second of control loop
   std::string write_clouds_dir;      ///< when set: the labelled cloud of each frame, as PCD

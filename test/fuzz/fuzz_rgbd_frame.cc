@@ -1,7 +1,7 @@
 // RGB-D frame files: a colour PNG, a 16-bit depth PNG and an intrinsics YAML,
 // the three parts of the input (fuzz_input.h's separator), read as
 // unveil-replay reads a recorded frame and turned into a labelled cloud.
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_frame_file.h"
 #include "lib/perception/rgbd_to_cloud.h"
 #include "test/fuzz/fuzz_input.h"
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const RgbdFrame frame = LoadRgbdFrame(paths);
-    const cv::Mat mask = SegmentRed(frame.bgr, RedSegmentationParams());
+    const cv::Mat mask = Segment(frame.bgr, SegmentationParams());
     CloudOptions options;
     options.depth_edge_ratio = 0.03;
     RgbdToCloud(frame.bgr, frame.depth, mask, frame.intrinsics, options);

@@ -21,7 +21,7 @@
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 #include "lib/perception/pcd_file.h"
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_frame_file.h"
 #include "test/fuzz/fuzz_input.h"
 

@@ -1,4 +1,4 @@
-#include "lib/perception/red_segmenter.h"
+#include "lib/perception/segmentation.h"
 
 #include <cstdio>
 #include <string>
@@ -20,7 +20,7 @@ struct Score {
 
 Score Evaluate(const SyntheticFrameSpec& spec) {
   const SyntheticFrame frame = RenderSyntheticFrame(spec);
-  const cv::Mat mask = SegmentRed(frame.bgr, RedSegmentationParams());
+  const cv::Mat mask = Segment(frame.bgr, SegmentationParams());
   const int truth = cv::countNonZero(frame.ooi_mask);
   const int predicted = cv::countNonZero(mask);
   const int tp = cv::countNonZero(mask & frame.ooi_mask);
@@ -89,7 +89,7 @@ TEST(RedSegmentationDistractors, NotTaken) {
   for (int i = 0; i < 8; ++i) hsv.colRange(100 * i, 100 * (i + 1)).setTo(colours[i]);
   cv::Mat bgr;
   cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  EXPECT_EQ(cv::countNonZero(SegmentRed(bgr, RedSegmentationParams())), 0);
+  EXPECT_EQ(cv::countNonZero(Segment(bgr, SegmentationParams())), 0);
 }
 
 // The colour table gives exactly the plain cvtColor + inRange thresholds, on
@@ -98,14 +98,14 @@ TEST(RedSegmentationTable, MatchesThePlainThresholds) {
   cv::Mat bgr(240, 320, CV_8UC3);
   cv::RNG rng(5);
   rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
-  for (const RedSegmentationParams& base :
-       {RedSegmentationParams(), RedSegmentationParams{12, 165, 60, 30, 1, 1, 0},
-        RedSegmentationParams{0, 180, 200, 200, 1, 1, 0}}) {
-    RedSegmentationParams p = base;
+  for (const SegmentationParams& base :
+       {SegmentationParams(), SegmentationParams::Hsv(12, 165, 60, 30, 1, 1, 0),
+        SegmentationParams::Hsv(0, 180, 200, 200, 1, 1, 0)}) {
+    SegmentationParams p = base;
     p.open_kernel = p.close_kernel = 1;
     p.min_blob_area = 0;
-    const cv::Mat plain = ThresholdRedHsv(bgr, p);
-    const cv::Mat table = SegmentRed(bgr, p);
+    const cv::Mat plain = ClassifyColours(bgr, p);
+    const cv::Mat table = Segment(bgr, p);
     EXPECT_EQ(cv::countNonZero(plain != table), 0) << p.hue_low_max << " " << p.hue_high_min;
     EXPECT_GT(cv::countNonZero(plain), 0);
   }
@@ -117,10 +117,10 @@ TEST(RedSegmentationTable, MatchesThePlainThresholds) {
   for (int i = 0; i < 8; ++i) hsv.at<cv::Vec3b>(0, i) = edges[i];
   cv::Mat edge_bgr;
   cv::cvtColor(hsv, edge_bgr, cv::COLOR_HSV2BGR);
-  RedSegmentationParams p;
+  SegmentationParams p;
   p.open_kernel = p.close_kernel = 1;
   p.min_blob_area = 0;
-  const cv::Mat plain = ThresholdRedHsv(edge_bgr, p), table = SegmentRed(edge_bgr, p);
+  const cv::Mat plain = ClassifyColours(edge_bgr, p), table = Segment(edge_bgr, p);
   EXPECT_EQ(cv::countNonZero(plain != table), 0);
   cv::Mat back;
   cv::cvtColor(edge_bgr, back, cv::COLOR_BGR2HSV);  // the round trip may move a value by one
@@ -137,13 +137,13 @@ TEST(RedSegmentationBlobs, MinimumArea) {
   const cv::Scalar red(0, 0, 230);
   cv::rectangle(bgr, cv::Rect(10, 10, 4, 4), red, cv::FILLED);     // 16 px < 30
   cv::rectangle(bgr, cv::Rect(60, 60, 20, 20), red, cv::FILLED);   // 400 px
-  const cv::Mat mask = SegmentRed(bgr, RedSegmentationParams());
+  const cv::Mat mask = Segment(bgr, SegmentationParams());
   EXPECT_EQ(cv::countNonZero(mask(cv::Rect(0, 0, 40, 40))), 0);
   EXPECT_GE(cv::countNonZero(mask(cv::Rect(60, 60, 20, 20))), 390);  // the opening rounds corners
 }
 
-TEST(RedSegmentationParamsTest, ValidationNamesTheField) {
-  RedSegmentationParams p;
+TEST(SegmentationParamsTest, ValidationNamesTheField) {
+  SegmentationParams p;
   p.open_kernel = 4;
   try {
     p.Validate();
@@ -151,11 +151,11 @@ TEST(RedSegmentationParamsTest, ValidationNamesTheField) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.message(), "open_kernel must be odd in [1, 31], got 4");
   }
-  EXPECT_THROW(SegmentRed(cv::Mat(10, 10, CV_8UC1), RedSegmentationParams()), InputError);
-  const RedSegmentationParams shipped =
-      LoadRedSegmentationParams(UNVEIL_DATA_DIR "/params/red_segmentation.yaml",
-                                RedSegmentationParams{0, 90, 0, 0, 1, 1, 0});
-  const RedSegmentationParams defaults;
+  EXPECT_THROW(Segment(cv::Mat(10, 10, CV_8UC1), SegmentationParams()), InputError);
+  const SegmentationParams shipped =
+      LoadSegmentationParams(UNVEIL_DATA_DIR "/params/red_segmentation.yaml",
+                                SegmentationParams::Hsv(0, 90, 0, 0, 1, 1, 0));
+  const SegmentationParams defaults;
   EXPECT_EQ(shipped.hue_low_max, defaults.hue_low_max);
   EXPECT_EQ(shipped.hue_high_min, defaults.hue_high_min);
   EXPECT_EQ(shipped.saturation_min, defaults.saturation_min);
