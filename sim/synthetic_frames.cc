@@ -120,4 +120,79 @@ SyntheticFrame RenderSyntheticFrame(const SyntheticFrameSpec& spec) {
   return frame;
 }
 
+FruitImage RenderFruitImage(const FruitImageSpec& spec) {
+  cv::RNG rng(spec.seed);
+  const int w = spec.width, h = spec.height;
+  // The scene in HSV (OpenCV's ranges), back to front; `fruit` marks fruit pixels.
+  cv::Mat hsv(h, w, CV_8UC3), fruit(h, w, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      // Sky above, grass below, with a gradient.
+      hsv.at<cv::Vec3b>(r, c) = r < h / 2 ? cv::Vec3b(105, static_cast<std::uint8_t>(20 + r / 8), 235)
+                                          : cv::Vec3b(40, 110, static_cast<std::uint8_t>(90 + (r - h / 2) / 4));
+    }
+  }
+  auto scaled = [&](int v) { return cv::saturate_cast<std::uint8_t>(v * spec.brightness); };
+  // Wood: a trunk and two branches, brown (hue 12-16: near the fruit's orange-red).
+  cv::line(hsv, {w / 3, h}, {w / 3 + 10, 0}, cv::Scalar(14, 110, scaled(85)), std::max(6, w / 40));
+  cv::line(hsv, {w / 3, h * 2 / 3}, {w, h / 2}, cv::Scalar(13, 90, scaled(100)), std::max(3, w / 80));
+  cv::line(hsv, {0, h / 3}, {w / 3, h / 2}, cv::Scalar(15, 100, scaled(95)), std::max(3, w / 80));
+  // A post of red and white stripes, and a strip of red tape on the branch.
+  const int post_x = w * 5 / 6, post_w = std::max(6, w / 30);
+  for (int y = 0; y < h; y += 16) {
+    cv::rectangle(hsv, cv::Rect(post_x, y, post_w, 8), cv::Scalar(178, 225, scaled(205)), cv::FILLED);
+    cv::rectangle(hsv, cv::Rect(post_x, y + 8, post_w, 8), cv::Scalar(100, 12, scaled(240)), cv::FILLED);
+  }
+  cv::rectangle(hsv, cv::Rect(w / 2, h / 2 + 4, w / 16, 6), cv::Scalar(2, 235, scaled(190)), cv::FILLED);
+  // Fruit: shaded discs, hue red to orange-red across each, low saturation.
+  for (int i = 0; i < spec.fruit; ++i) {
+    const int radius = rng.uniform(w / 40 + 3, w / 18 + 4);
+    const cv::Point centre(rng.uniform(radius, w - radius - post_w * 2), rng.uniform(radius, h - radius));
+    const int hue_a = rng.uniform(0, 2) == 0 ? 176 : 2, hue_b = rng.uniform(6, 12);
+    const int saturation = rng.uniform(70, 130);
+    for (int y = -radius; y <= radius; ++y) {
+      for (int x = -radius; x <= radius; ++x) {
+        const int r = centre.y + y, c = centre.x + x;
+        if (x * x + y * y > radius * radius || r < 0 || r >= h || c < 0 || c >= w) continue;
+        // Lit from the upper left: brighter there, darker towards the lower right.
+        const double light = 0.5 - 0.5 * (x + y) / (2.0 * radius);
+        const double t = static_cast<double>(x + radius) / (2.0 * radius);
+        int hue = hue_a == 176 ? static_cast<int>(std::lround(176 + t * (hue_b + 4))) % 180
+                               : static_cast<int>(std::lround(2 + t * (hue_b - 2)));
+        hsv.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<std::uint8_t>(hue),
+                                            cv::saturate_cast<std::uint8_t>(saturation + 10 * (0.5 - light)),
+                                            scaled(static_cast<int>(120 + 90 * light)));
+        fruit.at<std::uint8_t>(r, c) = 255;
+      }
+    }
+  }
+  // Leaves over part of it all: green ellipses, some covering fruit.
+  for (int i = 0; i < 14; ++i) {
+    const cv::Point centre(rng.uniform(0, w), rng.uniform(0, h));
+    const cv::Size axes(rng.uniform(w / 40 + 4, w / 14 + 5), rng.uniform(w / 80 + 3, w / 30 + 4));
+    const double angle = rng.uniform(0.0, 180.0);
+    const cv::Scalar green(rng.uniform(35, 60), rng.uniform(90, 200), scaled(rng.uniform(60, 190)));
+    cv::ellipse(hsv, centre, axes, angle, 0, 360, green, cv::FILLED);
+    cv::ellipse(fruit, centre, axes, angle, 0, 360, cv::Scalar(0), cv::FILLED);
+  }
+  FruitImage out;
+  cv::cvtColor(hsv, out.bgr, cv::COLOR_HSV2BGR);
+  if (spec.noise_sigma > 0.0) {
+    cv::Mat noise(h, w, CV_16SC3);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, spec.noise_sigma);
+    cv::Mat sum;
+    out.bgr.convertTo(sum, CV_16SC3);
+    sum += noise;
+    sum.convertTo(out.bgr, CV_8UC3);
+  }
+  // The mask: fruit, not fruit, and an ignored band at fruit edges.
+  cv::Mat inner, outer;
+  cv::erode(fruit, inner, cv::Mat());
+  cv::dilate(fruit, outer, cv::Mat());
+  out.mask = cv::Mat(h, w, CV_8UC1, cv::Scalar(0));
+  out.mask.setTo(128, outer);
+  out.mask.setTo(255, inner);
+  return out;
+}
+
 }  // namespace unveil

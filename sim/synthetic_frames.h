@@ -32,4 +32,26 @@ struct SyntheticFrame {
 
 SyntheticFrame RenderSyntheticFrame(const SyntheticFrameSpec& spec);
 
+/// A small daylight orchard picture for fitting a segmentation (the shipped
+/// data/samples/fruit): pale red fruit of low saturation (S 60-140, hue from
+/// red to orange-red, shaded), among green leaves, brown wood and bright
+/// sky, with the false positives real rows have: red-and-white striped posts
+/// and red tape, both more saturated than the fruit. Drawn in HSV, then
+/// seeded colour noise.
+struct FruitImageSpec {
+  int width{320};
+  int height{240};
+  int fruit{9};             ///< fruit discs
+  double brightness{1.0};   ///< scales V
+  double noise_sigma{4.0};  ///< 8-bit levels, per channel
+  unsigned seed{1};
+};
+
+struct FruitImage {
+  cv::Mat bgr;   ///< CV_8UC3
+  cv::Mat mask;  ///< CV_8UC1: 255 visible fruit, 0 not fruit, 128 a one-pixel band at fruit edges (ignored)
+};
+
+FruitImage RenderFruitImage(const FruitImageSpec& spec);
+
 }  // namespace unveil

@@ -41,6 +41,8 @@ unveil_test(twist_translator_test unveil_lcm)
 unveil_test(translators_test unveil_lcm)
 unveil_test(segmentation_test unveil_sim)
 target_compile_definitions(segmentation_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+unveil_test(segmentation_fit_test unveil_segmentation_fit opencv_imgcodecs)
+target_compile_definitions(segmentation_fit_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # Tests that look inside PCL clouds compile PCL headers themselves.
 function(unveil_pcl_test name)
   unveil_test(${name} ${ARGN} pcl_common pcl_io pcl_filters)
@@ -89,6 +91,12 @@ add_test(NAME sample_files_regenerate COMMAND ${CMAKE_COMMAND}
          -DMAKE_SAMPLES=$<TARGET_FILE:unveil-make-samples> -DOUT=${CMAKE_BINARY_DIR}/test/samples_check
          -DSHIPPED=${PROJECT_SOURCE_DIR}/data/samples
          -P ${CMAKE_CURRENT_SOURCE_DIR}/sample_files_test.cmake)
+add_test(NAME unveil_fit_segmentation_cli COMMAND ${CMAKE_COMMAND}
+         -DFIT=$<TARGET_FILE:unveil-fit-segmentation> -DREPLAY=$<TARGET_FILE:unveil-replay>
+         -DOUT=${CMAKE_BINARY_DIR}/test/fit_segmentation_cli -DSAMPLES=${PROJECT_SOURCE_DIR}/data/samples
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_fit_segmentation_cli_test.cmake)
+add_test(NAME box_masks_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/box_masks_test.py
+         ${PROJECT_SOURCE_DIR}/scripts/box_masks.py)
 add_test(NAME unveil_replay_cli COMMAND ${CMAKE_COMMAND}
          -DREPLAY=$<TARGET_FILE:unveil-replay> -DOUT=${CMAKE_BINARY_DIR}/test/replay_cli
          -DSAMPLES=${PROJECT_SOURCE_DIR}/data/samples

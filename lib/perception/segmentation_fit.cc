@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -248,6 +249,7 @@ std::vector<GaussianComponent> TrainMixture(const std::vector<std::int64_t>& cou
       }
       g.weight = mass / total;
       g.mean = mean;
+      covariance = (0.5 * (covariance + covariance.transpose())).eval();  // exactly symmetric: the file holds one triangle
       g.covariance = covariance / mass + Eigen::Matrix3d::Identity();
     }
   };
@@ -334,6 +336,9 @@ SegmentationParams FitGmm(const std::vector<LabelledImage>& images, const Segmen
 LabelledImage LoadLabelledImage(const std::string& image_path, const std::string& mask_path) {
   LabelledImage image;
   image.name = image_path;
+  // (Checked first: OpenCV prints a warning of its own for a missing file.)
+  UNVEIL_THROW_UNLESS(std::filesystem::is_regular_file(image_path), image_path << ": cannot read the image (no such file)");
+  UNVEIL_THROW_UNLESS(std::filesystem::is_regular_file(mask_path), mask_path << ": cannot read the mask (no such file)");
   image.bgr = cv::imread(image_path, cv::IMREAD_COLOR);
   UNVEIL_THROW_UNLESS(!image.bgr.empty(), image_path << ": cannot read the image");
   image.mask = cv::imread(mask_path, cv::IMREAD_UNCHANGED);
