@@ -146,7 +146,7 @@ def main():
             fail(f"--ellipse-scale must be in (0, 1], got {args.ellipse_scale}")
         mask = make_mask(width, height, boxes, object_classes, args.negative_class, args.ellipse_scale)
         try:
-            Image.fromarray(mask, mode="L").save(args.out)
+            Image.fromarray(mask).save(args.out)
         except OSError as e:
             fail(f"{args.out}: cannot write the mask: {e}")
         counts = {v: int((mask == v).sum()) for v in (255, 0, IGNORE)}

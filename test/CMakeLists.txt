@@ -97,6 +97,12 @@ add_test(NAME unveil_fit_segmentation_cli COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_fit_segmentation_cli_test.cmake)
 add_test(NAME box_masks_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/box_masks_test.py
          ${PROJECT_SOURCE_DIR}/scripts/box_masks.py)
+# The RealSense recorder through the SDK's software device (pyrealsense2 from
+# PyPI in a virtual environment of the build); skipped where it cannot be installed.
+add_test(NAME record_realsense COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_realsense_test.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/realsense-venv ${CMAKE_BINARY_DIR}/test/record_realsense
+         $<TARGET_FILE:unveil-replay>)
+set_tests_properties(record_realsense PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME unveil_replay_cli COMMAND ${CMAKE_COMMAND}
          -DREPLAY=$<TARGET_FILE:unveil-replay> -DOUT=${CMAKE_BINARY_DIR}/test/replay_cli
          -DSAMPLES=${PROJECT_SOURCE_DIR}/data/samples

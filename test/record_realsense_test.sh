@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# ctest record_realsense: scripts/record_realsense.py through librealsense's
+# software device, read back by unveil-replay. Skipped (exit 77, the reason on
+# stdout) where pyrealsense2 cannot be installed.
+# Usage: record_realsense_test.sh SOURCE_DIR VENV_DIR OUT_DIR UNVEIL_REPLAY
+set -uo pipefail
+src="$1" venv="$2" out="$3" replay="$4"
+if ! python=$(bash "$src/scripts/realsense_venv.sh" "$venv" 2>"$out.venv.err"); then
+  echo "SKIPPED: $(cat "$out.venv.err")"
+  exit 77
+fi
+rm -rf "$out"
+exec "$python" "$src/test/record_realsense_test.py" "$src/scripts" "$out" "$replay"
