@@ -27,7 +27,7 @@ struct Flags {
   std::optional<std::string> params, segmentation, controller;
   std::optional<double> t_max, camera_rate, settle_threshold;
   std::optional<int> camera_stride;
-  std::optional<std::string> camera_engine;
+  std::optional<std::string> camera_engine, depth_artefacts;
   bool no_plots{false};
 };
 
@@ -36,7 +36,20 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   config.scene = unveil::LoadSceneFile(flags.scene);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
-  if (flags.segmentation) config.segmentation = unveil::LoadSegmentationParams(*flags.segmentation);
+  if (flags.segmentation) {
+    config.segmentation =
+        unveil::LoadSegmentationParams(*flags.segmentation, config.segmentation, &config.depth_cleaning);
+  }
+  if (flags.depth_artefacts) {
+    // A real camera's depth (sim/perception_faults.h): flying pixels, the
+    // stereo shadow, dropouts, and its noise; the segmentation stays exact.
+    UNVEIL_THROW_UNLESS(*flags.depth_artefacts == "d435" || *flags.depth_artefacts == "none",
+                        "--depth-artefacts must be d435 or none, got '" << *flags.depth_artefacts << "'");
+    if (*flags.depth_artefacts == "d435") {
+      config.faults = unveil::PerceptionFaults::D435Depth(config.scene.camera.seed);
+      config.scene.camera.depth_noise = unveil::PerceptionFaults::D435DepthNoise(config.scene.camera.intrinsics.fx);
+    }
+  }
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
@@ -90,7 +103,12 @@ int main(int argc, char** argv) {
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--segmentation", flags.segmentation,
-                 "red segmentation thresholds (YAML; default those of data/params/red_segmentation_sim.yaml)");
+                 "the perception file: segmentation and depth cleaning (YAML; default those of "
+                 "data/params/red_segmentation_sim.yaml)");
+  app.add_option("--depth-artefacts", flags.depth_artefacts,
+                 "d435: add a RealSense D435's depth artefacts to the renders (flying pixels, stereo shadow, "
+                 "dropouts, z² noise); clean them with the perception file's depth_edge_ratio and speckle_max_area "
+                 "(--segmentation, e.g. data/params/red_segmentation_sim_d435.yaml)");
   app.add_option("--t-max", flags.t_max, "time limit (s, default 30)");
   app.add_option("--camera-rate", flags.camera_rate, "camera frames per second (default 15)");
   app.add_option("--camera-stride", flags.camera_stride,

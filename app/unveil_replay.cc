@@ -69,11 +69,11 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   unveil::RequireScoredViews(config.task, "unveil-replay");
   if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
   if (flags.segmentation) {
-    config.segmentation = unveil::LoadSegmentationParams(*flags.segmentation);
+    config.segmentation = unveil::LoadSegmentationParams(*flags.segmentation, config.segmentation, &config.cloud.cleaning);
   }
   if (flags.stride) config.cloud.stride = *flags.stride;
   if (flags.voxel) config.cloud.voxel_leaf = *flags.voxel;
-  if (flags.depth_edge) config.cloud.depth_edge_ratio = *flags.depth_edge;
+  if (flags.depth_edge) config.cloud.cleaning.edge_ratio = *flags.depth_edge;
   if (flags.min_depth) config.cloud.min_depth = *flags.min_depth;
   if (flags.max_depth) config.cloud.max_depth = *flags.max_depth;
   if (flags.frame_rate) config.frame_rate = *flags.frame_rate;
@@ -87,9 +87,9 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   UNVEIL_THROW_UNLESS(config.cloud.stride >= 1, "--stride must be >= 1, got " << config.cloud.stride);
   UNVEIL_THROW_UNLESS(config.cloud.voxel_leaf >= 0.0,
                       "--voxel must be >= 0 m, got " << config.cloud.voxel_leaf);
-  UNVEIL_THROW_UNLESS(std::isfinite(config.cloud.depth_edge_ratio) && config.cloud.depth_edge_ratio >= 0.0 &&
-                          config.cloud.depth_edge_ratio < 1.0,
-                      "--depth-edge must be in [0, 1), got " << config.cloud.depth_edge_ratio);
+  UNVEIL_THROW_UNLESS(std::isfinite(config.cloud.cleaning.edge_ratio) && config.cloud.cleaning.edge_ratio >= 0.0 &&
+                          config.cloud.cleaning.edge_ratio < 1.0,
+                      "--depth-edge must be in [0, 1), got " << config.cloud.cleaning.edge_ratio);
   config.Validate();
   return config;
 }

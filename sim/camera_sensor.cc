@@ -19,7 +19,10 @@ ObservedFrame PerceiveFrame(RenderedFrame frame, const SegmentationParams& segme
                             const PerceptionFaults* faults, std::uint64_t frame_number) {
   ObservedFrame o;
   o.frame = std::move(frame);
-  if (faults != nullptr) AddFlyingPixels(*faults, frame_number, &o.frame.depth);
+  if (faults != nullptr) {
+    AddFlyingPixels(*faults, frame_number, &o.frame.depth);
+    AddDepthHoles(*faults, frame_number, o.frame.intrinsics.fx, &o.frame.depth);
+  }
   o.segmentation = Segment(o.frame.bgr, segmentation);
   if (faults != nullptr) AddSegmentationErrors(*faults, frame_number, o.frame.depth, &o.segmentation);
   const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options);

@@ -75,15 +75,14 @@ class RenderedViewScorer final : public ViewScorer {
 
 class CameraSensor final : public Sensor {
  public:
-  /// `depth_edge_ratio`: the cloud's depth-edge filter
-  /// (CloudOptions::depth_edge_ratio; 0: off).
+  /// `cleaning`: the cloud's depth cleaning (off by default).
   CameraSensor(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
                const SegmentationParams& segmentation, const PerceptionFaults& faults = {},
-               double depth_edge_ratio = 0.0)
+               const DepthCleaning& cleaning = {})
       : camera_(primitives, camera), segmentation_(segmentation), faults_(faults),
         cloud_(CameraCloudOptions(camera)) {
     faults_.Validate();
-    cloud_.depth_edge_ratio = depth_edge_ratio;
+    cloud_.cleaning = cleaning;
     cloud_.Validate();
     for (const Primitive& p : primitives) {
       if (p.ooi) ooi_.push_back(p);

@@ -49,7 +49,7 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   config.Validate();
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
   CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation, config.faults,
-                      config.depth_edge_ratio);
+                      config.depth_cleaning);
   if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
   UnveilTask task(config.TaskParams());
   std::unique_ptr<RenderedViewScorer> views;  // mts's nine views, nbv's candidates: rendered

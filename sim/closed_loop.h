@@ -37,8 +37,8 @@ struct ClosedLoopConfig {
   /// faults.seed).
   PerceptionFaults faults;
   double latency_min{0.0}, latency_max{0.0};  ///< s
-  /// The cloud's depth-edge filter (CloudOptions::depth_edge_ratio; 0: off).
-  double depth_edge_ratio{0.0};
+  /// The cloud's depth cleaning (lib/perception/depth_cleaning.h; off by default).
+  DepthCleaning depth_cleaning;
   /// When set, the camera judges each frame unveiled (CameraSensor::
   /// JudgeUnveiling) at this ratio: the run's time to unveil, and the
   /// first and last frames' unoccluded_ooi_px.

@@ -35,6 +35,55 @@ void PerceptionFaults::Validate() const {
                       "false_blobs must be in [0, 100] per frame, got " << false_blobs);
   UNVEIL_THROW_UNLESS(false_blob_size >= 1 && false_blob_size <= 64,
                       "false_blob_size must be in [1, 64] pixels, got " << false_blob_size);
+  UNVEIL_THROW_UNLESS(std::isfinite(shadow_baseline) && shadow_baseline >= 0.0 && shadow_baseline <= 1.0,
+                      "shadow_baseline must be in [0, 1] m, got " << shadow_baseline);
+  UNVEIL_THROW_UNLESS(hole_blobs >= 0.0 && hole_blobs <= 100.0,
+                      "hole_blobs must be in [0, 100] per frame, got " << hole_blobs);
+  UNVEIL_THROW_UNLESS(hole_blob_size >= 1 && hole_blob_size <= 64,
+                      "hole_blob_size must be in [1, 64] pixels, got " << hole_blob_size);
+}
+
+PerceptionFaults PerceptionFaults::D435Depth(std::uint64_t seed) {
+  PerceptionFaults f;
+  f.flying_fraction = 0.5;
+  f.edge_jump = 0.02;
+  f.shadow_baseline = 0.05;
+  f.hole_blobs = 2.0;
+  f.hole_blob_size = 3;
+  f.seed = seed;
+  return f;
+}
+
+void AddDepthHoles(const PerceptionFaults& faults, std::uint64_t frame, double fx, cv::Mat* depth) {
+  CV_Assert(depth->type() == CV_32FC1);
+  if (faults.shadow_baseline > 0.0) {
+    // Per row, from each pixel leftwards: the farther pixels within the
+    // near pixel's shadow lose their return. Judged on the depth as it was.
+    const cv::Mat original = depth->clone();
+    const double fb = fx * faults.shadow_baseline;
+    for (int r = 0; r < original.rows; ++r) {
+      const float* z = original.ptr<float>(r);
+      float* out = depth->ptr<float>(r);
+      for (int c = 1; c < original.cols; ++c) {
+        const float near = z[c];
+        if (near <= 0.0f || !(z[c - 1] > near + faults.edge_jump)) continue;  // a near object's left edge
+        for (int k = c - 1; k >= 0; --k) {
+          if (!(z[k] > near + faults.edge_jump)) break;  // back on something as near
+          const double band = fb * (1.0 / near - 1.0 / z[k]);
+          if (c - k > band) break;
+          out[k] = 0.0f;
+        }
+      }
+    }
+  }
+  if (faults.hole_blobs > 0.0) {
+    cv::RNG rng = FrameRng(faults, frame, 4);
+    const int blobs = Poisson(&rng, faults.hole_blobs), size = faults.hole_blob_size;
+    for (int b = 0; b < blobs; ++b) {
+      const int r0 = rng.uniform(0, depth->rows), c0 = rng.uniform(0, depth->cols);
+      (*depth)(cv::Rect(c0, r0, std::min(size, depth->cols - c0), std::min(size, depth->rows - r0))).setTo(0.0f);
+    }
+  }
 }
 
 void AddFlyingPixels(const PerceptionFaults& faults, std::uint64_t frame, cv::Mat* depth) {

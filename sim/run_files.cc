@@ -118,9 +118,14 @@ nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) 
   p["settle_hold"] = JsonNumber(config.settle_hold);
   p["latency_min"] = JsonNumber(config.latency_min);
   p["latency_max"] = JsonNumber(config.latency_max);
-  p["depth_edge_ratio"] = JsonNumber(config.depth_edge_ratio);
+  p["depth_cleaning"] = {{"depth_edge_ratio", JsonNumber(config.depth_cleaning.edge_ratio)},
+                         {"speckle_max_area", config.depth_cleaning.speckle_max_area},
+                         {"speckle_max_step", JsonNumber(config.depth_cleaning.speckle_max_step)}};
   const PerceptionFaults& f = config.faults;
   p["perception_faults"] = {{"flying_fraction", JsonNumber(f.flying_fraction)},
+                            {"shadow_baseline", JsonNumber(f.shadow_baseline)},
+                            {"hole_blobs", JsonNumber(f.hole_blobs)},
+                            {"hole_blob_size", f.hole_blob_size},
                             {"edge_jump", JsonNumber(f.edge_jump)},
                             {"miss_fraction", JsonNumber(f.miss_fraction)},
                             {"false_blobs", JsonNumber(f.false_blobs)},

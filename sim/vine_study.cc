@@ -78,9 +78,8 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed) {
 }
 
 void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop) {
-  constexpr double kSubpixel = 0.1, kBaseline = 0.05;
   RaycastCameraParams& camera = loop->scene.camera;
-  camera.depth_noise = kSubpixel / (camera.intrinsics.fx * kBaseline);
+  camera.depth_noise = PerceptionFaults::D435DepthNoise(camera.intrinsics.fx);
   camera.seed = static_cast<unsigned>(seed);
   loop->faults.flying_fraction = 0.5;
   loop->faults.edge_jump = 0.02;
@@ -92,7 +91,7 @@ void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop) {
   loop->latency_max = 0.070;
   // The pipeline as for a real camera: the depth edges dropped, where its
   // flying pixels are (the clean protocols keep them: they have none).
-  loop->depth_edge_ratio = 0.03;
+  loop->depth_cleaning.edge_ratio = 0.03;
 }
 
 namespace {

@@ -52,7 +52,7 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed);
 ///    false 2x2-pixel OOI blob per frame;
 ///  - clouds 30-70 ms late (uniform), as over LCM;
 ///  each drawn from `seed`. And the cloud's depth-edge filter at 3 % of the
-///  depth (CloudOptions::depth_edge_ratio), as a pipeline for a real camera
+///  depth (DepthCleaning::edge_ratio), as a pipeline for a real camera
 ///  would have it.
 void NoisyPerception(std::uint64_t seed, ClosedLoopConfig* loop);
 

@@ -104,15 +104,15 @@ TEST(RgbdToCloud, DepthEdgeFilterDropsBothSidesOfAnEdge) {
   CloudStats stats;
   EXPECT_EQ(RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats)->size(), 59u);
   EXPECT_EQ(stats.depth_edge, 0);
-  options.depth_edge_ratio = 0.03;
+  options.cleaning.edge_ratio = 0.03;
   const auto cloud = RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats);
   EXPECT_EQ(stats.depth_edge, 12);
   ASSERT_EQ(cloud->size(), 47u);
   for (const auto& p : cloud->points) EXPECT_TRUE(p.z == 0.5f ? p.x < (4 - 1.5) / 2.0 * 0.5 - 1e-6 : true);
-  options.depth_edge_ratio = 0.99;  // a step of 100 % of 0.5 m, 50 % of 1 m: only the near side goes
+  options.cleaning.edge_ratio = 0.99;  // a step of 100 % of 0.5 m, 50 % of 1 m: only the near side goes
   RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats);
   EXPECT_EQ(stats.depth_edge, 6);
-  options.depth_edge_ratio = 1.0;
+  options.cleaning.edge_ratio = 1.0;
   EXPECT_THROW(options.Validate(), InputError);
 }
 

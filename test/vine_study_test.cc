@@ -127,7 +127,7 @@ TEST(VineStudy, NoisyPerceptionIsSeeded) {
   EXPECT_EQ(loop.faults.seed, 7u);
   EXPECT_EQ(loop.latency_min, 0.030);
   EXPECT_EQ(loop.latency_max, 0.070);
-  EXPECT_GT(loop.depth_edge_ratio, 0.0);
+  EXPECT_GT(loop.depth_cleaning.edge_ratio, 0.0);
 
   VineStudyConfig config;
   config.scene_path = kVine;

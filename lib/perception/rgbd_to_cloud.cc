@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
@@ -19,8 +20,22 @@ void CloudOptions::Validate() const {
   UNVEIL_THROW_UNLESS(stride >= 1, "stride must be >= 1, got " << stride);
   UNVEIL_THROW_UNLESS(std::isfinite(voxel_leaf) && voxel_leaf >= 0.0,
                       "voxel_leaf must be >= 0, got " << voxel_leaf);
-  UNVEIL_THROW_UNLESS(std::isfinite(depth_edge_ratio) && depth_edge_ratio >= 0.0 && depth_edge_ratio < 1.0,
-                      "depth_edge_ratio must be in [0, 1), got " << depth_edge_ratio);
+  cleaning.Validate();
+}
+
+void DepthCleaning::Validate() const {
+  UNVEIL_THROW_UNLESS(std::isfinite(edge_ratio) && edge_ratio >= 0.0 && edge_ratio < 1.0,
+                      "depth_edge_ratio must be in [0, 1), got " << edge_ratio);
+  UNVEIL_THROW_UNLESS(speckle_max_area >= 0 && speckle_max_area <= 1000000,
+                      "speckle_max_area must be in [0, 1e6] px, got " << speckle_max_area);
+  UNVEIL_THROW_UNLESS(std::isfinite(speckle_max_step) && speckle_max_step > 0.0,
+                      "speckle_max_step must be > 0 m, got " << speckle_max_step);
+}
+
+std::vector<YamlField> DepthCleaningFields(DepthCleaning* c) {
+  return {{"depth_edge_ratio", &c->edge_ratio},
+          {"speckle_max_area", &c->speckle_max_area},
+          {"speckle_max_step", &c->speckle_max_step}};
 }
 
 ClassifiedPoints SplitByLabel(const LabelledCloud& cloud) {
@@ -60,50 +75,92 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
   CloudStats stats;
   auto cloud = std::make_shared<LabelledCloud>();
   const int s = options.stride;
-  // Sized once for every visited pixel and trimmed at the end: filling by
-  // index is ~2x faster than push_back at 1280x720 (the point is 32 bytes).
-  cloud->points.resize(static_cast<std::size_t>(((bgr.rows + s - 1) / s) * ((bgr.cols + s - 1) / s)));
-  pcl::PointXYZRGBL* out = cloud->points.data();
-  std::size_t count = 0;
+  const int grid_rows = (bgr.rows + s - 1) / s, grid_cols = (bgr.cols + s - 1) / s;
   const bool millimetres = depth.type() == CV_16UC1;
   const float scale = static_cast<float>(k.depth_scale);
   const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
   const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
   const float z_min = static_cast<float>(options.min_depth);
   const float z_max = static_cast<float>(options.max_depth);
-  const float edge_ratio = static_cast<float>(options.depth_edge_ratio);
-  // The depth-edge filter (CloudOptions::depth_edge_ratio).
+  const float edge_ratio = static_cast<float>(options.cleaning.edge_ratio);
+  auto depth_at = [&](int v, int u) {
+    return millimetres ? static_cast<float>(depth.at<std::uint16_t>(v, u)) * scale : depth.at<float>(v, u);
+  };
+  // The cleaning's range test (DepthCleaning::edge_ratio).
   auto at_depth_edge = [&](int v, int u, float z) {
     const int dv[4] = {-s, s, 0, 0}, du[4] = {0, 0, -s, s};
-    for (int k = 0; k < 4; ++k) {
-      const int vv = v + dv[k], uu = u + du[k];
+    for (int i = 0; i < 4; ++i) {
+      const int vv = v + dv[i], uu = u + du[i];
       if (vv < 0 || vv >= bgr.rows || uu < 0 || uu >= bgr.cols) continue;
-      const float n = millimetres ? static_cast<float>(depth.at<std::uint16_t>(vv, uu)) * scale : depth.at<float>(vv, uu);
+      const float n = depth_at(vv, uu);
       if (n > 0.0f && std::isfinite(n) && std::abs(n - z) > edge_ratio * z) return true;
     }
     return false;
   };
-  for (int v = 0; v < bgr.rows; v += s) {
-    const cv::Vec3b* color = bgr.ptr<cv::Vec3b>(v);
-    const std::uint8_t* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
-    const std::uint16_t* d16 = millimetres ? depth.ptr<std::uint16_t>(v) : nullptr;
-    const float* d32 = millimetres ? nullptr : depth.ptr<float>(v);
-    const float y_factor = (static_cast<float>(v) - cy) * inv_fy;
-    for (int u = 0; u < bgr.cols; u += s) {
+  // The depth kept at each pixel of the stride's grid; 0 = dropped.
+  std::vector<float> kept(static_cast<std::size_t>(grid_rows) * static_cast<std::size_t>(grid_cols), 0.0f);
+  for (int gv = 0; gv < grid_rows; ++gv) {
+    for (int gu = 0; gu < grid_cols; ++gu) {
       ++stats.pixels;
-      const float z = millimetres ? static_cast<float>(d16[u]) * scale : d32[u];
+      const int v = gv * s, u = gu * s;
+      const float z = depth_at(v, u);
       if (!(z > 0.0f) || !std::isfinite(z)) {  // 0, negative, NaN or inf
         ++stats.invalid_depth;
-        continue;
-      }
-      if (z < z_min || z > z_max) {
+      } else if (z < z_min || z > z_max) {
         ++stats.out_of_range;
-        continue;
-      }
-      if (edge_ratio > 0.0f && at_depth_edge(v, u, z)) {
+      } else if (edge_ratio > 0.0f && at_depth_edge(v, u, z)) {
         ++stats.depth_edge;
-        continue;
+      } else {
+        kept[static_cast<std::size_t>(gv) * static_cast<std::size_t>(grid_cols) + static_cast<std::size_t>(gu)] = z;
       }
+    }
+  }
+  if (options.cleaning.speckle_max_area > 0) {
+    // The speckle filter (DepthCleaning::speckle_max_area): regions grown
+    // over 4-neighbours of close depth, the small ones dropped.
+    const float step = static_cast<float>(options.cleaning.speckle_max_step);
+    std::vector<int> region(kept.size(), -1), members, stack;
+    for (std::size_t seed = 0; seed < kept.size(); ++seed) {
+      if (kept[seed] == 0.0f || region[seed] >= 0) continue;
+      members.clear();
+      stack.assign(1, static_cast<int>(seed));
+      region[seed] = static_cast<int>(seed);
+      while (!stack.empty()) {
+        const int i = stack.back();
+        stack.pop_back();
+        members.push_back(i);
+        const int gv = i / grid_cols, gu = i % grid_cols;
+        const int nv[4] = {gv - 1, gv + 1, gv, gv}, nu[4] = {gu, gu, gu - 1, gu + 1};
+        for (int n = 0; n < 4; ++n) {
+          if (nv[n] < 0 || nv[n] >= grid_rows || nu[n] < 0 || nu[n] >= grid_cols) continue;
+          const int j = nv[n] * grid_cols + nu[n];
+          if (kept[static_cast<std::size_t>(j)] == 0.0f || region[static_cast<std::size_t>(j)] >= 0) continue;
+          if (std::abs(kept[static_cast<std::size_t>(j)] - kept[static_cast<std::size_t>(i)]) > step) continue;
+          region[static_cast<std::size_t>(j)] = static_cast<int>(seed);
+          stack.push_back(j);
+        }
+      }
+      if (static_cast<int>(members.size()) < options.cleaning.speckle_max_area) {
+        for (int i : members) kept[static_cast<std::size_t>(i)] = 0.0f;
+        stats.speckle += static_cast<int>(members.size());
+      }
+    }
+  }
+  // Sized once for every visited pixel and trimmed at the end: filling by
+  // index is ~2x faster than push_back at 1280x720 (the point is 32 bytes).
+  cloud->points.resize(kept.size());
+  pcl::PointXYZRGBL* out = cloud->points.data();
+  std::size_t count = 0;
+  for (int gv = 0; gv < grid_rows; ++gv) {
+    const int v = gv * s;
+    const cv::Vec3b* color = bgr.ptr<cv::Vec3b>(v);
+    const std::uint8_t* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
+    const float y_factor = (static_cast<float>(v) - cy) * inv_fy;
+    const float* z_row = kept.data() + static_cast<std::size_t>(gv) * static_cast<std::size_t>(grid_cols);
+    for (int gu = 0; gu < grid_cols; ++gu) {
+      const float z = z_row[gu];
+      if (z == 0.0f) continue;
+      const int u = gu * s;
       pcl::PointXYZRGBL& p = out[count++];
       p.x = (static_cast<float>(u) - cx) * inv_fx * z;
       p.y = y_factor * z;

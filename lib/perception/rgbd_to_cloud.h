@@ -5,6 +5,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "lib/perception/depth_cleaning.h"
 #include "lib/perception/intrinsics.h"
 #include "lib/perception/labelled_cloud.h"
 
@@ -15,12 +16,9 @@ struct CloudOptions {
   double max_depth{3.0};  ///< m; farther pixels are dropped
   int stride{1};          ///< keep every stride-th pixel in u and v (the paper: 5)
   double voxel_leaf{0.0}; ///< m; > 0: voxel-grid down-sampling (label by majority)
-  /// > 0: the depth-edge filter. A pixel is dropped when a 4-neighbour (at
-  /// the stride) with a return differs from its depth z by more than
-  /// depth_edge_ratio·z: both sides of every depth edge go, and with them
-  /// the flying pixels a real depth camera returns there (mixed depths
-  /// between the two surfaces). 0: off.
-  double depth_edge_ratio{0.0};
+  /// The depth-cleaning stage (lib/perception/depth_cleaning.h), before the
+  /// points are made; off by default.
+  DepthCleaning cleaning;
   void Validate() const;
 };
 
@@ -29,7 +27,8 @@ struct CloudStats {
   int pixels{0};          ///< pixels visited (after the stride)
   int invalid_depth{0};   ///< depth 0, NaN or infinite
   int out_of_range{0};    ///< outside [min_depth, max_depth]
-  int depth_edge{0};      ///< dropped by the depth-edge filter
+  int depth_edge{0};      ///< dropped by the cleaning's range test
+  int speckle{0};         ///< dropped by the cleaning's speckle filter
   int points{0};          ///< points in the output cloud
   int ooi_points{0};      ///< of which labelled OOI
 };

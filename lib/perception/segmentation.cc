@@ -183,15 +183,21 @@ void SegmentationParams::Validate() const {
   if (model == "gmm") gmm.Validate();
 }
 
-SegmentationParams LoadSegmentationParams(const std::string& path, const SegmentationParams& base) {
+SegmentationParams LoadSegmentationParams(const std::string& path, const SegmentationParams& base,
+                                          DepthCleaning* cleaning) {
   SegmentationParams p = base;
+  DepthCleaning c = cleaning != nullptr ? *cleaning : DepthCleaning();
   const YamlBlock gmm = GmmBlock(&p.gmm);
+  std::vector<YamlField> fields = Fields(&p, &gmm, true);
+  for (const YamlField& f : DepthCleaningFields(&c)) fields.push_back(f);
   // The mixtures are checked when the model is known (the end of the file).
-  ReadYamlFields(path, Fields(&p, &gmm, true), [&p]() {
+  ReadYamlFields(path, fields, [&p, &c]() {
     SegmentationParams flat = p;
     flat.model = flat.model == "gmm" ? "hsv" : flat.model;
     flat.Validate();
+    c.Validate();
   });
+  if (cleaning != nullptr) *cleaning = c;
   try {
     p.Validate();
   } catch (const InputError& e) {
@@ -200,11 +206,18 @@ SegmentationParams LoadSegmentationParams(const std::string& path, const Segment
   return p;
 }
 
-void SaveSegmentationParams(const std::string& path, const SegmentationParams& params) {
+void SaveSegmentationParams(const std::string& path, const SegmentationParams& params,
+                            const DepthCleaning* cleaning) {
   params.Validate();
   SegmentationParams copy = params;
+  DepthCleaning c = cleaning != nullptr ? *cleaning : DepthCleaning();
+  c.Validate();
   const YamlBlock gmm = GmmBlock(&copy.gmm);
-  WriteYamlFields(path, Fields(&copy, &gmm, false));
+  std::vector<YamlField> fields = Fields(&copy, &gmm, false);
+  if (cleaning != nullptr) {
+    for (const YamlField& f : DepthCleaningFields(&c)) fields.push_back(f);
+  }
+  WriteYamlFields(path, fields);
 }
 
 const std::vector<Eigen::Vector3f>& ColourCellLab() {

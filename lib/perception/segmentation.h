@@ -24,6 +24,8 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include "lib/perception/depth_cleaning.h"
+
 namespace unveil {
 
 /// One component of a Gaussian mixture over colour (Lab, 8-bit scale).
@@ -79,8 +81,10 @@ struct SegmentationParams {
   void Validate() const;
 };
 
-/// Reads a segmentation file over `base`. The flat fields are those of the
-/// struct; `gmm` is a map:
+/// Reads a perception file over `base`: the segmentation, and the depth
+/// cleaning's fields (DepthCleaningFields()) into `cleaning` when given
+/// (read over what it holds; without it they are checked and not kept). The
+/// flat fields are those of the structs; `gmm` is a map:
 ///   model: gmm
 ///   gmm:
 ///     log_ratio_min: 1.5
@@ -88,9 +92,12 @@ struct SegmentationParams {
 ///     other: [...]
 /// Throws InputError "PATH:LINE: FIELD ..." for anything invalid.
 SegmentationParams LoadSegmentationParams(const std::string& path,
-                                          const SegmentationParams& base = SegmentationParams());
-/// Writes what LoadSegmentationParams reads back exactly (`gmm` only for that model).
-void SaveSegmentationParams(const std::string& path, const SegmentationParams& params);
+                                          const SegmentationParams& base = SegmentationParams(),
+                                          DepthCleaning* cleaning = nullptr);
+/// Writes what LoadSegmentationParams reads back exactly (`gmm` only for
+/// that model; the cleaning's fields when given).
+void SaveSegmentationParams(const std::string& path, const SegmentationParams& params,
+                            const DepthCleaning* cleaning = nullptr);
 
 /// The OOI mask of an 8-bit BGR image: CV_8UC1, 255 on the OOI, 0 elsewhere.
 /// Throws InputError unless `bgr` is a non-empty CV_8UC3 image. The colour

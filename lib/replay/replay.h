@@ -32,7 +32,11 @@ struct ReplayConfig {
   Eigen::Vector3d roi_center_C{0.0, 0.0, 0.5};  ///< p_r, camera frame (m)
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};
   SegmentationParams segmentation;
-  CloudOptions cloud{0.1, 3.0, 5, 0.0};  ///< for RGB-D frames; stride 5 as the paper
+  CloudOptions cloud = [] {  ///< for RGB-D frames; stride 5 as the paper
+    CloudOptions c;
+    c.stride = 5;
+    return c;
+  }();
   double frame_rate{15.0};           ///< Hz: clouds per second of control loop
   std::string write_clouds_dir;      ///< when set: the labelled cloud of each frame, as PCD
   bool skip_bad{false};              ///< go on past a bad frame (counted), else stop

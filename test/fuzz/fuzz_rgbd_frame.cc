@@ -19,7 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const RgbdFrame frame = LoadRgbdFrame(paths);
     const cv::Mat mask = Segment(frame.bgr, SegmentationParams());
     CloudOptions options;
-    options.depth_edge_ratio = 0.03;
+    options.cleaning.edge_ratio = 0.03;
+    options.cleaning.speckle_max_area = 4;
     RgbdToCloud(frame.bgr, frame.depth, mask, frame.intrinsics, options);
   } catch (const InputError& e) {
     // The refusal names one of the three files.
