@@ -42,6 +42,8 @@ unveil_test(translators_test unveil_lcm)
 unveil_test(segmentation_test unveil_sim)
 target_compile_definitions(segmentation_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(segmentation_fit_test unveil_segmentation_fit opencv_imgcodecs)
+unveil_test(depth_artefacts_test unveil_sim)
+target_compile_definitions(depth_artefacts_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_definitions(segmentation_fit_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # Tests that look inside PCL clouds compile PCL headers themselves.
 function(unveil_pcl_test name)

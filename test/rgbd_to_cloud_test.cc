@@ -116,6 +116,32 @@ TEST(RgbdToCloud, DepthEdgeFilterDropsBothSidesOfAnEdge) {
   EXPECT_THROW(options.Validate(), InputError);
 }
 
+// The speckle filter: a 2x2 island of returns 0.3 m in front of a plane
+// (flying pixels left in a hole, say) is dropped at an area of 5, kept at 4;
+// the plane, one region of close depths, stays whole; at the stride the
+// island is one pixel and goes at an area of 2.
+TEST(RgbdToCloud, SpeckleFilterDropsSmallRegions) {
+  cv::Mat bgr(12, 12, CV_8UC3, cv::Scalar(0, 0, 0)), depth(12, 12, CV_32FC1, cv::Scalar(1.0f));
+  depth(cv::Rect(4, 4, 2, 2)).setTo(0.7f);
+  for (int r = 0; r < 12; ++r) {  // a slanted plane: steps of 1 mm
+    for (int c = 0; c < 12; ++c) depth.at<float>(r, c) += 0.001f * static_cast<float>(c);
+  }
+  CloudOptions options;
+  options.cleaning.speckle_max_area = 5;
+  CloudStats stats;
+  EXPECT_EQ(RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats)->size(), 140u);
+  EXPECT_EQ(stats.speckle, 4);
+  options.cleaning.speckle_max_area = 4;
+  EXPECT_EQ(RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats)->size(), 144u);
+  EXPECT_EQ(stats.speckle, 0);
+  options.stride = 2;
+  options.cleaning.speckle_max_area = 2;
+  EXPECT_EQ(RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats)->size(), 35u);
+  EXPECT_EQ(stats.speckle, 1);
+  options.cleaning.speckle_max_step = 0.0;
+  EXPECT_THROW(options.Validate(), InputError);
+}
+
 TEST(RgbdToCloud, SizeMismatchIsAnError) {
   cv::Mat bgr(360, 640, CV_8UC3), depth(180, 320, CV_16UC1);
   try {

@@ -1,6 +1,7 @@
 #include "lib/perception/segmentation.h"
 
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -140,6 +141,30 @@ TEST(RedSegmentationBlobs, MinimumArea) {
   const cv::Mat mask = Segment(bgr, SegmentationParams());
   EXPECT_EQ(cv::countNonZero(mask(cv::Rect(0, 0, 40, 40))), 0);
   EXPECT_GE(cv::countNonZero(mask(cv::Rect(60, 60, 20, 20))), 390);  // the opening rounds corners
+}
+
+// The perception file holds the depth cleaning's fields beside the
+// segmentation's; they read back, and a bad one names its line.
+TEST(SegmentationParamsTest, PerceptionFileHoldsTheDepthCleaning) {
+  const std::string path = ::testing::TempDir() + "/perception_file_test.yaml";
+  DepthCleaning cleaning;
+  cleaning.edge_ratio = 0.03;
+  cleaning.speckle_max_area = 4;
+  cleaning.speckle_max_step = 0.015;
+  SaveSegmentationParams(path, SegmentationParams(), &cleaning);
+  DepthCleaning read;
+  const SegmentationParams params = LoadSegmentationParams(path, SegmentationParams(), &read);
+  EXPECT_EQ(params.saturation_min, SegmentationParams().saturation_min);
+  EXPECT_EQ(read.edge_ratio, 0.03);
+  EXPECT_EQ(read.speckle_max_area, 4);
+  EXPECT_EQ(read.speckle_max_step, 0.015);
+  std::ofstream(path) << "saturation_min: 60\nspeckle_max_area: -2\n";
+  try {
+    LoadSegmentationParams(path, SegmentationParams(), &read);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.message(), path + ":2: speckle_max_area must be in [0, 1e6] px, got -2");
+  }
 }
 
 TEST(SegmentationParamsTest, ValidationNamesTheField) {

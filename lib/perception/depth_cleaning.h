@@ -8,7 +8,12 @@
 /// off by default (the simulator's clean renders need neither):
 ///  - a local range test: a pixel is dropped when a 4-neighbour with a
 ///    return differs from its depth z by more than edge_ratio·z. Both sides
-///    of every depth edge go, and the flying pixels between them;
+///    of every depth edge go, and the flying pixels between them. (An object
+///    two pixels wide is all edge: at the simulator's stride 5 the 8 mm
+///    stalk is, and the test erases most of it; at stride 2 about half stays.
+///    A one-sided test, dropping only a mixed return between a nearer and a
+///    farther neighbour, kept the stalk but left most flying pixels on the
+///    rays in test/depth_artefacts_test.cc, so it is not offered);
 ///  - a speckle filter: the pixels left are grouped into regions of
 ///    4-neighbours whose depths differ by at most speckle_max_step; regions
 ///    of fewer than speckle_max_area pixels are dropped (flying pixels the
