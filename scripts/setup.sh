@@ -23,7 +23,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java default-jdk-headless libjchart2d-java
   libgtest-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-numpy python3-pil python3-venv
 )
 if [ "$sanitizers" -eq 1 ]; then
   packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)
