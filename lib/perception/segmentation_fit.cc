@@ -86,7 +86,7 @@ SegmentationParams FitHsv(const std::vector<LabelledImage>& images, double beta,
     return FBetaOf(tp, static_cast<double>(CountIn(*other, b)), static_cast<double>(total_object) - tp, beta);
   };
   // Coordinate descent: each threshold in turn over its whole range, the
-  // others held, until a sweep changes nothing; from 24 starts (two hue
+  // others held, until a sweep changes nothing; from the base and 24 starts (two hue
   // widths x three saturation minima x two value minima x two hue-band
   // layouts), the best end kept. Ranges: hue_low_max [0, 89], hue_high_min
   // [90, 180] (180: no band), min <= max for saturation and value.

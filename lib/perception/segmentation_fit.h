@@ -63,7 +63,7 @@ struct SegmentationFitReport {
 
 /// Fits the colour model of `options.model` to `images`; the result keeps
 /// `base`'s morphology (open, close, blob area). hsv: the two hue bands and
-/// the saturation and value ranges, by coordinate descent from 24 starts on
+/// the saturation and value ranges, by coordinate descent from 25 starts (the base and 24 others) on
 /// exact pixel counts (a summed-volume table over hue x saturation x value).
 /// gmm: EM on every labelled pixel of each class (as the 64^3 colour cells,
 /// weighted by count; k-means++ initialisation from the seed), covariances
