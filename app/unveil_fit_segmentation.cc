@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -94,13 +95,16 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const std::vector<unveil::LabelledImage> fit_set = LoadPairs(images, masks, "--image", "--mask");
     const std::vector<unveil::LabelledImage> test_set = LoadPairs(test_images, test_masks, "--test-image", "--test-mask");
+    // The base's depth cleaning goes into the fitted file unchanged.
+    unveil::DepthCleaning cleaning;
     unveil::SegmentationParams params =
-        segmentation ? unveil::LoadSegmentationParams(*segmentation) : unveil::SegmentationParams();
+        segmentation ? unveil::LoadSegmentationParams(*segmentation, unveil::SegmentationParams(), &cleaning)
+                     : unveil::SegmentationParams();
     if (model) {
       options.model = *model;
       unveil::SegmentationFitReport report;
       params = unveil::FitSegmentation(fit_set, options, params, &report);
-      unveil::SaveSegmentationParams(*out, params);
+      unveil::SaveSegmentationParams(*out, params, cleaning.any() ? &cleaning : nullptr);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr,
                    "unveil-fit-segmentation: %s fitted on %zu image(s) (%lld object, %lld other pixels): "
@@ -109,6 +113,7 @@ int main(int argc, char** argv) {
                    static_cast<long long>(report.other_pixels), options.beta, report.objective, seconds, out->c_str());
     }
     if (overlays) std::filesystem::create_directories(*overlays);
+    std::set<std::string> names;  // two images of one name (in two folders) get NAME and NAME_2
     unveil::CsvTableWriter<ScoreRow> table(&std::cout, ScoreFields(), "standard output");
     for (const auto* set : {&fit_set, &test_set}) {
       const std::string name = set == &fit_set ? "fit" : "test";
@@ -119,7 +124,10 @@ int main(int argc, char** argv) {
         table.Write(row);
         all.score += row.score;
         if (overlays) {
-          const std::string stem = *overlays + "/" + std::filesystem::path(image.name).stem().string();
+          const std::string base = std::filesystem::path(image.name).stem().string();
+          std::string name = base;
+          for (int n = 2; !names.insert(name).second; ++n) name = base + "_" + std::to_string(n);
+          const std::string stem = *overlays + "/" + name;
           UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_overlay.png", unveil::SegmentationOverlay(image.bgr, image.mask, labels)),
                               stem << "_overlay.png: cannot write");
           UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_labels.png", labels), stem << "_labels.png: cannot write");

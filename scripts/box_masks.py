@@ -87,6 +87,8 @@ def make_mask(width, height, boxes, object_classes, negative_classes, scale):
         if ax <= 0 or ay <= 0:
             continue
         u0, v0, u1, v1 = clip(b, width, height)
+        if u1 < u0 or v1 < v0:
+            continue
         sub_x, sub_y = xx[v0:v1 + 1, u0:u1 + 1], yy[v0:v1 + 1, u0:u1 + 1]
         inside = ((sub_x - cx) / ax) ** 2 + ((sub_y - cy) / ay) ** 2 <= 1.0
         mask[v0:v1 + 1, u0:u1 + 1][inside] = 255
@@ -99,7 +101,8 @@ def score(width, height, boxes, labels, object_classes, recall_classes, min_shar
     for b in boxes:
         if chosen(b[0], object_classes):
             x0, y0, x1, y1 = clip(b, width, height)
-            in_object[y0:y1 + 1, x0:x1 + 1] = True
+            if x1 >= x0 and y1 >= y0:  # (a box wholly outside the image has none)
+                in_object[y0:y1 + 1, x0:x1 + 1] = True
     found = total = 0
     for b in boxes:
         if not chosen(b[0], recall_classes):

@@ -13,7 +13,14 @@ if [ -x "$dir/bin/python" ] && check; then
   echo "$dir/bin/python"
   exit 0
 fi
-rm -rf "$dir"
+if [ -e "$dir" ]; then
+  # Remade only when it is a virtual environment (this script's, say); never another folder.
+  if [ ! -f "$dir/pyvenv.cfg" ]; then
+    echo "realsense_venv: '$dir' exists and is not a virtual environment; give another folder" >&2
+    exit 1
+  fi
+  rm -rf "$dir"
+fi
 if ! out=$("$python" -m venv "$dir" 2>&1); then
   echo "realsense_venv: '$python -m venv' failed (on Debian: apt install python3-venv): ${out##*$'\n'}" >&2
   exit 77

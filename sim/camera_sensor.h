@@ -37,9 +37,9 @@ struct ObservedFrame {
 /// Segments a rendered frame and converts it to the two point sets (camera
 /// frame) of the servo task with `cloud`'s options (its stride 1: the camera
 /// already rendered at its own): the perception half of ObserveScene().
-/// With `faults`, frame number `frame_number`'s flying pixels go into the
-/// depth before the segmentation, and its segmentation errors into the
-/// mask after it.
+/// With `faults`, frame number `frame_number`'s flying pixels and holes go
+/// into the depth before the segmentation, and its segmentation errors into
+/// the mask after it.
 ObservedFrame PerceiveFrame(RenderedFrame frame, const SegmentationParams& segmentation,
                             const CloudOptions& cloud, Points3* ooi, Points3* obstacles,
                             const PerceptionFaults* faults = nullptr, std::uint64_t frame_number = 0);

@@ -43,9 +43,10 @@ struct PerceptionFaults {
   int hole_blob_size{3};
   std::uint64_t seed{1};
 
-  /// A RealSense D435's depth at `fx` (of the rendered image): flying
-  /// pixels on half of the edge pixels, its stereo shadow and two dropouts
-  /// per frame (with RaycastCameraParams::depth_noise = D435DepthNoise()).
+  /// A RealSense D435's depth: flying pixels on half of the edge pixels,
+  /// its stereo shadow (for the rendered image's fx, given to
+  /// AddDepthHoles()) and dropouts, a Poisson number of mean 2 per frame
+  /// (with RaycastCameraParams::depth_noise = D435DepthNoise()).
   static PerceptionFaults D435Depth(std::uint64_t seed);
   /// σ/z² of a D435 at `fx`: Intel's RMS model, subpixel 0.1 over f·B.
   static double D435DepthNoise(double fx) { return 0.1 / (fx * 0.05); }

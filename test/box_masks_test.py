@@ -37,9 +37,10 @@ def main():
     assert m[59, 19] == 0                                   # a negative-class box: not object
     assert m[59, 59] == 128                                 # another class: ignored
     assert m[40, 40] == 0 and m[0, 0] == 0                  # outside every box
-    # The ellipse (scale 0.8 of a 20x20 box: radius 8 around 19.5): in at 8 px, out at 9.
-    assert m[19, 19 + 8] == 255 or m[19, 19 + 8] == 128
-    assert m[19, 19 + 10] == 128
+    # The ellipse (scale 0.8 of a 20x20 box: half-axes 8 around 19.5): column 27 is 7.5 from
+    # the centre, in; column 28 is 8.5, out.
+    assert m[19, 27] == 255 and m[19, 28] == 128, (m[19, 27], m[19, 28])
+    assert m[27, 19] == 255 and m[28, 19] == 128, (m[27, 19], m[28, 19])
     # Score: the first apple box fully labelled, 1 % of the second, 50 px outside every apple box.
     labels = np.zeros((80, 100), np.uint8)
     labels[10:30, 10:30] = 255

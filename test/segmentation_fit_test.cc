@@ -175,11 +175,22 @@ TEST(SegmentationFit, BadImagesAndFilesAreRefusedWithTheirName) {
       {"model: lut\n", ":1: model must be hsv or gmm, got 'lut'"},
       {"model: gmm\n", "gmm object must have 1 to 64 components, got 0"},
       {"model: gmm\ngmm:\n  object:\n    - {weight: 1, mean: [1, 2, 3], covariance: [1, 0, 0, 1, 0, -1]}\n",
-       "gmm object[0] covariance must be symmetric positive definite"},
+       ":4: gmm object[0] covariance must be symmetric positive definite"},
+      {"model: gmm\ngmm:\n  object:\n    - {weight: 1, mean: [1, 2, 1e300], covariance: [1, 0, 0, 1, 0, 1]}\n",
+       ":4: gmm object[0] mean must be within 1e4 of 0"},
       {"model: gmm\ngmm:\n  object:\n    - {weight: 1, mean: [1, 2], covariance: [1, 0, 0, 1, 0, 1]}\n",
        ":4: gmm: object[0]: mean: expected a list of 3 numbers"},
       {"model: gmm\ngmm:\n  colour: lab\n", ":3: gmm: unknown field 'colour'"},
-      {"saturation_min: 100\nsaturation_max: 90\n", ":2: saturation_max must be in [saturation_min (100), 255], got 90"}};
+      {"saturation_min: 100\nsaturation_max: 90\n", "bad.yaml: saturation_max must be in [saturation_min (100), 255], got 90"}};
+  // A maximum may come before its minimum.
+  std::ofstream(TempPath("order.yaml")) << "saturation_max: 100\nsaturation_min: 50\nvalue_max: 90\nvalue_min: 10\n";
+  const SegmentationParams ordered = LoadSegmentationParams(TempPath("order.yaml"));
+  EXPECT_EQ(ordered.saturation_max, 100);
+  EXPECT_EQ(ordered.value_min, 10);
+  // A fit needs pixels of both classes.
+  LabelledImage all_object = Shipped(0);
+  all_object.mask.setTo(255);
+  EXPECT_THROW(FitSegmentation({all_object}, SegmentationFitOptions(), SegmentationParams()), InputError);
   for (const auto& [text, message] : files) {
     std::ofstream(TempPath("bad.yaml")) << text;
     try {

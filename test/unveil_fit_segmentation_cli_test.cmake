@@ -46,6 +46,16 @@ foreach(model hsv gmm)
   message(STATUS "ok: ${model}: ${row}")
 endforeach()
 
+# The base's depth cleaning is kept in the fitted file.
+file(WRITE ${OUT}/base.yaml "open_kernel: 1\ndepth_edge_ratio: 0.03\nspeckle_max_area: 4\n")
+execute_process(COMMAND ${FIT} --model hsv --segmentation ${OUT}/base.yaml --image ${F}0_color.png --mask ${F}0_mask.png
+                --out ${OUT}/with_cleaning.yaml RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+file(READ ${OUT}/with_cleaning.yaml fitted)
+if(NOT rc EQUAL 0 OR NOT fitted MATCHES "open_kernel: 1\n" OR NOT fitted MATCHES "depth_edge_ratio: 0.03"
+   OR NOT fitted MATCHES "speckle_max_area: 4")
+  message(FATAL_ERROR "fit over a base: rc=${rc}, the base's fields are not all in:\n${fitted}")
+endif()
+
 expect_error(${FIT} "give --model to fit, or --segmentation FILE to score it" --image ${F}0_color.png --mask ${F}0_mask.png)
 expect_error(${FIT} "each --image needs its --mask \\(got 1 and 0\\)" --model hsv --image ${F}0_color.png --out ${OUT}/x.yaml)
 expect_error(${FIT} "--model must be hsv or gmm, got 'lut'" --model lut --image ${F}0_color.png --mask ${F}0_mask.png --out ${OUT}/x.yaml)

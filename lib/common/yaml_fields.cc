@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 
 #include <yaml-cpp/yaml.h>
 
 #include "lib/common/check.h"
+#include "lib/common/field_table.h"
 
 namespace unveil {
 namespace {
@@ -83,10 +83,14 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
   }
 }
 
+std::string YamlNumber(double value) {
+  if (std::isinf(value)) return value < 0 ? "-.inf" : ".inf";
+  return FormatNumber(value, 0);  // the shortest text that reads back to the same double
+}
+
 void WriteYamlFields(const std::string& path, const std::vector<YamlField>& fields) {
   std::ofstream out(path);
   UNVEIL_THROW_UNLESS(out.good(), path << ": cannot open for writing");
-  out << std::setprecision(17);
   for (const YamlField& field : fields) {
     if (std::holds_alternative<const YamlBlock*>(field.target)) {
       out << field.name << ":\n";
@@ -101,12 +105,7 @@ void WriteYamlFields(const std::string& path, const std::vector<YamlField>& fiel
     } else if (std::holds_alternative<int*>(field.target)) {
       out << *std::get<int*>(field.target);
     } else {
-      const double value = *std::get<double*>(field.target);
-      if (std::isinf(value)) {
-        out << (value < 0 ? "-.inf" : ".inf");
-      } else {
-        out << value;
-      }
+      out << YamlNumber(*std::get<double*>(field.target));
     }
     out << '\n';
   }

@@ -45,8 +45,11 @@ void ReadYamlFields(const std::string& path, const std::vector<YamlField>& field
                     const std::function<void()>& validate,
                     const std::vector<std::string>& required = {});
 
-/// Writes `fields` as a flat YAML map (doubles round-trip exactly; ±inf as
-/// YAML's ±.inf).
+/// A number as the files spell it: the shortest text that reads back to the
+/// same double (as the field tables write it), ±inf as YAML's ±.inf.
+std::string YamlNumber(double value);
+
+/// Writes `fields` as a YAML map (doubles round-trip exactly: YamlNumber()).
 void WriteYamlFields(const std::string& path, const std::vector<YamlField>& fields);
 
 }  // namespace unveil

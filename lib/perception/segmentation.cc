@@ -23,8 +23,8 @@ namespace {
 
 constexpr std::size_t kMaxComponents = 64;
 
-// A mixture ready to evaluate: each component's log(weight) − ½·log det(2πΣ)
-// and the Cholesky factor of Σ.
+// A mixture ready to evaluate: each component's log(weight / Σ weights) −
+// ½·log det(2πΣ), its mean, and Σ⁻¹.
 struct PreparedMixture {
   struct Component {
     double log_scale;
@@ -63,18 +63,21 @@ void ValidateMixture(const std::vector<GaussianComponent>& mixture, const char* 
   UNVEIL_THROW_UNLESS(!mixture.empty() && mixture.size() <= kMaxComponents,
                       "gmm " << name << " must have 1 to " << kMaxComponents << " components, got "
                              << mixture.size());
+  // Bounds that keep every log density finite: weights of a finite sum,
+  // means near the colour space (8-bit Lab is 0..255), variances <= 1e8.
   for (std::size_t k = 0; k < mixture.size(); ++k) {
     const GaussianComponent& c = mixture[k];
-    UNVEIL_THROW_UNLESS(std::isfinite(c.weight) && c.weight > 0.0,
-                        "gmm " << name << "[" << k << "] weight must be > 0, got " << c.weight);
-    UNVEIL_THROW_UNLESS(c.mean.allFinite(), "gmm " << name << "[" << k << "] mean must be finite, got "
-                                                   << c.mean.transpose());
+    UNVEIL_THROW_UNLESS(std::isfinite(c.weight) && c.weight > 0.0 && c.weight <= 1e6,
+                        "gmm " << name << "[" << k << "] weight must be in (0, 1e6], got " << c.weight);
+    UNVEIL_THROW_UNLESS(c.mean.allFinite() && c.mean.cwiseAbs().maxCoeff() <= 1e4,
+                        "gmm " << name << "[" << k << "] mean must be within 1e4 of 0, got " << c.mean.transpose());
     const Eigen::Matrix3d& s = c.covariance;
-    const bool symmetric = s.allFinite() && (s - s.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * s.cwiseAbs().maxCoeff();
+    const bool symmetric = s.allFinite() && s.cwiseAbs().maxCoeff() <= 1e8 &&
+                           (s - s.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * s.cwiseAbs().maxCoeff();
     UNVEIL_THROW_UNLESS(symmetric && Eigen::LLT<Eigen::Matrix3d>(s).info() == Eigen::Success &&
                             s.diagonal().minCoeff() > 1e-6,
                         "gmm " << name << "[" << k
-                               << "] covariance must be symmetric positive definite (variances > 1e-6), got ["
+                               << "] covariance must be symmetric positive definite (variances in (1e-6, 1e8]), got ["
                                << s(0, 0) << ", " << s(0, 1) << ", " << s(0, 2) << ", " << s(1, 1) << ", "
                                << s(1, 2) << ", " << s(2, 2) << "]");
   }
@@ -102,9 +105,10 @@ void WriteMixture(std::ostream& out, const char* name, const std::vector<Gaussia
   out << "  " << name << ":  # weight, mean [L, a, b], covariance [LL, La, Lb, aa, ab, bb] (OpenCV 8-bit Lab)\n";
   for (const auto& c : mixture) {
     const Eigen::Matrix3d& s = c.covariance;
-    out << "    - {weight: " << c.weight << ", mean: [" << c.mean[0] << ", " << c.mean[1] << ", " << c.mean[2]
-        << "], covariance: [" << s(0, 0) << ", " << s(0, 1) << ", " << s(0, 2) << ", " << s(1, 1) << ", "
-        << s(1, 2) << ", " << s(2, 2) << "]}\n";
+    out << "    - {weight: " << YamlNumber(c.weight) << ", mean: [" << YamlNumber(c.mean[0]) << ", "
+        << YamlNumber(c.mean[1]) << ", " << YamlNumber(c.mean[2]) << "], covariance: [" << YamlNumber(s(0, 0)) << ", "
+        << YamlNumber(s(0, 1)) << ", " << YamlNumber(s(0, 2)) << ", " << YamlNumber(s(1, 1)) << ", "
+        << YamlNumber(s(1, 2)) << ", " << YamlNumber(s(2, 2)) << "]}\n";
   }
 }
 
@@ -115,11 +119,20 @@ YamlBlock GmmBlock(ColourGmm* gmm) {
     const YamlReader reader{path};
     reader.OnlyKeys(node, {"log_ratio_min", "object", "other"}, "gmm");
     gmm->log_ratio_min = reader.Number(node, "log_ratio_min", "gmm", gmm->log_ratio_min);
-    if (node["object"].IsDefined()) gmm->object = ReadMixture(node["object"], reader, "gmm: object");
-    if (node["other"].IsDefined()) gmm->other = ReadMixture(node["other"], reader, "gmm: other");
+    for (const std::string name : {"object", "other"}) {
+      const YAML::Node list = node[name];
+      if (!list.IsDefined()) continue;
+      std::vector<GaussianComponent>& mixture = name == "object" ? gmm->object : gmm->other;
+      mixture = ReadMixture(list, reader, "gmm: " + name);
+      try {  // checked here, so that the error carries the list's line
+        ValidateMixture(mixture, name.c_str());
+      } catch (const InputError& e) {
+        RethrowWithContext(e, reader.At(list) + ": ");
+      }
+    }
   };
   block.write = [gmm](std::ostream& out) {
-    out << "  log_ratio_min: " << gmm->log_ratio_min << '\n';
+    out << "  log_ratio_min: " << YamlNumber(gmm->log_ratio_min) << '\n';
     WriteMixture(out, "object", gmm->object);
     WriteMixture(out, "other", gmm->other);
   };
@@ -191,18 +204,22 @@ SegmentationParams LoadSegmentationParams(const std::string& path, const Segment
   std::vector<YamlField> fields = Fields(&p, &gmm, true);
   for (const YamlField& f : DepthCleaningFields(&c)) fields.push_back(f);
   // The mixtures are checked when the model is known (the end of the file).
+  // As each field is read: each on its own (a maximum may come before its
+  // minimum); the pairs, and the mixtures, at the end.
   ReadYamlFields(path, fields, [&p, &c]() {
     SegmentationParams flat = p;
     flat.model = flat.model == "gmm" ? "hsv" : flat.model;
+    flat.saturation_min = std::min(flat.saturation_min, flat.saturation_max);
+    flat.value_min = std::min(flat.value_min, flat.value_max);
     flat.Validate();
     c.Validate();
   });
-  if (cleaning != nullptr) *cleaning = c;
   try {
     p.Validate();
   } catch (const InputError& e) {
     RethrowWithContext(e, path + ": ");
   }
+  if (cleaning != nullptr) *cleaning = c;
   return p;
 }
 
@@ -255,6 +272,9 @@ std::vector<float> ColourCellLogRatios(const ColourGmm& gmm) {
 }
 
 cv::Mat ClassifyColours(const cv::Mat& bgr, const SegmentationParams& params) {
+  UNVEIL_THROW_UNLESS(!bgr.empty() && bgr.type() == CV_8UC3,
+                      "the colour image must be 8-bit BGR (CV_8UC3), got type "
+                          << bgr.type() << " of " << bgr.cols << "x" << bgr.rows);
   params.Validate();
   cv::Mat mask;
   if (params.model == "gmm") {

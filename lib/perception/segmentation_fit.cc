@@ -167,8 +167,8 @@ CellCounts CountCells(const std::vector<LabelledImage>& images) {
 // cell, weighted by its pixel count: every labelled pixel counts, none is
 // sampled). Initialised by k-means++ (seeded) and 10 Lloyd iterations; EM
 // stops when the mean log-likelihood gains less than 1e-7 or after 300
-// iterations. Each covariance is floored by the identity (Lab units²: about
-// a 4x4x4 cell's own spread), so a class of few colours stays regular.
+// iterations. The identity (Lab units²: about a 4x4x4 cell's own spread) is
+// added to each covariance, so that a class of few colours stays regular.
 // (OpenCV's ml::EM took 29 s on 20 000 samples of one 1920x1080 image, in
 // per-sample Mat allocations; this takes well under a second on all of them.)
 std::vector<GaussianComponent> TrainMixture(const std::vector<std::int64_t>& counts, int components,
@@ -410,11 +410,16 @@ SegmentationParams FitSegmentation(const std::vector<LabelledImage>& images, con
   options.Validate();
   base.Validate();
   UNVEIL_THROW_UNLESS(!images.empty(), "no labelled image to fit on");
+  std::int64_t object = 0, other = 0;
   for (const LabelledImage& image : images) {
     UNVEIL_THROW_UNLESS(image.bgr.type() == CV_8UC3 && image.mask.type() == CV_8UC1 &&
                             image.mask.size() == image.bgr.size(),
                         image.name << ": needs an 8-bit BGR image and an 8-bit mask of its size");
+    object += cv::countNonZero(image.mask == kObject);
+    other += cv::countNonZero(image.mask == kOther);
   }
+  UNVEIL_THROW_UNLESS(object > 0 && other > 0, "the masks hold " << object << " object (255) and " << other
+                                                                 << " non-object (0) pixels: a fit needs both");
   SegmentationParams fitted =
       options.model == "hsv" ? FitHsv(images, options.beta, base, report) : FitGmm(images, options, base, report);
   fitted.Validate();

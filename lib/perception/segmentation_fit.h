@@ -66,9 +66,9 @@ struct SegmentationFitReport {
 /// the saturation and value ranges, by coordinate descent from 25 starts (the base and 24 others) on
 /// exact pixel counts (a summed-volume table over hue x saturation x value).
 /// gmm: EM on every labelled pixel of each class (as the 64^3 colour cells,
-/// weighted by count; k-means++ initialisation from the seed), covariances
-/// floored by 1 (Lab units²: a cell's own spread), then log_ratio_min by an
-/// exhaustive sweep over the cells. Deterministic for a given input and options. Throws InputError on
+/// weighted by count; k-means++ initialisation from the seed), the identity
+/// (Lab units²: a cell's own spread) added to each covariance, then
+/// log_ratio_min by an exhaustive sweep over the cells. Deterministic for a given input and options. Throws InputError on
 /// invalid options or images.
 SegmentationParams FitSegmentation(const std::vector<LabelledImage>& images, const SegmentationFitOptions& options,
                                    const SegmentationParams& base, SegmentationFitReport* report = nullptr);
