@@ -170,7 +170,8 @@ CellCounts CountCells(const std::vector<LabelledImage>& images) {
 // iterations. The identity (Lab units²: about a 4x4x4 cell's own spread) is
 // added to each covariance, so that a class of few colours stays regular.
 // (OpenCV's ml::EM took 29 s on 20 000 samples of one 1920x1080 image, in
-// per-sample Mat allocations; this takes well under a second on all of them.)
+// per-sample Mat allocations; the whole gmm fit of that image, reading
+// included, takes 1.5 s with this.)
 std::vector<GaussianComponent> TrainMixture(const std::vector<std::int64_t>& counts, int components,
                                             std::uint64_t seed) {
   const std::vector<Eigen::Vector3f>& lab = ColourCellLab();
