@@ -145,10 +145,15 @@ FruitImage RenderFruitImage(const FruitImageSpec& spec) {
   }
   cv::rectangle(hsv, cv::Rect(w / 2, h / 2 + 4, w / 16, 6), cv::Scalar(2, 235, scaled(190)), cv::FILLED);
   // Fruit: shaded discs, hue red to orange-red across each, low saturation.
+  // (Every draw is a statement of its own: the order in which a compiler
+  // evaluates a call's arguments is unspecified, and GCC's and clang's differ.)
   for (int i = 0; i < spec.fruit; ++i) {
     const int radius = rng.uniform(w / 40 + 3, w / 18 + 4);
-    const cv::Point centre(rng.uniform(radius, w - radius - post_w * 2), rng.uniform(radius, h - radius));
-    const int hue_a = rng.uniform(0, 2) == 0 ? 176 : 2, hue_b = rng.uniform(6, 12);
+    const int centre_x = rng.uniform(radius, w - radius - post_w * 2);
+    const int centre_y = rng.uniform(radius, h - radius);
+    const cv::Point centre(centre_x, centre_y);
+    const int hue_a = rng.uniform(0, 2) == 0 ? 176 : 2;
+    const int hue_b = rng.uniform(6, 12);
     const int saturation = rng.uniform(70, 130);
     for (int y = -radius; y <= radius; ++y) {
       for (int x = -radius; x <= radius; ++x) {
@@ -168,10 +173,17 @@ FruitImage RenderFruitImage(const FruitImageSpec& spec) {
   }
   // Leaves over part of it all: green ellipses, some covering fruit.
   for (int i = 0; i < 14; ++i) {
-    const cv::Point centre(rng.uniform(0, w), rng.uniform(0, h));
-    const cv::Size axes(rng.uniform(w / 40 + 4, w / 14 + 5), rng.uniform(w / 80 + 3, w / 30 + 4));
+    const int centre_x = rng.uniform(0, w);
+    const int centre_y = rng.uniform(0, h);
+    const int axis_a = rng.uniform(w / 40 + 4, w / 14 + 5);
+    const int axis_b = rng.uniform(w / 80 + 3, w / 30 + 4);
     const double angle = rng.uniform(0.0, 180.0);
-    const cv::Scalar green(rng.uniform(35, 60), rng.uniform(90, 200), scaled(rng.uniform(60, 190)));
+    const int hue = rng.uniform(35, 60);
+    const int saturation = rng.uniform(90, 200);
+    const int value = rng.uniform(60, 190);
+    const cv::Point centre(centre_x, centre_y);
+    const cv::Size axes(axis_a, axis_b);
+    const cv::Scalar green(hue, saturation, scaled(value));
     cv::ellipse(hsv, centre, axes, angle, 0, 360, green, cv::FILLED);
     cv::ellipse(fruit, centre, axes, angle, 0, 360, cv::Scalar(0), cv::FILLED);
   }
