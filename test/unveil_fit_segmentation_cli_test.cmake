@@ -15,7 +15,7 @@ foreach(model hsv gmm)
     message(FATAL_ERROR "fit ${model}: rc=${rc} out=${out} err=${err}")
   endif()
   # The CSV: a header, the fitting image, the test image; precision >= 0.95 on the test image.
-  string(REGEX MATCH "\ntest,[^\n]*fruit_1_color.png,[0-9]+,[0-9]+,[0-9]+,[0-9]+,(1|0\\.9[5-9][0-9]*),0\\.[0-9]+" row "${out}")
+  string(REGEX MATCH "\ntest,[^\n]*fruit_1_color.png,[0-9]+,[0-9]+,[0-9]+,[0-9]+,(1|0\\.9[5-9][0-9]*),(1|0\\.[0-9]+)" row "${out}")
   if(row STREQUAL "")
     message(FATAL_ERROR "fit ${model}: no test row of precision >= 0.95 in:\n${out}")
   endif()
