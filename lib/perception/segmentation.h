@@ -101,8 +101,8 @@ void SaveSegmentationParams(const std::string& path, const SegmentationParams& p
 
 /// The OOI mask of an 8-bit BGR image: CV_8UC1, 255 on the OOI, 0 elsewhere.
 /// Throws InputError unless `bgr` is a non-empty CV_8UC3 image. The colour
-/// model is applied through a 2^24-entry table built once per colour model
-/// (16 MB; ~0.1 s on first use for hsv, ~0.2 s for gmm; thread-safe).
+/// model is applied through a 2^24-entry table (16 MB), built once per
+/// colour model on first use (thread-safe).
 cv::Mat Segment(const cv::Mat& bgr, const SegmentationParams& params);
 
 /// The colour model alone, no morphology: the reference the table is built
