@@ -60,6 +60,21 @@ struct SimNodeCounters {
   long long clouds_lost{0}, clouds_published{0};
   long long frames_skipped{0};  ///< async_camera: due while the last one was rendering
   std::string last_error;
+
+  /// The counts of two runs (a simulator restarted) added; the later error kept.
+  SimNodeCounters& operator+=(const SimNodeCounters& o) {
+    frames += o.frames;
+    states += o.states;
+    twists += o.twists;
+    bad_twists += o.bad_twists;
+    stopped_steps += o.stopped_steps;
+    stale_twists += o.stale_twists;
+    clouds_lost += o.clouds_lost;
+    clouds_published += o.clouds_published;
+    frames_skipped += o.frames_skipped;
+    if (!o.last_error.empty()) last_error = o.last_error;
+    return *this;
+  }
 };
 
 class SimNode {

@@ -68,19 +68,6 @@ struct Delivered {
   void Handle(const lcm::ReceiveBuffer*, const std::string&) { ++count; }
 };
 
-struct SimTotals {
-  long long states{0}, frames{0}, clouds_published{0}, clouds_lost{0}, twists{0}, bad_twists{0}, stale_twists{0};
-  void Add(const SimNodeCounters& c) {
-    states += c.states;
-    frames += c.frames;
-    clouds_published += c.clouds_published;
-    clouds_lost += c.clouds_lost;
-    twists += c.twists;
-    bad_twists += c.bad_twists;
-    stale_twists += c.stale_twists;
-  }
-};
-
 int Fail(const std::string& what) {
   std::printf("lcm_soak: FAILED: %s\n", what.c_str());
   return 1;
@@ -105,7 +92,7 @@ int Run(double minutes, double rss_growth_mb, double restart_every, const std::s
   const long long steps_per_minute = static_cast<long long>(60.0 * sim_config.control_rate);
   const long long total_steps = static_cast<long long>(minutes * static_cast<double>(steps_per_minute));
   const long long steps_per_restart = std::max(1LL, static_cast<long long>(restart_every * sim_config.control_rate));
-  SimTotals sims;
+  SimNodeCounters sims;  // over every simulator's run
   std::unique_ptr<SimNode> sim;
   int most_events = 0;
   std::size_t most_in_flight = 0;
@@ -117,7 +104,7 @@ int Run(double minutes, double rss_growth_mb, double restart_every, const std::s
     if (step % steps_per_restart == 0) {
       if (sim) {
         sim->FinishFrame();
-        sims.Add(sim->counters());
+        sims += sim->counters();
       }
       sim.reset();
       sim = std::make_unique<SimNode>(&bus, sim_config);
@@ -143,7 +130,7 @@ int Run(double minutes, double rss_growth_mb, double restart_every, const std::s
   sim->FinishFrame();
   while (bus.handleTimeout(0) > 0) {
   }
-  sims.Add(sim->counters());
+  sims += sim->counters();
   const double rss_end = ResidentMb();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const ServoNodeCounters& c = servo.counters();
