@@ -3,6 +3,7 @@
 ///
 ///   unveil-fit-segmentation --image A.png --mask A_mask.png [--image B.png --mask B_mask.png ...]
 ///       --model hsv|gmm --out fitted.yaml [--overlays DIR] [--test-image C.png --test-mask C_mask.png ...]
+///       [--no-cross-validate]
 ///   unveil-fit-segmentation --segmentation fitted.yaml --test-image C.png --test-mask C_mask.png
 ///       (scores a file without fitting)
 ///
@@ -10,7 +11,11 @@
 /// (scripts/box_masks.py makes them from box annotations). Prints, as CSV
 /// through the field table, the pixel precision and recall of the fitted
 /// segmentation (morphology included) on each image, on all the fitting
-/// images, and on all the test images. --overlays DIR writes, per image,
+/// images, and on all the test images; with two or more fitting images, also
+/// the leave-one-image-out cross-validation of the fit (lib/perception/
+/// segmentation_fit.h: each image scored by the model fitted on the others;
+/// set "cross-validation", one row per held-out image and their pooled "all"),
+/// unless --no-cross-validate. --overlays DIR writes, per image,
 /// NAME_overlay.png (lib/perception/segmentation_fit.h: the object outlined,
 /// hits green, false positives magenta, misses cyan) and NAME_labels.png
 /// (the segmentation itself, 255 = labelled).
@@ -34,8 +39,8 @@
 namespace {
 
 struct ScoreRow {
-  std::string set;    // fit | test
-  std::string image;  // a path, or "all"
+  std::string set;    // fit | test | cross-validation
+  std::string image;  // a path (for cross-validation: the held-out image), or "all"
   unveil::SegmentationScore score;
 };
 
@@ -71,6 +76,7 @@ int main(int argc, char** argv) {
   CLI::App app{"unveil-fit-segmentation: fit the segmentation's colour model to labelled images"};
   std::vector<std::string> images, masks, test_images, test_masks;
   std::optional<std::string> model, out, overlays, segmentation;
+  bool no_cross_validate = false;
   unveil::SegmentationFitOptions options;
   app.add_option("--image", images, "a colour image to fit on (repeatable, each with its --mask)");
   app.add_option("--mask", masks, "its mask PNG: 255 object, 0 not, other values ignored");
@@ -88,6 +94,8 @@ int main(int argc, char** argv) {
   app.add_option("--other-components", options.other_components, "gmm: components of the other colours' mixture")
       ->capture_default_str();
   app.add_option("--seed", options.seed, "gmm: the seed of EM's initialisation")->capture_default_str();
+  app.add_flag("--no-cross-validate", no_cross_validate,
+               "skip the leave-one-image-out score of two or more --image (it costs one more fit per image)");
   return unveil::RunCli("unveil-fit-segmentation", app, argc, argv, [&]() {
     UNVEIL_THROW_UNLESS(model || segmentation, "give --model to fit, or --segmentation FILE to score it");
     UNVEIL_THROW_UNLESS(!model || (!images.empty() && out), "--model needs at least one --image/--mask and --out");
@@ -97,13 +105,14 @@ int main(int argc, char** argv) {
     const std::vector<unveil::LabelledImage> test_set = LoadPairs(test_images, test_masks, "--test-image", "--test-mask");
     // The base's depth cleaning goes into the fitted file unchanged.
     unveil::DepthCleaning cleaning;
-    unveil::SegmentationParams params =
+    const unveil::SegmentationParams base =
         segmentation ? unveil::LoadSegmentationParams(*segmentation, unveil::SegmentationParams(), &cleaning)
                      : unveil::SegmentationParams();
+    unveil::SegmentationParams params = base;
     if (model) {
       options.model = *model;
       unveil::SegmentationFitReport report;
-      params = unveil::FitSegmentation(fit_set, options, params, &report);
+      params = unveil::FitSegmentation(fit_set, options, base, &report);
       unveil::SaveSegmentationParams(*out, params, cleaning.any() ? &cleaning : nullptr);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr,
@@ -124,9 +133,9 @@ int main(int argc, char** argv) {
         table.Write(row);
         all.score += row.score;
         if (overlays) {
-          const std::string base = std::filesystem::path(image.name).stem().string();
-          std::string name = base;
-          for (int n = 2; !names.insert(name).second; ++n) name = base + "_" + std::to_string(n);
+          const std::string stem_name = std::filesystem::path(image.name).stem().string();
+          std::string name = stem_name;
+          for (int n = 2; !names.insert(name).second; ++n) name = stem_name + "_" + std::to_string(n);
           const std::string stem = *overlays + "/" + name;
           UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_overlay.png", unveil::SegmentationOverlay(image.bgr, image.mask, labels)),
                               stem << "_overlay.png: cannot write");
@@ -134,6 +143,16 @@ int main(int argc, char** argv) {
         }
       }
       if (set->size() > 1) table.Write(all);
+    }
+    if (model && fit_set.size() >= 2 && !no_cross_validate) {
+      const auto cv_start = std::chrono::steady_clock::now();
+      const unveil::CrossValidation validation = unveil::CrossValidateSegmentation(fit_set, options, base);
+      for (const unveil::CrossValidationFold& fold : validation.folds) {
+        table.Write({"cross-validation", fold.held_out, fold.score});
+      }
+      table.Write({"cross-validation", "all", validation.pooled});
+      std::fprintf(stderr, "unveil-fit-segmentation: cross-validated (each of the %zu images held out of a fit): %.2f s\n",
+                   fit_set.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - cv_start).count());
     }
     return 0;
   });

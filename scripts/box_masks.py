@@ -20,7 +20,8 @@ score: the issue's box score of a labelling (a PNG, non-zero = labelled object):
   recall     share of the --recall-class boxes in which at least --min-share of the pixels
              are labelled;
   precision  share of the labelled pixels that lie inside any --object-class box.
-Printed as one line of key=value, for scripts.
+Printed as one line of key=value, for scripts (recall found boxes precision labelled_px
+inside_px: the counts let a script pool several images).
 
 Needs Debian's python3-numpy and python3-pil (both come with python3-matplotlib).
 """
@@ -114,10 +115,11 @@ def score(width, height, boxes, labels, object_classes, recall_classes, min_shar
         share = labelled[y0:y1 + 1, x0:x1 + 1].mean()
         found += 1 if share >= min_share else 0
     n = int(labelled.sum())
-    precision = float((labelled & in_object).sum()) / n if n else float("nan")
+    inside = int((labelled & in_object).sum())
+    precision = float(inside) / n if n else float("nan")
     recall = found / total if total else float("nan")
     return {"recall": recall, "found": found, "boxes": total, "precision": precision,
-            "labelled_px": n}
+            "labelled_px": n, "inside_px": inside}
 
 
 def main():
@@ -170,7 +172,7 @@ def main():
     r = score(width, height, boxes, labels, object_classes,
               args.recall_class or ["apple_manual_annot"], args.min_share)
     print(f"recall={r['recall']:.3f} found={r['found']} boxes={r['boxes']} "
-          f"precision={r['precision']:.3f} labelled_px={r['labelled_px']}")
+          f"precision={r['precision']:.3f} labelled_px={r['labelled_px']} inside_px={r['inside_px']}")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -151,6 +152,46 @@ TEST(SegmentationFit, GmmFileRoundTripsAndTheTableMatchesTheLogRatio) {
   EXPECT_GT(labelled, 0);
   // float (table) against double (here) can differ only at the threshold itself.
   EXPECT_GE(agree, random.rows * random.cols - 2);
+}
+
+// Leave-one-image-out on the two shipped pictures: each fold's model is
+// fitted without its held-out image (its counts are exactly those of the fit
+// on the other picture alone, scored on the held-out one, and not those of the
+// fit on both), the base's morphology is kept, and the pooled counts are the
+// folds' sum.
+TEST(SegmentationFit, CrossValidationFitsEachFoldWithoutItsHeldOutImage) {
+  const std::vector<LabelledImage> images{Shipped(0), Shipped(1)};
+  SegmentationParams base;
+  base.open_kernel = 1;
+  base.min_blob_area = 5;
+  for (const char* model : {"hsv", "gmm"}) {
+    SegmentationFitOptions options;
+    options.model = model;
+    const CrossValidation cv = CrossValidateSegmentation(images, options, base);
+    ASSERT_EQ(cv.folds.size(), 2u) << model;
+    const SegmentationParams on_both = FitSegmentation(images, options, base);
+    SegmentationScore sum;
+    for (std::size_t held_out = 0; held_out < 2; ++held_out) {
+      const LabelledImage& test = images[held_out];
+      const CrossValidationFold& fold = cv.folds[held_out];
+      EXPECT_EQ(fold.held_out, test.name);
+      const SegmentationScore alone = ScoreOn(test, FitSegmentation({images[1 - held_out]}, options, base));
+      EXPECT_EQ(fold.score.true_positive, alone.true_positive) << model << " " << held_out;
+      EXPECT_EQ(fold.score.false_positive, alone.false_positive) << model << " " << held_out;
+      EXPECT_EQ(fold.score.false_negative, alone.false_negative) << model << " " << held_out;
+      EXPECT_EQ(fold.score.labelled, alone.labelled) << model << " " << held_out;
+      const SegmentationScore in_sample = ScoreOn(test, on_both);
+      EXPECT_NE(fold.score.labelled, in_sample.labelled) << model << " " << held_out << ": the fit on both images?";
+      std::printf("%s: held out %zu: precision %.3f recall %.3f (fitted on both: %.3f, %.3f)\n", model, held_out,
+                  fold.score.Precision(), fold.score.Recall(), in_sample.Precision(), in_sample.Recall());
+      sum += fold.score;
+    }
+    EXPECT_EQ(cv.pooled.true_positive, sum.true_positive);
+    EXPECT_EQ(cv.pooled.false_positive, sum.false_positive);
+    EXPECT_EQ(cv.pooled.false_negative, sum.false_negative);
+    EXPECT_EQ(cv.pooled.labelled, sum.labelled);
+  }
+  EXPECT_THROW(CrossValidateSegmentation({images[0]}, SegmentationFitOptions(), base), InputError);
 }
 
 TEST(SegmentationFit, BadImagesAndFilesAreRefusedWithTheirName) {

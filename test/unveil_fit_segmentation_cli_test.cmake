@@ -1,7 +1,8 @@
 # unveil-fit-segmentation's command line on the shipped orchard pictures:
 # fits each model, writes the YAML and the overlays, scores a file without
 # fitting, and the fitted file is read by unveil-replay's --segmentation;
-# bad input gives one stderr line naming the file.
+# with two fitting images, the leave-one-image-out rows (unless
+# --no-cross-validate); bad input gives one stderr line naming the file.
 include(${CMAKE_CURRENT_LIST_DIR}/cli_expect.cmake)
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
@@ -44,7 +45,31 @@ foreach(model hsv gmm)
     message(FATAL_ERROR "unveil-replay --segmentation ${model}.yaml: rc=${rc} out=${out} err=${err}")
   endif()
   message(STATUS "ok: ${model}: ${row}")
+  set(test_row_${model} "${row}")
 endforeach()
+
+# Fitted on both pictures: a cross-validation row per held-out picture and
+# their pooled "all"; the fold that holds fruit_1 out is the fit on fruit_0
+# alone, so its counts are the test row above.
+foreach(model hsv gmm)
+  execute_process(COMMAND ${FIT} --model ${model} --image ${F}0_color.png --mask ${F}0_mask.png
+                  --image ${F}1_color.png --mask ${F}1_mask.png --out ${OUT}/${model}_both.yaml
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX REPLACE "^test," "cross-validation," fold "${test_row_${model}}")
+  string(FIND "${out}" "\n${fold}\n" at)
+  if(NOT rc EQUAL 0 OR at LESS 0 OR NOT out MATCHES "\ncross-validation,[^\n]*fruit_0_color.png,"
+     OR NOT out MATCHES "\ncross-validation,all,[0-9]+,[0-9]+,[0-9]+,[0-9]+,[0-9.]+,[0-9.]+\n"
+     OR NOT err MATCHES "cross-validated")
+    message(FATAL_ERROR "cross-validation ${model}: rc=${rc}, no '${fold}' or pooled row in:\n${out}\n${err}")
+  endif()
+  message(STATUS "ok: ${model}: ${fold}")
+endforeach()
+execute_process(COMMAND ${FIT} --model hsv --image ${F}0_color.png --mask ${F}0_mask.png --image ${F}1_color.png
+                --mask ${F}1_mask.png --out ${OUT}/hsv_both.yaml --no-cross-validate
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_QUIET)
+if(NOT rc EQUAL 0 OR out MATCHES "cross-validation" OR NOT out MATCHES "\nfit,all,")
+  message(FATAL_ERROR "--no-cross-validate: rc=${rc}:\n${out}")
+endif()
 
 # The base's depth cleaning is kept in the fitted file.
 file(WRITE ${OUT}/base.yaml "open_kernel: 1\ndepth_edge_ratio: 0.03\nspeckle_max_area: 4\n")

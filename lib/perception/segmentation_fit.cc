@@ -427,6 +427,25 @@ SegmentationParams FitSegmentation(const std::vector<LabelledImage>& images, con
   return fitted;
 }
 
+CrossValidation CrossValidateSegmentation(const std::vector<LabelledImage>& images,
+                                          const SegmentationFitOptions& options, const SegmentationParams& base) {
+  UNVEIL_THROW_UNLESS(images.size() >= 2, "a leave-one-image-out cross-validation needs at least two images, got "
+                                              << images.size());
+  CrossValidation result;
+  for (std::size_t held_out = 0; held_out < images.size(); ++held_out) {
+    std::vector<LabelledImage> others;  // (cv::Mat copies share the pixels)
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      if (i != held_out) others.push_back(images[i]);
+    }
+    const SegmentationParams fitted = FitSegmentation(others, options, base);
+    const LabelledImage& image = images[held_out];
+    CrossValidationFold fold{image.name, ScoreSegmentation(Segment(image.bgr, fitted), image.mask)};
+    result.pooled += fold.score;
+    result.folds.push_back(std::move(fold));
+  }
+  return result;
+}
+
 cv::Mat SegmentationOverlay(const cv::Mat& bgr, const cv::Mat& mask, const cv::Mat& labels) {
   UNVEIL_THROW_UNLESS(bgr.type() == CV_8UC3 && mask.size() == bgr.size() && labels.size() == bgr.size(),
                       "the overlay needs an image, a mask and a labelling of one size");

@@ -48,7 +48,16 @@ SegmentationScore ScoreSegmentation(const cv::Mat& labels, const cv::Mat& mask);
 
 struct SegmentationFitOptions {
   std::string model{"hsv"};   ///< "hsv" or "gmm"
-  double beta{0.5};           ///< the F-beta criterion's β, > 0
+  /// The F-beta criterion's β, > 0; the one default (unveil-fit-segmentation's
+  /// --help prints it from here). 0.7: the held-out check of
+  /// scripts/real_fruit_figures.sh (fit on one real orchard frame, score the
+  /// other, both ways, β in {0.5, 0.7, 0.85, 1}): the largest β at which both
+  /// models find every hand-boxed fruit of the held-out frames with a box
+  /// precision (both ways pooled) within 0.02 of the model's best on the grid.
+  /// At 0.5 the gmm missed a fruit and both labelled 30 to 40 % fewer of the
+  /// fruit's pixels; at 0.85 and 1 hsv's precision fell to 0.712 and 0.705
+  /// (0.758 at 0.5, 0.743 at 0.7).
+  double beta{0.7};
   int object_components{4};   ///< gmm: components of the object's mixture
   int other_components{8};    ///< gmm: of everything else's
   std::uint64_t seed{1};      ///< gmm: EM's initialisation (k-means++)
@@ -72,6 +81,27 @@ struct SegmentationFitReport {
 /// invalid options or images.
 SegmentationParams FitSegmentation(const std::vector<LabelledImage>& images, const SegmentationFitOptions& options,
                                    const SegmentationParams& base, SegmentationFitReport* report = nullptr);
+
+/// One fold of a leave-one-image-out cross-validation: the segmentation
+/// fitted on every image but `held_out`, scored on it.
+struct CrossValidationFold {
+  std::string held_out;      ///< the held-out image's name
+  SegmentationScore score;   ///< the fold's segmentation (morphology included) on the held-out image
+};
+
+/// A leave-one-image-out cross-validation of a fit.
+struct CrossValidation {
+  std::vector<CrossValidationFold> folds;  ///< one per image, in the images' order
+  SegmentationScore pooled;                ///< the folds' counts summed (precision and recall over every held-out pixel)
+};
+
+/// Leave-one-image-out: for each image, FitSegmentation() with `options`
+/// and `base` on all the other images (the held-out one is not in the fit's
+/// input), then Segment() and ScoreSegmentation() on the held-out image.
+/// Costs one fit per image (each on n - 1 of them). Throws InputError for
+/// fewer than two images, or as FitSegmentation() does.
+CrossValidation CrossValidateSegmentation(const std::vector<LabelledImage>& images,
+                                          const SegmentationFitOptions& options, const SegmentationParams& base);
 
 /// The image with the segmentation drawn on it, for a person: the mask's
 /// object outlined in yellow, labelled pixels on the object tinted green,
