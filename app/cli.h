@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "lib/common/check.h"
+#include "lib/controller/registry.h"
 #include "lib/controller/unveil_task.h"
 
 namespace unveil {
@@ -63,54 +64,25 @@ inline std::string ExecutableDir() {
   return std::filesystem::canonical("/proc/self/exe").parent_path().string();
 }
 
-/// --controller NAME: which controller the servo task is.
+/// --controller NAME: which controller the servo task is (the registry's).
 inline void AddControllerFlag(CLI::App& app, std::optional<std::string>* name) {
-  app.add_option("--controller", *name,
-                 "reach (v_c1 alone), paper (v_c1 + v_c2: the default), unveil+ (the paper's extended: "
-                 "memory, search, roll hold, margin, trimmed rays), mts (3D-Move-to-See-style) or nbv (local "
-                 "next-best-view; mts and nbv in simulated scenes only); unveil+-PART[-PART...]: unveil+ with "
-                 "those parts off (memory, search, roll, margin, trim); "
-                 "README \"Controllers\"");
+  app.add_option("--controller", *name, ControllerHelp() + " (docs/controllers.md; default " +
+                                            UnveilTaskParams().controller + ")");
 }
 
-/// Sets the task's controller from --controller, if given. "unveil+-PART"
-/// (and "unveil+-PART-PART...") is unveil+ with those parts off: memory,
-/// search, roll, margin, trim (the ablation).
-inline void ApplyControllerFlag(const std::optional<std::string>& name, UnveilTaskParams* params) {
-  if (!name) return;
-  const std::string plus = "unveil+";
-  if (name->size() > plus.size() && name->compare(0, plus.size() + 1, plus + "-") == 0) {
-    params->controller = ControllerKind::kUnveilPlus;
-    std::size_t at = plus.size();
-    while (at < name->size()) {
-      const std::size_t next = std::min(name->find('-', at + 1), name->size());
-      const std::string part = name->substr(at + 1, next - at - 1);
-      UnveilPlusParams& p = params->plus;
-      bool* off = part == "memory" ? &p.memory
-                  : part == "search" ? &p.search
-                  : part == "roll"   ? &p.roll
-                  : part == "margin" ? &p.margin
-                  : part == "trim"   ? &p.trim
-                                     : nullptr;
-      UNVEIL_THROW_UNLESS(off != nullptr, "--controller " << *name << ": unveil+ has no part '" << part
-                                                          << "' (memory, search, roll, margin, trim)");
-      *off = false;
-      at = next;
-    }
-    return;
-  }
-  const std::optional<ControllerKind> kind = ParseControllerKind(*name);
-  UNVEIL_THROW_UNLESS(kind, "--controller must be reach, paper, unveil+, mts or nbv (or unveil+-PART: unveil+ "
-                            "without a part), got '" << *name << "'");
-  params->controller = *kind;
+/// Sets the task's controller from --controller, if given: NAME, or
+/// NAME-PART[-PART...], that controller with those parts off (the ablation).
+inline void ApplyControllerFlag(const std::optional<std::string>& spec, UnveilTaskParams* params,
+                                const char* flag = "--controller") {
+  if (spec) ApplyControllerSpec(*spec, &params->controller, &params->own, flag);
 }
 
-/// For the executables without a simulated scene: mts and nbv cannot score their views.
+/// For the executables without a simulated scene: a controller that scores
+/// views of a scene cannot run.
 inline void RequireScoredViews(const UnveilTaskParams& params, const char* where) {
-  UNVEIL_THROW_UNLESS(params.controller != ControllerKind::kMts && params.controller != ControllerKind::kNbv,
-                      "--controller " << ControllerName(params.controller)
-                                      << " renders its views from a simulated scene: not in " << where
-                                      << " (use unveil-experiment or unveil-study --protocol vine)");
+  UNVEIL_THROW_UNLESS(!FindController(params.controller)->NeedsScene(),
+                      "--controller " << params.controller << " renders its views from a simulated scene: not in "
+                                      << where << " (use unveil-experiment or unveil-study --protocol vine)");
 }
 
 }  // namespace unveil

@@ -21,6 +21,7 @@
 
 #include "app/cli.h"
 #include "lib/common/check.h"
+#include "lib/controller/registry.h"
 #include "lib/controller/task_params_file.h"
 #include "sim/paper_study.h"
 #include "sim/study_files.h"
@@ -30,6 +31,13 @@
 namespace {
 
 using unveil::StudyConfig;
+
+// Every registered controller, in registry order, comma-separated.
+std::string EveryController() {
+  std::string names;
+  for (const unveil::ControllerEntry& e : unveil::Controllers()) names += (names.empty() ? "" : ",") + e.name;
+  return names;
+}
 
 struct Flags {
   std::string protocol{"paper"};
@@ -47,9 +55,13 @@ struct Flags {
   std::optional<std::string> shard;
   std::vector<std::string> merge;
   bool compare{false};
-  std::string controllers{"reach,paper,mts,nbv,unveil+"};
+  bool list_protocols{false};
+  std::string controllers{EveryController()};
   std::string protocols{"calibrated,vine,vine-dense,vine-noisy"};
 };
+
+// Every protocol --protocol takes, in the order --list-protocols prints them.
+const char* const kProtocols[] = {"paper", "calibrated", "vine", "vine-dense", "vine-noisy"};
 
 bool IsVineProtocol(const std::string& protocol) {
   return protocol == "vine" || protocol == "vine-dense" || protocol == "vine-noisy";
@@ -127,9 +139,9 @@ void ShowProgress(int done, int total, std::chrono::steady_clock::time_point sta
   }
 }
 
-void PrintSummary(const unveil::StudySummary& s, double t_max, unveil::ControllerKind controller,
+void PrintSummary(const unveil::StudySummary& s, double t_max, const std::string& controller,
                   const std::string& dir) {
-  std::printf("  controller            %s\n", unveil::ControllerName(controller));
+  std::printf("  controller            %s\n", controller.c_str());
   std::printf("  success rate          %6.1f %%\n", 100.0 * s.success_rate);
   std::printf("  initial visible mean  %6.1f %%\n", 100.0 * s.initial_visible_mean);
   std::printf("  final visible mean    %6.1f %%\n", 100.0 * s.final_visible_mean);
@@ -241,8 +253,8 @@ int RunMerge(const Flags& flags, const std::string& exe_dir) {
   unveil::WriteSummaryJson(dir + "summary.json", s, merged.parameters);
   std::printf("unveil-study: merged %zu parts of protocol %s, %d scenes\n", flags.merge.size(),
               merged.parameters.value("protocol", std::string("?")).c_str(), s.scenes);
-  const auto controller = unveil::ParseControllerKind(merged.parameters.value("controller", std::string("paper")));
-  PrintSummary(s, merged.parameters.value("t_max", 0.0), controller.value_or(unveil::ControllerKind::kPaper), dir);
+  PrintSummary(s, merged.parameters.value("t_max", 0.0), merged.parameters.value("controller", std::string("?")),
+               dir);
   return Plot(flags, exe_dir);
 }
 
@@ -292,10 +304,8 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
   const std::vector<std::string> controllers = unveil::SplitAtCommas(flags.controllers),
                                  protocols = unveil::SplitAtCommas(flags.protocols);
   for (const std::string& c : controllers) {
-    UNVEIL_THROW_UNLESS(unveil::ParseControllerKind(c) || c.rfind("unveil+-", 0) == 0,
-                        "--controllers: no controller '" << c << "' (reach, paper, unveil+, mts, nbv, unveil+-PART)");
     unveil::UnveilTaskParams check;
-    unveil::ApplyControllerFlag(c, &check);  // a bad part is refused before any study runs
+    unveil::ApplyControllerFlag(c, &check, "--controllers");  // a bad name or part is refused before any study runs
   }
   for (const std::string& p : protocols) {
     UNVEIL_THROW_UNLESS(p == "paper" || p == "calibrated" || IsVineProtocol(p),
@@ -304,7 +314,9 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
   std::vector<unveil::ComparisonRow> rows;
   for (const std::string& protocol : protocols) {
     for (const std::string& controller : controllers) {
-      if ((controller == "mts" || controller == "nbv") && !IsVineProtocol(protocol)) {
+      unveil::UnveilTaskParams check;
+      unveil::ApplyControllerFlag(controller, &check);
+      if (unveil::FindController(check.controller)->NeedsScene() && !IsVineProtocol(protocol)) {
         std::fprintf(stderr, "unveil-study: --compare: %s on %s skipped (it renders its views from a simulated "
                              "scene; the paper's protocols have none)\n", controller.c_str(), protocol.c_str());
         continue;
@@ -333,6 +345,10 @@ int RunCompare(const Flags& flags, const std::string& exe_dir) {
 }
 
 int Run(const Flags& flags, const std::string& exe_dir) {
+  if (flags.list_protocols) {
+    for (const char* p : kProtocols) std::printf("%s\n", p);
+    return 0;
+  }
   if (flags.compare) return RunCompare(flags, exe_dir);
   if (!flags.merge.empty()) return RunMerge(flags, exe_dir);
   return RunProtocol(flags, exe_dir);
@@ -350,7 +366,9 @@ int main(int argc, char** argv) {
                  "flying pixels, segmentation errors, clouds 30-70 ms late); paper: the literal protocol (occluders of radius d_c, no FOV); "
                  "calibrated: occluders and FOV giving the paper's ~48 % initial visibility, "
                  "the controller seeing their surfaces");
-  app.add_option("--out", flags.out, "output folder")->required();
+  auto* out = app.add_option("--out", flags.out, "output folder");
+  app.add_flag("--list-protocols", flags.list_protocols, "print the protocols, one per line, and exit")
+      ->excludes(out);
   app.add_option("--perception", flags.perception,
                  "direct (the simulator hands the classified points: paper, calibrated) or camera "
                  "(rendered images through the segmentation: vine)");
@@ -389,12 +407,13 @@ int main(int argc, char** argv) {
                "default 100, and seeds) "
                "and write OUT/comparison.csv, comparison.md and comparison.png");
   app.add_option("--controllers", flags.controllers,
-                 "with --compare (default reach,paper,mts,nbv,unveil+; mts and nbv are skipped on the paper's "
-                 "protocols, which have no scene to render)");
+                 "with --compare (default " + EveryController() + "; a controller that scores views of a "
+                 "scene is skipped on the paper's protocols, which have none to render)");
   app.add_option("--protocols", flags.protocols, "with --compare (default calibrated,vine,vine-dense,vine-noisy)");
   app.add_option("--merge", flags.merge,
                  "DIR...: combine the --shard parts in these folders into --out, as one run of the study");
   return unveil::RunCli("unveil-study", app, argc, argv, [&flags]() {
+    UNVEIL_THROW_UNLESS(flags.list_protocols || !flags.out.empty(), "--out is required");
     return Run(flags, unveil::ExecutableDir());
   });
 }

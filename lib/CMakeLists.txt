@@ -6,6 +6,11 @@ add_library(unveil
   controller/occlusion_field_fast.cc
   controller/unveil_task.cc
   controller/unveil_plus.cc
+  controller/registry.cc
+  controller/reach.cc
+  controller/paper.cc
+  controller/mts.cc
+  controller/nbv.cc
   controller/task_params_file.cc
   common/yaml_fields.cc
   common/yaml_reader.cc

@@ -33,8 +33,8 @@ def main(argv):
         print(f"plot_study.py: error: {out / 'scenes.csv'} has no rows", file=sys.stderr)
         return 1
     params = summary["parameters"]
-    if params["protocol"] == "vine":
-        subtitle = (f"protocol vine (camera), {summary['scenes']} scenes, "
+    if params["protocol"].startswith("vine"):
+        subtitle = (f"protocol {params['protocol']} (camera), {summary['scenes']} scenes, "
                     f"leaf jitter {params['leaf_jitter']} m")
     else:
         subtitle = (f"protocol {params['protocol']}, {summary['scenes']} scenes, "

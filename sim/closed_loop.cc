@@ -52,19 +52,21 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                       config.depth_cleaning);
   if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
   UnveilTask task(config.TaskParams());
-  std::unique_ptr<RenderedViewScorer> views;  // mts's nine views, nbv's candidates: rendered
-  std::unique_ptr<ManipulabilityViewScorer> with_arm;  // mts: and the arm's manipulability
-  if (config.task.controller == ControllerKind::kNbv) {  // an oracle's score: the true mask
+  // The views a controller scores (lib/controller/registry.h), rendered from the scene.
+  const UnveilTaskParams& params = task.params();
+  const ControllerEntry& entry = *FindController(params.controller);
+  const ViewNeeds needs = entry.views ? entry.views(params.own.at(params.controller)) : ViewNeeds();
+  std::unique_ptr<RenderedViewScorer> views;
+  std::unique_ptr<ManipulabilityViewScorer> with_arm;
+  if (needs.source == ViewNeeds::Source::kTruth) {  // an oracle's score: the true mask
     views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera);
-    task.setViewScorer(views.get());
-  }
-  if (config.task.controller == ControllerKind::kMts) {  // what its cameras' segmentation finds
+  } else if (needs.source == ViewNeeds::Source::kSegmented) {  // what its cameras' segmentation finds
     views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera, config.segmentation,
                                                  config.faults);
-    task.setViewScorer(views.get());
   }
-  if (config.task.controller == ControllerKind::kMts && config.task.mts.manipulability_weight > 0.0) {
-    with_arm = std::make_unique<ManipulabilityViewScorer>(views.get(), &arm, config.task.mts.manipulability_weight);
+  if (views) task.setViewScorer(views.get());
+  if (views && needs.manipulability_weight > 0.0) {  // and the arm's manipulability
+    with_arm = std::make_unique<ManipulabilityViewScorer>(views.get(), &arm, needs.manipulability_weight);
     task.setViewScorer(with_arm.get());
   }
   ClosedLoopResult result;

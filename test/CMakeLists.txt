@@ -31,6 +31,7 @@ unveil_test(settle_detector_test unveil)
 unveil_test(check_test unveil)
 unveil_test(helper_thread_test unveil)
 unveil_test(controllers_test unveil)
+unveil_test(controller_registry_test unveil_servo)
 unveil_test(adversarial_clouds_test unveil)
 unveil_test(roi_file_test unveil)
 target_compile_definitions(roi_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -124,6 +125,10 @@ add_test(NAME study_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_shards
 set_tests_properties(study_shards PROPERTIES TIMEOUT 300)
 add_test(NAME study_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_compare_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(study_compare PROPERTIES TIMEOUT 300)
+# Every protocol once, with its figures.
+add_test(NAME study_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_protocols_test.sh
+         ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/study_protocols)
+set_tests_properties(study_protocols PROPERTIES TIMEOUT 300)
 
 # The servo and the replay link no simulator (no Bullet).
 add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_simulator_test.sh

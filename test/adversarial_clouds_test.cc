@@ -77,8 +77,8 @@ std::vector<Case> Cases() {
 // (every input here is given and fresh; the ROI centre is finite).
 TEST(AdversarialClouds, EveryControllerStaysFiniteAndWithinItsLimits) {
   const PoseScorer scorer;
-  for (const ControllerKind kind : {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus,
-                                    ControllerKind::kMts, ControllerKind::kNbv}) {
+  for (const ControllerEntry& entry : Controllers()) {
+    const std::string& kind = entry.name;
     for (const Case& c : Cases()) {
       UnveilTaskParams params = UnveilTaskParams::PaperExperiment();
       params.controller = kind;
@@ -91,7 +91,7 @@ TEST(AdversarialClouds, EveryControllerStaysFiniteAndWithinItsLimits) {
         task.setRoiCenter(c.roi);
         if (cycle % 20 == 0) task.setPointsAt(X_WC, c.ooi, c.obstacles);
         const Twist V = ToTwist(task.computeControlLaw());
-        const std::string where = std::string(ControllerName(kind)) + ", " + c.name + ", cycle " + std::to_string(cycle);
+        const std::string where = kind + ", " + c.name + ", cycle " + std::to_string(cycle);
         ASSERT_TRUE(V.allFinite()) << where << ": " << V.transpose();
         ASSERT_EQ(V, task.twist()) << where;
         ASSERT_LE(V.head<3>().norm(), params.max_linear_speed * (1.0 + 1e-12)) << where;
@@ -111,25 +111,25 @@ TEST(AdversarialClouds, EveryControllerStaysFiniteAndWithinItsLimits) {
 // The points that cannot be used are counted as skipped: the non-finite
 // ones, and (of the OOI) those without a ray (at the camera centre).
 TEST(AdversarialClouds, UnusablePointsAreCountedAsSkipped) {
-  for (const ControllerKind kind : {ControllerKind::kPaper, ControllerKind::kUnveilPlus}) {
+  for (const std::string kind : {"paper", "unveil+"}) {
     UnveilTaskParams params = UnveilTaskParams::PaperExperiment();
     params.controller = kind;
     UnveilTask task(params);
     task.setCameraPose(Eigen::Isometry3d::Identity());
     task.setPointsAt(Eigen::Isometry3d::Identity(), Cols({{kNan, 0.0, 0.5}, {0.0, 0.0, 0.5}, {0.0, 0.0, 0.0}}),
                      Cols({{0.0, kInf, 0.3}, {0.001, 0.0, 0.3}}));
-    EXPECT_EQ(task.diagnostics().n, 1) << ControllerName(kind);
-    EXPECT_EQ(task.diagnostics().skipped_ooi, 2) << ControllerName(kind);
-    EXPECT_EQ(task.diagnostics().m, 1) << ControllerName(kind);
-    EXPECT_EQ(task.diagnostics().skipped_obstacle, 1) << ControllerName(kind);
+    EXPECT_EQ(task.diagnostics().n, 1) << kind;
+    EXPECT_EQ(task.diagnostics().skipped_ooi, 2) << kind;
+    EXPECT_EQ(task.diagnostics().m, 1) << kind;
+    EXPECT_EQ(task.diagnostics().skipped_obstacle, 1) << kind;
   }
 }
 
 // A non-finite ROI centre: zero, and the status says why, for every controller.
 TEST(AdversarialClouds, ANonFiniteRoiCommandsZero) {
   const PoseScorer scorer;
-  for (const ControllerKind kind : {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus,
-                                    ControllerKind::kMts, ControllerKind::kNbv}) {
+  for (const ControllerEntry& entry : Controllers()) {
+    const std::string& kind = entry.name;
     UnveilTaskParams params = UnveilTaskParams::PaperExperiment();
     params.controller = kind;
     UnveilTask task(params);
@@ -139,8 +139,8 @@ TEST(AdversarialClouds, ANonFiniteRoiCommandsZero) {
     task.setPointsAt(Eigen::Isometry3d::Identity(), Cols({{0.0, 0.0, 0.5}}), Cols({{0.002, 0.0, 0.3}}));
     task.computeControlLaw();
     task.setRoiCenter(Eigen::Vector3d(kNan, 0.0, 0.5));
-    EXPECT_EQ(ToTwist(task.computeControlLaw()), Twist::Zero()) << ControllerName(kind);
-    EXPECT_EQ(task.status(), TaskStatus::kInvalidRoi) << ControllerName(kind);
+    EXPECT_EQ(ToTwist(task.computeControlLaw()), Twist::Zero()) << kind;
+    EXPECT_EQ(task.status(), TaskStatus::kInvalidRoi) << kind;
   }
 }
 

@@ -183,14 +183,14 @@ void Loop(benchmark::State& state) {
   state.counters["m"] = camera.last().n_obstacle;
 }
 
-void Decision(benchmark::State& state, unveil::ControllerKind kind) {
+void Decision(benchmark::State& state, const std::string& kind) {
   const unveil::ClosedLoopConfig& config = Experiment();
   const Cloud& cloud = VineClouds(5).front();
   // As the closed loop scores them: nbv by the true mask, mts by segmenting its views.
   const unveil::RenderedViewScorer truth(config.scene.primitives, config.scene.camera);
   const unveil::RenderedViewScorer segmented(config.scene.primitives, config.scene.camera, config.segmentation,
                                              config.faults);
-  const unveil::ViewScorer& views = kind == unveil::ControllerKind::kMts ? segmented : truth;
+  const unveil::ViewScorer& views = kind == "mts" ? segmented : truth;
   unveil::UnveilTaskParams params = config.TaskParams();
   params.controller = kind;
   const Eigen::Isometry3d X_WC = StartPose();
@@ -206,15 +206,15 @@ void Decision(benchmark::State& state, unveil::ControllerKind kind) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(Decision, paper_256x144, unveil::ControllerKind::kPaper)
+BENCHMARK_CAPTURE(Decision, paper_256x144, "paper")
     ->Name("decision/paper_256x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(Decision, mts_256x144, unveil::ControllerKind::kMts)
+BENCHMARK_CAPTURE(Decision, mts_256x144, "mts")
     ->Name("decision/mts_256x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(Decision, nbv_256x144, unveil::ControllerKind::kNbv)
+BENCHMARK_CAPTURE(Decision, nbv_256x144, "nbv")
     ->Name("decision/nbv_256x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -1,10 +1,15 @@
-// The controllers of --controller: reach, paper and unveil+ (UnveilTask).
+// The controllers of --controller (the registry's), in the task's shell.
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "lib/common/check.h"
+#include "lib/controller/mts.h"
+#include "lib/controller/nbv.h"
+#include "lib/controller/registry.h"
 #include "lib/controller/unveil_plus.h"
 #include "lib/controller/unveil_task.h"
 #include "test/task_test_util.h"
@@ -17,30 +22,47 @@ const Eigen::Vector3d kRoi(0.4, -0.2, 3.0);
 const Points3 kOoi = Cols({{0, 0, 2}, {0.1, 0.05, 2.2}});
 const Points3 kObstacles = Cols({{0.15, 0, 1}, {0.2, 0.1, 1.3}});
 
+UnveilPlusParams& Plus(UnveilTaskParams& p) { return p.own.Of<UnveilPlusParams>("unveil+"); }
+MtsParams& Mts(UnveilTaskParams& p) { return p.own.Of<MtsParams>("mts"); }
+NbvParams& Nbv(UnveilTaskParams& p) { return p.own.Of<NbvParams>("nbv"); }
+
 // unveil+ without the parts that always act (the trimmed rays move every
 // pivot, the roll hold replaces v_c2's ω_z), and remembering a point at its
 // first sighting: the memory, search and margin against the paper's twist.
 UnveilTaskParams PlusWithoutTrimOrRoll() {
-  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
-  params.plus.trim = false;
-  params.plus.roll = false;
-  params.plus.memory_sightings = 1;
+  UnveilTaskParams params = Unfiltered("unveil+");
+  Plus(params).trim = false;
+  Plus(params).roll = false;
+  Plus(params).memory_sightings = 1;
   return params;
 }
 
-TEST(Controllers, NamesRoundTrip) {
-  for (const ControllerKind k :
-       {ControllerKind::kReach, ControllerKind::kPaper, ControllerKind::kUnveilPlus, ControllerKind::kMts,
-        ControllerKind::kNbv}) {
-    EXPECT_EQ(ParseControllerKind(ControllerName(k)), k);
+TEST(Controllers, TheRegistryNamesEachOnce) {
+  std::set<std::string> names;
+  for (const ControllerEntry& e : Controllers()) {
+    EXPECT_TRUE(names.insert(e.name).second) << e.name;
+    EXPECT_EQ(FindController(e.name), &e);
+    EXPECT_EQ(e.name.find('-'), std::string::npos) << e.name;
   }
-  EXPECT_FALSE(ParseControllerKind("nbw").has_value());
-  EXPECT_EQ(UnveilTaskParams().controller, ControllerKind::kPaper);  // nothing published changes
+  for (const char* name : {"reach", "paper", "unveil+", "mts", "nbv"}) EXPECT_EQ(names.count(name), 1u) << name;
+  EXPECT_EQ(FindController("nbw"), nullptr);
+  EXPECT_EQ(UnveilTaskParams().controller, "paper");  // nothing published changes
+  UnveilTaskParams params;
+  EXPECT_THROW(ApplyControllerSpec("nbw", &params.controller, &params.own), InputError);
+  EXPECT_THROW(ApplyControllerSpec("unveil+-wings", &params.controller, &params.own), InputError);
+  ApplyControllerSpec("unveil+-memory-trim", &params.controller, &params.own);
+  EXPECT_EQ(params.controller, "unveil+");
+  EXPECT_FALSE(Plus(params).memory);
+  EXPECT_FALSE(Plus(params).trim);
+  EXPECT_TRUE(Plus(params).search);
+  EXPECT_TRUE(FindController("nbv")->NeedsScene());
+  EXPECT_TRUE(FindController("mts")->NeedsScene());
+  EXPECT_FALSE(FindController("unveil+")->NeedsScene());
 }
 
 // reach: v_c1 alone; the cloud's points are counted, nothing else.
 TEST(Controllers, ReachIsRegionReachingAlone) {
-  UnveilTask task(Unfiltered(ControllerKind::kReach));
+  UnveilTask task(Unfiltered("reach"));
   task.setRoiCenter(kRoi);
   task.setPoints(kOoi, kObstacles);
   const Twist V = ToTwist(task.computeControlLaw());
@@ -57,7 +79,7 @@ TEST(Controllers, ReachIsRegionReachingAlone) {
 // two clouds, the second showing the same OOI points.
 // (PlusWithoutTrimOrRoll(): those two are never idle.)
 TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
-  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(PlusWithoutTrimOrRoll());
+  UnveilTask paper(Unfiltered("paper")), plus(PlusWithoutTrimOrRoll());
   const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
   for (UnveilTask* task : {&paper, &plus}) {
     for (int cycle = 0; cycle < 50; ++cycle) {
@@ -68,10 +90,10 @@ TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
     }
   }
   EXPECT_EQ(plus.twist(), paper.twist());
-  EXPECT_EQ(plus.diagnostics().hidden_pivots, 0);
-  EXPECT_FALSE(plus.diagnostics().searching);
-  EXPECT_EQ(plus.diagnostics().roll, 0.0);
-  EXPECT_GT(plus.diagnostics().remembered, 0);
+  EXPECT_EQ(plus.diagnostics().Own("hidden_pivots"), 0);
+  EXPECT_FALSE(plus.diagnostics().Own("searching"));
+  EXPECT_EQ(plus.diagnostics().Own("roll"), 0.0);
+  EXPECT_GT(plus.diagnostics().Own("remembered"), 0);
 }
 
 // (a) A point seen, then hidden (the next cloud shows no OOI point but an
@@ -80,7 +102,7 @@ TEST(Controllers, UnveilPlusIsThePaperWhenItsPartsAreIdle) {
 // acts as the paper's would on that point.
 TEST(Controllers, MemoryCarriesAPointThroughAnOcclusion) {
   const UnveilTaskParams params = PlusWithoutTrimOrRoll();
-  UnveilTask paper(Unfiltered(ControllerKind::kPaper)), plus(params);
+  UnveilTask paper(Unfiltered("paper")), plus(params);
   const Eigen::Isometry3d X_0 = Eigen::Isometry3d::Identity();
   const Eigen::Isometry3d X_1 = Eigen::Translation3d(0.05, 0.0, 0.0) * Eigen::Isometry3d::Identity();  // moved 5 cm
   const Eigen::Vector3d p_W(0.0, 0.0, 2.0);
@@ -95,7 +117,7 @@ TEST(Controllers, MemoryCarriesAPointThroughAnOcclusion) {
   }
   EXPECT_EQ(paper.v_c2(), Twist::Zero());
   EXPECT_EQ(plus.diagnostics().n, 0);  // nothing in view ...
-  EXPECT_EQ(plus.diagnostics().hidden_pivots, 1);  // ... but one remembered
+  EXPECT_EQ(plus.diagnostics().Own("hidden_pivots"), 1);  // ... but one remembered
   const Points3 pivot_C = Cols({X_1.inverse() * p_W});
   const Twist expected = ComputeOcclusionField(params.occlusion, pivot_C, occluder).v_c2;
   EXPECT_GT(expected.norm(), 0.0);
@@ -119,34 +141,34 @@ TEST(Controllers, MemoryHiddenAndSeenAgain) {
 // stays put in the camera frame), its axis in the image plane; it stops once
 // an OOI point is seen, and never starts for the paper.
 TEST(Controllers, SearchScansAboutTheRoiCentreUntilTheOoiAppears) {
-  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
-  params.plus.roll = false;
-  params.plus.margin = false;
+  UnveilTaskParams params = Unfiltered("unveil+");
+  Plus(params).roll = false;
+  Plus(params).margin = false;
   UnveilTask task(params);
   const Eigen::Vector3d p_r(0.0, 0.0, 0.8);  // centred: v_c1 = 0 inside the ROI
   task.setPointsAt(Eigen::Isometry3d::Identity(), Points3(3, 0), Cols({{0.1, 0.1, 0.5}}));
   task.setRoiCenter(p_r);
   task.computeControlLaw();
-  EXPECT_TRUE(task.diagnostics().searching);
+  EXPECT_TRUE(task.diagnostics().Own("searching"));
   const Twist scan = task.v_c2();
-  EXPECT_EQ(scan, ScanTwist(p_r, 0.0, params.plus.search_speed, params.plus.search_period));
-  EXPECT_NEAR(scan.tail<3>().norm(), params.plus.search_speed, 1e-15);
+  EXPECT_EQ(scan, ScanTwist(p_r, 0.0, Plus(params).search_speed, Plus(params).search_period));
+  EXPECT_NEAR(scan.tail<3>().norm(), Plus(params).search_speed, 1e-15);
   EXPECT_EQ(scan[5], 0.0);  // the axis is in the image plane
   // The ROI centre's velocity in the camera frame, −v − ω × p_r, is zero.
   EXPECT_LT((-scan.head<3>() - scan.tail<3>().cross(p_r)).norm(), 1e-15);
   // Half a period later the axis has turned by π and the speed grown by half;
   // it grows to twice the start at most.
-  EXPECT_NEAR(ScanTwist(p_r, 10 * params.plus.search_period, 0.2, params.plus.search_period).tail<3>().norm(), 0.4,
+  EXPECT_NEAR(ScanTwist(p_r, 10 * Plus(params).search_period, 0.2, Plus(params).search_period).tail<3>().norm(), 0.4,
               1e-12);
-  const Twist later = ScanTwist(p_r, 0.5 * params.plus.search_period, 0.2, params.plus.search_period);
+  const Twist later = ScanTwist(p_r, 0.5 * Plus(params).search_period, 0.2, Plus(params).search_period);
   EXPECT_TRUE(later.tail<3>().isApprox(Eigen::Vector3d(-0.3, 0.0, 0.0), 1e-12));
   // An OOI point appears: no more scan, the paper's v_c2.
   task.setPointsAt(Eigen::Isometry3d::Identity(), Cols({{0.0, 0.05, 0.8}}), Points3(3, 0));
   task.setRoiCenter(p_r);
   task.computeControlLaw();
-  EXPECT_FALSE(task.diagnostics().searching);
+  EXPECT_FALSE(task.diagnostics().Own("searching"));
   EXPECT_EQ(task.v_c2(), Twist::Zero());
-  UnveilTask paper(Unfiltered(ControllerKind::kPaper));
+  UnveilTask paper(Unfiltered("paper"));
   paper.setPoints(Points3(3, 0), Cols({{0.1, 0.1, 0.5}}));
   paper.setRoiCenter(p_r);
   paper.computeControlLaw();
@@ -177,16 +199,16 @@ TEST(Controllers, RollHoldTurnsTheCameraBack) {
             Twist::Zero());
   EXPECT_NEAR(roll, 0.05, 1e-12);
   // In the task: the reference is the first pose given.
-  UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
-  params.plus.margin = false;
+  UnveilTaskParams params = Unfiltered("unveil+");
+  Plus(params).margin = false;
   UnveilTask task(params);
   task.setCameraPose(Eigen::Isometry3d(R0));
   task.setPointsAt(Eigen::Isometry3d(R0), Cols({{0, 0, 1}}), Points3(3, 0));
   task.setRoiCenter(Eigen::Vector3d(0, 0, 1));
   task.setCameraPose(Eigen::Isometry3d(R0 * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix()));
   task.computeControlLaw();
-  EXPECT_NEAR(task.diagnostics().roll, 0.2, 1e-12);
-  EXPECT_NEAR(task.v_c2()[5], -params.plus.k_roll * (0.2 - params.plus.roll_tolerance), 1e-12);
+  EXPECT_NEAR(task.diagnostics().Own("roll"), 0.2, 1e-12);
+  EXPECT_NEAR(task.v_c2()[5], -Plus(params).k_roll * (0.2 - Plus(params).roll_tolerance), 1e-12);
 }
 
 // (d) The margin pushes away from the nearest obstacle point within it.
@@ -213,7 +235,7 @@ class PlaneScorer final : public ViewScorer {
 // the camera's image plane, in the camera frame; nothing when every view
 // scores the same; without views it refuses the cloud.
 TEST(Controllers, MtsClimbsAKnownGradient) {
-  UnveilTaskParams params = Unfiltered(ControllerKind::kMts);
+  UnveilTaskParams params = Unfiltered("mts");
   const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.2, 0.1, 0.0) *
                                  Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 1.0, 0.3).normalized());
   const Eigen::Vector3d slope_W(30.0, -10.0, 50.0);
@@ -225,7 +247,7 @@ TEST(Controllers, MtsClimbsAKnownGradient) {
   task.computeControlLaw();
   Eigen::Vector3d in_plane = X_WC.linear().transpose() * slope_W;  // camera frame
   in_plane.z() = 0.0;  // the grid spans x and y only
-  EXPECT_TRUE(task.v_c2().head<3>().isApprox(params.mts.speed * in_plane.normalized(), 1e-9))
+  EXPECT_TRUE(task.v_c2().head<3>().isApprox(Mts(params).speed * in_plane.normalized(), 1e-9))
       << task.v_c2().transpose();
   EXPECT_EQ(task.v_c2().tail<3>(), Eigen::Vector3d::Zero());
   PlaneScorer flat(Eigen::Vector3d::Zero());
@@ -263,10 +285,10 @@ TEST(Controllers, TrimmedRaysIgnoreTheOoisOwnRim) {
   EXPECT_TRUE(trimmed.col(0).normalized().isApprox(Eigen::Vector3d(0.0, 0.6, 0.8), 1e-15));
   EXPECT_EQ(Eigen::Vector3d(trimmed.col(1)), Eigen::Vector3d(0.0, 0.0, 0.03));  // nearer than 2·trim: kept
 
-  auto v_c2 = [](ControllerKind kind, const Points3& obstacles) {
+  auto v_c2 = [](const std::string& kind, const Points3& obstacles) {
     UnveilTaskParams params = Unfiltered(kind);
     params.occlusion = UnveilTaskParams::PaperExperiment().occlusion;  // d_0 = 1 cm
-    params.plus.roll = params.plus.margin = false;
+    Plus(params).roll = Plus(params).margin = false;
     UnveilTask task(params);
     task.setPointsAt(Eigen::Isometry3d::Identity(), Cols({{0.0, 0.0, 0.5}}), obstacles);
     task.setRoiCenter(Eigen::Vector3d(0.0, 0.0, 0.5));
@@ -274,10 +296,10 @@ TEST(Controllers, TrimmedRaysIgnoreTheOoisOwnRim) {
     return Twist(task.v_c2());
   };
   const Points3 rim = Cols({{0.003, 0.0, 0.49}}), leaf = Cols({{0.003, 0.0, 0.3}});
-  EXPECT_GT(v_c2(ControllerKind::kPaper, rim).norm(), 0.0);
-  EXPECT_EQ(v_c2(ControllerKind::kUnveilPlus, rim), Twist::Zero());
-  EXPECT_GT(v_c2(ControllerKind::kPaper, leaf).norm(), 0.0);
-  EXPECT_GT(v_c2(ControllerKind::kUnveilPlus, leaf).norm(), 0.0);
+  EXPECT_GT(v_c2("paper", rim).norm(), 0.0);
+  EXPECT_EQ(v_c2("unveil+", rim), Twist::Zero());
+  EXPECT_GT(v_c2("paper", leaf).norm(), 0.0);
+  EXPECT_GT(v_c2("unveil+", leaf).norm(), 0.0);
 }
 
 // nbv's candidates: on the sphere about the centre through the camera,
@@ -323,12 +345,12 @@ class TowardsScorer final : public ViewScorer {
 // camera translates to the best at nbv_speed; once there, the next cloud
 // decides again; when no candidate beats the current view, it stops.
 TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
-  UnveilTaskParams params = Unfiltered(ControllerKind::kNbv);
+  UnveilTaskParams params = Unfiltered("nbv");
   UnveilTask task(params);
   EXPECT_THROW(task.setPointsAt(Eigen::Isometry3d::Identity(), Points3(3, 0), Points3(3, 0)), InputError);
   const Eigen::Vector3d p_r(0.0, 0.0, 0.5);  // centred and in the ROI: v_c1 = 0
   const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  const auto candidates = NbvCandidates(X_WC, p_r, params.nbv.candidates, params.nbv.cone);
+  const auto candidates = NbvCandidates(X_WC, p_r, Nbv(params).candidates, Nbv(params).cone);
   const Eigen::Vector3d best = candidates[5].translation();
   TowardsScorer scorer(best + Eigen::Vector3d(0.0, 0.0, -0.01));  // nearest candidate 5
   task.setViewScorer(&scorer);
@@ -336,27 +358,27 @@ TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
   task.setCameraPose(X_WC);
   task.computeControlLaw();  // (the ROI centre known before the first decision)
   task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
-  EXPECT_EQ(scorer.calls, 1 + params.nbv.candidates);
+  EXPECT_EQ(scorer.calls, 1 + Nbv(params).candidates);
   task.setRoiCenter(p_r);
   task.computeControlLaw();
-  EXPECT_TRUE(task.diagnostics().searching);
-  EXPECT_TRUE(task.v_c2().head<3>().isApprox(params.nbv.speed * best.normalized(), 1e-12));
+  EXPECT_TRUE(task.diagnostics().Own("moving_to_goal"));
+  EXPECT_TRUE(task.v_c2().head<3>().isApprox(Nbv(params).speed * best.normalized(), 1e-12));
   EXPECT_EQ(Eigen::Vector3d(task.v_c2().tail<3>()), Eigen::Vector3d::Zero());
   // Not there yet: no new decision.
   task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
-  EXPECT_EQ(scorer.calls, 1 + params.nbv.candidates);
+  EXPECT_EQ(scorer.calls, 1 + Nbv(params).candidates);
   // There: a decision; the target is behind the sphere's cap from here, so
   // the candidates of the new cap all score less than this view: it stops.
   const Eigen::Isometry3d there = candidates[5];
   task.setCameraPose(there);
   task.setPointsAt(there, Points3(3, 0), Points3(3, 0));
-  EXPECT_EQ(scorer.calls, 2 * (1 + params.nbv.candidates));
+  EXPECT_EQ(scorer.calls, 2 * (1 + Nbv(params).candidates));
   task.setRoiCenter(there.inverse() * p_r);
   task.computeControlLaw();
-  EXPECT_FALSE(task.diagnostics().searching);
+  EXPECT_FALSE(task.diagnostics().Own("moving_to_goal"));
   EXPECT_EQ(task.v_c2(), Twist::Zero());
   task.setPointsAt(there, Points3(3, 0), Points3(3, 0));
-  EXPECT_EQ(scorer.calls, 2 * (1 + params.nbv.candidates));  // converged: no more decisions
+  EXPECT_EQ(scorer.calls, 2 * (1 + Nbv(params).candidates));  // converged: no more decisions
 }
 
 // (c) With the roll hold on, v_c2's own rotation about the optical axis is
@@ -364,8 +386,8 @@ TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
 // the twist is the same as with the hold off.
 TEST(Controllers, RollHoldReplacesTheRollOfVc2) {
   auto v_c2 = [](bool roll) {
-    UnveilTaskParams params = Unfiltered(ControllerKind::kUnveilPlus);
-    params.plus.roll = roll;
+    UnveilTaskParams params = Unfiltered("unveil+");
+    Plus(params).roll = roll;
     UnveilTask task(params);
     const Eigen::Isometry3d X_WC = Eigen::Translation3d(0.3, -0.1, 0.2) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY());
     task.setCameraPose(X_WC);

@@ -20,7 +20,7 @@ inline Points3 Cols(std::initializer_list<Eigen::Vector3d> points) {
 
 /// The paper's simulation parameters without the filter and with limits far
 /// away: the output is u_c itself.
-inline UnveilTaskParams Unfiltered(ControllerKind kind = ControllerKind::kPaper) {
+inline UnveilTaskParams Unfiltered(const std::string& kind = "paper") {
   UnveilTaskParams p = UnveilTaskParams::PaperSimulation();
   p.controller = kind;
   p.filter_pole = -std::numeric_limits<double>::infinity();

@@ -90,20 +90,20 @@ TEST(VineStudy, TheSearchFindsAStalkHiddenAtTheStart) {
   VineStudyConfig config;
   config.scene_path = kVine;
   const SceneDescription base = LoadSceneFile(kVine);
-  auto run = [&](ControllerKind kind) {
+  auto run = [&](const std::string& kind) {
     VineStudyConfig c = config;
     c.loop.task.controller = kind;
     return RunVineScene(c, base, 6);
   };
-  const SceneResult paper = run(ControllerKind::kPaper), plus = run(ControllerKind::kUnveilPlus);
+  const SceneResult paper = run("paper"), plus = run("unveil+");
   std::printf("seed 6: paper %.3f -> %.3f, unveil+ %.3f -> %.3f\n", paper.initial_visible, paper.final_visible,
               plus.initial_visible, plus.final_visible);
   EXPECT_EQ(paper.initial_visible, 0.0);
   EXPECT_EQ(paper.final_visible, 0.0);
   EXPECT_EQ(plus.initial_visible, 0.0);
   EXPECT_TRUE(plus.success);
-  EXPECT_EQ(run(ControllerKind::kReach).final_visible, 0.0);
-  const SceneResult mts = run(ControllerKind::kMts);
+  EXPECT_EQ(run("reach").final_visible, 0.0);
+  const SceneResult mts = run("mts");
   std::printf("seed 6: mts %.3f -> %.3f\n", mts.initial_visible, mts.final_visible);
   EXPECT_TRUE(mts.success);
   // The time to unveil: when the 95 % rule first held (a frame's view).
@@ -133,7 +133,7 @@ TEST(VineStudy, NoisyPerceptionIsSeeded) {
   config.scene_path = kVine;
   config.noisy = true;
   config.loop.t_max = 1.0;
-  config.loop.task.controller = ControllerKind::kUnveilPlus;
+  config.loop.task.controller = "unveil+";
   const SceneDescription base = LoadSceneFile(kVine);
   const SceneResult a = RunVineScene(config, base, 3), b = RunVineScene(config, base, 3);
   EXPECT_EQ(a.path_length, b.path_length);

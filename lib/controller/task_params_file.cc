@@ -13,8 +13,9 @@ namespace unveil {
 namespace {
 
 // The fields of the file, each bound to its member of UnveilTaskParams.
+// Then every controller's own (lib/controller/registry.h).
 std::vector<YamlField> Fields(UnveilTaskParams* p) {
-  return {
+  std::vector<YamlField> fields = {
       {"d_c", &p->occlusion.d_c},
       {"d_0", &p->occlusion.d_0},
       {"k", &p->occlusion.k},
@@ -30,33 +31,9 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"pivot_lever_ratio", &p->occlusion.pivot_lever_ratio},
       {"vc2_reference", &p->occlusion.reference},
       {"vc2_threads", &p->occlusion.threads},
-      // unveil+ (--controller unveil+): each part, and its constants.
-      {"plus_memory", &p->plus.memory},
-      {"plus_memory_voxel", &p->plus.memory_voxel},
-      {"plus_memory_sightings", &p->plus.memory_sightings},
-      {"plus_search", &p->plus.search},
-      {"plus_search_speed", &p->plus.search_speed},
-      {"plus_search_period", &p->plus.search_period},
-      {"plus_roll", &p->plus.roll},
-      {"plus_k_roll", &p->plus.k_roll},
-      {"plus_roll_tolerance", &p->plus.roll_tolerance},
-      {"plus_margin", &p->plus.margin},
-      {"plus_margin_distance", &p->plus.margin_distance},
-      {"plus_k_margin", &p->plus.k_margin},
-      {"plus_trim", &p->plus.trim},
-      {"plus_trim_distance", &p->plus.trim_distance},
-      // mts (--controller mts).
-      {"mts_spacing", &p->mts.spacing},
-      {"mts_speed", &p->mts.speed},
-      {"mts_manipulability_weight", &p->mts.manipulability_weight},
-      // nbv (--controller nbv).
-      {"nbv_candidates", &p->nbv.candidates},
-      {"nbv_cone", &p->nbv.cone},
-      {"nbv_speed", &p->nbv.speed},
-      {"nbv_gain", &p->nbv.gain},
-      {"nbv_reached", &p->nbv.reached},
-      {"nbv_min_improvement", &p->nbv.min_improvement},
   };
+  for (const YamlField& f : p->own.Fields()) fields.push_back(f);
+  return fields;
 }
 
 }  // namespace
@@ -75,7 +52,7 @@ void SaveTaskParams(const std::string& path, const UnveilTaskParams& params) {
 nlohmann::ordered_json TaskParamsJson(const UnveilTaskParams& params) {
   UnveilTaskParams copy = params;
   nlohmann::ordered_json json = nlohmann::ordered_json::object();
-  json["controller"] = ControllerName(params.controller);
+  json["controller"] = params.controller;
   for (const YamlField& field : Fields(&copy)) {
     const FieldValue value = std::visit(
         [](auto* target) {

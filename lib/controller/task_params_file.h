@@ -10,7 +10,9 @@
 ///
 /// Fields: d_c, d_0, k, k_p, k_o, roi_radius, max_linear_speed,
 /// max_angular_speed, filter_pole (-.inf: no filter), control_period,
-/// input_timeout, r_hat_floor_ratio, pivot_lever_ratio.
+/// input_timeout, r_hat_floor_ratio, pivot_lever_ratio, vc2_reference,
+/// vc2_threads; then every registered controller's own fields
+/// (lib/controller/registry.h: plus_*, mts_*, nbv_*).
 
 #include <string>
 

@@ -30,9 +30,7 @@ void RunMetrics::Add(const StepRecord& s) {
     path_length += (position - last_position_).norm();
   }
   last_position_ = position;
-  double roll = 0.0;
-  RollHoldTwist(s.X_WC.linear(), first_down_W_, 1.0, 0.0, &roll);
-  max_roll_change = std::max(max_roll_change, std::abs(roll));
+  max_roll_change = std::max(max_roll_change, std::abs(RollAngle(s.X_WC.linear(), first_down_W_)));
 }
 
 FinalPose ComputeFinalPose(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& roi_center_W) {

@@ -31,7 +31,7 @@ ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder reco
 void ServoNode::PublishParams(std::int64_t utime) {
   ServoParams params;
   params.utime = utime;
-  params.controller = "paper";
+  params.controller = config_.task.controller;
   params.parameters_json = params_json_;
   Publish(kServoParamsChannel, ToParamsMessage(params));
   ++counters_.params;

@@ -1,0 +1,137 @@
+#include "lib/controller/nbv.h"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "lib/common/check.h"
+#include "lib/controller/registry.h"
+#include "lib/controller/view_scorer.h"
+
+namespace unveil {
+
+std::vector<YamlField> NbvParams::Fields() {
+  return {{"nbv_candidates", &candidates}, {"nbv_cone", &cone},       {"nbv_speed", &speed},
+          {"nbv_gain", &gain},             {"nbv_reached", &reached}, {"nbv_min_improvement", &min_improvement}};
+}
+
+void NbvParams::Validate() const {
+  auto positive = [](const char* name, double value) {
+    UNVEIL_THROW_UNLESS(std::isfinite(value) && value > 0.0, name << " must be a finite number > 0, got " << value);
+  };
+  UNVEIL_THROW_UNLESS(candidates >= 1 && candidates <= 1000, "nbv_candidates must be in [1, 1000], got " << candidates);
+  UNVEIL_THROW_UNLESS(cone > 0.0 && cone < M_PI, "nbv_cone must be in (0, pi) rad, got " << cone);
+  positive("nbv_speed", speed);
+  positive("nbv_gain", gain);
+  positive("nbv_reached", reached);
+  UNVEIL_THROW_UNLESS(std::isfinite(min_improvement) && min_improvement >= 0.0,
+                      "nbv_min_improvement must be >= 0, got " << min_improvement);
+}
+
+std::vector<Eigen::Isometry3d> NbvCandidates(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& center_W,
+                                             int count, double cone) {
+  std::vector<Eigen::Isometry3d> poses;
+  const Eigen::Vector3d offset = X_WC.translation() - center_W;
+  const double radius = offset.norm();
+  if (!(radius > 0.0) || count < 1) return poses;
+  // The cap's frame: its axis the camera's direction from the centre.
+  const Eigen::Quaterniond to_axis = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), offset / radius);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  const Eigen::Vector3d y_camera = X_WC.linear().col(1);
+  for (int k = 0; k < count; ++k) {
+    const double cos_theta = 1.0 - (1.0 - std::cos(cone)) * (k + 0.5) / count;
+    const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+    const double phi = golden * k;
+    const Eigen::Vector3d direction =
+        to_axis * Eigen::Vector3d(sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = center_W + radius * direction;
+    const Eigen::Vector3d z = -direction;  // looking at the centre
+    Eigen::Vector3d y = y_camera - y_camera.dot(z) * z;
+    if (y.norm() < 1e-9) y = z.unitOrthogonal();  // (the camera's y along the view: any roll)
+    y.normalize();
+    pose.linear().col(0) = y.cross(z);
+    pose.linear().col(1) = y;
+    pose.linear().col(2) = z;
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+namespace {
+
+class Nbv final : public Controller {
+ public:
+  explicit Nbv(const NbvParams& params) : params_(params) {}
+
+  void Reset() override {
+    goal_W_.reset();
+    converged_ = moving_ = false;
+  }
+
+  CloudTerm OnCloud(const CloudView& cloud) override {
+    UNVEIL_THROW_UNLESS(cloud.scorer != nullptr, "the nbv controller needs views to score (a simulated scene)");
+    moving_ = false;
+    const Eigen::Isometry3d& X_WC = cloud.X_WC;
+    const bool reached = goal_W_ && (*goal_W_ - X_WC.translation()).norm() <= params_.reached;
+    if (cloud.roi_center_W && !converged_ && (!goal_W_ || reached)) {  // a decision
+      const double current = cloud.scorer->Score(X_WC);
+      double best = -std::numeric_limits<double>::infinity();
+      Eigen::Vector3d best_W = X_WC.translation();
+      for (const Eigen::Isometry3d& pose : NbvCandidates(X_WC, *cloud.roi_center_W, params_.candidates, params_.cone)) {
+        const double score = cloud.scorer->Score(pose);
+        if (score > best) {
+          best = score;
+          best_W = pose.translation();
+        }
+      }
+      if (best > current + params_.min_improvement) {
+        goal_W_ = best_W;
+      } else {
+        goal_W_.reset();
+        converged_ = true;
+      }
+    }
+    CloudTerm out;
+    out.field = CountPoints(cloud.ooi_C, cloud.obstacle_C, cloud.visible);
+    return out;
+  }
+
+  Twist PerCycle(const CycleView& cycle) override {  // to the goal
+    Twist v = Twist::Zero();
+    if (!goal_W_ || !cycle.X_WC) return v;
+    const Eigen::Vector3d error_W = *goal_W_ - cycle.X_WC->translation();
+    const double distance = error_W.norm();
+    moving_ = distance > 0.0;
+    if (distance > 0.0) {
+      const double speed = std::min(params_.speed, params_.gain * distance);
+      v.head<3>() = cycle.X_WC->linear().transpose() * (speed / distance * error_W);
+    }
+    return v;
+  }
+
+  std::vector<DiagnosticValue> Diagnostics() const override {
+    return {{"moving_to_goal", moving_ ? 1.0 : 0.0}, {"converged", converged_ ? 1.0 : 0.0}};
+  }
+
+ private:
+  NbvParams params_;
+  std::optional<Eigen::Vector3d> goal_W_;  // where the camera goes
+  bool converged_{false};                  // no candidate improved
+  bool moving_{false};
+};
+
+}  // namespace
+
+ControllerEntry NbvEntry() {
+  ControllerEntry e;
+  e.name = "nbv";
+  e.help = "local next-best-view: moves to the best of sampled nearby views";
+  e.defaults = ControllerParams::Of(NbvParams());
+  e.make = [](const ControllerParams& own) { return std::make_unique<Nbv>(own.As<NbvParams>()); };
+  e.views = [](const ControllerParams&) { return ViewNeeds{ViewNeeds::Source::kTruth, 0.0}; };
+  return e;
+}
+
+}  // namespace unveil

@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// The `nbv` baseline, a local next-best-view planner (after the sampling-
+/// based local NBV of Burusa et al. 2024): at a decision, `candidates`
+/// camera poses on the sphere about the ROI centre through the camera, in
+/// the cap of half-angle `cone` about the camera's direction from it, each
+/// looking at the ROI centre with the least roll from the camera's, are
+/// scored (ViewScorer) with the current pose; the best, if it beats the
+/// current view by more than `min_improvement`, becomes the goal, which the
+/// camera translates to, v = min(speed, gain·‖e‖)·e/‖e‖ (e = goal − camera
+/// centre), while v_c1 keeps the ROI centred; within `reached` of the goal
+/// the next cloud makes the next decision. Once no candidate improves, the
+/// planner stops (it has converged). Its views are scored on the simulated
+/// scene's ground truth (an oracle).
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "lib/common/yaml_fields.h"
+
+namespace unveil {
+
+struct ControllerEntry;
+
+struct NbvParams {
+  int candidates{16};
+  double cone{0.52};             ///< rad (30°)
+  double speed{0.1};             ///< m/s
+  double gain{2.0};              ///< 1/s
+  double reached{0.005};         ///< m
+  double min_improvement{1.0};   ///< score (OOI pixels)
+
+  /// The task file's fields (nbv_candidates, nbv_cone, ...).
+  std::vector<YamlField> Fields();
+  /// Throws InputError naming the first invalid field.
+  void Validate() const;
+};
+
+/// Candidate camera poses of nbv: on the sphere about `center_W` through
+/// X_WC's centre, in the cap of half-angle `cone` about its direction from
+/// the centre (a Fibonacci spiral on the cap), each looking at the centre
+/// with the camera's y axis as near X_WC's as can be.
+std::vector<Eigen::Isometry3d> NbvCandidates(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& center_W,
+                                             int count, double cone);
+
+/// nbv's registry entry (lib/controller/registry.h).
+ControllerEntry NbvEntry();
+
+}  // namespace unveil
