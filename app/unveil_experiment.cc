@@ -40,16 +40,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
     config.segmentation =
         unveil::LoadSegmentationParams(*flags.segmentation, config.segmentation, &config.depth_cleaning);
   }
-  if (flags.depth_artefacts) {
-    // A real camera's depth (sim/perception_faults.h): flying pixels, the
-    // stereo shadow, dropouts, and its noise; the segmentation stays exact.
-    UNVEIL_THROW_UNLESS(*flags.depth_artefacts == "d435" || *flags.depth_artefacts == "none",
-                        "--depth-artefacts must be d435 or none, got '" << *flags.depth_artefacts << "'");
-    if (*flags.depth_artefacts == "d435") {
-      config.faults = unveil::PerceptionFaults::D435Depth(config.scene.camera.seed);
-      config.scene.camera.depth_noise = unveil::PerceptionFaults::D435DepthNoise(config.scene.camera.intrinsics.fx);
-    }
-  }
+  if (flags.depth_artefacts) unveil::ApplyDepthArtefacts(*flags.depth_artefacts, &config.scene.camera, &config.faults);
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;

@@ -19,6 +19,7 @@ add_library(unveil
   loop/run_metrics.cc
   loop/step_record.cc
   loop/servo_loop.cc
+  loop/control_step.cc
   loop/roi_file.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,7 @@
 #include "sim/camera_sensor.h"
 
+#include "lib/common/check.h"
+
 #include <opencv2/core.hpp>
 
 #include "lib/loop/step_record.h"
@@ -34,6 +36,13 @@ ObservedFrame PerceiveFrame(RenderedFrame frame, const SegmentationParams& segme
   *ooi = std::move(points.ooi_C);
   *obstacles = std::move(points.obstacle_C);
   return o;
+}
+
+void ApplyDepthArtefacts(const std::string& model, RaycastCameraParams* camera, PerceptionFaults* faults) {
+  UNVEIL_THROW_UNLESS(model == "d435" || model == "none", "--depth-artefacts must be d435 or none, got '" << model << "'");
+  if (model != "d435") return;
+  *faults = PerceptionFaults::D435Depth(camera->seed);
+  camera->depth_noise = PerceptionFaults::D435DepthNoise(camera->intrinsics.fx);
 }
 
 ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,

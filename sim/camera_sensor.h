@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -19,6 +20,18 @@
 #include "sim/raycast_camera.h"
 
 namespace unveil {
+
+/// The simulated camera's segmentation (data/params/red_segmentation_sim.yaml
+/// holds the same): the camera renders every stride-th pixel, where the 8 mm
+/// stalk is ~2 pixels wide, so no opening (it would erase it) and blobs of 2
+/// pixels are kept.
+inline SegmentationParams SimulatedCameraSegmentation() { return SegmentationParams::Hsv(8, 172, 120, 50, 1, 3, 2); }
+
+/// `--depth-artefacts MODEL`: "none", or "d435", a RealSense D435's depth
+/// (sim/perception_faults.h: flying pixels, the stereo shadow, dropouts, and
+/// its noise in `camera`'s renders; the segmentation stays exact). Throws
+/// InputError naming the flag for another word.
+void ApplyDepthArtefacts(const std::string& model, RaycastCameraParams* camera, PerceptionFaults* faults);
 
 /// A camera frame with what the perception made of it.
 struct ObservedFrame {

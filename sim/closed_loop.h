@@ -23,15 +23,12 @@ namespace unveil {
 struct ClosedLoopConfig {
   SceneDescription scene;
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};  ///< roi_radius from the scene
-  /// The thresholds of data/params/red_segmentation_sim.yaml: the camera
-  /// renders every stride-th pixel, where the 8 mm stalk is ~2 pixels wide,
-  /// so no opening (it would erase it) and blobs of 2 pixels are kept.
-  SegmentationParams segmentation{SegmentationParams::Hsv(8, 172, 120, 50, 1, 3, 2)};
-  double camera_rate{15.0};   ///< Hz
-  double control_rate{500.0}; ///< Hz (robot, v_c1)
+  SegmentationParams segmentation{SimulatedCameraSegmentation()};
+  double camera_rate{kCameraRate};          ///< Hz
+  double control_rate{1.0 / kControlPeriod};  ///< Hz (robot, v_c1)
   double t_max{30.0};         ///< s
-  double settle_threshold{2e-3};  ///< ‖V_C‖ below this (m/s and rad/s) ...
-  double settle_hold{1.0};        ///< ... for this long (s): settled
+  double settle_threshold{kSettleThreshold};  ///< ‖V_C‖ below this (m/s and rad/s) ...
+  double settle_hold{kSettleHold};            ///< ... for this long (s): settled
   /// A real camera's and segmentation's faults (vine-noisy), and the
   /// clouds' latency (ServoLoopConfig::latency_min, latency_max; the seed is
   /// faults.seed).

@@ -11,7 +11,8 @@ namespace unveil {
 
 SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
     : bus_(bus), config_(config), arm_(RobotOf(config.scene), config.scene.start_joints),
-      camera_(std::make_unique<RaycastCamera>(config.scene.primitives, config.scene.camera)),
+      camera_(std::make_unique<CameraSensor>(config.scene.primitives, config.scene.camera, config.segmentation,
+                                             config.faults, config.depth_cleaning)),
       fault_rng_(config.fault_seed) {
   subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
 }
@@ -30,8 +31,10 @@ Eigen::Isometry3d SimNode::X_WC() const { return arm_.X_WC(); }
 SimNode::Capture SimNode::Take(const Eigen::Isometry3d& X_WC, double t, std::int64_t utime, long long frame) {
   Capture capture;
   StampedCloud cloud;
-  capture.observed = ObserveScene(camera_.get(), X_WC, config_.segmentation, t, &cloud.points.ooi_C,
-                                  &cloud.points.obstacle_C);
+  ClassifiedCloud seen = *camera_->Observe(X_WC, t);
+  capture.observed = camera_->last();
+  cloud.points.ooi_C = std::move(seen.ooi_C);
+  cloud.points.obstacle_C = std::move(seen.obstacle_C);
   cloud.utime = utime;  // the exposure's time and pose, not the delivery's
   cloud.frame = frame;
   cloud.X_WC = X_WC;
@@ -83,6 +86,31 @@ void SimNode::Publish() {
   const robot_state_t message = ToRobotStateMessage(state);
   bus_->publish(kRobotStateChannel, &message);
   ++counters_.states;
+}
+
+void SimNode::Record(StepRecord* row) const {
+  row->step = counters_.states - 1;
+  row->t = time();
+  row->X_WC = X_WC();
+  row->new_frame = published_frame_;
+  row->diagnostics.n = last_.n_ooi;
+  row->diagnostics.m = last_.n_obstacle;
+  row->visible_ooi_px = last_.visible_ooi_px;
+  row->segmented_ooi_px = last_.segmented_ooi_px;
+}
+
+int DrainBus(lcm::LCM* bus) {
+  int handled = 0;
+  while (bus->handleTimeout(0) > 0) ++handled;
+  return handled;
+}
+
+int SimNode::LockStep(lcm::LCM* bus, const std::function<bool()>& between) {
+  Publish();
+  const int handled = DrainBus(bus);
+  if (between && !between()) return -1;
+  Advance();
+  return handled;
 }
 
 void SimNode::FinishFrame() {

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <future>
 #include <memory>
 #include <random>
@@ -40,9 +41,14 @@ namespace unveil {
 
 struct SimNodeConfig {
   SceneDescription scene;
-  SegmentationParams segmentation{SegmentationParams::Hsv(8, 172, 120, 50, 1, 3, 2)};  ///< see ClosedLoopConfig
-  double camera_rate{15.0};      ///< Hz
-  double control_rate{500.0};    ///< Hz
+  /// The camera's perception, as in the in-process experiment
+  /// (ClosedLoopConfig): its segmentation, a real camera's faults (depth
+  /// artefacts, vine-noisy's segmentation errors) and the depth cleaning.
+  SegmentationParams segmentation{SimulatedCameraSegmentation()};
+  PerceptionFaults faults;
+  DepthCleaning depth_cleaning;
+  double camera_rate{kCameraRate};            ///< Hz
+  double control_rate{1.0 / kControlPeriod};  ///< Hz
   double command_timeout{0.1};   ///< s without a valid command: stop
   // Fault injection, for tests of the servo: clouds lost or late on the way.
   double cloud_loss{0.0};        ///< probability that a cloud is not published
@@ -77,6 +83,10 @@ struct SimNodeCounters {
   }
 };
 
+/// Hands every message waiting on `bus` to its subscribers, without
+/// waiting; returns how many were handled.
+int DrainBus(lcm::LCM* bus);
+
 class SimNode {
  public:
   SimNode(lcm::LCM* bus, const SimNodeConfig& config);
@@ -89,6 +99,12 @@ class SimNode {
   void Publish();
   /// One control period with the latest valid command (zero after the timeout).
   void Advance();
+  /// One control period in lock step with every node on `bus` (the
+  /// simulator process and the in-process tests): Publish(), then every
+  /// subscriber handles what came (DrainBus()), then `between` (when given;
+  /// false: stop before the arm moves), then Advance(). Returns the messages
+  /// handled, or -1 when `between` stopped it.
+  int LockStep(lcm::LCM* bus, const std::function<bool()>& between = {});
   /// async_camera, at the end of a run: waits for the frame being rendered and
   /// takes it as the last frame (it is not published).
   void FinishFrame();
@@ -105,6 +121,10 @@ class SimNode {
   /// the arm made of it.
   const Twist& executed_twist() const { return executed_; }
   const JointCommand& last_joints() const { return arm_.command(); }
+  /// The simulator's part of the step's record, after Publish(): the step
+  /// and time, the camera pose, whether a frame was taken, and the last
+  /// frame's cloud sizes and OOI pixels (not the arm: it moves in Advance()).
+  void Record(StepRecord* row) const;
   /// The arm (for the run record: StepRecord::arm).
   const SimulatedUr5e& arm() const { return arm_; }
   /// True when the last Publish() took a new camera frame (with
@@ -128,7 +148,7 @@ class SimNode {
   lcm::Subscription* subscription_{nullptr};
   SimNodeConfig config_;
   SimulatedUr5e arm_;  // the same arm as the in-process experiment's
-  std::unique_ptr<RaycastCamera> camera_;
+  std::unique_ptr<CameraSensor> camera_;  // the same camera and perception as the experiment's
   Joints qdot_{Joints::Zero()};
   long long step_{0};
   Twist command_{Twist::Zero()};

@@ -52,30 +52,23 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   long long late_steps = 0;  // steps that started over a period behind the wall clock
   double max_lag_s = 0.0;    // the most a step was behind its schedule
   while (!stop_requested() && sim->time() < options.t_max) {
-    sim->Publish();
-    while (bus->handleTimeout(0) > 0) {
-    }
-    // The run's record: the arm and camera from here, the controller's
-    // figures from the servo's last status (the cloud sizes from the frame).
     StepRecord row;
-    row.step = sim->counters().states - 1;
-    row.t = sim->time();
-    row.X_WC = sim->X_WC();
-    row.dist_roi = (row.X_WC.inverse() * config.scene.roi_center_W).norm();
-    row.new_frame = sim->published_frame();
-    if (monitor.last) row.diagnostics = monitor.last->diagnostics;
-    row.diagnostics.n = sim->last_frame().n_ooi;
-    row.diagnostics.m = sim->last_frame().n_obstacle;
-    row.visible_ooi_px = sim->last_frame().visible_ooi_px;
-    row.segmented_ooi_px = sim->last_frame().segmented_ooi_px;
-    const bool settled = monitor.last && monitor.last->state == ServoState::kSettled;
-    if (settled && settled_at < 0.0) {
-      settled_at = sim->time();
-      quiet_since = monitor.last->quiet_since_utime * 1e-6;
-    }
-    if (options.stop_when_settled && settled) break;
-    const Joints q = sim->q();
-    sim->Advance();
+    Joints q;
+    const int handled = sim->LockStep(bus, [&]() {
+      // The run's record: the arm and camera from here, the controller's
+      // figures from the servo's last status (the cloud sizes from the frame).
+      if (monitor.last) row.diagnostics = monitor.last->diagnostics;
+      sim->Record(&row);
+      row.dist_roi = (row.X_WC.inverse() * config.scene.roi_center_W).norm();
+      const bool settled = monitor.last && monitor.last->state == ServoState::kSettled;
+      if (settled && settled_at < 0.0) {
+        settled_at = sim->time();
+        quiet_since = monitor.last->quiet_since_utime * 1e-6;
+      }
+      q = sim->q();
+      return !(options.stop_when_settled && settled);
+    });
+    if (handled < 0) break;
     if (writer) {
       row.twist = sim->executed_twist();  // what the arm executed at this step
       sim->arm().Record(&row);

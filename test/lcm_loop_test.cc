@@ -38,16 +38,9 @@ class LcmLoop : public ::testing::Test {
     sim_ = std::make_unique<SimNode>(&bus_, sim_config_);
     servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
   }
-  void Drain() {
-    while (bus_.handleTimeout(0) > 0) {
-    }
-  }
+  void Drain() { DrainBus(&bus_); }
   void Run(int steps) {
-    for (int i = 0; i < steps; ++i) {
-      sim_->Publish();
-      Drain();
-      sim_->Advance();
-    }
+    for (int i = 0; i < steps; ++i) sim_->LockStep(&bus_);
   }
   lcm::LCM bus_{"memq://"};
   SimNodeConfig sim_config_;
@@ -277,6 +270,45 @@ TEST_F(LcmLoop, LostAndLateCloudsAreSurvived) {
 // With the camera on a worker thread (unveil-sim's mode), a frame arrives
 // after its exposure step, stamped with that step's time and camera pose; the
 // states go on meanwhile; a frame due while one is rendering is skipped.
+// The simulator node's camera is the in-process experiment's (CameraSensor):
+// a D435's depth artefacts (unveil-sim --depth-artefacts d435) reach the
+// servo over LCM exactly as the camera makes them in process, and change
+// the cloud.
+TEST_F(LcmLoop, TheNodesCameraIsTheExperimentsWithItsFaults) {
+  struct Watcher {
+    std::vector<StampedCloud> clouds;
+    void Cloud(const lcm::ReceiveBuffer* b, const std::string&) {
+      labelled_cloud_t m;
+      ASSERT_GE(m.decode(b->data, 0, static_cast<int>(b->data_size)), 0);
+      clouds.push_back(*FromCloudMessage(m, nullptr));
+    }
+  };
+  auto first_cloud = [this](const SimNodeConfig& config) {
+    Watcher watcher;
+    lcm::Subscription* s = bus_.subscribe(kCloudChannel, &Watcher::Cloud, &watcher);
+    servo_.reset();
+    sim_ = std::make_unique<SimNode>(&bus_, config);
+    Run(1);
+    bus_.unsubscribe(s);
+    EXPECT_EQ(watcher.clouds.size(), 1u);
+    return watcher.clouds.empty() ? StampedCloud() : watcher.clouds.front();
+  };
+  const StampedCloud clean = first_cloud(sim_config_);
+  SimNodeConfig d435 = sim_config_;
+  ApplyDepthArtefacts("d435", &d435.scene.camera, &d435.faults);
+  const StampedCloud faulty = first_cloud(d435);
+  CameraSensor camera(d435.scene.primitives, d435.scene.camera, d435.segmentation, d435.faults, d435.depth_cleaning);
+  const ClassifiedCloud in_process = *camera.Observe(faulty.X_WC, 0.0);
+  // (The message carries float coordinates.)
+  ASSERT_EQ(faulty.points.obstacle_C.cols(), in_process.obstacle_C.cols());
+  ASSERT_EQ(faulty.points.ooi_C.cols(), in_process.ooi_C.cols());
+  EXPECT_TRUE(faulty.points.obstacle_C.isApprox(in_process.obstacle_C.cast<float>().cast<double>(), 1e-7));
+  EXPECT_TRUE(faulty.points.ooi_C.isApprox(in_process.ooi_C.cast<float>().cast<double>(), 1e-7));
+  EXPECT_NE(faulty.points.obstacle_C.cols(), clean.points.obstacle_C.cols());  // the artefacts are in it
+  std::printf("first cloud: %ld obstacle points clean, %ld with a D435's depth artefacts\n",
+              static_cast<long>(clean.points.obstacle_C.cols()), static_cast<long>(faulty.points.obstacle_C.cols()));
+}
+
 TEST_F(LcmLoop, AsyncCameraStampsFramesWithTheirExposure) {
   sim_config_.async_camera = true;
   servo_.reset();

@@ -109,12 +109,11 @@ int Run(double minutes, double rss_growth_mb, double restart_every, const std::s
       sim.reset();
       sim = std::make_unique<SimNode>(&bus, sim_config);
     }
-    sim->Publish();
-    int events = 0;
-    while (bus.handleTimeout(0) > 0) ++events;
+    const int events = sim->LockStep(&bus, [&]() {
+      most_in_flight = std::max(most_in_flight, sim->clouds_in_flight());
+      return true;
+    });
     most_events = std::max(most_events, events);
-    most_in_flight = std::max(most_in_flight, sim->clouds_in_flight());
-    sim->Advance();
     if ((step + 1) % steps_per_minute == 0 || step + 1 == total_steps) {
       const double rss = ResidentMb();
       if (step + 1 == steps_per_minute) rss_start = rss;
@@ -128,8 +127,7 @@ int Run(double minutes, double rss_growth_mb, double restart_every, const std::s
     }
   }
   sim->FinishFrame();
-  while (bus.handleTimeout(0) > 0) {
-  }
+  DrainBus(&bus);
   sims += sim->counters();
   const double rss_end = ResidentMb();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -7,7 +7,7 @@
 #include <deque>
 
 #include "lib/common/check.h"
-#include "lib/loop/settle_detector.h"
+#include "lib/loop/control_step.h"
 
 namespace unveil {
 
@@ -59,7 +59,7 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
   const long long max_steps = std::isinf(config.t_max)
                                   ? std::numeric_limits<long long>::max()
                                   : static_cast<long long>(std::floor(config.t_max / dt + 1e-9));
-  SettleDetector settle = SettleDetector::ForDuration(config.settle_threshold, config.settle_hold, dt);
+  ControlStep control(config.roi_center_W, config.settle_threshold, config.settle_hold, dt);
 
   using Clock = std::chrono::steady_clock;
   auto seconds_since = [](Clock::time_point start) {
@@ -94,9 +94,8 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
       in_flight.emplace_back(arrival, std::move(*cloud));
     }
     while (!in_flight.empty() && in_flight.front().first <= step) {
-      const ClassifiedCloud& cloud = in_flight.front().second;
       const auto start = Clock::now();
-      controller->setPointsAt(cloud.X_WC, cloud.ooi_C, cloud.obstacle_C);
+      ControlStep::TakeCloud(in_flight.front().second, controller);
       const double took = seconds_since(start);
       result.frame_time_s += took;
       result.controller_time_s += took;
@@ -106,32 +105,21 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
       in_flight.pop_front();
     }
     if (step == max_steps && !config.command_at_t_max) break;
-    const Eigen::Vector3d p_r_C = record.X_WC.inverse() * config.roi_center_W;
     const auto start = Clock::now();
-    controller->setRoiCenter(p_r_C);
-    controller->setCameraPose(record.X_WC);
-    controller->computeControlLaw();
+    const bool settled = control.Command(step, record.X_WC, controller, &record);
     result.controller_time_s += seconds_since(start);
     robot->SetVelocity(controller->twist());
-
-    record.dist_roi = p_r_C.norm();
-    RecordController(*controller, &record);
     robot->Record(&record);
     sensor->Record(&record);
     result.metrics.Add(record);
     if (on_step) on_step(record);
-
-    // A step that commands zero for a reason (stale or invalid input) is
-    // not a settled motion.
-    const double quiet_norm = controller->diagnostics().status == TaskStatus::kOk
-                                  ? controller->twist().norm()
-                                  : std::numeric_limits<double>::infinity();
-    if (step == max_steps || (config.stop_when_settled && settle.Update(step, quiet_norm))) break;
+    if (step == max_steps || (config.stop_when_settled && settled)) break;
     robot->Advance(dt);
   }
   result.steps = step;
-  result.settled = settle.settled();
-  result.duration = result.settled ? settle.quiet_since() * dt
+  // (Without stop_when_settled the run goes on to its end: not settled.)
+  result.settled = config.stop_when_settled && control.settle().settled();
+  result.duration = result.settled ? control.settle().quiet_since() * dt
                                    : (result.input_ended || std::isinf(config.t_max) ? step * dt : config.t_max);
   result.X_WC = robot->X_WC();
   result.final_pose = ComputeFinalPose(result.X_WC, config.roi_center_W);

@@ -30,6 +30,7 @@
 #include <Eigen/Geometry>
 
 #include "lib/controller/servo_controller.h"
+#include "lib/loop/control_step.h"
 #include "lib/loop/robot.h"
 #include "lib/loop/run_metrics.h"
 #include "lib/loop/sensor.h"
@@ -38,12 +39,12 @@
 namespace unveil {
 
 struct ServoLoopConfig {
-  double control_period{0.002};  ///< s: robot and v_c1 (500 Hz)
+  double control_period{kControlPeriod};  ///< s: robot and v_c1 (500 Hz)
   /// Hz: clouds; at or above the control rate (+inf), one every step.
-  double camera_rate{15.0};
+  double camera_rate{kCameraRate};
   double t_max{30.0};          ///< s; +inf: until the sensor's recording ends
-  double settle_threshold{2e-3};  ///< ‖V_C‖ below this (m/s and rad/s in one 6-vector) ...
-  double settle_hold{1.0};        ///< ... for this long (s): settled
+  double settle_threshold{kSettleThreshold};  ///< ‖V_C‖ below this (m/s and rad/s in one 6-vector) ...
+  double settle_hold{kSettleHold};            ///< ... for this long (s): settled
   bool stop_when_settled{true};   ///< false: run to t_max or the end of the input
   /// At t_max: true, the step is run as every other (its command computed
   /// and recorded, not executed: the experiment); false, the loop only

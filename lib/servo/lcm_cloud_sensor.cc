@@ -13,8 +13,8 @@ bool LcmCloudSensor::Receive(const lcm::ReceiveBuffer& buffer, std::string* why)
   return true;
 }
 
-std::optional<ClassifiedCloud> LcmCloudSensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
-  if (!last_) return ClassifiedCloud(t, X_WC, Points3(3, 0), Points3(3, 0));
+std::optional<ClassifiedCloud> LcmCloudSensor::Take() {
+  if (!last_) return std::nullopt;
   ClassifiedCloud cloud(static_cast<double>(last_->utime) * 1e-6, last_->X_WC, std::move(last_->points.ooi_C),
                         std::move(last_->points.obstacle_C));
   last_.reset();

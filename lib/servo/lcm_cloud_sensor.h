@@ -21,11 +21,13 @@ class LcmCloudSensor final : public Sensor {
   /// Decodes a received UNVEIL_CLOUD message; false (and why) for one that
   /// does not decode or is refused (NaN, bad intrinsics): nothing changes then.
   bool Receive(const lcm::ReceiveBuffer& buffer, std::string* why);
-  /// Takes the cloud received last (its own capture time and pose: the
-  /// arguments are those of the robot now, which the message knows better;
-  /// its points are moved out, not copied), or an empty cloud when none has
-  /// come since the last Observe().
-  std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
+  /// Takes the cloud received last, with its own capture time and pose (its
+  /// points moved out, not copied), or nothing when none has come since the
+  /// last one taken.
+  std::optional<ClassifiedCloud> Take();
+  /// The sensor interface's: Take() (the robot's pose and time are not used:
+  /// the message says where and when it was taken).
+  std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& /*X_WC*/, double /*t*/) override { return Take(); }
   /// The exposure utime (µs) of the cloud waiting to be observed, if any.
   std::optional<std::int64_t> pending_utime() const {
     return last_ ? std::optional<std::int64_t>(last_->utime) : std::nullopt;

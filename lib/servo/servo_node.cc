@@ -21,7 +21,7 @@ nlohmann::ordered_json ServoNodeConfig::ParametersJson() const {
 
 ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder recorder)
     : bus_(bus), recorder_(std::move(recorder)), config_(config), task_(config.task),
-      settle_(SettleDetector::ForDuration(config.settle_threshold, config.settle_hold, config.task.control_period)),
+      control_(config.roi_center_W, config.settle_threshold, config.settle_hold, config.task.control_period),
       params_json_(config.ParametersJson().dump()) {
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
@@ -60,8 +60,8 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
   // A cloud exposed no later than the one in use is older news (reordered
   // on the bus, or sent twice): taking it would turn v_c2 back to a past view.
   const std::int64_t utime = *clouds_.pending_utime();
-  // The message carries its own capture time and pose: the arguments are unused.
-  const std::optional<ClassifiedCloud> cloud = clouds_.Observe(Eigen::Isometry3d::Identity(), 0.0);
+  // The message carries its own capture time and pose.
+  const std::optional<ClassifiedCloud> cloud = clouds_.Take();
   if (cloud_utime_ && utime <= *cloud_utime_) {
     ++counters_.out_of_order_clouds;
     counters_.last_error = std::string(kCloudChannel) + ": utime " + std::to_string(utime) +
@@ -70,7 +70,7 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
   }
   cloud_utime_ = utime;
   ++counters_.clouds;
-  task_.setPointsAt(cloud->X_WC, cloud->ooi_C, cloud->obstacle_C);
+  ControlStep::TakeCloud(*cloud, &task_);
 }
 
 void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
@@ -93,26 +93,21 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
     cloud_utime_.reset();
   }
   state_utime_ = state->utime;
-  const Eigen::Vector3d p_r_C = state->X_WC.inverse() * config_.roi_center_W;
-  task_.setRoiCenter(p_r_C);
-  task_.setCameraPose(state->X_WC);
-  task_.computeControlLaw();
-  const bool ok = task_.status() == TaskStatus::kOk;
-  ever_ok_ = ever_ok_ || ok;
-  // A cycle that commands zero for a reason is not a settled motion.
   const long long cycle = cycle_++;
-  const bool settled = settle_.Update(cycle, ok ? task_.twist().norm() : std::numeric_limits<double>::infinity());
+  const bool settled = control_.Command(cycle, state->X_WC, &task_, &record_);
+  ever_ok_ = ever_ok_ || task_.status() == TaskStatus::kOk;
   // The utime of the quiet stretch's first cycle (that state's own).
-  if (settle_.quiet_since() < 0) {
+  const long long quiet_since = control_.settle().quiet_since();
+  if (quiet_since < 0) {
     quiet_since_utime_ = -1;
-  } else if (settle_.quiet_since() == cycle) {
+  } else if (quiet_since == cycle) {
     quiet_since_utime_ = state->utime;
   }
   Publish(kTwistChannel, ToTwistMessage(task_.twist(), state->utime));
   ++counters_.twists;
   const ServoState previous_state = status_.state;
   const TaskStatus previous_reason = status_.diagnostics.status;
-  status_ = MakeServoStatus(task_, p_r_C.norm(), settled, ever_ok_, state->utime, quiet_since_utime_);
+  status_ = MakeServoStatus(task_, control_.p_r_C().norm(), settled, ever_ok_, state->utime, quiet_since_utime_);
   const bool changed =
       status_.state != previous_state || status_.diagnostics.status != previous_reason;
   // (A clock that went back, a restarted robot, starts the period again.)

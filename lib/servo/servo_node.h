@@ -25,7 +25,7 @@
 
 #include "lib/controller/unveil_task.h"
 #include "lib/lcm/translators.h"
-#include "lib/loop/settle_detector.h"
+#include "lib/loop/control_step.h"
 #include "lib/servo/lcm_cloud_sensor.h"
 
 namespace unveil {
@@ -33,8 +33,8 @@ namespace unveil {
 struct ServoNodeConfig {
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};
   Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
-  double settle_threshold{2e-3};  ///< ‖twist‖ below this ...
-  double settle_hold{1.0};        ///< ... for this long (s): state "settled"
+  double settle_threshold{kSettleThreshold};  ///< ‖twist‖ below this ...
+  double settle_hold{kSettleHold};            ///< ... for this long (s): state "settled"
   /// Time between status messages (s; default 50 Hz, enough for lcm-spy's
   /// charts); a change of state or reason is published at once. The status
   /// is computed every cycle (status()); publishing it every cycle would
@@ -89,7 +89,8 @@ class ServoNode {
   ServoStatus status_;
   ServoNodeCounters counters_;
   bool ever_ok_{false};
-  SettleDetector settle_;
+  ControlStep control_;  // the loop's control step
+  StepRecord record_;     // its record of the last cycle (reused)
   long long cycle_{0};
   std::int64_t quiet_since_utime_{-1};
   std::int64_t status_utime_{-1};  // utime of the last status published, < 0: none
