@@ -191,3 +191,6 @@ set_tests_properties(lcm_load PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME lcm_demo_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_demo_script_test.sh
          ${CMAKE_BINARY_DIR}/test/lcm_demo ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(lcm_demo_script PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+# README.md and docs/*.md: every relative link and named file exists; README.md at most 260 lines.
+add_test(NAME doc_links COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_links_test.sh ${PROJECT_SOURCE_DIR})
