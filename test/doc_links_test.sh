@@ -19,7 +19,8 @@
 #   CONTROLLER, K, N) between non-alphanumeric characters.
 set -uo pipefail
 
-root=${1:?usage: doc_links_test.sh SOURCE_DIR}
+[ $# -eq 1 ] || { echo "usage: doc_links_test.sh SOURCE_DIR" >&2; exit 2; }
+root=$1
 cd "$root" || { echo "doc_links: no folder $root"; exit 2; }
 max_readme_lines=260
 placeholder_words='NAME|X|DIR|FILE|SEED|PART|PROTOCOL|CONTROLLER|K|N'
