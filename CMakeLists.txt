@@ -101,9 +101,46 @@ target_compile_options(unveil_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(lcm_types) # lcm-gen: message types
 add_subdirectory(lib)      # libunveil: the product (controller, perception, LCM translators)
-add_subdirectory(sim)      # libunveil_sim: simulators and the paper's study
+add_subdirectory(sim)      # the simulator (unveil_sim), its studies (unveil_study), its LCM node (unveil_sim_node)
 add_subdirectory(app)      # thin executables -> build/bin/
 add_subdirectory(scripts)  # plotting script, copied next to the executables
+
+# The layering, checked at configure time: the product links no simulator,
+# and the simulator and its studies link no LCM.
+function(unveil_check_no_link target)
+  set(seen "")
+  set(queue ${target})
+  while(queue)
+    list(POP_FRONT queue current)
+    if(current IN_LIST seen OR NOT TARGET ${current})
+      continue()
+    endif()
+    list(APPEND seen ${current})
+    if(current IN_LIST ARGN)
+      message(FATAL_ERROR "unveil: ${target} links ${current}, which it must not (see sim/CMakeLists.txt)")
+    endif()
+    get_target_property(type ${current} TYPE)
+    set(links "")
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")
+      get_target_property(direct ${current} LINK_LIBRARIES)
+      if(direct)
+        list(APPEND links ${direct})
+      endif()
+    endif()
+    get_target_property(interface ${current} INTERFACE_LINK_LIBRARIES)
+    if(interface)
+      list(APPEND links ${interface})
+    endif()
+    foreach(link IN LISTS links)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" link "${link}")
+      list(APPEND queue ${link})
+    endforeach()
+  endwhile()
+endfunction()
+unveil_check_no_link(unveil_sim unveil_lcm PkgConfig::LCM)
+unveil_check_no_link(unveil_study unveil_lcm PkgConfig::LCM)
+unveil_check_no_link(unveil_servo unveil_sim unveil_bullet)
+unveil_check_no_link(unveil_replay unveil_sim unveil_bullet)
 
 if(UNVEIL_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,5 @@
 add_executable(unveil-study unveil_study.cc)
-target_link_libraries(unveil-study PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+target_link_libraries(unveil-study PRIVATE unveil_study CLI11::CLI11 unveil_warnings)
 target_compile_definitions(unveil-study PRIVATE UNVEIL_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml")
 
 add_executable(unveil-replay unveil_replay.cc)
@@ -9,10 +9,10 @@ add_executable(unveil-make-samples unveil_make_samples.cc)
 target_link_libraries(unveil-make-samples PRIVATE unveil_sim unveil_warnings)
 
 add_executable(unveil-experiment unveil_experiment.cc)
-target_link_libraries(unveil-experiment PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+target_link_libraries(unveil-experiment PRIVATE unveil_study CLI11::CLI11 unveil_warnings)
 
 add_executable(unveil-sim unveil_sim.cc)
-target_link_libraries(unveil-sim PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+target_link_libraries(unveil-sim PRIVATE unveil_sim_node CLI11::CLI11 unveil_warnings)
 add_executable(unveil-servo unveil_servo.cc)
 target_link_libraries(unveil-servo PRIVATE unveil_servo CLI11::CLI11 unveil_warnings)
 

@@ -17,8 +17,8 @@
 #include "app/cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
-#include "sim/closed_loop.h"
-#include "sim/run_files.h"
+#include "sim/study/closed_loop.h"
+#include "sim/study/run_files.h"
 
 namespace {
 

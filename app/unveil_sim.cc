@@ -15,8 +15,8 @@
 
 #include "app/cli.h"
 #include "app/lcm_process.h"
-#include "sim/sim_node.h"
-#include "sim/sim_process.h"
+#include "sim/lcm/sim_node.h"
+#include "sim/lcm/sim_process.h"
 
 namespace {
 

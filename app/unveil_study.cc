@@ -23,10 +23,10 @@
 #include "lib/common/check.h"
 #include "lib/controller/registry.h"
 #include "lib/controller/task_params_file.h"
-#include "sim/paper_study.h"
-#include "sim/study_files.h"
-#include "sim/run_files.h"
-#include "sim/vine_study.h"
+#include "sim/study/paper_study.h"
+#include "sim/study/study_files.h"
+#include "sim/study/run_files.h"
+#include "sim/study/vine_study.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
-# libunveil_sim: the simulators (scenes, ray-cast camera, UR5e, free camera),
-# the robot and sensor implementations the servo loop drives in simulation,
-# the paper's study and the vine experiment, and the simulated robot as an
-# LCM node.
+# libunveil_sim: the simulator alone (scenes, the ray-cast camera and its
+# perception faults, the UR5e, the free camera, the paper's scenes and their
+# visibility sensor): the robots and sensors the servo loop drives in
+# simulation. It links no LCM.
 add_library(unveil_sim
   se3.cc
   primitive.cc
@@ -9,10 +9,6 @@ add_library(unveil_sim
   paper_scenes.cc
   paper_sensor.cc
   free_camera.cc
-  study_config.cc
-  scene_result.cc
-  paper_study.cc
-  study_files.cc
   synthetic_frames.cc
   ur5e.cc
   ur5e_robot.cc
@@ -20,10 +16,8 @@ add_library(unveil_sim
   camera_sensor.cc
   perception_faults.cc
   scene_file.cc
-  closed_loop.cc
-  run_files.cc
-  vine_study.cc
-  sim_node.cc
-  sim_process.cc
 )
-target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_lcm unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)
+target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)
+
+add_subdirectory(study)  # libunveil_study: experiments, studies, the comparison, their files
+add_subdirectory(lcm)    # libunveil_sim_node: the simulated robot and camera as an LCM node

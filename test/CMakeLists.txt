@@ -43,7 +43,7 @@ unveil_test(translators_test unveil_lcm)
 unveil_test(segmentation_test unveil_sim)
 target_compile_definitions(segmentation_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(segmentation_fit_test unveil_segmentation_fit opencv_imgcodecs)
-unveil_test(depth_artefacts_test unveil_sim)
+unveil_test(depth_artefacts_test unveil_study)
 target_compile_definitions(depth_artefacts_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_definitions(segmentation_fit_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # Tests that look inside PCL clouds compile PCL headers themselves.
@@ -62,9 +62,9 @@ unveil_test(raycast_camera_test unveil_sim)
 target_compile_definitions(raycast_camera_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(scene_file_test unveil_sim)
 target_compile_definitions(scene_file_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-unveil_test(closed_loop_test unveil_sim)
+unveil_test(closed_loop_test unveil_study)
 unveil_test(perception_faults_test unveil_sim)
-unveil_test(vine_study_test unveil_sim)
+unveil_test(vine_study_test unveil_study)
 target_compile_definitions(vine_study_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The fault tests' bad messages, for the in-process loop and the two processes.
 add_library(unveil_bad_messages STATIC bad_messages.cc)
@@ -72,13 +72,13 @@ target_link_libraries(unveil_bad_messages PUBLIC unveil_lcm PRIVATE unveil_warni
 add_executable(lcm_bad_messages lcm_bad_messages.cc)
 target_link_libraries(lcm_bad_messages PRIVATE unveil_bad_messages unveil_warnings)
 set_target_properties(lcm_bad_messages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
-unveil_test(lcm_loop_test unveil_sim unveil_servo unveil_log_replay unveil_bad_messages)
+unveil_test(lcm_loop_test unveil_sim_node unveil_servo unveil_log_replay unveil_bad_messages)
 target_compile_definitions(lcm_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_definitions(closed_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(scene_world_test unveil_sim)
 unveil_test(paper_scenes_test unveil_sim)
-unveil_test(study_test unveil_sim)
-unveil_test(paper_sensor_test unveil_sim)
+unveil_test(study_test unveil_study)
+unveil_test(paper_sensor_test unveil_study)
 
 add_custom_target(unveil_threaded_tests DEPENDS ${UNVEIL_THREADED_TESTS})
 
@@ -133,6 +133,9 @@ set_tests_properties(study_protocols PROPERTIES TIMEOUT 300)
 # The servo and the replay link no simulator (no Bullet).
 add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_simulator_test.sh
          $<TARGET_FILE:unveil-servo> $<TARGET_FILE:unveil-replay>)
+# The simulator and the studies link no LCM (the CMake check: unveil_check_no_link in CMakeLists.txt).
+add_test(NAME simulator_links_no_lcm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_lcm_test.sh
+         $<TARGET_FILE:unveil-study> $<TARGET_FILE:unveil-experiment> $<TARGET_FILE:unveil-make-samples>)
 
 # Benchmarks: built, not run by ctest (a time is never asserted in a test).
 if(UNVEIL_BUILD_BENCHMARKS)
@@ -141,10 +144,10 @@ if(UNVEIL_BUILD_BENCHMARKS)
   target_link_libraries(unveil-perception-benchmark PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
   # The benchmarks with fixed case names (issue 10): build/bin/unveil-bench.
   add_executable(unveil-bench bench.cc)
-  target_link_libraries(unveil-bench PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
+  target_link_libraries(unveil-bench PRIVATE unveil_study benchmark::benchmark unveil_warnings)
   target_compile_definitions(unveil-bench PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_executable(unveil-lcm-benchmark lcm_latency_benchmark.cc)
-  target_link_libraries(unveil-lcm-benchmark PRIVATE unveil_sim unveil_servo benchmark::benchmark unveil_warnings)
+  target_link_libraries(unveil-lcm-benchmark PRIVATE unveil_study unveil_servo benchmark::benchmark unveil_warnings)
   target_compile_definitions(unveil-lcm-benchmark PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
@@ -171,7 +174,7 @@ set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
 # build/test/lcm_soak --minutes 30; README "Robustness").
 add_executable(lcm_soak lcm_soak.cc)
-target_link_libraries(lcm_soak PRIVATE unveil_sim unveil_servo unveil_warnings)
+target_link_libraries(lcm_soak PRIVATE unveil_sim_node unveil_servo unveil_warnings)
 target_compile_definitions(lcm_soak PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 set_target_properties(lcm_soak PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
 if(UNVEIL_SANITIZE)

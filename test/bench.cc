@@ -33,7 +33,7 @@
 #include "lib/controller/occlusion_field_fast.h"
 #include "lib/loop/servo_loop.h"
 #include "sim/camera_sensor.h"
-#include "sim/closed_loop.h"
+#include "sim/study/closed_loop.h"
 #include "sim/scene_world.h"
 #include "sim/ur5e_robot.h"
 

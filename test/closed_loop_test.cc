@@ -1,5 +1,5 @@
-#include "sim/closed_loop.h"
-#include "sim/run_files.h"
+#include "sim/study/closed_loop.h"
+#include "sim/study/run_files.h"
 
 #include <algorithm>
 #include <cmath>

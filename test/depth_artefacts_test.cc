@@ -10,7 +10,7 @@
 #include "lib/common/check.h"
 #include "lib/controller/unveil_task.h"
 #include "sim/camera_sensor.h"
-#include "sim/closed_loop.h"
+#include "sim/study/closed_loop.h"
 #include "sim/perception_faults.h"
 #include "sim/raycast_camera.h"
 #include "sim/scene_file.h"

@@ -24,7 +24,7 @@
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 #include "lib/servo/servo_node.h"
-#include "sim/closed_loop.h"
+#include "sim/study/closed_loop.h"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include "lib/lcm/twist_translator.h"
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/servo/servo_node.h"
-#include "sim/sim_node.h"
+#include "sim/lcm/sim_node.h"
 #include "test/bad_messages.h"
 
 namespace unveil {

@@ -33,7 +33,7 @@
 
 #include "lib/lcm/channels.h"
 #include "lib/servo/servo_node.h"
-#include "sim/sim_node.h"
+#include "sim/lcm/sim_node.h"
 
 namespace unveil {
 namespace {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "lib/loop/step_record.h"
-#include "sim/study_config.h"
+#include "sim/study/study_config.h"
 
 #include "test/paper_test_scenes.h"
 

@@ -1,5 +1,7 @@
 #include "lib/perception/segmentation_fit.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -31,8 +33,9 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// A file of this process's own: two suites may run side by side.
 std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "/segmentation_fit_test_" + name;
+  return ::testing::TempDir() + "/segmentation_fit_test_" + std::to_string(::getpid()) + "_" + name;
 }
 
 SegmentationScore ScoreOn(const LabelledImage& image, const SegmentationParams& params) {

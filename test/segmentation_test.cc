@@ -1,5 +1,6 @@
 #include "lib/perception/segmentation.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -146,7 +147,7 @@ TEST(RedSegmentationBlobs, MinimumArea) {
 // The perception file holds the depth cleaning's fields beside the
 // segmentation's; they read back, and a bad one names its line.
 TEST(SegmentationParamsTest, PerceptionFileHoldsTheDepthCleaning) {
-  const std::string path = ::testing::TempDir() + "/perception_file_test.yaml";
+  const std::string path = ::testing::TempDir() + "/perception_file_test_" + std::to_string(::getpid()) + ".yaml";
   DepthCleaning cleaning;
   cleaning.edge_ratio = 0.03;
   cleaning.speckle_max_area = 4;

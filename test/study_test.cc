@@ -1,4 +1,4 @@
-#include "sim/paper_study.h"
+#include "sim/study/paper_study.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sim/closed_loop.h"
+#include "sim/study/closed_loop.h"
 
 #include <cmath>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "sim/paper_study.h"
+#include "sim/study/paper_study.h"
 
 #include <fstream>
 #include <memory>

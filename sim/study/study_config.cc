@@ -1,4 +1,4 @@
-#include "sim/study_config.h"
+#include "sim/study/study_config.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sim/run_files.h"
+#include "sim/study/run_files.h"
 
 #include <filesystem>
 

@@ -1,4 +1,4 @@
-#include "sim/scene_result.h"
+#include "sim/study/scene_result.h"
 
 #include <algorithm>
 #include <cmath>

@@ -10,8 +10,8 @@
 
 #include "lib/loop/step_record.h"
 #include "sim/paper_scenes.h"
-#include "sim/scene_result.h"
-#include "sim/study_config.h"
+#include "sim/study/scene_result.h"
+#include "sim/study/study_config.h"
 
 namespace unveil {
 

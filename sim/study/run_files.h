@@ -14,7 +14,7 @@
 
 #include "lib/loop/step_record.h"
 #include "sim/camera_sensor.h"
-#include "sim/closed_loop.h"
+#include "sim/study/closed_loop.h"
 
 namespace unveil {
 

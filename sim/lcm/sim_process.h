@@ -18,7 +18,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "lib/loop/run_metrics.h"
-#include "sim/sim_node.h"
+#include "sim/lcm/sim_node.h"
 
 namespace unveil {
 

@@ -1,4 +1,4 @@
-#include "sim/study_files.h"
+#include "sim/study/study_files.h"
 
 #include <algorithm>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "sim/sim_process.h"
+#include "sim/lcm/sim_process.h"
 
 #include <chrono>
 #include <memory>
@@ -8,7 +8,7 @@
 
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
-#include "sim/run_files.h"
+#include "sim/study/run_files.h"
 
 namespace unveil {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/vine_study.h"
+#include "sim/study/vine_study.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "sim/sim_node.h"
+#include "sim/lcm/sim_node.h"
 
 #include <chrono>
 #include <cmath>

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/closed_loop.h"
-#include "sim/scene_result.h"
+#include "sim/study/closed_loop.h"
+#include "sim/study/scene_result.h"
 
 namespace unveil {
 
