@@ -70,23 +70,89 @@ std::vector<unveil::LabelledImage> LoadPairs(const std::vector<std::string>& ima
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"unveil-fit-segmentation: fit the segmentation's colour model to labelled images"};
+struct Flags {
   std::vector<std::string> images, masks, test_images, test_masks;
   std::optional<std::string> model, out, overlays, segmentation;
   bool no_cross_validate = false;
   unveil::SegmentationFitOptions options;
-  app.add_option("--image", images, "a colour image to fit on (repeatable, each with its --mask)");
-  app.add_option("--mask", masks, "its mask PNG: 255 object, 0 not, other values ignored");
-  app.add_option("--test-image", test_images, "an image to score only, not fit on (repeatable, with --test-mask)");
-  app.add_option("--test-mask", test_masks, "its mask");
-  app.add_option("--model", model, "hsv (two hue bands, saturation and value ranges) or gmm (Gaussian mixtures in Lab)");
-  app.add_option("--segmentation", segmentation,
+};
+
+int Run(Flags& f) {
+  UNVEIL_THROW_UNLESS(f.model || f.segmentation, "give --model to fit, or --segmentation FILE to score it");
+  UNVEIL_THROW_UNLESS(!f.model || (!f.images.empty() && f.out), "--model needs at least one --image/--mask and --out");
+  UNVEIL_THROW_UNLESS(f.model || !f.test_images.empty() || !f.images.empty(), "nothing to score: give --test-image");
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<unveil::LabelledImage> fit_set = LoadPairs(f.images, f.masks, "--image", "--mask");
+  const std::vector<unveil::LabelledImage> test_set = LoadPairs(f.test_images, f.test_masks, "--test-image", "--test-mask");
+  // The base's depth cleaning goes into the fitted file unchanged.
+  unveil::DepthCleaning cleaning;
+  const unveil::SegmentationParams base =
+      f.segmentation ? unveil::LoadSegmentationParams(*f.segmentation, unveil::SegmentationParams(), &cleaning)
+                   : unveil::SegmentationParams();
+  unveil::SegmentationParams params = base;
+  if (f.model) {
+    f.options.model = *f.model;
+    unveil::SegmentationFitReport report;
+    params = unveil::FitSegmentation(fit_set, f.options, base, &report);
+    unveil::SaveSegmentationParams(*f.out, params, cleaning.any() ? &cleaning : nullptr);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr,
+                 "unveil-fit-segmentation: %s fitted on %zu image(s) (%lld object, %lld other pixels): "
+                 "F%.2g of the colour rule %.4f; %.2f s with reading; wrote %s\n",
+                 f.options.model.c_str(), fit_set.size(), static_cast<long long>(report.object_pixels),
+                 static_cast<long long>(report.other_pixels), f.options.beta, report.objective, seconds, f.out->c_str());
+  }
+  if (f.overlays) std::filesystem::create_directories(*f.overlays);
+  std::set<std::string> names;  // two f.images of one name (in two folders) get NAME and NAME_2
+  unveil::CsvTableWriter<ScoreRow> table(&std::cout, ScoreFields(), "standard output");
+  for (const auto* set : {&fit_set, &test_set}) {
+    const std::string name = set == &fit_set ? "fit" : "test";
+    ScoreRow all{name, "all", {}};
+    for (const unveil::LabelledImage& image : *set) {
+      const cv::Mat labels = unveil::Segment(image.bgr, params);
+      const ScoreRow row{name, image.name, unveil::ScoreSegmentation(labels, image.mask)};
+      table.Write(row);
+      all.score += row.score;
+      if (f.overlays) {
+        const std::string stem_name = std::filesystem::path(image.name).stem().string();
+        std::string name = stem_name;
+        for (int n = 2; !names.insert(name).second; ++n) name = stem_name + "_" + std::to_string(n);
+        const std::string stem = *f.overlays + "/" + name;
+        UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_overlay.png", unveil::SegmentationOverlay(image.bgr, image.mask, labels)),
+                            stem << "_overlay.png: cannot write");
+        UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_labels.png", labels), stem << "_labels.png: cannot write");
+      }
+    }
+    if (set->size() > 1) table.Write(all);
+  }
+  if (f.model && fit_set.size() >= 2 && !f.no_cross_validate) {
+    const auto cv_start = std::chrono::steady_clock::now();
+    const unveil::CrossValidation validation = unveil::CrossValidateSegmentation(fit_set, f.options, base);
+    for (const unveil::CrossValidationFold& fold : validation.folds) {
+      table.Write({"cross-validation", fold.held_out, fold.score});
+    }
+    table.Write({"cross-validation", "all", validation.pooled});
+    std::fprintf(stderr, "unveil-fit-segmentation: cross-validated (each of the %zu images held out of a fit): %.2f s\n",
+                 fit_set.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - cv_start).count());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"unveil-fit-segmentation: fit the segmentation's colour model to labelled images"};
+  Flags f;
+  unveil::SegmentationFitOptions& options = f.options;
+  app.add_option("--image", f.images, "a colour image to fit on (repeatable, each with its --mask)");
+  app.add_option("--mask", f.masks, "its mask PNG: 255 object, 0 not, other values ignored");
+  app.add_option("--test-image", f.test_images, "an image to score only, not fit on (repeatable, with --test-mask)");
+  app.add_option("--test-mask", f.test_masks, "its mask");
+  app.add_option("--model", f.model, "hsv (two hue bands, saturation and value ranges) or gmm (Gaussian mixtures in Lab)");
+  app.add_option("--segmentation", f.segmentation,
                  "a segmentation YAML: the base whose morphology the fit keeps, or, without --model, the file to score");
-  app.add_option("--out", out, "the fitted YAML to write");
-  app.add_option("--overlays", overlays, "a folder for NAME_overlay.png and NAME_labels.png of every image");
+  app.add_option("--out", f.out, "the fitted YAML to write");
+  app.add_option("--overlays", f.overlays, "a folder for NAME_overlay.png and NAME_labels.png of every image");
   app.add_option("--beta", options.beta, "the fit's criterion F-beta: beta < 1 weighs precision above recall")
       ->capture_default_str();
   app.add_option("--object-components", options.object_components, "gmm: components of the object's mixture")
@@ -94,66 +160,7 @@ int main(int argc, char** argv) {
   app.add_option("--other-components", options.other_components, "gmm: components of the other colours' mixture")
       ->capture_default_str();
   app.add_option("--seed", options.seed, "gmm: the seed of EM's initialisation")->capture_default_str();
-  app.add_flag("--no-cross-validate", no_cross_validate,
+  app.add_flag("--no-cross-validate", f.no_cross_validate,
                "skip the leave-one-image-out score of two or more --image (it costs one more fit per image)");
-  return unveil::RunCli("unveil-fit-segmentation", app, argc, argv, [&]() {
-    UNVEIL_THROW_UNLESS(model || segmentation, "give --model to fit, or --segmentation FILE to score it");
-    UNVEIL_THROW_UNLESS(!model || (!images.empty() && out), "--model needs at least one --image/--mask and --out");
-    UNVEIL_THROW_UNLESS(model || !test_images.empty() || !images.empty(), "nothing to score: give --test-image");
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<unveil::LabelledImage> fit_set = LoadPairs(images, masks, "--image", "--mask");
-    const std::vector<unveil::LabelledImage> test_set = LoadPairs(test_images, test_masks, "--test-image", "--test-mask");
-    // The base's depth cleaning goes into the fitted file unchanged.
-    unveil::DepthCleaning cleaning;
-    const unveil::SegmentationParams base =
-        segmentation ? unveil::LoadSegmentationParams(*segmentation, unveil::SegmentationParams(), &cleaning)
-                     : unveil::SegmentationParams();
-    unveil::SegmentationParams params = base;
-    if (model) {
-      options.model = *model;
-      unveil::SegmentationFitReport report;
-      params = unveil::FitSegmentation(fit_set, options, base, &report);
-      unveil::SaveSegmentationParams(*out, params, cleaning.any() ? &cleaning : nullptr);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr,
-                   "unveil-fit-segmentation: %s fitted on %zu image(s) (%lld object, %lld other pixels): "
-                   "F%.2g of the colour rule %.4f; %.2f s with reading; wrote %s\n",
-                   options.model.c_str(), fit_set.size(), static_cast<long long>(report.object_pixels),
-                   static_cast<long long>(report.other_pixels), options.beta, report.objective, seconds, out->c_str());
-    }
-    if (overlays) std::filesystem::create_directories(*overlays);
-    std::set<std::string> names;  // two images of one name (in two folders) get NAME and NAME_2
-    unveil::CsvTableWriter<ScoreRow> table(&std::cout, ScoreFields(), "standard output");
-    for (const auto* set : {&fit_set, &test_set}) {
-      const std::string name = set == &fit_set ? "fit" : "test";
-      ScoreRow all{name, "all", {}};
-      for (const unveil::LabelledImage& image : *set) {
-        const cv::Mat labels = unveil::Segment(image.bgr, params);
-        const ScoreRow row{name, image.name, unveil::ScoreSegmentation(labels, image.mask)};
-        table.Write(row);
-        all.score += row.score;
-        if (overlays) {
-          const std::string stem_name = std::filesystem::path(image.name).stem().string();
-          std::string name = stem_name;
-          for (int n = 2; !names.insert(name).second; ++n) name = stem_name + "_" + std::to_string(n);
-          const std::string stem = *overlays + "/" + name;
-          UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_overlay.png", unveil::SegmentationOverlay(image.bgr, image.mask, labels)),
-                              stem << "_overlay.png: cannot write");
-          UNVEIL_THROW_UNLESS(cv::imwrite(stem + "_labels.png", labels), stem << "_labels.png: cannot write");
-        }
-      }
-      if (set->size() > 1) table.Write(all);
-    }
-    if (model && fit_set.size() >= 2 && !no_cross_validate) {
-      const auto cv_start = std::chrono::steady_clock::now();
-      const unveil::CrossValidation validation = unveil::CrossValidateSegmentation(fit_set, options, base);
-      for (const unveil::CrossValidationFold& fold : validation.folds) {
-        table.Write({"cross-validation", fold.held_out, fold.score});
-      }
-      table.Write({"cross-validation", "all", validation.pooled});
-      std::fprintf(stderr, "unveil-fit-segmentation: cross-validated (each of the %zu images held out of a fit): %.2f s\n",
-                   fit_set.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - cv_start).count());
-    }
-    return 0;
-  });
+  return unveil::RunCli("unveil-fit-segmentation", app, argc, argv, [&f]() { return Run(f); });
 }

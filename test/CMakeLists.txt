@@ -78,6 +78,8 @@ target_compile_definitions(closed_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_S
 unveil_test(scene_world_test unveil_sim)
 unveil_test(paper_scenes_test unveil_sim)
 unveil_test(study_test unveil_study)
+unveil_test(study_request_test unveil_study)
+target_compile_definitions(study_request_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(paper_sensor_test unveil_study)
 
 add_custom_target(unveil_threaded_tests DEPENDS ${UNVEIL_THREADED_TESTS})

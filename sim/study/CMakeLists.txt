@@ -9,5 +9,6 @@ add_library(unveil_study
   closed_loop.cc
   run_files.cc
   vine_study.cc
+  study_request.cc
 )
 target_link_libraries(unveil_study PUBLIC unveil_sim PRIVATE unveil_warnings)
