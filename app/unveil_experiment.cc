@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include "app/camera_flags.h"
 #include "app/cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
@@ -24,10 +25,11 @@ namespace {
 
 struct Flags {
   std::string scene, out;
-  std::optional<std::string> params, segmentation, controller;
+  std::optional<std::string> params, controller;
   std::optional<double> t_max, camera_rate, settle_threshold;
   std::optional<int> camera_stride;
-  std::optional<std::string> camera_engine, depth_artefacts;
+  std::optional<std::string> camera_engine;
+  unveil::CameraFlags camera;
   bool no_plots{false};
 };
 
@@ -36,11 +38,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   config.scene = unveil::LoadSceneFile(flags.scene);
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
-  if (flags.segmentation) {
-    config.segmentation =
-        unveil::LoadSegmentationParams(*flags.segmentation, config.segmentation, &config.depth_cleaning);
-  }
-  if (flags.depth_artefacts) unveil::ApplyDepthArtefacts(*flags.depth_artefacts, &config.scene.camera, &config.faults);
+  unveil::ApplyCameraFlags(flags.camera, &config.scene, &config.segmentation, &config.depth_cleaning, &config.faults);
   if (flags.t_max) config.t_max = *flags.t_max;
   if (flags.camera_rate) config.camera_rate = *flags.camera_rate;
   if (flags.settle_threshold) config.settle_threshold = *flags.settle_threshold;
@@ -93,20 +91,17 @@ int main(int argc, char** argv) {
   app.add_option("--out", flags.out, "output folder")->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   unveil::AddControllerFlag(app, &flags.controller);
-  app.add_option("--segmentation", flags.segmentation,
-                 "the perception file: segmentation and depth cleaning (YAML; default those of "
-                 "data/params/red_segmentation_sim.yaml)");
-  app.add_option("--depth-artefacts", flags.depth_artefacts,
-                 "d435: add a RealSense D435's depth artefacts to the renders (flying pixels, stereo shadow, "
-                 "dropouts, z² noise); clean them with the perception file's depth_edge_ratio and speckle_max_area "
-                 "(--segmentation, e.g. data/params/red_segmentation_sim_d435.yaml)");
-  app.add_option("--t-max", flags.t_max, "time limit (s, default 30)");
-  app.add_option("--camera-rate", flags.camera_rate, "camera frames per second (default 15)");
+  unveil::AddCameraFlags(app, &flags.camera);
+  const unveil::ClosedLoopConfig defaults;
+  app.add_option("--t-max", flags.t_max, "time limit (s, default " + unveil::FormatNumber(defaults.t_max, 0) + ")");
+  app.add_option("--camera-rate", flags.camera_rate,
+                 "camera frames per second (default " + unveil::FormatNumber(defaults.camera_rate, 0) + ")");
   app.add_option("--camera-stride", flags.camera_stride,
                  "render every N-th pixel (overrides the scene's stride; 1 = full resolution)");
   app.add_option("--camera-engine", flags.camera_engine,
                  "ray casts: analytic (default) or bullet (the reference engine); overrides the scene's");
-  app.add_option("--settle-threshold", flags.settle_threshold, "settled when |twist| stays below (default 2e-3)");
+  app.add_option("--settle-threshold", flags.settle_threshold,
+                 "settled when |twist| stays below (default " + unveil::FormatNumber(defaults.settle_threshold, 0) + ")");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
   return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {
     return Run(flags, unveil::ExecutableDir());

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/camera_flags.h"
 #include "app/cli.h"
 #include "app/lcm_process.h"
 #include "sim/lcm/sim_node.h"
@@ -27,7 +28,7 @@ struct Flags {
   std::optional<std::string> out;
   bool stop_when_settled{false};
   int camera_threads{0};
-  std::optional<std::string> segmentation, depth_artefacts;
+  unveil::CameraFlags camera;
 };
 
 int Run(const Flags& flags) {
@@ -35,11 +36,7 @@ int Run(const Flags& flags) {
   UNVEIL_THROW_UNLESS(flags.speed > 0.0 && flags.speed <= 100.0, "--speed must be in (0, 100], got " << flags.speed);
   unveil::SimNodeConfig config;
   config.scene = unveil::LoadSceneFile(flags.scene);
-  if (flags.segmentation) {
-    config.segmentation =
-        unveil::LoadSegmentationParams(*flags.segmentation, config.segmentation, &config.depth_cleaning);
-  }
-  if (flags.depth_artefacts) unveil::ApplyDepthArtefacts(*flags.depth_artefacts, &config.scene.camera, &config.faults);
+  unveil::ApplyCameraFlags(flags.camera, &config.scene, &config.segmentation, &config.depth_cleaning, &config.faults);
   config.async_camera = true;  // the states keep their 500 Hz while a frame renders
   // One thread per core by default. Measured on 2 cores (4 s runs): 2 threads
   // take 58 of 60 frames with 15-17 steps over a period late; 1 thread leaves
@@ -105,11 +102,6 @@ int main(int argc, char** argv) {
   app.add_option("--camera-threads", flags.camera_threads,
                  "threads rendering the camera (default: the scene's, 0 = one per core)");
   app.add_flag("--stop-when-settled", flags.stop_when_settled, "stop when the servo's status says settled");
-  app.add_option("--segmentation", flags.segmentation,
-                 "the perception file: segmentation and depth cleaning (YAML; default those of "
-                 "data/params/red_segmentation_sim.yaml)");
-  app.add_option("--depth-artefacts", flags.depth_artefacts,
-                 "d435: a RealSense D435's depth artefacts in the renders (flying pixels, stereo shadow, dropouts, "
-                 "noise); none (the default)");
+  unveil::AddCameraFlags(app, &flags.camera);
   return unveil::RunCli("unveil-sim", app, argc, argv, [&flags]() { return Run(flags); });
 }

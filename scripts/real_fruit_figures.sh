@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's figures of the segmentation fitted on real images: the two
+# The figures of docs/perception.md: the segmentation fitted on real images: the two
 # D435i orchard frames of ../shared/data/real-fruit (not in this repository;
 # GPL-3.0, see its README). Masks from their boxes, then each model fitted on
 # one frame and scored on the other, both ways, for each beta of the grid

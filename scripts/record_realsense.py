@@ -7,7 +7,7 @@ For each frameset the depth is aligned to the colour stream by the SDK (rs.align
   OUT/frame_NNNNNN_depth.png       16-bit depth, aligned to colour, in units of depth_scale
   OUT/frame_NNNNNN_intrinsics.yaml fx fy cx cy of the colour stream, depth_scale of the depth sensor
 
-which `unveil-replay --input OUT` reads (README "Perception and offline replay"); the names'
+which `unveil-replay --input OUT` reads (docs/perception.md); the names'
 order is time order.
 
 Setup, once (pyrealsense2 is the SDK's own wheel on PyPI; Debian 12 packages no librealsense):

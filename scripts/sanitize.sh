@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer builds and the fuzzers (README, "Robustness"): every test
+# The sanitizer builds and the fuzzers (docs/robustness.md): every test
 # under AddressSanitizer + UndefinedBehaviorSanitizer (preset asan, clang 14,
 # in build-asan/), each libFuzzer target for a while (scripts/fuzz.sh), and
 # the threaded tests (ctest label "threads": the study's workers, the

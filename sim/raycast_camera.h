@@ -12,7 +12,7 @@
 ///   exactly, in double precision, with those (sphere, box, cylinder,
 ///   capsule: closed solids; the elliptic leaf: a zero-thickness disc, both
 ///   faces). A ray that starts inside a solid hits it at its origin.
-/// - kBullet (the reference, as before issue 10): btCollisionWorld::rayTest
+/// - kBullet (the reference): btCollisionWorld::rayTest
 ///   with the exact GJK convex cast, one collision world per thread (Bullet
 ///   is not thread-safe for rayTest on one world); its leaves are fans of 32
 ///   triangles inscribed in the ellipse, and it works in single precision.

@@ -144,7 +144,7 @@ if(UNVEIL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(unveil-perception-benchmark perception_benchmark.cc)
   target_link_libraries(unveil-perception-benchmark PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
-  # The benchmarks with fixed case names (issue 10): build/bin/unveil-bench.
+  # The benchmarks with fixed case names: build/bin/unveil-bench.
   add_executable(unveil-bench bench.cc)
   target_link_libraries(unveil-bench PRIVATE unveil_study benchmark::benchmark unveil_warnings)
   target_compile_definitions(unveil-bench PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -174,7 +174,7 @@ add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_process
 set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
-# build/test/lcm_soak --minutes 30; README "Robustness").
+# build/test/lcm_soak --minutes 30; docs/robustness.md).
 add_executable(lcm_soak lcm_soak.cc)
 target_link_libraries(lcm_soak PRIVATE unveil_sim_node unveil_servo unveil_warnings)
 target_compile_definitions(lcm_soak PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

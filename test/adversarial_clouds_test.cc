@@ -1,4 +1,4 @@
-// The servo task under adversarial clouds (issue 12, part 3): for every
+// The servo task under adversarial clouds: for every
 // controller, each hostile cloud and ROI centre gives a finite twist within
 // the velocity limits, and the diagnostics say what happened.
 #include <cmath>

@@ -1,5 +1,5 @@
 // unveil-bench: the benchmarks whose case names stay fixed, so that results
-// compare across commits (issue 10). Report ratios between cases of one run
+// compare across commits. Report ratios between cases of one run
 // (this machine is shared and noisy):
 //   build/bin/unveil-bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //

@@ -100,7 +100,7 @@ void BM_CloudToTwist_Udpm(benchmark::State& s) {
                                       "?ttl=0&recv_buf_size=4194304";
   lcm::LCM servo_bus(url), camera_bus(url);
   if (!servo_bus.good() || !camera_bus.good()) {
-    s.SkipWithError("udpm does not open here (no multicast route? see the README)");
+    s.SkipWithError("udpm does not open here (no multicast route? see docs/lcm.md)");
     return;
   }
   unveil::ServoNodeConfig config;

@@ -1,4 +1,4 @@
-// The soak (issue 12, part 4): the simulator and the servo as the LCM nodes
+// The soak: the simulator and the servo as the LCM nodes
 // unveil-sim and unveil-servo run (SimNode, ServoNode), on one in-process bus
 // (memq://), in lock step at 500 Hz and as fast as the machine goes, for
 // --minutes of simulated time. Every camera frame is rendered (15 Hz: in

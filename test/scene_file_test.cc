@@ -100,6 +100,13 @@ TEST_F(BadScene, ErrorsNameFileLineAndField) {
             path_ + ":3: camera: engine must be analytic or bullet, got 'optix'");
   EXPECT_EQ(ErrorOf(head_ + "  - {name: [a, b], shape: sphere, radius: 0.1, ooi: true}\n"),
             path_ + ":5: primitives[0]: name: expected a name");
+  // A key given twice is refused, at any depth, with both lines (the second
+  // would otherwise be silently ignored).
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: sphere, radius: 0.1, ooi: true}\n"
+                            "roi: {center: [0, 0, 1], radius: 0.4}\n"),
+            path_ + ":6: 'roi' is given twice (first on line 1)");
+  EXPECT_EQ(ErrorOf(head_ + "  - {name: s, shape: sphere, radius: 0.1, radius: 0.2, ooi: true}\n"),
+            path_ + ":5: 'radius' is given twice (first on line 5)");
 }
 
 }  // namespace

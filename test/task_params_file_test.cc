@@ -66,6 +66,10 @@ TEST_F(TaskParamsFile, RoundTripKeepsEveryField) {
   ExpectSame(LoadTaskParams(path_, UnveilTaskParams::PaperSimulation()), p);
 }
 
+TEST_F(TaskParamsFile, AFieldGivenTwiceIsRefused) {
+  EXPECT_EQ(ErrorOf("k: 0.07\nd_0: 0.3\nk: 0.08\n"), path_ + ":3: 'k' is given twice (first on line 1)");
+}
+
 TEST_F(TaskParamsFile, AbsentFieldsKeepTheBase) {
   const UnveilTaskParams p = LoadTaskParams(Write("k: 0.07\n"), UnveilTaskParams::PaperSimulation());
   EXPECT_EQ(p.occlusion.k, 0.07);

@@ -7,6 +7,7 @@
 
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
+#include "lib/common/yaml_reader.h"
 
 namespace unveil {
 namespace {
@@ -20,14 +21,7 @@ std::string Where(const std::string& path, const YAML::Node& node) {
 void ReadYamlFields(const std::string& path, const std::vector<YamlField>& fields,
                     const std::function<void()>& validate,
                     const std::vector<std::string>& required) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    UNVEIL_THROW_UNLESS(false, path << ": cannot open the parameter file");
-  } catch (const YAML::Exception& e) {
-    UNVEIL_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg);
-  }
+  const YAML::Node root = LoadYamlFile(path, "parameter file");
   UNVEIL_THROW_UNLESS(root.IsMap() || (root.IsNull() && required.empty()),
                       path << ": expected a map of parameter fields");
   for (const std::string& name : required) {

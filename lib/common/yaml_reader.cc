@@ -1,10 +1,38 @@
 #include "lib/common/yaml_reader.h"
 
+#include <map>
+
 namespace unveil {
+namespace {
+
+// Every map in `node`, at any depth: a key given twice is refused with both
+// lines (yaml-cpp keeps both entries and node["key"] reads the first, so
+// the second would be silently ignored).
+void RefuseRepeatedKeys(const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    for (const YAML::Node& item : node) RefuseRepeatedKeys(item, path);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> lines;  // key -> the line it was first given on
+  for (const auto& entry : node) {
+    if (entry.first.IsScalar()) {
+      const int line = entry.first.Mark().line + 1;
+      const auto [first, inserted] = lines.emplace(entry.first.Scalar(), line);
+      UNVEIL_THROW_UNLESS(inserted, path << ":" << line << ": '" << entry.first.Scalar()
+                                         << "' is given twice (first on line " << first->second << ")");
+    }
+    RefuseRepeatedKeys(entry.second, path);
+  }
+}
+
+}  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
   try {
-    return YAML::LoadFile(path);
+    YAML::Node root = YAML::LoadFile(path);
+    RefuseRepeatedKeys(root, path);
+    return root;
   } catch (const YAML::BadFile&) {
     UNVEIL_THROW_UNLESS(false, path << ": cannot open the " << what);
   } catch (const YAML::Exception& e) {

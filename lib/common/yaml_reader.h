@@ -16,8 +16,9 @@
 
 namespace unveil {
 
-/// Loads `path`; throws InputError "PATH: cannot open the WHAT" or
-/// "PATH:LINE: not valid YAML: ...".
+/// Loads `path`; throws InputError "PATH: cannot open the WHAT",
+/// "PATH:LINE: not valid YAML: ...", or, for a key given twice in one map
+/// (at any depth), "PATH:LINE: 'KEY' is given twice (first on line N)".
 YAML::Node LoadYamlFile(const std::string& path, const std::string& what);
 
 /// The reading context: the file, and each node's line for every error.

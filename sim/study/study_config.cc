@@ -18,7 +18,7 @@ StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
     config.fov.limited = false;
   } else if (protocol == "calibrated") {
     // Chosen so that the mean initial visibility over seeds 1..100 is close to
-    // the paper's 48.09 % (README, "Reproducing the paper's study"): a
+    // the paper's 48.09 % (docs/paper-study.md): a
     // RealSense-like field of view and larger occluders. The controller keeps
     // the paper's parameters and sees the occluders as a depth camera would,
     // as points on their visible surfaces: with the centres alone it cannot

@@ -31,7 +31,7 @@ struct StudyConfig {
   /// the duration is when that final quiet stretch began. 1e-2: at 1 cm/s
   /// the camera moves less than 1 mm between two 15 Hz frames. The barrier's
   /// push fades like (d_0 − r̂)³, so the twist decays slowly at the end and
-  /// the duration depends on this threshold (README: sensitivity).
+  /// the duration depends on this threshold (docs/paper-study.md).
   double settle_threshold{1e-2};
   double settle_hold{0.5};
   int threads{0};  ///< 0: one per core

@@ -11,8 +11,8 @@
 # the last one; the comparison matches rows by t. The cases cut short by
 # their time limit (calibrated_tmax_*, vine_tmax_*) were added later,
 # recorded with the same binaries (built at that commit) as the others.
-# The vine cases were recorded with Bullet's ray casts, the camera engine
-# before issue 10 (now --camera-engine bullet; the default is analytic).
+# The vine cases are recorded with Bullet's ray casts, the reference engine
+# (--camera-engine bullet; the default is the analytic one).
 set -euo pipefail
 mode=$1 bin=$2
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
