@@ -63,7 +63,9 @@ void RecordController(const ServoController& controller, StepRecord* record);
 /// Every column a per-step CSV may have: t (s), step, the camera pose (px,
 /// py, pz in m; qw, qx, qy, qz), q1..q6 (rad), n_ooi, n_obstacle,
 /// active_pairs, min_r_hat (m), theta (rad), f (m²), dist_roi (m), the twist
-/// vx, vy, vz (m/s), wx, wy, wz (rad/s) and its parts v_c1_* and v_c2_*,
+/// vx, vy, vz (m/s), wx, wy, wz (rad/s) and its parts v_c1_* (reaching) and
+/// v_c2_* (the controller's own term: the paper's v_c2 for paper and
+/// unveil+, mts's climb, nbv's motion to its goal, zero for reach),
 /// saturation_scale, cloud_age (s), status, new_frame, visible,
 /// visible_ooi_px, segmented_ooi_px, unoccluded_ooi_px, unveiled, sigma_min, joint_speed_scale,
 /// at_position_limit, frame, file.

@@ -20,7 +20,11 @@ struct SceneResult {
   double final_visible{0.0};    ///< ... at the end
   double duration{0.0};         ///< s; t_max when not settled
   bool settled{false};
-  bool success{false};          ///< every OOI sample visible at the end
+  /// The protocol's judgement of the final view: the paper's protocols,
+  /// every OOI sample visible (paper_study.cc); the vine families, the OOI
+  /// pixels seen at least success_ratio (0.95) of those the same view shows
+  /// with nothing in front (vine_study.cc).
+  bool success{false};
   double min_r_hat{0.0};        ///< smallest r̂ over the run (m), +∞ if none
   double final_distance_roi{0.0};  ///< ‖p_r‖ at the end (m)
   double final_theta{0.0};         ///< θ at the end (rad)
