@@ -132,11 +132,16 @@ add_test(NAME study_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_pro
          ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/study_protocols)
 set_tests_properties(study_protocols PROPERTIES TIMEOUT 300)
 
-# The servo and the replay link no simulator (no Bullet).
-add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_simulator_test.sh
+# The layering on the executables (and at configure time: unveil_check_no_link
+# in CMakeLists.txt): the servo and the replay link no simulator (no Bullet);
+# the simulator and the studies link no LCM (liblcm.so, not liblcms2).
+add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_none_of_test.sh simulator
+         "bullet|Bullet"
+         "unveil::(RaycastCamera|SceneWorld|SimNode|SimulatedUr5e|CameraSensor|PaperVisibilitySensor|FreeCamera|LoadSceneFile|RunClosedLoop|RunScene)"
          $<TARGET_FILE:unveil-servo> $<TARGET_FILE:unveil-replay>)
-# The simulator and the studies link no LCM (the CMake check: unveil_check_no_link in CMakeLists.txt).
-add_test(NAME simulator_links_no_lcm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_no_lcm_test.sh
+add_test(NAME simulator_links_no_lcm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_none_of_test.sh LCM
+         "liblcm[.]so"
+         "unveil::(SimNode|ServoNode|LcmCloudSensor|RunSimProcess|ToCloudMessage|ToTwistMessage)|lcm::LCM"
          $<TARGET_FILE:unveil-study> $<TARGET_FILE:unveil-experiment> $<TARGET_FILE:unveil-make-samples>)
 
 # Benchmarks: built, not run by ctest (a time is never asserted in a test).
