@@ -6,10 +6,13 @@
 /// `--controller` and its help, `--compare`'s lists and skip rule, the task
 /// file's fields and the tests' lists all read this registry.
 ///
-///   RegisterController({"mine", "my controller", ...});  // e.g. from a test
+///   ControllerEntry mine;  // name, help, defaults, make, ... (e.g. in a test)
+///   RegisterController(std::move(mine));
 ///   UnveilTaskParams params;
-///   ApplyControllerSpec("mine", &params);
+///   ApplyControllerSpec("mine", &params.controller, &params.own);
 ///   UnveilTask task(params);  // the shell, running "mine"
+///
+/// Register before tasks are made on other threads: the lookups take no lock.
 
 #include <deque>
 #include <functional>
@@ -55,7 +58,7 @@ void RegisterController(ControllerEntry entry);
 const std::deque<ControllerEntry>& Controllers();
 /// The entry named `name`, or nullptr.
 const ControllerEntry* FindController(const std::string& name);
-/// "reach, paper, unveil+, mts or nbv": the names, for messages.
+/// "reach, paper, mts, nbv or unveil+": the names, for messages.
 std::string ControllerNames();
 /// The --controller help text, from the entries.
 std::string ControllerHelp();

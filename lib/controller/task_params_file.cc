@@ -1,5 +1,8 @@
 #include "lib/controller/task_params_file.h"
 
+#include <set>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <variant>
 #include <vector>
@@ -33,6 +36,10 @@ std::vector<YamlField> Fields(UnveilTaskParams* p) {
       {"vc2_threads", &p->occlusion.threads},
   };
   for (const YamlField& f : p->own.Fields()) fields.push_back(f);
+  std::set<std::string> names;  // a controller's field named as the shell's would be read twice
+  for (const YamlField& f : fields) {
+    if (!names.insert(f.name).second) throw std::logic_error(std::string("task file: field '") + f.name + "' twice");
+  }
   return fields;
 }
 

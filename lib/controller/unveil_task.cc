@@ -120,6 +120,7 @@ void UnveilTask::reset() {
   filtered_.setZero();
   output_.setZero();
   diagnostics_ = UnveilDiagnostics();
+  diagnostics_.own = controller_->Diagnostics();  // its names from the start
 }
 
 void UnveilTask::setRoiCenter(const Eigen::Vector3d& p_r_C) {

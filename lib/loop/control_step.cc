@@ -14,7 +14,7 @@ void ControlStep::TakeCloud(const ClassifiedCloud& cloud, ServoController* contr
 }
 
 bool ControlStep::Command(long long step, const Eigen::Isometry3d& X_WC, ServoController* controller,
-                          StepRecord* record) {
+                          StepRecord* record, bool judge) {
   p_r_C_ = X_WC.inverse() * roi_center_W_;
   controller->setRoiCenter(p_r_C_);
   controller->setCameraPose(X_WC);
@@ -23,6 +23,7 @@ bool ControlStep::Command(long long step, const Eigen::Isometry3d& X_WC, ServoCo
   RecordController(*controller, record);
   // A step that commands zero for a reason (stale or invalid input) is not
   // a settled motion.
+  if (!judge) return settle_.settled();
   const bool ok = controller->diagnostics().status == TaskStatus::kOk;
   return settle_.Update(step, ok ? controller->twist().norm() : std::numeric_limits<double>::infinity());
 }

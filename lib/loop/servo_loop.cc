@@ -106,19 +106,21 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
     }
     if (step == max_steps && !config.command_at_t_max) break;
     const auto start = Clock::now();
-    const bool settled = control.Command(step, record.X_WC, controller, &record);
+    // The last step (t_max) and a run that does not stop when settled are
+    // not judged: such a run has not settled.
+    const bool judged = config.stop_when_settled && step != max_steps;
+    const bool settled = control.Command(step, record.X_WC, controller, &record, judged);
     result.controller_time_s += seconds_since(start);
     robot->SetVelocity(controller->twist());
     robot->Record(&record);
     sensor->Record(&record);
     result.metrics.Add(record);
     if (on_step) on_step(record);
-    if (step == max_steps || (config.stop_when_settled && settled)) break;
+    if (step == max_steps || (judged && settled)) break;
     robot->Advance(dt);
   }
   result.steps = step;
-  // (Without stop_when_settled the run goes on to its end: not settled.)
-  result.settled = config.stop_when_settled && control.settle().settled();
+  result.settled = control.settle().settled();
   result.duration = result.settled ? control.settle().quiet_since() * dt
                                    : (result.input_ended || std::isinf(config.t_max) ? step * dt : config.t_max);
   result.X_WC = robot->X_WC();

@@ -23,7 +23,8 @@ class LcmCloudSensor final : public Sensor {
   bool Receive(const lcm::ReceiveBuffer& buffer, std::string* why);
   /// Takes the cloud received last, with its own capture time and pose (its
   /// points moved out, not copied), or nothing when none has come since the
-  /// last one taken.
+  /// last one taken (the servo node takes one only when one came; a loop
+  /// that reads nothing as the end of its input must not poll it).
   std::optional<ClassifiedCloud> Take();
   /// The sensor interface's: Take() (the robot's pose and time are not used:
   /// the message says where and when it was taken).

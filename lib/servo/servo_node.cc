@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "lib/common/check.h"
 #include "lib/lcm/channels.h"
 #include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
@@ -23,6 +24,9 @@ ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder reco
     : bus_(bus), recorder_(std::move(recorder)), config_(config), task_(config.task),
       control_(config.roi_center_W, config.settle_threshold, config.settle_hold, config.task.control_period),
       params_json_(config.ParametersJson().dump()) {
+  UNVEIL_THROW_UNLESS(!FindController(config.task.controller)->NeedsScene(),
+                      "--controller " << config.task.controller
+                                      << " scores views of a simulated scene: the servo has none");
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
   PublishParams(0);
@@ -70,7 +74,12 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
   }
   cloud_utime_ = utime;
   ++counters_.clouds;
-  ControlStep::TakeCloud(*cloud, &task_);
+  try {
+    ControlStep::TakeCloud(*cloud, &task_);
+  } catch (const InputError& e) {  // never through LCM's callback
+    ++counters_.bad_clouds;
+    counters_.last_error = std::string(kCloudChannel) + ": " + e.what();
+  }
 }
 
 void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
