@@ -124,7 +124,7 @@ set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
 # A study's shards, merged, equal its single run.
 add_test(NAME study_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_shards_test.sh
          ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:golden_compare>)
-set_tests_properties(study_shards PROPERTIES TIMEOUT 300)
+set_tests_properties(study_shards PROPERTIES TIMEOUT 900)  # (several times slower under ASan)
 add_test(NAME study_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_compare_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(study_compare PROPERTIES TIMEOUT 300)
 # Every protocol once, with its figures.
