@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace unveil {
 
@@ -56,6 +57,16 @@ class InputError : public std::runtime_error {
  private:
   std::string message_, check_;
 };
+
+/// The choices an error message offers: "a, b or c" (each word between
+/// `quote`s).
+inline std::string ListOfChoices(const std::vector<std::string>& words, const std::string& quote = "") {
+  std::string list;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + quote + words[i] + quote;
+  }
+  return list;
+}
 
 /// Throws `e` again with `context` before its message ("file:line: "),
 /// keeping its check.

@@ -84,13 +84,9 @@ const ControllerEntry* FindController(const std::string& name) {
 }
 
 std::string ControllerNames() {
-  std::string names;
-  const std::deque<ControllerEntry>& entries = Entries();
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (i > 0) names += i + 1 == entries.size() ? " or " : ", ";
-    names += entries[i].name;
-  }
-  return names;
+  std::vector<std::string> names;
+  for (const ControllerEntry& e : Entries()) names.push_back(e.name);
+  return ListOfChoices(names);
 }
 
 std::string ControllerHelp() {

@@ -19,8 +19,10 @@ bool ControlStep::Command(long long step, const Eigen::Isometry3d& X_WC, ServoCo
   controller->setRoiCenter(p_r_C_);
   controller->setCameraPose(X_WC);
   controller->computeControlLaw();
-  record->dist_roi = p_r_C_.norm();
-  RecordController(*controller, record);
+  if (record != nullptr) {
+    record->dist_roi = p_r_C_.norm();
+    RecordController(*controller, record);
+  }
   // A step that commands zero for a reason (stale or invalid input) is not
   // a settled motion.
   if (!judge) return settle_.settled();

@@ -34,8 +34,9 @@ class ControlStep {
   /// A cloud arrived: its points go to the controller with its pose.
   static void TakeCloud(const ClassifiedCloud& cloud, ServoController* controller);
   /// Control step `step` at camera pose X_WC: the controller's command
-  /// (controller->twist()), its part of `record` (and dist_roi), and, with
-  /// `judge`, the settle detector fed. Returns true while settled.
+  /// (controller->twist()), its part of `record` (and dist_roi; nullptr:
+  /// no record), and, with `judge`, the settle detector fed. Returns true
+  /// while settled.
   bool Command(long long step, const Eigen::Isometry3d& X_WC, ServoController* controller, StepRecord* record,
                bool judge = true);
 

@@ -103,7 +103,7 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   }
   state_utime_ = state->utime;
   const long long cycle = cycle_++;
-  const bool settled = control_.Command(cycle, state->X_WC, &task_, &record_);
+  const bool settled = control_.Command(cycle, state->X_WC, &task_, nullptr);  // (its status is its record)
   ever_ok_ = ever_ok_ || task_.status() == TaskStatus::kOk;
   // The utime of the quiet stretch's first cycle (that state's own).
   const long long quiet_since = control_.settle().quiet_since();

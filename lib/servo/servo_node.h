@@ -90,7 +90,6 @@ class ServoNode {
   ServoNodeCounters counters_;
   bool ever_ok_{false};
   ControlStep control_;  // the loop's control step
-  StepRecord record_;     // its record of the last cycle (reused)
   long long cycle_{0};
   std::int64_t quiet_since_utime_{-1};
   std::int64_t status_utime_{-1};  // utime of the last status published, < 0: none

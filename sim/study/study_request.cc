@@ -333,12 +333,9 @@ const StudyProtocol* FindStudyProtocol(const std::string& name) {
 }
 
 std::string StudyProtocolNames() {
-  std::string names;
-  const std::vector<StudyProtocol>& all = StudyProtocols();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    names += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + ("'" + all[i].name + "'");
-  }
-  return names;
+  std::vector<std::string> names;
+  for (const StudyProtocol& p : StudyProtocols()) names.push_back(p.name);
+  return ListOfChoices(names, "'");
 }
 
 std::string PerProtocol(const std::function<double(const StudyProtocol&)>& value) {
