@@ -98,13 +98,13 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
 // its twists compared with the ones replayed.
 int RunLog(const Flags& flags) {
   UNVEIL_THROW_UNLESS(flags.scene.has_value(), "--scene is required with an LCM log (the ROI is in the world)");
-  const unveil::RoiDescription roi = unveil::LoadRoiFile(*flags.scene);
+  unveil::RoiDescription roi = unveil::LoadRoiFile(*flags.scene);
   unveil::ServoNodeConfig config;
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::RequireScoredViews(config.task, "unveil-replay");
-  config.task.reaching.roi_radius = flags.roi_radius.value_or(roi.radius);
-  config.roi_center_W = roi.center_W;
+  roi.radius = flags.roi_radius.value_or(roi.radius);
+  config.SetRoi(roi);
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
   unveil::LogReplayOptions options;

@@ -50,8 +50,7 @@ int Run(const Flags& flags) {
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::RequireScoredViews(config.task, "unveil-servo");
-  config.task.reaching.roi_radius = roi.radius;
-  config.roi_center_W = roi.center_W;
+  config.SetRoi(roi);
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
                       "--status-rate must be in [10, 1000] Hz, got " << flags.status_rate);
   config.status_period = 1.0 / flags.status_rate;

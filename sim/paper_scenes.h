@@ -33,8 +33,11 @@ class SceneRandom {
   std::uint64_t s_[4];
 };
 
+/// The paper's obstacles per scene.
+inline constexpr int kPaperSceneObstacles = 5;
+
 /// Generates scene `seed` with `num_ooi_points` ≥ 2 samples at σ = i/(N−1).
 PaperScene GeneratePaperScene(std::uint64_t seed, int num_ooi_points,
-                              int num_obstacles = 5);
+                              int num_obstacles = kPaperSceneObstacles);
 
 }  // namespace unveil

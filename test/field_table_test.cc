@@ -52,6 +52,23 @@ TEST(FieldTable, SpellingsAreTheSameEverywhere) {
   EXPECT_EQ(DescribeFields(Table()).dump(), R"({"x":"m","count":"","name":"","flag":"","x3":"m"})");
 }
 
+// A configuration's fields nest at each '.' and index arrays with [K], in
+// the order of the table, spelled as every table spells its values.
+TEST(FieldTable, NestedNamesMakeObjectsAndArrays) {
+  const FieldTable<Row> nested = {
+      {"a.x", "m", 0, [](const Row& r) -> FieldValue { return r.x; }},
+      {"v[1]", "", 0, [](const Row& r) -> FieldValue { return r.name; }},
+      {"v[0]", "", 0, [](const Row& r) -> FieldValue { return r.flag; }},
+      {"a.b.count", "", 0, [](const Row& r) -> FieldValue { return static_cast<long long>(*r.count); }},
+      {"top", "", 0, [](const Row&) -> FieldValue { return -std::numeric_limits<double>::infinity(); }},
+  };
+  EXPECT_EQ(ToNestedJsonObject(Row{0.5, 7, "n", true}, nested).dump(),
+            R"({"a":{"x":0.5,"b":{"count":7}},"v":[true,"n"],"top":"-inf"})");
+  // Without a '.' or '[', as ToJsonObject().
+  EXPECT_EQ(ToNestedJsonObject(Row{0.1, 3, "plain", true}, Table()).dump(),
+            ToJsonObject(Row{0.1, 3, "plain", true}, Table()).dump());
+}
+
 // Exact numbers read back to the same double.
 TEST(FieldTable, NumbersRoundTrip) {
   for (double v : {0.1, 1.0 / 3.0, 2.0 / 3.0 * 1e-300, 6.02214076e23, -0.0, 5e-324}) {

@@ -102,6 +102,23 @@ bool ParseCell(const std::string& cell, double* value) {
 
 namespace internal {
 
+nlohmann::ordered_json& NestedMember(nlohmann::ordered_json* object, const std::string& name) {
+  nlohmann::ordered_json* at = object;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t dot = name.find('.', begin);
+    const std::string part = name.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
+    const std::size_t bracket = part.find('[');
+    if (bracket == std::string::npos) {
+      at = &(*at)[part];
+    } else {
+      at = &(*at)[part.substr(0, bracket)][std::stoul(part.substr(bracket + 1))];
+    }
+    if (dot == std::string::npos) return *at;
+    begin = dot + 1;
+  }
+}
+
 void WriteCsvLine(std::ostream* out, const std::string& line, const std::string& name) {
   *out << line << '\n' << std::flush;
   UNVEIL_THROW_UNLESS(out->good(), name << ": writing the CSV failed (disk full?)");

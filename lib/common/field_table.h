@@ -145,6 +145,26 @@ nlohmann::ordered_json ToJsonObject(const Record& record, const FieldTable<Recor
   return object;
 }
 
+namespace internal {
+/// The member of `object` that `name` spells: nested at each '.', an array
+/// element for a part "NAME[K]" ("depth_cleaning.edge_ratio",
+/// "roi_center_W[2]"); created (null) where it is absent.
+nlohmann::ordered_json& NestedMember(nlohmann::ordered_json* object, const std::string& name);
+}  // namespace internal
+
+/// A configuration as a JSON object (the "parameters" of run.json and
+/// summary.json, the servo's parameters message): as ToJsonObject(), each
+/// field's name a path through nested objects and arrays
+/// (internal::NestedMember()).
+template <typename Record>
+nlohmann::ordered_json ToNestedJsonObject(const Record& record, const FieldTable<Record>& fields) {
+  nlohmann::ordered_json object = nlohmann::ordered_json::object();
+  for (const Field<Record>& field : fields) {
+    internal::NestedMember(&object, field.name) = ToJson(field.get(record), field.precision);
+  }
+  return object;
+}
+
 /// The units of `fields` as a JSON object: name -> unit ("" for none).
 template <typename Record>
 nlohmann::ordered_json DescribeFields(const FieldTable<Record>& fields) {

@@ -11,12 +11,23 @@
 
 namespace unveil {
 
+void ServoNodeConfig::SetRoi(const RoiDescription& roi) {
+  roi_center_W = roi.center_W;
+  task.reaching.roi_radius = roi.radius;
+}
+
 nlohmann::ordered_json ServoNodeConfig::ParametersJson() const {
+  using C = ServoNodeConfig;
+  FieldTable<C> t;
+  for (int i = 0; i < 3; ++i) {
+    t.push_back({"roi_center_W[" + std::to_string(i) + "]", "m", 0,
+                 [i](const C& c) -> FieldValue { return c.roi_center_W[i]; }});
+  }
+  t.push_back(MemberField("settle_threshold", "", &C::settle_threshold));
+  t.push_back(MemberField("settle_hold", "s", &C::settle_hold));
+  t.push_back(MemberField("status_period", "s", &C::status_period));
   nlohmann::ordered_json json = TaskParamsJson(task);
-  json["roi_center_W"] = {JsonNumber(roi_center_W.x()), JsonNumber(roi_center_W.y()), JsonNumber(roi_center_W.z())};
-  json["settle_threshold"] = JsonNumber(settle_threshold);
-  json["settle_hold"] = JsonNumber(settle_hold);
-  json["status_period"] = JsonNumber(status_period);
+  json.update(ToNestedJsonObject(*this, t));
   return json;
 }
 

@@ -26,6 +26,7 @@
 #include "lib/controller/unveil_task.h"
 #include "lib/lcm/translators.h"
 #include "lib/loop/control_step.h"
+#include "lib/loop/roi_file.h"
 #include "lib/servo/lcm_cloud_sensor.h"
 
 namespace unveil {
@@ -41,6 +42,8 @@ struct ServoNodeConfig {
   /// add 500 messages/s to a bus whose subscribers queue 30 messages each.
   double status_period{0.02};
   double params_period{1.0};  ///< s between parameter messages (and one at start)
+  /// The ROI of a scene or experiment file: its centre, and the task's radius.
+  void SetRoi(const RoiDescription& roi);
   /// Every parameter, as published on UNVEIL_SERVO_PARAMS and recorded in run.json.
   nlohmann::ordered_json ParametersJson() const;
 };

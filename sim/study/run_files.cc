@@ -109,28 +109,51 @@ nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const 
   return json;
 }
 
+namespace {
+
+// The in-process experiment's own parameters (the task's are its file's fields).
+FieldTable<ClosedLoopConfig> ClosedLoopParameterFields() {
+  using C = ClosedLoopConfig;
+  FieldTable<C> t;
+  t.push_back(MemberField("camera_rate", "Hz", &C::camera_rate));
+  t.push_back(MemberField("control_rate", "Hz", &C::control_rate));
+  t.push_back(MemberField("t_max", "s", &C::t_max));
+  t.push_back(MemberField("settle_threshold", "", &C::settle_threshold));
+  t.push_back(MemberField("settle_hold", "s", &C::settle_hold));
+  t.push_back(MemberField("latency_min", "s", &C::latency_min));
+  t.push_back(MemberField("latency_max", "s", &C::latency_max));
+  t.push_back({"depth_cleaning.depth_edge_ratio", "", 0,
+               [](const C& c) -> FieldValue { return c.depth_cleaning.edge_ratio; }});
+  t.push_back({"depth_cleaning.speckle_max_area", "px", 0,
+               [](const C& c) -> FieldValue { return static_cast<long long>(c.depth_cleaning.speckle_max_area); }});
+  t.push_back({"depth_cleaning.speckle_max_step", "m", 0,
+               [](const C& c) -> FieldValue { return c.depth_cleaning.speckle_max_step; }});
+  const auto fault = [&t](const char* name, const char* unit, auto member) {
+    t.push_back({std::string("perception_faults.") + name, unit, 0, [member](const C& c) -> FieldValue {
+                   using T = std::remove_cv_t<std::remove_reference_t<decltype(c.faults.*member)>>;
+                   if constexpr (std::is_same_v<T, double>) {
+                     return c.faults.*member;
+                   } else {
+                     return static_cast<long long>(c.faults.*member);
+                   }
+                 }});
+  };
+  fault("flying_fraction", "", &PerceptionFaults::flying_fraction);
+  fault("shadow_baseline", "m", &PerceptionFaults::shadow_baseline);
+  fault("hole_blobs", "", &PerceptionFaults::hole_blobs);
+  fault("hole_blob_size", "px", &PerceptionFaults::hole_blob_size);
+  fault("edge_jump", "m", &PerceptionFaults::edge_jump);
+  fault("miss_fraction", "", &PerceptionFaults::miss_fraction);
+  fault("false_blobs", "", &PerceptionFaults::false_blobs);
+  fault("false_blob_size", "px", &PerceptionFaults::false_blob_size);
+  fault("seed", "", &PerceptionFaults::seed);
+  return t;
+}
+
+}  // namespace
+
 nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) {
-  nlohmann::ordered_json p;
-  p["camera_rate"] = JsonNumber(config.camera_rate);
-  p["control_rate"] = JsonNumber(config.control_rate);
-  p["t_max"] = JsonNumber(config.t_max);
-  p["settle_threshold"] = JsonNumber(config.settle_threshold);
-  p["settle_hold"] = JsonNumber(config.settle_hold);
-  p["latency_min"] = JsonNumber(config.latency_min);
-  p["latency_max"] = JsonNumber(config.latency_max);
-  p["depth_cleaning"] = {{"depth_edge_ratio", JsonNumber(config.depth_cleaning.edge_ratio)},
-                         {"speckle_max_area", config.depth_cleaning.speckle_max_area},
-                         {"speckle_max_step", JsonNumber(config.depth_cleaning.speckle_max_step)}};
-  const PerceptionFaults& f = config.faults;
-  p["perception_faults"] = {{"flying_fraction", JsonNumber(f.flying_fraction)},
-                            {"shadow_baseline", JsonNumber(f.shadow_baseline)},
-                            {"hole_blobs", JsonNumber(f.hole_blobs)},
-                            {"hole_blob_size", f.hole_blob_size},
-                            {"edge_jump", JsonNumber(f.edge_jump)},
-                            {"miss_fraction", JsonNumber(f.miss_fraction)},
-                            {"false_blobs", JsonNumber(f.false_blobs)},
-                            {"false_blob_size", f.false_blob_size},
-                            {"seed", f.seed}};
+  nlohmann::ordered_json p = ToNestedJsonObject(config, ClosedLoopParameterFields());
   p.update(TaskParamsJson(config.TaskParams()));
   return p;
 }

@@ -6,6 +6,8 @@
 
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
+#include "sim/paper_scenes.h"
+#include "sim/study/run_files.h"
 
 namespace unveil {
 
@@ -27,22 +29,41 @@ void WriteSummaryJson(const std::string& path, const StudySummary& summary,
 }
 
 nlohmann::ordered_json StudyParametersJson(const StudyConfig& config) {
-  nlohmann::ordered_json p = nlohmann::ordered_json::object();
-  p["protocol"] = config.protocol;
-  p["params_file"] = config.params_file;
-  p["seed"] = config.seed;
-  p["points"] = config.points;
-  p["obstacles"] = 5;
-  p["obstacle_radius"] = JsonNumber(config.obstacle_radius);
-  p["fov"] = config.fov.ToString();
-  p["obstacle_points"] = ToString(config.obstacle_model);
-  p["surface_spacing"] = JsonNumber(config.surface_spacing);
-  p["dt"] = JsonNumber(config.dt);
-  p["t_max"] = JsonNumber(config.t_max);
-  p["settle_threshold"] = JsonNumber(config.settle_threshold);
-  p["settle_hold"] = JsonNumber(config.settle_hold);
-  p["threads"] = ResolvedThreads(config);
+  using C = StudyConfig;
+  FieldTable<C> t;
+  t.push_back({"protocol", "", 0, [](const C& c) -> FieldValue { return c.protocol; }});
+  t.push_back({"params_file", "", 0, [](const C& c) -> FieldValue { return c.params_file; }});
+  t.push_back(MemberField("seed", "", &C::seed));
+  t.push_back(MemberField("points", "", &C::points));
+  t.push_back({"obstacles", "", 0, [](const C&) -> FieldValue { return static_cast<long long>(kPaperSceneObstacles); }});
+  t.push_back(MemberField("obstacle_radius", "m", &C::obstacle_radius));
+  t.push_back({"fov", "", 0, [](const C& c) -> FieldValue { return c.fov.ToString(); }});
+  t.push_back({"obstacle_points", "", 0, [](const C& c) -> FieldValue { return ToString(c.obstacle_model); }});
+  t.push_back(MemberField("surface_spacing", "m", &C::surface_spacing));
+  t.push_back(MemberField("dt", "s", &C::dt));
+  t.push_back(MemberField("t_max", "s", &C::t_max));
+  t.push_back(MemberField("settle_threshold", "", &C::settle_threshold));
+  t.push_back(MemberField("settle_hold", "s", &C::settle_hold));
+  t.push_back({"threads", "", 0, [](const C& c) -> FieldValue { return static_cast<long long>(ResolvedThreads(c)); }});
+  nlohmann::ordered_json p = ToNestedJsonObject(config, t);
   p.update(TaskParamsJson(config.task));
+  return p;
+}
+
+nlohmann::ordered_json VineStudyParametersJson(const VineStudyConfig& config) {
+  using C = VineStudyConfig;
+  FieldTable<C> t;
+  t.push_back({"protocol", "", 0, [](const C& c) -> FieldValue {
+                 return std::string(c.dense ? "vine-dense" : c.noisy ? "vine-noisy" : "vine");
+               }});
+  t.push_back({"perception", "", 0, [](const C&) -> FieldValue { return std::string("camera"); }});
+  t.push_back({"scene", "", 0, [](const C& c) -> FieldValue { return c.scene_path; }});
+  t.push_back(MemberField("seed", "", &C::seed));
+  t.push_back(MemberField("leaf_jitter", "m", &C::leaf_jitter));
+  t.push_back(MemberField("leaf_yaw_jitter_deg", "deg", &C::leaf_yaw_jitter));
+  t.push_back(MemberField("success_ratio", "", &C::success_ratio));
+  nlohmann::ordered_json p = ToNestedJsonObject(config, t);
+  p.update(ClosedLoopParametersJson(config.loop));
   return p;
 }
 

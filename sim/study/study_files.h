@@ -12,6 +12,7 @@
 
 #include "sim/study/scene_result.h"
 #include "sim/study/study_config.h"
+#include "sim/study/vine_study.h"
 
 namespace unveil {
 
@@ -25,6 +26,8 @@ void WriteSummaryJson(const std::string& path, const StudySummary& summary,
                       const nlohmann::ordered_json& parameters);
 /// The paper protocols' parameters: the protocol, its scenes and the task's.
 nlohmann::ordered_json StudyParametersJson(const StudyConfig& config);
+/// The vine protocols' parameters: the protocol, its leaves, the closed loop's.
+nlohmann::ordered_json VineStudyParametersJson(const VineStudyConfig& config);
 
 /// One of N slices of a study's scenes (`--shard K/N`, K from 1): the
 /// contiguous scenes [floor(S·(K−1)/N), floor(S·K/N)) of its S.

@@ -188,18 +188,10 @@ StudySummary RunVine(const StudyRequest& flags) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
-  // The base scene (each run jitters its leaves): its ROI radius is the task's, in summary.json too.
+  // The base scene (each run jitters its leaves; the task's ROI radius is its).
   config.loop.scene = LoadSceneFile(config.scene_path);
-  config.loop.task.reaching.roi_radius = config.loop.scene.roi_radius;
   config.Validate();
-  nlohmann::ordered_json params = {{"protocol", flags.protocol},
-                                    {"perception", "camera"},
-                                    {"scene", config.scene_path},
-                                    {"seed", config.seed},
-                                    {"leaf_jitter", JsonNumber(config.leaf_jitter)},
-                                    {"leaf_yaw_jitter_deg", JsonNumber(config.leaf_yaw_jitter)},
-                                    {"success_ratio", JsonNumber(config.success_ratio)}};
-  params.update(ClosedLoopParametersJson(config.loop));
+  nlohmann::ordered_json params = VineStudyParametersJson(config);
   TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
   const auto start = std::chrono::steady_clock::now();
