@@ -23,17 +23,13 @@ namespace {
 
 struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
-  double t_max{30.0};
-  double speed{1.0};
-  std::optional<std::string> out;
-  bool stop_when_settled{false};
+  unveil::SimProcessOptions process;  // --t-max, --speed, --out, --stop-when-settled
   int camera_threads{0};
   unveil::CameraFlags camera;
 };
 
 int Run(const Flags& flags) {
-  UNVEIL_THROW_UNLESS(flags.t_max > 0.0, "--t-max must be > 0, got " << flags.t_max);
-  UNVEIL_THROW_UNLESS(flags.speed > 0.0 && flags.speed <= 100.0, "--speed must be in (0, 100], got " << flags.speed);
+  flags.process.Validate();
   unveil::SimNodeConfig config;
   config.scene = unveil::LoadSceneFile(flags.scene);
   unveil::ApplyCameraFlags(flags.camera, &config.scene, &config.segmentation, &config.depth_cleaning, &config.faults);
@@ -46,14 +42,9 @@ int Run(const Flags& flags) {
   if (flags.camera_threads > 0) config.scene.camera.threads = flags.camera_threads;
   auto bus = unveil::OpenBus(flags.lcm_url);
   unveil::SimNode sim(bus.get(), config);
-  unveil::SimProcessOptions options;
-  options.t_max = flags.t_max;
-  options.speed = flags.speed;
-  options.out = flags.out;
-  options.stop_when_settled = flags.stop_when_settled;
   unveil::InstallStopHandlers();
   const unveil::SimProcessResult r = unveil::RunSimProcess(
-      bus.get(), &sim, config, options, []() { return unveil::g_stop != 0; },
+      bus.get(), &sim, config, flags.process, []() { return unveil::g_stop != 0; },
       [&sim]() {
         const auto& c = sim.counters();
         std::fprintf(stderr, "unveil-sim: t %5.1f s  %s  OOI points %3d  twists %lld  bad %lld  frames %lld\n",
@@ -80,11 +71,11 @@ int Run(const Flags& flags) {
               r.wall_time_s, r.time, r.time / r.wall_time_s, r.late_steps, r.max_lag_s * 1e3);
   std::printf("  camera frames          %lld taken, %lld skipped (due while one was rendering), %lld published\n",
               sim.counters().frames, sim.counters().frames_skipped, sim.counters().clouds_published);
-  if (flags.out) {
+  if (flags.process.out) {
     if (!r.have_servo_params) {
       std::fprintf(stderr, "unveil-sim: no UNVEIL_SERVO_PARAMS received: run.json has no servo parameters\n");
     }
-    std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.out->c_str());
+    std::printf("  wrote %s/run.csv, run.json, initial.png, final.png\n", flags.process.out->c_str());
   }
   return 0;
 }
@@ -96,12 +87,16 @@ int main(int argc, char** argv) {
   CLI::App app{"unveil-sim: the simulated UR5e and camera as an LCM process"};
   app.add_option("--scene", flags.scene, "scene file")->required();
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
-  app.add_option("--t-max", flags.t_max, "stop after this much simulated time (s, default 30)");
-  app.add_option("--speed", flags.speed, "simulated seconds per wall-clock second (default 1: real time)");
-  app.add_option("--out", flags.out, "write run.csv, run.json, initial.png and final.png here");
+  const unveil::SimProcessOptions defaults;
+  app.add_option("--t-max", flags.process.t_max,
+                 "stop after this much simulated time (s, default " + unveil::FormatNumber(defaults.t_max, 0) + ")");
+  app.add_option("--speed", flags.process.speed,
+                 "simulated seconds per wall-clock second (default " + unveil::FormatNumber(defaults.speed, 0) +
+                     ": real time)");
+  app.add_option("--out", flags.process.out, "write run.csv, run.json, initial.png and final.png here");
   app.add_option("--camera-threads", flags.camera_threads,
                  "threads rendering the camera (default: the scene's, 0 = one per core)");
-  app.add_flag("--stop-when-settled", flags.stop_when_settled, "stop when the servo's status says settled");
+  app.add_flag("--stop-when-settled", flags.process.stop_when_settled, "stop when the servo's status says settled");
   unveil::AddCameraFlags(app, &flags.camera);
   return unveil::RunCli("unveil-sim", app, argc, argv, [&flags]() { return Run(flags); });
 }

@@ -15,6 +15,7 @@ add_library(unveil
   common/yaml_fields.cc
   common/yaml_reader.cc
   common/field_table.cc
+  common/ticks.cc
   loop/settle_detector.cc
   loop/run_metrics.cc
   loop/step_record.cc

@@ -8,6 +8,7 @@
 #include "lib/controller/unveil_plus.h"
 
 #include "lib/common/check.h"
+#include "lib/common/ticks.h"
 
 namespace unveil {
 UnveilTaskParams UnveilTaskParams::PaperSimulation() {
@@ -103,6 +104,7 @@ UnveilTask::UnveilTask(const UnveilTaskParams& params) : params_(params) {
   // Exact discretisation of ẏ = a(y − u) over one period with u held;
   // exp(−∞) = 0 gives alpha = 1, the pass-through.
   filter_alpha_ = 1.0 - std::exp(params_.filter_pole * params_.control_period);
+  timeout_cycles_ = WholePeriods(params_.input_timeout, params_.control_period);
   reset();
 }
 
@@ -112,7 +114,7 @@ void UnveilTask::reset() {
   held_.setZero();
   have_roi_ = have_cloud_ = roi_valid_ = false;
   cloud_valid_ = true;
-  roi_age_ = cloud_age_ = 0.0;
+  roi_age_ = cloud_age_ = 0;
   p_r_C_.setZero();
   v_c1_.setZero();
   v_c2_.setZero();
@@ -125,7 +127,7 @@ void UnveilTask::reset() {
 
 void UnveilTask::setRoiCenter(const Eigen::Vector3d& p_r_C) {
   have_roi_ = true;
-  roi_age_ = 0.0;
+  roi_age_ = 0;
   roi_valid_ = p_r_C.allFinite();
   if (roi_valid_) p_r_C_ = p_r_C;
 }
@@ -154,7 +156,7 @@ void UnveilTask::setPointsAt(const Eigen::Isometry3d& X_WC, const Points3& p_ooi
   held_ = cloud_valid_ ? out.term : Twist::Zero();
   v_c2_ = held_;  // (the record shows it from this cycle)
   have_cloud_ = true;
-  cloud_age_ = 0.0;
+  cloud_age_ = 0;
   diagnostics_.n = field.n;
   diagnostics_.m = field.m;
   diagnostics_.skipped_ooi = field.skipped_ooi;
@@ -183,13 +185,11 @@ void UnveilTask::CommandZero(TaskStatus why) {
 }
 
 vpColVector UnveilTask::computeControlLaw() {
-  // Ages are sums of control periods: allow for their rounding.
-  const double timeout = params_.input_timeout + 1e-9;
-  if (!have_roi_ || roi_age_ > timeout) {
+  if (!have_roi_ || roi_age_ > timeout_cycles_) {
     CommandZero(TaskStatus::kNoRoi);
   } else if (!roi_valid_) {
     CommandZero(TaskStatus::kInvalidRoi);
-  } else if (!have_cloud_ || cloud_age_ > timeout) {
+  } else if (!have_cloud_ || cloud_age_ > timeout_cycles_) {
     CommandZero(TaskStatus::kNoCloud);
   } else if (!cloud_valid_) {
     CommandZero(TaskStatus::kInvalidCloud);
@@ -230,9 +230,9 @@ vpColVector UnveilTask::computeControlLaw() {
     v_c2_ += after_filter;  // (as recorded: the term with its after-filter part)
     diagnostics_.own = controller_->Diagnostics();
   }
-  diagnostics_.cloud_age = cloud_age_;
-  roi_age_ += params_.control_period;
-  cloud_age_ += params_.control_period;
+  diagnostics_.cloud_age = static_cast<double>(cloud_age_) * params_.control_period;
+  ++roi_age_;
+  ++cloud_age_;
 
   vpColVector V_C(6);
   for (int i = 0; i < 6; ++i) V_C[i] = output_[i];

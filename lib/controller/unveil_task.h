@@ -160,14 +160,15 @@ class UnveilTask final : public ServoController {
   UnveilTaskParams params_;
   std::unique_ptr<Controller> controller_;
   double filter_alpha_{1.0};  // 1 − exp(a·T)
+  long long timeout_cycles_{0};  // input_timeout in whole control periods
 
   Eigen::Vector3d p_r_C_{Eigen::Vector3d::Zero()};
   bool roi_valid_{false};
-  double roi_age_{0.0};
+  long long roi_age_{0};  // control periods since the ROI came
   bool have_roi_{false};
   bool have_cloud_{false};
   bool cloud_valid_{true};
-  double cloud_age_{0.0};
+  long long cloud_age_{0};  // ... since the cloud came
   std::optional<Eigen::Isometry3d> X_WC_;  // the latest pose given
 
   Twist v_c1_{Twist::Zero()};

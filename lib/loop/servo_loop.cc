@@ -15,8 +15,9 @@ void ServoLoopConfig::Validate() const {
   UNVEIL_THROW_UNLESS(std::isfinite(control_period) && control_period > 0.0 && control_period <= 0.1,
                       "the control period must be in (0, 0.1] s, got " << control_period);
   UNVEIL_THROW_UNLESS(camera_rate > 0.0, "--camera-rate must be > 0, got " << camera_rate);
-  UNVEIL_THROW_UNLESS(t_max > 0.0 && (std::isinf(t_max) || t_max <= 3600.0),
-                      "--t-max must be in (0, 3600] s, got " << t_max);
+  UNVEIL_THROW_UNLESS(t_max >= control_period && (std::isinf(t_max) || t_max <= 3600.0),
+                      "--t-max must be in [" << control_period << ", 3600] s (a control period at least), got "
+                                             << t_max);
   UNVEIL_THROW_UNLESS(std::isfinite(settle_threshold) && settle_threshold > 0.0,
                       "--settle-threshold must be > 0, got " << settle_threshold);
   UNVEIL_THROW_UNLESS(std::isfinite(settle_hold) && settle_hold >= 0.0,
@@ -41,14 +42,6 @@ double Uniform01(std::uint64_t seed, std::uint64_t k) {
 
 }  // namespace
 
-bool IsFrameStep(long long step, double camera_rate, double control_rate) {
-  if (!(camera_rate < control_rate)) return true;
-  auto frame_of = [&](long long s) {
-    return static_cast<long long>(std::floor(s * camera_rate / control_rate + 1e-9));
-  };
-  return step == 0 || frame_of(step) != frame_of(step - 1);
-}
-
 ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor* sensor,
                              ServoController* controller,
                              const std::function<void(const StepRecord&)>& on_step) {
@@ -58,7 +51,7 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
   const double control_rate = 1.0 / dt;
   const long long max_steps = std::isinf(config.t_max)
                                   ? std::numeric_limits<long long>::max()
-                                  : static_cast<long long>(std::floor(config.t_max / dt + 1e-9));
+                                  : WholePeriods(config.t_max, dt);
   ControlStep control(config.roi_center_W, config.settle_threshold, config.settle_hold, dt);
 
   using Clock = std::chrono::steady_clock;
@@ -87,7 +80,7 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
       if (delayed) {
         const double latency = config.latency_min + (config.latency_max - config.latency_min) *
                                                         Uniform01(config.latency_seed, static_cast<std::uint64_t>(captured));
-        arrival = step + static_cast<long long>(std::ceil(latency / dt - 1e-9));
+        arrival = step + PeriodsToCover(latency, dt);
         if (!in_flight.empty()) arrival = std::max(arrival, in_flight.back().first);
       }
       ++captured;

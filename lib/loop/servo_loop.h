@@ -35,6 +35,7 @@
 #include "lib/loop/run_metrics.h"
 #include "lib/loop/sensor.h"
 #include "lib/loop/step_record.h"
+#include "lib/common/ticks.h"
 
 namespace unveil {
 
@@ -83,12 +84,6 @@ struct ServoLoopResult {
   RunMetrics metrics;
   double wall_time_s{0.0};
 };
-
-/// True when control step `step` takes a camera frame: frame k is taken at the
-/// first step at or after k / camera_rate, so frames come at the camera rate
-/// on average (15 Hz at 500 Hz: every 33 or 34 steps); every step when
-/// camera_rate >= control_rate.
-bool IsFrameStep(long long step, double camera_rate, double control_rate);
 
 ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor* sensor,
                              ServoController* controller,

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 
+#include "lib/common/check.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
+#include "lib/common/ticks.h"
 
 namespace unveil {
 
@@ -14,7 +16,21 @@ SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
       camera_(std::make_unique<CameraSensor>(config.scene.primitives, config.scene.camera, config.segmentation,
                                              config.faults, config.depth_cleaning)),
       fault_rng_(config.fault_seed) {
+  config.Validate();
+  timeout_steps_ = WholePeriods(config.command_timeout, 1.0 / config.control_rate);
+  delay_steps_ = PeriodsToCover(config.cloud_delay, 1.0 / config.control_rate);
   subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
+}
+
+void SimNodeConfig::Validate() const {
+  UNVEIL_THROW_UNLESS(std::isfinite(control_rate) && control_rate >= 10.0 && control_rate <= 10000.0,
+                      "the control rate must be in [10, 10000] Hz, got " << control_rate);
+  UNVEIL_THROW_UNLESS(camera_rate > 0.0, "the camera rate must be > 0, got " << camera_rate);
+  UNVEIL_THROW_UNLESS(std::isfinite(command_timeout) && command_timeout >= 0.0 && command_timeout <= 10.0,
+                      "the command timeout must be in [0, 10] s, got " << command_timeout);
+  UNVEIL_THROW_UNLESS(std::isfinite(cloud_delay) && cloud_delay >= 0.0 && cloud_delay <= 10.0,
+                      "the cloud delay must be in [0, 10] s, got " << cloud_delay);
+  UNVEIL_THROW_UNLESS(cloud_loss >= 0.0 && cloud_loss <= 1.0, "the cloud loss must be in [0, 1], got " << cloud_loss);
 }
 
 SimNode::~SimNode() {
@@ -22,20 +38,23 @@ SimNode::~SimNode() {
   bus_->unsubscribe(subscription_);
 }
 
-std::int64_t SimNode::utime() const {
-  return static_cast<std::int64_t>(std::llround(time() * 1e6));
+double SimNode::TimeOf(long long step) const { return static_cast<double>(step) / config_.control_rate; }
+
+std::int64_t SimNode::UtimeOf(long long step) const {
+  return static_cast<std::int64_t>(std::llround(TimeOf(step) * 1e6));
 }
 
 Eigen::Isometry3d SimNode::X_WC() const { return arm_.X_WC(); }
 
-SimNode::Capture SimNode::Take(const Eigen::Isometry3d& X_WC, double t, std::int64_t utime, long long frame) {
+SimNode::Capture SimNode::Take(const Eigen::Isometry3d& X_WC, long long step, long long frame) {
   Capture capture;
+  capture.step = step;
   StampedCloud cloud;
-  ClassifiedCloud seen = *camera_->Observe(X_WC, t);
+  ClassifiedCloud seen = *camera_->Observe(X_WC, TimeOf(step));
   capture.observed = camera_->last();
   cloud.points.ooi_C = std::move(seen.ooi_C);
   cloud.points.obstacle_C = std::move(seen.obstacle_C);
-  cloud.utime = utime;  // the exposure's time and pose, not the delivery's
+  cloud.utime = UtimeOf(step);  // the exposure's time and pose, not the delivery's
   cloud.frame = frame;
   cloud.X_WC = X_WC;
   cloud.intrinsics = capture.observed.frame.intrinsics;
@@ -53,7 +72,7 @@ void SimNode::Deliver(Capture capture) {
   if (uniform(fault_rng_) < config_.cloud_loss) {
     ++counters_.clouds_lost;
   } else {
-    delayed_.emplace_back(last_.t + config_.cloud_delay, std::move(capture.message));
+    delayed_.emplace_back(capture.step + delay_steps_, std::move(capture.message));
   }
 }
 
@@ -65,14 +84,14 @@ void SimNode::Publish() {
   }
   if (IsFrameStep(step_, config_.camera_rate, config_.control_rate)) {
     if (!config_.async_camera) {
-      Deliver(Take(X, time(), utime(), counters_.frames++));
+      Deliver(Take(X, step_, counters_.frames++));
     } else if (rendering_.valid()) {
       ++counters_.frames_skipped;
     } else {
-      rendering_ = std::async(std::launch::async, &SimNode::Take, this, X, time(), utime(), counters_.frames++);
+      rendering_ = std::async(std::launch::async, &SimNode::Take, this, X, step_, counters_.frames++);
     }
   }
-  while (!delayed_.empty() && delayed_.front().first <= time() + 1e-9) {
+  while (!delayed_.empty() && delayed_.front().first <= step_) {
     bus_->publish(kCloudChannel, &delayed_.front().second);
     ++counters_.clouds_published;
     delayed_.pop_front();
@@ -129,21 +148,22 @@ void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {
   }
   // The twist's utime is the robot state it was computed from. A command for
   // a state older than the timeout would move the arm as it was then.
-  const double age = time() - static_cast<double>(message.utime) * 1e-6;
-  if (!(age >= -1e-6 && age <= config_.command_timeout + 1e-9)) {
+  // Both clocks count whole microseconds (LCM's utime) of whole steps.
+  const std::int64_t age_us = utime() - message.utime;
+  if (!(age_us >= 0 && age_us <= UtimeOf(timeout_steps_))) {
     ++counters_.stale_twists;
     counters_.last_error = "UNVEIL_TWIST: computed for the state at utime " + std::to_string(message.utime) +
-                           ", " + std::to_string(age) + " s ago: stale, not executed";
+                           ", " + std::to_string(static_cast<double>(age_us) * 1e-6) + " s ago: stale, not executed";
     return;
   }
   ++counters_.twists;
   command_ = *twist;
-  command_time_ = time();
+  command_step_ = step_;
 }
 
 void SimNode::Advance() {
   const double dt = 1.0 / config_.control_rate;
-  stopped_ = command_time_ < 0.0 || time() - command_time_ > config_.command_timeout + 1e-9;
+  stopped_ = command_step_ < 0 || step_ - command_step_ > timeout_steps_;
   executed_ = stopped_ ? Twist::Zero() : command_;
   if (stopped_) ++counters_.stopped_steps;
   arm_.SetVelocity(executed_);

@@ -55,6 +55,8 @@ struct SimNodeConfig {
   double cloud_delay{0.0};       ///< s between a frame's capture and its publication
   unsigned fault_seed{1};
   bool async_camera{false};      ///< render on a worker thread (see above)
+  /// Throws InputError naming the first invalid field.
+  void Validate() const;
 };
 
 struct SimNodeCounters {
@@ -109,8 +111,9 @@ class SimNode {
   /// takes it as the last frame (it is not published).
   void FinishFrame();
 
-  double time() const { return step_ / config_.control_rate; }
-  std::int64_t utime() const;
+  long long step() const { return step_; }
+  double time() const { return TimeOf(step_); }
+  std::int64_t utime() const { return UtimeOf(step_); }
   const Joints& q() const { return arm_.q(); }
   Eigen::Isometry3d X_WC() const;
   bool stopped() const { return stopped_; }
@@ -140,8 +143,11 @@ class SimNode {
   struct Capture {
     ObservedFrame observed;
     labelled_cloud_t message;
+    long long step{0};  // the exposure's
   };
-  Capture Take(const Eigen::Isometry3d& X_WC, double t, std::int64_t utime, long long frame);
+  double TimeOf(long long step) const;         // s
+  std::int64_t UtimeOf(long long step) const;  // µs, rounded
+  Capture Take(const Eigen::Isometry3d& X_WC, long long step, long long frame);
   void Deliver(Capture capture);
 
   lcm::LCM* bus_;
@@ -154,11 +160,13 @@ class SimNode {
   Twist command_{Twist::Zero()};
   Twist executed_{Twist::Zero()};
   bool published_frame_{false};
-  double command_time_{-1.0};  // sim time of the last valid command, < 0: none
+  long long command_step_{-1};  // the step of the last valid command, < 0: none
+  long long timeout_steps_{0};  // command_timeout in steps
+  long long delay_steps_{0};    // cloud_delay in steps
   bool stopped_{true};
   ObservedFrame first_, last_;
   SimNodeCounters counters_;
-  std::deque<std::pair<double, labelled_cloud_t>> delayed_;  // (publication time, message)
+  std::deque<std::pair<long long, labelled_cloud_t>> delayed_;  // (publication step, message)
   std::mt19937 fault_rng_;
   std::future<Capture> rendering_;  // async_camera: the frame being rendered (uses camera_)
 };

@@ -1,13 +1,16 @@
 #include "sim/lcm/sim_process.h"
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "lib/common/check.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
+#include "lib/common/ticks.h"
 #include "sim/study/run_files.h"
 
 namespace unveil {
@@ -33,9 +36,15 @@ struct ServoMonitor {
 
 }  // namespace
 
+void SimProcessOptions::Validate() const {
+  UNVEIL_THROW_UNLESS(std::isfinite(t_max) && t_max > 0.0, "--t-max must be > 0 s, got " << t_max);
+  UNVEIL_THROW_UNLESS(speed > 0.0 && speed <= 100.0, "--speed must be in (0, 100], got " << speed);
+}
+
 SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig& config,
                                const SimProcessOptions& options, const std::function<bool()>& stop_requested,
                                const std::function<void()>& each_second) {
+  options.Validate();
   ServoMonitor monitor;
   lcm::Subscription* status_subscription =
       bus->subscribe(kServoStatusChannel, &ServoMonitor::HandleStatus, &monitor);
@@ -51,7 +60,8 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   double quiet_since = -1.0; // ... and since when, by its settle detector (s)
   long long late_steps = 0;  // steps that started over a period behind the wall clock
   double max_lag_s = 0.0;    // the most a step was behind its schedule
-  while (!stop_requested() && sim->time() < options.t_max) {
+  const long long steps = PeriodsToCover(options.t_max, 1.0 / config.control_rate);
+  while (!stop_requested() && sim->step() < steps) {
     StepRecord row;
     Joints q;
     const int handled = sim->LockStep(bus, [&]() {

@@ -27,6 +27,8 @@ struct SimProcessOptions {
   double speed{1.0};   ///< simulated seconds per wall-clock second
   std::optional<std::string> out;  ///< run.csv, run.json, initial.png, final.png there
   bool stop_when_settled{false};
+  /// Throws InputError naming the first invalid flag.
+  void Validate() const;
 };
 
 struct SimProcessResult {

@@ -14,10 +14,9 @@ void ClosedLoopConfig::Validate() const {
                       "--control-rate must be in (0, 10000] Hz, got " << control_rate);
   UNVEIL_THROW_UNLESS(std::isfinite(camera_rate) && camera_rate > 0.0 && camera_rate <= control_rate,
                       "--camera-rate must be in (0, control rate], got " << camera_rate);
-  UNVEIL_THROW_UNLESS(std::isfinite(t_max) && t_max > 0.0 && t_max <= 3600.0,
-                      "--t-max must be in (0, 3600] s, got " << t_max);
-  UNVEIL_THROW_UNLESS(settle_threshold > 0.0, "--settle-threshold must be > 0, got " << settle_threshold);
-  UNVEIL_THROW_UNLESS(settle_hold >= 0.0, "--settle-hold must be >= 0, got " << settle_hold);
+  // A simulated run has no recording that ends: it needs a time limit.
+  UNVEIL_THROW_UNLESS(std::isfinite(t_max), "--t-max must be finite, got " << t_max);
+  LoopConfig().Validate();  // the time limit, settling, latency: checked where the loop owns them
   task.Validate();
   segmentation.Validate();
   faults.Validate();

@@ -22,14 +22,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   FreeCamera camera(scene.X_WC0);
   PaperVisibilitySensor sensor(scene, cloud, world, config.fov);
 
-  ServoLoopConfig loop;
-  loop.control_period = config.dt;
-  loop.camera_rate = std::numeric_limits<double>::infinity();  // the points are handed over every step
-  loop.t_max = config.t_max;
-  loop.settle_threshold = config.settle_threshold;
-  loop.settle_hold = config.settle_hold;
-  loop.command_at_t_max = false;  // the protocol: observe at t_max, command nothing more
-  loop.roi_center_W = scene.roi_center_W;
+  const ServoLoopConfig loop = config.LoopConfig(scene.roi_center_W);
 
   SceneResult result;
   result.seed = scene.seed;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "lib/common/check.h"
@@ -42,12 +43,8 @@ void StudyConfig::Validate() const {
                       "--obstacle-radius must be > 0, got " << obstacle_radius);
   UNVEIL_THROW_UNLESS(std::isfinite(dt) && dt > 0.0 && dt <= 0.1,
                       "--dt must be in (0, 0.1] s, got " << dt);
-  UNVEIL_THROW_UNLESS(std::isfinite(t_max) && t_max >= dt && t_max <= 3600.0,
-                      "--t-max must be in [dt, 3600] s, got " << t_max);
-  UNVEIL_THROW_UNLESS(std::isfinite(settle_threshold) && settle_threshold > 0.0,
-                      "--settle-threshold must be > 0, got " << settle_threshold);
-  UNVEIL_THROW_UNLESS(std::isfinite(settle_hold) && settle_hold >= 0.0,
-                      "--settle-hold must be >= 0 s, got " << settle_hold);
+  UNVEIL_THROW_UNLESS(std::isfinite(t_max), "--t-max must be finite, got " << t_max);
+  LoopConfig(Eigen::Vector3d::Zero()).Validate();  // the time limit and settling: the loop's checks
   UNVEIL_THROW_UNLESS(std::isfinite(surface_spacing) && surface_spacing >= 0.01,
                       "--surface-spacing must be >= 0.01 m, got " << surface_spacing);
   UNVEIL_THROW_UNLESS(threads >= 0, "--threads must be >= 0, got " << threads);
@@ -57,6 +54,18 @@ void StudyConfig::Validate() const {
                         "--fov angles must be in (0, 180) degrees, got " << fov.ToString());
   }
   task.Validate();
+}
+
+ServoLoopConfig StudyConfig::LoopConfig(const Eigen::Vector3d& roi_center_W) const {
+  ServoLoopConfig loop;
+  loop.control_period = dt;
+  loop.camera_rate = std::numeric_limits<double>::infinity();  // the points are handed over every step
+  loop.t_max = t_max;
+  loop.settle_threshold = settle_threshold;
+  loop.settle_hold = settle_hold;
+  loop.command_at_t_max = false;  // the protocol: observe at t_max, command nothing more
+  loop.roi_center_W = roi_center_W;
+  return loop;
 }
 
 int ResolvedThreads(const StudyConfig& config) {

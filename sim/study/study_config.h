@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lib/controller/unveil_task.h"
+#include "lib/loop/servo_loop.h"
 #include "sim/paper_sensor.h"
 
 namespace unveil {
@@ -46,6 +47,9 @@ struct StudyConfig {
   static StudyConfig ForProtocol(const std::string& protocol);
   /// Throws InputError naming the first invalid field and its value.
   void Validate() const;
+  /// The servo loop of a scene whose ROI is centred at `roi_center_W`: the
+  /// points every step, nothing commanded at t_max.
+  ServoLoopConfig LoopConfig(const Eigen::Vector3d& roi_center_W) const;
 };
 
 /// The number of worker threads a study uses (config.threads, or one per
