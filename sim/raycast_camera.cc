@@ -227,6 +227,66 @@ __attribute__((noinline)) void LeavesInRegion(const btDbvt& tree, const btVector
 }
 #pragma GCC diagnostic pop
 
+// The primitives that may meet the rays of a tile, the pixels whose rays
+// (camera frame, z = 1) span [lo, hi]: the tile's frustum, four planes
+// through the camera centre and the far plane, normals inward (n·x +
+// offset ≥ 0 inside), padded for the tree's single precision.
+void TileCandidates(const btDbvt& tree, const Eigen::Isometry3d& X_WC, double z_max, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi, std::vector<int>* candidates) {
+  const Eigen::Vector3d& p_WC = X_WC.translation();
+  const Eigen::Vector3d n_C[5] = {{1, 0, -lo.x()}, {-1, 0, hi.x()}, {0, 1, -lo.y()}, {0, -1, hi.y()}, {0, 0, -1}};
+  btVector3 normals[5];
+  btScalar offsets[5];
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d n_W = X_WC.linear() * n_C[i].normalized();
+    const double offset = i < 4 ? 0.0 : z_max;
+    normals[i] = ToBtVector(n_W);
+    offsets[i] = static_cast<btScalar>(offset - n_W.dot(p_WC) + 1e-5 + 1e-6 * p_WC.cwiseAbs().maxCoeff());
+  }
+  LeavesInRegion(tree, normals, offsets, 5, candidates);
+}
+
+// An image of the camera at its stride, background everywhere: pixel
+// (u', v') of the strided image is pixel (s·u', s·v') of the full one.
+RenderedFrame BlankFrame(const RaycastCameraParams& params) {
+  const int s = params.stride;
+  const int cols = (params.width + s - 1) / s, rows = (params.height + s - 1) / s;
+  RenderedFrame frame;
+  frame.bgr = cv::Mat(rows, cols, CV_8UC3);
+  frame.depth = cv::Mat(rows, cols, CV_32FC1, cv::Scalar(0));
+  frame.ooi_mask = cv::Mat(rows, cols, CV_8UC1, cv::Scalar(0));
+  frame.intrinsics = params.intrinsics;
+  frame.intrinsics.fx /= s;
+  frame.intrinsics.fy /= s;
+  frame.intrinsics.cx /= s;
+  frame.intrinsics.cy /= s;
+  return frame;
+}
+
+// The camera's seeded depth and colour noise on frame `frame_number` (after
+// the threads, so that a run is repeatable).
+void AddNoise(const RaycastCameraParams& params, long long frame_number, RenderedFrame* frame) {
+  if (!(params.depth_noise > 0.0 || params.color_noise > 0.0)) return;
+  cv::RNG rng(static_cast<std::uint64_t>(params.seed) * 1000003ULL + static_cast<std::uint64_t>(frame_number));
+  for (int r = 0; r < frame->depth.rows; ++r) {
+    float* depth = frame->depth.ptr<float>(r);
+    cv::Vec3b* color = frame->bgr.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < frame->depth.cols; ++c) {
+      if (params.depth_noise > 0.0 && depth[c] > 0.0f) {
+        const double z = depth[c];
+        const double noisy = z + rng.gaussian(params.depth_noise * z * z);
+        // Noise does not carry a return out of the depth range: 0 there, as a RealSense.
+        depth[c] = noisy >= params.min_depth && noisy <= params.max_depth ? static_cast<float>(noisy) : 0.0f;
+      }
+      if (params.color_noise > 0.0) {
+        for (int ch = 0; ch < 3; ++ch) {
+          color[c][ch] = cv::saturate_cast<std::uint8_t>(color[c][ch] + rng.gaussian(params.color_noise));
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 struct RaycastCamera::Impl {
@@ -302,17 +362,8 @@ int RaycastCamera::threads() const { return impl_->threads; }
 
 RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
   const int s = params_.stride;
-  const int cols = (params_.width + s - 1) / s, rows = (params_.height + s - 1) / s;
-  RenderedFrame frame;
-  frame.bgr = cv::Mat(rows, cols, CV_8UC3);
-  frame.depth = cv::Mat(rows, cols, CV_32FC1, cv::Scalar(0));
-  frame.ooi_mask = cv::Mat(rows, cols, CV_8UC1, cv::Scalar(0));
-  // Pixel (u', v') of the strided image is pixel (s·u', s·v') of the full one.
-  frame.intrinsics = params_.intrinsics;
-  frame.intrinsics.fx /= s;
-  frame.intrinsics.fy /= s;
-  frame.intrinsics.cx /= s;
-  frame.intrinsics.cy /= s;
+  RenderedFrame frame = BlankFrame(params_);
+  const int cols = frame.bgr.cols, rows = frame.bgr.rows;
 
   const CameraIntrinsics& k = params_.intrinsics;
   const Eigen::Vector3d p_WC = X_WC.translation();
@@ -370,19 +421,7 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
       for (int tile = t; tile < tiles_x * tiles_y; tile += threads) {
         const int c0 = (tile % tiles_x) * kTile, r0 = (tile / tiles_x) * kTile;
         const int c1 = std::min(cols, c0 + kTile) - 1, r1 = std::min(rows, r0 + kTile) - 1;
-        // The tile's frustum: four planes through the camera centre and the
-        // far plane, normals inward (n·x + offset ≥ 0 inside), padded.
-        const Eigen::Vector3d lo = ray_C(c0, r0), hi = ray_C(c1, r1);
-        const Eigen::Vector3d n_C[5] = {{1, 0, -lo.x()}, {-1, 0, hi.x()}, {0, 1, -lo.y()}, {0, -1, hi.y()}, {0, 0, -1}};
-        btVector3 normals[5];
-        btScalar offsets[5];
-        for (int i = 0; i < 5; ++i) {
-          const Eigen::Vector3d n_W = R_WC * n_C[i].normalized();
-          const double offset = i < 4 ? 0.0 : z_max;
-          normals[i] = ToBtVector(n_W);
-          offsets[i] = static_cast<btScalar>(offset - n_W.dot(p_WC) + 1e-5 + 1e-6 * p_WC.cwiseAbs().maxCoeff());
-        }
-        LeavesInRegion(impl_->tree, normals, offsets, 5, &candidates);
+        TileCandidates(impl_->tree, X_WC, z_max, ray_C(c0, r0), ray_C(c1, r1), &candidates);
         for (int r = r0; r <= r1; ++r) {
           for (int c = c0; c <= c1; ++c) {
             const Eigen::Vector3d d_C = ray_C(c, r);
@@ -397,28 +436,7 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
   render_part(0);
   for (auto& thread : pool) thread.join();
 
-  // Seeded noise, after the threads, so that a run is repeatable.
-  const long long frame_number = impl_->frames++;
-  if (params_.depth_noise > 0.0 || params_.color_noise > 0.0) {
-    cv::RNG rng(static_cast<std::uint64_t>(params_.seed) * 1000003ULL + static_cast<std::uint64_t>(frame_number));
-    for (int r = 0; r < rows; ++r) {
-      float* depth = frame.depth.ptr<float>(r);
-      cv::Vec3b* color = frame.bgr.ptr<cv::Vec3b>(r);
-      for (int c = 0; c < cols; ++c) {
-        if (params_.depth_noise > 0.0 && depth[c] > 0.0f) {
-          const double z = depth[c];
-          const double noisy = z + rng.gaussian(params_.depth_noise * z * z);
-          // Noise does not carry a return out of the depth range: 0 there, as a RealSense.
-          depth[c] = noisy >= params_.min_depth && noisy <= params_.max_depth ? static_cast<float>(noisy) : 0.0f;
-        }
-        if (params_.color_noise > 0.0) {
-          for (int ch = 0; ch < 3; ++ch) {
-            color[c][ch] = cv::saturate_cast<std::uint8_t>(color[c][ch] + rng.gaussian(params_.color_noise));
-          }
-        }
-      }
-    }
-  }
+  AddNoise(params_, impl_->frames++, &frame);
   return frame;
 }
 

@@ -56,11 +56,9 @@ ClassifiedPoints SplitByLabel(const LabelledCloud& cloud) {
   return out;
 }
 
-LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv::Mat& mask,
-                             const CameraIntrinsics& k, const CloudOptions& options,
-                             CloudStats* stats_out) {
-  options.Validate();
-  k.Validate();
+namespace {
+
+void CheckFrame(const cv::Mat& bgr, const cv::Mat& depth, const cv::Mat& mask) {
   UNVEIL_THROW_UNLESS(!bgr.empty() && bgr.type() == CV_8UC3,
                       "the colour image must be 8-bit BGR, got OpenCV type " << bgr.type());
   UNVEIL_THROW_UNLESS(depth.type() == CV_16UC1 || depth.type() == CV_32FC1,
@@ -72,95 +70,115 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
                                             << bgr.rows);
   UNVEIL_THROW_UNLESS(mask.empty() || (mask.type() == CV_8UC1 && mask.size() == bgr.size()),
                       "the mask must be 8-bit and " << bgr.cols << "x" << bgr.rows);
-  CloudStats stats;
-  auto cloud = std::make_shared<LabelledCloud>();
-  const int s = options.stride;
-  const int grid_rows = (bgr.rows + s - 1) / s, grid_cols = (bgr.cols + s - 1) / s;
+}
+
+// The pixels of the stride's grid, and the depth kept at each (0: dropped).
+struct DepthGrid {
+  int stride{1}, rows{0}, cols{0};
+  std::vector<float> kept;
+  float& at(int gv, int gu) {
+    return kept[static_cast<std::size_t>(gv) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(gu)];
+  }
+};
+
+// The depth of every grid pixel in range and, with the cleaning's range test
+// (DepthCleaning::edge_ratio), off a depth edge.
+DepthGrid KeepDepths(const cv::Mat& depth, const CameraIntrinsics& k, const CloudOptions& options, CloudStats* stats) {
+  DepthGrid grid;
+  const int s = grid.stride = options.stride;
+  grid.rows = (depth.rows + s - 1) / s;
+  grid.cols = (depth.cols + s - 1) / s;
+  grid.kept.assign(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols), 0.0f);
   const bool millimetres = depth.type() == CV_16UC1;
   const float scale = static_cast<float>(k.depth_scale);
-  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
-  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
   const float z_min = static_cast<float>(options.min_depth);
   const float z_max = static_cast<float>(options.max_depth);
   const float edge_ratio = static_cast<float>(options.cleaning.edge_ratio);
   auto depth_at = [&](int v, int u) {
     return millimetres ? static_cast<float>(depth.at<std::uint16_t>(v, u)) * scale : depth.at<float>(v, u);
   };
-  // The cleaning's range test (DepthCleaning::edge_ratio).
   auto at_depth_edge = [&](int v, int u, float z) {
     const int dv[4] = {-s, s, 0, 0}, du[4] = {0, 0, -s, s};
     for (int i = 0; i < 4; ++i) {
       const int vv = v + dv[i], uu = u + du[i];
-      if (vv < 0 || vv >= bgr.rows || uu < 0 || uu >= bgr.cols) continue;
+      if (vv < 0 || vv >= depth.rows || uu < 0 || uu >= depth.cols) continue;
       const float n = depth_at(vv, uu);
       if (n > 0.0f && std::isfinite(n) && std::abs(n - z) > edge_ratio * z) return true;
     }
     return false;
   };
-  // The depth kept at each pixel of the stride's grid; 0 = dropped.
-  std::vector<float> kept(static_cast<std::size_t>(grid_rows) * static_cast<std::size_t>(grid_cols), 0.0f);
-  for (int gv = 0; gv < grid_rows; ++gv) {
-    for (int gu = 0; gu < grid_cols; ++gu) {
-      ++stats.pixels;
+  for (int gv = 0; gv < grid.rows; ++gv) {
+    for (int gu = 0; gu < grid.cols; ++gu) {
+      ++stats->pixels;
       const int v = gv * s, u = gu * s;
       const float z = depth_at(v, u);
       if (!(z > 0.0f) || !std::isfinite(z)) {  // 0, negative, NaN or inf
-        ++stats.invalid_depth;
+        ++stats->invalid_depth;
       } else if (z < z_min || z > z_max) {
-        ++stats.out_of_range;
+        ++stats->out_of_range;
       } else if (edge_ratio > 0.0f && at_depth_edge(v, u, z)) {
-        ++stats.depth_edge;
+        ++stats->depth_edge;
       } else {
-        kept[static_cast<std::size_t>(gv) * static_cast<std::size_t>(grid_cols) + static_cast<std::size_t>(gu)] = z;
+        grid.at(gv, gu) = z;
       }
     }
   }
-  if (options.cleaning.speckle_max_area > 0) {
-    // The speckle filter (DepthCleaning::speckle_max_area): regions grown
-    // over 4-neighbours of close depth, the small ones dropped.
-    const float step = static_cast<float>(options.cleaning.speckle_max_step);
-    std::vector<int> region(kept.size(), -1), members, stack;
-    for (std::size_t seed = 0; seed < kept.size(); ++seed) {
-      if (kept[seed] == 0.0f || region[seed] >= 0) continue;
-      members.clear();
-      stack.assign(1, static_cast<int>(seed));
-      region[seed] = static_cast<int>(seed);
-      while (!stack.empty()) {
-        const int i = stack.back();
-        stack.pop_back();
-        members.push_back(i);
-        const int gv = i / grid_cols, gu = i % grid_cols;
-        const int nv[4] = {gv - 1, gv + 1, gv, gv}, nu[4] = {gu, gu, gu - 1, gu + 1};
-        for (int n = 0; n < 4; ++n) {
-          if (nv[n] < 0 || nv[n] >= grid_rows || nu[n] < 0 || nu[n] >= grid_cols) continue;
-          const int j = nv[n] * grid_cols + nu[n];
-          if (kept[static_cast<std::size_t>(j)] == 0.0f || region[static_cast<std::size_t>(j)] >= 0) continue;
-          if (std::abs(kept[static_cast<std::size_t>(j)] - kept[static_cast<std::size_t>(i)]) > step) continue;
-          region[static_cast<std::size_t>(j)] = static_cast<int>(seed);
-          stack.push_back(j);
-        }
-      }
-      if (static_cast<int>(members.size()) < options.cleaning.speckle_max_area) {
-        for (int i : members) kept[static_cast<std::size_t>(i)] = 0.0f;
-        stats.speckle += static_cast<int>(members.size());
+  return grid;
+}
+
+// The speckle filter (DepthCleaning::speckle_max_area): regions grown over
+// 4-neighbours of close depth, the small ones dropped.
+void DropSpeckles(const DepthCleaning& cleaning, DepthGrid* grid, CloudStats* stats) {
+  const float step = static_cast<float>(cleaning.speckle_max_step);
+  std::vector<float>& kept = grid->kept;
+  std::vector<int> region(kept.size(), -1), members, stack;
+  for (std::size_t seed = 0; seed < kept.size(); ++seed) {
+    if (kept[seed] == 0.0f || region[seed] >= 0) continue;
+    members.clear();
+    stack.assign(1, static_cast<int>(seed));
+    region[seed] = static_cast<int>(seed);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      members.push_back(i);
+      const int gv = i / grid->cols, gu = i % grid->cols;
+      const int nv[4] = {gv - 1, gv + 1, gv, gv}, nu[4] = {gu, gu, gu - 1, gu + 1};
+      for (int n = 0; n < 4; ++n) {
+        if (nv[n] < 0 || nv[n] >= grid->rows || nu[n] < 0 || nu[n] >= grid->cols) continue;
+        const int j = nv[n] * grid->cols + nu[n];
+        if (kept[static_cast<std::size_t>(j)] == 0.0f || region[static_cast<std::size_t>(j)] >= 0) continue;
+        if (std::abs(kept[static_cast<std::size_t>(j)] - kept[static_cast<std::size_t>(i)]) > step) continue;
+        region[static_cast<std::size_t>(j)] = static_cast<int>(seed);
+        stack.push_back(j);
       }
     }
+    if (static_cast<int>(members.size()) < cleaning.speckle_max_area) {
+      for (int i : members) kept[static_cast<std::size_t>(i)] = 0.0f;
+      stats->speckle += static_cast<int>(members.size());
+    }
   }
+}
+
+// Every kept pixel back-projected, with its colour and label.
+LabelledCloudPtr BackProject(const DepthGrid& grid, const cv::Mat& bgr, const cv::Mat& mask, const CameraIntrinsics& k) {
+  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  auto cloud = std::make_shared<LabelledCloud>();
   // Sized once for every visited pixel and trimmed at the end: filling by
   // index is ~2x faster than push_back at 1280x720 (the point is 32 bytes).
-  cloud->points.resize(kept.size());
+  cloud->points.resize(grid.kept.size());
   pcl::PointXYZRGBL* out = cloud->points.data();
   std::size_t count = 0;
-  for (int gv = 0; gv < grid_rows; ++gv) {
-    const int v = gv * s;
+  for (int gv = 0; gv < grid.rows; ++gv) {
+    const int v = gv * grid.stride;
     const cv::Vec3b* color = bgr.ptr<cv::Vec3b>(v);
     const std::uint8_t* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
     const float y_factor = (static_cast<float>(v) - cy) * inv_fy;
-    const float* z_row = kept.data() + static_cast<std::size_t>(gv) * static_cast<std::size_t>(grid_cols);
-    for (int gu = 0; gu < grid_cols; ++gu) {
+    const float* z_row = grid.kept.data() + static_cast<std::size_t>(gv) * static_cast<std::size_t>(grid.cols);
+    for (int gu = 0; gu < grid.cols; ++gu) {
       const float z = z_row[gu];
       if (z == 0.0f) continue;
-      const int u = gu * s;
+      const int u = gu * grid.stride;
       pcl::PointXYZRGBL& p = out[count++];
       p.x = (static_cast<float>(u) - cx) * inv_fx * z;
       p.y = y_factor * z;
@@ -176,26 +194,43 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
   cloud->width = static_cast<std::uint32_t>(cloud->points.size());
   cloud->height = 1;
   cloud->is_dense = true;
-  if (options.voxel_leaf > 0.0 && !cloud->empty()) {
-    // PCL's grid indexes voxels with 32-bit integers; past that it warns
-    // (silenced) and returns the cloud unfiltered. Refuse instead.
-    Eigen::Array3d lo = Eigen::Array3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const auto& p : cloud->points) {
-      lo = lo.min(Eigen::Array3d(p.x, p.y, p.z));
-      hi = hi.max(Eigen::Array3d(p.x, p.y, p.z));
-    }
-    const Eigen::Array3d cells = (hi - lo) / options.voxel_leaf + 1.0;
-    UNVEIL_THROW_UNLESS(cells.prod() < 2147483647.0,
-                        "voxel_leaf " << options.voxel_leaf << " m is too small for the cloud's extent ("
-                                      << (hi - lo).transpose() << " m)");
-    pcl::VoxelGrid<pcl::PointXYZRGBL> grid;
-    const float leaf = static_cast<float>(options.voxel_leaf);
-    grid.setLeafSize(leaf, leaf, leaf);
-    grid.setInputCloud(cloud);
-    auto filtered = std::make_shared<LabelledCloud>();
-    grid.filter(*filtered);
-    cloud = filtered;
+  return cloud;
+}
+
+// PCL's voxel grid at `leaf` (m). PCL indexes voxels with 32-bit integers;
+// past that it warns (silenced) and returns the cloud unfiltered: refused.
+LabelledCloudPtr VoxelFilter(const LabelledCloudPtr& cloud, double leaf) {
+  Eigen::Array3d lo = Eigen::Array3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& p : cloud->points) {
+    lo = lo.min(Eigen::Array3d(p.x, p.y, p.z));
+    hi = hi.max(Eigen::Array3d(p.x, p.y, p.z));
   }
+  const Eigen::Array3d cells = (hi - lo) / leaf + 1.0;
+  UNVEIL_THROW_UNLESS(cells.prod() < 2147483647.0,
+                      "voxel_leaf " << leaf << " m is too small for the cloud's extent (" << (hi - lo).transpose()
+                                    << " m)");
+  pcl::VoxelGrid<pcl::PointXYZRGBL> grid;
+  const float f = static_cast<float>(leaf);
+  grid.setLeafSize(f, f, f);
+  grid.setInputCloud(cloud);
+  auto filtered = std::make_shared<LabelledCloud>();
+  grid.filter(*filtered);
+  return filtered;
+}
+
+}  // namespace
+
+LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv::Mat& mask,
+                             const CameraIntrinsics& k, const CloudOptions& options,
+                             CloudStats* stats_out) {
+  options.Validate();
+  k.Validate();
+  CheckFrame(bgr, depth, mask);
+  CloudStats stats;
+  DepthGrid grid = KeepDepths(depth, k, options, &stats);
+  if (options.cleaning.speckle_max_area > 0) DropSpeckles(options.cleaning, &grid, &stats);
+  LabelledCloudPtr cloud = BackProject(grid, bgr, mask, k);
+  if (options.voxel_leaf > 0.0 && !cloud->empty()) cloud = VoxelFilter(cloud, options.voxel_leaf);
   stats.points = static_cast<int>(cloud->size());
   for (const auto& p : cloud->points) stats.ooi_points += p.label == kLabelOoi ? 1 : 0;
   if (stats_out != nullptr) *stats_out = stats;

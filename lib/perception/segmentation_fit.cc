@@ -163,6 +163,125 @@ CellCounts CountCells(const std::vector<LabelledImage>& images) {
   return counts;
 }
 
+// Points with weights: the occupied colour cells (Lab), weighted by their pixel counts.
+struct WeightedPoints {
+  std::vector<Eigen::Vector3d> x;
+  std::vector<double> w;
+  double total{0.0};
+  std::size_t size() const { return x.size(); }
+};
+
+// Index i with probability weights[i] / their sum.
+std::size_t Draw(const std::vector<double>& weights, std::mt19937_64* rng) {
+  const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
+  double target = std::uniform_real_distribution<double>(0.0, sum)(*rng);
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    target -= weights[i];
+    if (target <= 0.0) return i;
+  }
+  return weights.size() - 1;
+}
+
+// k-means++ (each next centre drawn with probability weight x squared
+// distance to the nearest centre so far), then 10 Lloyd iterations: the
+// nearest centre of each point.
+std::vector<int> KMeans(const WeightedPoints& points, int k, std::mt19937_64* rng) {
+  const std::size_t n = points.size();
+  const auto& x = points.x;
+  std::vector<Eigen::Vector3d> centres{x[Draw(points.w, rng)]};
+  std::vector<double> d2(n);
+  while (static_cast<int>(centres.size()) < k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& c : centres) best = std::min(best, (x[i] - c).squaredNorm());
+      d2[i] = points.w[i] * best;
+    }
+    centres.push_back(x[Draw(d2, rng)]);
+  }
+  std::vector<int> nearest(n, 0);
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    std::vector<Eigen::Vector3d> sum(static_cast<std::size_t>(k), Eigen::Vector3d::Zero());
+    std::vector<double> mass(static_cast<std::size_t>(k), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < k; ++c) {
+        const double d = (x[i] - centres[static_cast<std::size_t>(c)]).squaredNorm();
+        if (d < best) best = d, nearest[i] = c;
+      }
+      sum[static_cast<std::size_t>(nearest[i])] += points.w[i] * x[i];
+      mass[static_cast<std::size_t>(nearest[i])] += points.w[i];
+    }
+    for (std::size_t c = 0; c < static_cast<std::size_t>(k); ++c) {
+      if (mass[c] > 0.0) centres[c] = sum[c] / mass[c];
+    }
+  }
+  return nearest;
+}
+
+// The M step: each component from the responsibilities r (n x k); an empty
+// component gets no weight (dropped at the end).
+void Maximise(const WeightedPoints& points, const Eigen::MatrixXd& r, std::vector<GaussianComponent>* mixture) {
+  const std::size_t n = points.size();
+  for (Eigen::Index c = 0; c < r.cols(); ++c) {
+    double mass = 0.0;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double q = points.w[i] * r(static_cast<Eigen::Index>(i), c);
+      mass += q;
+      mean += q * points.x[i];
+    }
+    GaussianComponent& g = (*mixture)[static_cast<std::size_t>(c)];
+    if (mass <= 0.0) {
+      g.weight = 0.0;
+      continue;
+    }
+    mean /= mass;
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = points.x[i] - mean;
+      covariance += (points.w[i] * r(static_cast<Eigen::Index>(i), c)) * d * d.transpose();
+    }
+    g.weight = mass / points.total;
+    g.mean = mean;
+    covariance = (0.5 * (covariance + covariance.transpose())).eval();  // exactly symmetric: the file holds one triangle
+    g.covariance = covariance / mass + Eigen::Matrix3d::Identity();
+  }
+}
+
+// The E step: the responsibilities of the components of positive weight
+// (the others' columns 0); returns the mean log-likelihood.
+double Expect(const WeightedPoints& points, const std::vector<GaussianComponent>& mixture, Eigen::MatrixXd* r) {
+  std::vector<const GaussianComponent*> live;
+  std::vector<Eigen::Index> index;
+  for (std::size_t c = 0; c < mixture.size(); ++c) {
+    if (mixture[c].weight > 0.0) live.push_back(&mixture[c]), index.push_back(static_cast<Eigen::Index>(c));
+  }
+  std::vector<double> log_scale;
+  std::vector<Eigen::Matrix3d> inverse;
+  for (const GaussianComponent* g : live) {
+    const Eigen::LLT<Eigen::Matrix3d> llt(g->covariance);
+    const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+    log_scale.push_back(std::log(g->weight) - 0.5 * (3.0 * std::log(2.0 * M_PI) + log_det));
+    inverse.push_back(llt.solve(Eigen::Matrix3d::Identity()));
+  }
+  double log_likelihood = 0.0;
+  std::vector<double> t(live.size());
+  r->setZero();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < live.size(); ++c) {
+      const Eigen::Vector3d d = points.x[i] - live[c]->mean;
+      t[c] = log_scale[c] - 0.5 * d.dot(inverse[c] * d);
+      best = std::max(best, t[c]);
+    }
+    double sum = 0.0;
+    for (double& v : t) sum += (v = std::exp(v - best));
+    for (std::size_t c = 0; c < live.size(); ++c) (*r)(static_cast<Eigen::Index>(i), index[c]) = t[c] / sum;
+    log_likelihood += points.w[i] * (best + std::log(sum));
+  }
+  return log_likelihood / points.total;
+}
+
 // A Gaussian mixture fitted by EM to weighted points (each occupied colour
 // cell, weighted by its pixel count: every labelled pixel counts, none is
 // sampled). Initialised by k-means++ (seeded) and 10 Lloyd iterations; EM
@@ -175,119 +294,25 @@ CellCounts CountCells(const std::vector<LabelledImage>& images) {
 std::vector<GaussianComponent> TrainMixture(const std::vector<std::int64_t>& counts, int components,
                                             std::uint64_t seed) {
   const std::vector<Eigen::Vector3f>& lab = ColourCellLab();
-  std::vector<Eigen::Vector3d> x;
-  std::vector<double> w;
+  WeightedPoints points;
   for (std::size_t cell = 0; cell < counts.size(); ++cell) {
     if (counts[cell] == 0) continue;
-    x.push_back(lab[cell].cast<double>());
-    w.push_back(static_cast<double>(counts[cell]));
+    points.x.push_back(lab[cell].cast<double>());
+    points.w.push_back(static_cast<double>(counts[cell]));
   }
-  const std::size_t n = x.size();
+  points.total = std::accumulate(points.w.begin(), points.w.end(), 0.0);
+  const std::size_t n = points.size();
   const int k = std::max(1, std::min<int>(components, static_cast<int>(n)));
-  const double total = std::accumulate(w.begin(), w.end(), 0.0);
   std::mt19937_64 rng(seed);
-  auto draw = [&](const std::vector<double>& weights) {
-    const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
-    double target = std::uniform_real_distribution<double>(0.0, sum)(rng);
-    for (std::size_t i = 0; i < weights.size(); ++i) {
-      target -= weights[i];
-      if (target <= 0.0) return i;
-    }
-    return weights.size() - 1;
-  };
-  // k-means++: each next centre drawn with probability weight x squared
-  // distance to the nearest centre so far.
-  std::vector<Eigen::Vector3d> centres{x[draw(w)]};
-  std::vector<double> d2(n);
-  while (static_cast<int>(centres.size()) < k) {
-    for (std::size_t i = 0; i < n; ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& c : centres) best = std::min(best, (x[i] - c).squaredNorm());
-      d2[i] = w[i] * best;
-    }
-    centres.push_back(x[draw(d2)]);
-  }
-  std::vector<int> nearest(n, 0);
-  for (int iteration = 0; iteration < 10; ++iteration) {
-    std::vector<Eigen::Vector3d> sum(static_cast<std::size_t>(k), Eigen::Vector3d::Zero());
-    std::vector<double> mass(static_cast<std::size_t>(k), 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < k; ++c) {
-        const double d = (x[i] - centres[static_cast<std::size_t>(c)]).squaredNorm();
-        if (d < best) best = d, nearest[i] = c;
-      }
-      sum[static_cast<std::size_t>(nearest[i])] += w[i] * x[i];
-      mass[static_cast<std::size_t>(nearest[i])] += w[i];
-    }
-    for (int c = 0; c < k; ++c) {
-      if (mass[static_cast<std::size_t>(c)] > 0.0) centres[static_cast<std::size_t>(c)] = sum[static_cast<std::size_t>(c)] / mass[static_cast<std::size_t>(c)];
-    }
-  }
-  // The M step from responsibilities r (n x k).
+  const std::vector<int> nearest = KMeans(points, k, &rng);
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), k);
   for (std::size_t i = 0; i < n; ++i) r(static_cast<Eigen::Index>(i), nearest[i]) = 1.0;
   std::vector<GaussianComponent> mixture(static_cast<std::size_t>(k));
-  auto maximise = [&]() {
-    for (int c = 0; c < k; ++c) {
-      double mass = 0.0;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t i = 0; i < n; ++i) {
-        const double q = w[i] * r(static_cast<Eigen::Index>(i), c);
-        mass += q;
-        mean += q * x[i];
-      }
-      GaussianComponent& g = mixture[static_cast<std::size_t>(c)];
-      if (mass <= 0.0) {  // an empty component: a unit Gaussian of no weight, dropped below
-        g.weight = 0.0;
-        continue;
-      }
-      mean /= mass;
-      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = x[i] - mean;
-        covariance += (w[i] * r(static_cast<Eigen::Index>(i), c)) * d * d.transpose();
-      }
-      g.weight = mass / total;
-      g.mean = mean;
-      covariance = (0.5 * (covariance + covariance.transpose())).eval();  // exactly symmetric: the file holds one triangle
-      g.covariance = covariance / mass + Eigen::Matrix3d::Identity();
-    }
-  };
-  maximise();
+  Maximise(points, r, &mixture);
   double previous = -std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < 300; ++iteration) {
-    // E step: responsibilities and the mean log-likelihood.
-    std::vector<GaussianComponent> live;
-    std::vector<int> index;
-    for (int c = 0; c < k; ++c) {
-      if (mixture[static_cast<std::size_t>(c)].weight > 0.0) live.push_back(mixture[static_cast<std::size_t>(c)]), index.push_back(c);
-    }
-    std::vector<double> log_scale;
-    std::vector<Eigen::Matrix3d> inverse;
-    for (const auto& g : live) {
-      const Eigen::LLT<Eigen::Matrix3d> llt(g.covariance);
-      const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
-      log_scale.push_back(std::log(g.weight) - 0.5 * (3.0 * std::log(2.0 * M_PI) + log_det));
-      inverse.push_back(llt.solve(Eigen::Matrix3d::Identity()));
-    }
-    double log_likelihood = 0.0;
-    std::vector<double> t(live.size());
-    r.setZero();
-    for (std::size_t i = 0; i < n; ++i) {
-      double best = -std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < live.size(); ++c) {
-        const Eigen::Vector3d d = x[i] - live[c].mean;
-        t[c] = log_scale[c] - 0.5 * d.dot(inverse[c] * d);
-        best = std::max(best, t[c]);
-      }
-      double sum = 0.0;
-      for (double& v : t) sum += (v = std::exp(v - best));
-      for (std::size_t c = 0; c < live.size(); ++c) r(static_cast<Eigen::Index>(i), index[c]) = t[c] / sum;
-      log_likelihood += w[i] * (best + std::log(sum));
-    }
-    log_likelihood /= total;
-    maximise();
+    const double log_likelihood = Expect(points, mixture, &r);
+    Maximise(points, r, &mixture);
     if (log_likelihood - previous < 1e-7) break;
     previous = log_likelihood;
   }
