@@ -162,143 +162,185 @@ struct RayGeometry {
 
 }  // namespace
 
-OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& params, const Points3& p_ooi_C,
-                                               const Points3& p_obstacle_C, OcclusionFieldWorkspace* ws) {
-  OcclusionFieldResult result;
-  result.min_r_hat = kInf;
-  const double radius = params.d_c + params.d_0;  // a pair acts only within R of the segment
-  const Eigen::Index m_all = p_obstacle_C.cols();
-  const int parts = params.threads > 1 && m_all >= kShareFrom ? 2 : 1;
-  auto run = [&](const auto& body) {  // body(part) for each part, on both threads if parts == 2
-    if (parts == 1) return body(0);
-    if (!ws->helper_) ws->helper_ = std::make_unique<HelperThread>();
-    ws->helper_->RunPair(body);
-  };
-  auto part_begin = [&](int part) { return m_all * part / parts; };
+namespace {
 
-  // The rays, and the box of their segments.
-  ws->rays_.clear();
-  Eigen::Vector3d rays_lo = Eigen::Vector3d::Zero(), rays_hi = Eigen::Vector3d::Zero();  // (the camera centre)
-  for (Eigen::Index i = 0; i < p_ooi_C.cols(); ++i) {
-    const Eigen::Vector3d p_i = p_ooi_C.col(i);
-    if (!UsablePivot(p_i)) continue;
-    ws->rays_.push_back({i, Eigen::Vector3d::Zero(), 0, 0, kInf});
-    rays_lo = rays_lo.cwiseMin(p_i);
-    rays_hi = rays_hi.cwiseMax(p_i);
+// One evaluation of the fast field: its inputs, its grid of obstacle points,
+// its rays and its one or two threads.
+class FastField {
+ public:
+  FastField(const OcclusionFieldParams& params, const Points3& p_ooi_C, const Points3& p_obstacle_C,
+            OcclusionFieldWorkspace* ws, OcclusionFieldResult* result)
+      : params_(params), p_ooi_C_(p_ooi_C), p_obstacle_C_(p_obstacle_C), ws_(ws), result_(result),
+        radius_(params.d_c + params.d_0),  // a pair acts only within R of the segment
+        m_all_(p_obstacle_C.cols()),
+        parts_(params.threads > 1 && m_all_ >= kShareFrom ? 2 : 1),
+        near_(std::max(radius_, kNearRadii * radius_)) {
+    CollectRays();
+    // The non-finite points are skipped and counted, as by the reference
+    // (one vectorised test of the whole cloud in the common case).
+    all_finite_ = p_obstacle_C.allFinite();
+    if (!all_finite_) {
+      for (Eigen::Index j = 0; j < m_all_; ++j) result->skipped_obstacle += p_obstacle_C.col(j).allFinite() ? 0 : 1;
+    }
+    result->m = static_cast<int>(m_all_ - result->skipped_obstacle);
   }
-  const bool no_rays = ws->rays_.empty();
-  // Only points within the near distance ρ of the segments' box are binned
-  // at first: every point that can act (ρ ≥ R), and usually the one that
-  // gives min r̂. Points beyond it cost one test each.
-  const double near = std::max(radius, kNearRadii * radius);
-  const double pad = near * (1.0 + 1e-9) + 1e-9 * (rays_hi - rays_lo).cwiseAbs().maxCoeff() + 1e-12;
-  const Eigen::Vector3d near_lo = rays_lo - Eigen::Vector3d::Constant(pad);
-  const Eigen::Vector3d near_hi = rays_hi + Eigen::Vector3d::Constant(pad);
-  Grid grid = no_rays ? Grid() : MakeGrid(near_lo, near_hi, kCellRadii * radius, m_all);
 
-  // The non-finite points are skipped and counted, as by the reference
-  // (one vectorised test of the whole cloud in the common case).
-  const bool all_finite = p_obstacle_C.allFinite();
-  if (!all_finite) {
-    for (Eigen::Index j = 0; j < m_all; ++j) result.skipped_obstacle += p_obstacle_C.col(j).allFinite() ? 0 : 1;
-  }
-  result.m = static_cast<int>(m_all - result.skipped_obstacle);
+  bool no_rays() const { return ws_->rays_.empty(); }
 
-  // 1. The near points (all: every finite point) binned in `grid` by a
+  // 1. The near points (all: every finite point) binned in the grid by a
   // counting sort, each part's points in their own slots after the earlier
   // part's. (Each ray sorts its acting pairs by column: the order within a
   // cell does not matter.) A point outside the near box costs one test (a
   // non-finite one fails it: comparisons with NaN are false).
-  auto bin = [&](bool all) {
-    const std::size_t cells = static_cast<std::size_t>(grid.Cells());
-    run([&](int part) {
-      std::vector<std::uint32_t>& count_of = ws->offsets_[part];
-      count_of.assign(cells, 0);
-      std::uint32_t* const count = count_of.data();
-      std::vector<std::pair<std::uint32_t, std::uint32_t>>& binned = ws->binned_[part];  // (column, cell)
-      binned.clear();
-      const double* const xyz = p_obstacle_C.data();
-      const Grid g = grid;  // (locals: the stores below cannot alias them)
-      const Eigen::Index begin = part_begin(part), end = part_begin(part + 1);
-      auto add = [&](Eigen::Index j) {
-        const std::uint32_t cell = g.CellOf(xyz + 3 * j);
-        ++count[cell];
-        binned.emplace_back(static_cast<std::uint32_t>(j), cell);
-      };
-      if (all) {
-        for (Eigen::Index j = begin; j < end; ++j) {
-          if (all_finite || p_obstacle_C.col(j).allFinite()) add(j);
-        }
-        return;
-      }
-      if (no_rays) return;
-      const double lo0 = near_lo[0], lo1 = near_lo[1], lo2 = near_lo[2];
-      const double hi0 = near_hi[0], hi1 = near_hi[1], hi2 = near_hi[2];
-      for (Eigen::Index j = begin; j < end; ++j) {
-        const double* q = xyz + 3 * j;
-        if (q[2] >= lo2 && q[2] <= hi2 && q[0] >= lo0 && q[0] <= hi0 && q[1] >= lo1 && q[1] <= hi1) add(j);
-      }
-    });
-    ws->cell_start_.resize(cells + 1);
-    std::uint32_t next = 0;
-    for (std::size_t c = 0; c < cells; ++c) {
-      ws->cell_start_[c] = next;
-      for (int part = 0; part < parts; ++part) {
-        const std::uint32_t count = ws->offsets_[part][c];
-        ws->offsets_[part][c] = next;
-        next += count;
-      }
-    }
-    ws->cell_start_[cells] = next;
-    ws->points_.resize(next);
-    ws->xyz_.resize(3 * static_cast<std::size_t>(next));
-    run([&](int part) {
-      std::vector<std::uint32_t>& slot = ws->offsets_[part];
-      for (const auto& [j, cell] : ws->binned_[part]) {
-        const std::uint32_t s = slot[cell]++;
-        ws->points_[s] = j;
-        const double* q = p_obstacle_C.col(j).data();
-        double* to = &ws->xyz_[3 * static_cast<std::size_t>(s)];
-        to[0] = q[0];
-        to[1] = q[1];
-        to[2] = q[2];
-      }
-    });
-  };
-  bin(false);
-  if (no_rays) {
-    SumOverPivots(params, p_ooi_C, &result, [](Eigen::Index, const Eigen::Vector3d&) -> Eigen::Vector3d {
-      return Eigen::Vector3d::Zero();  // (not called: no usable pivot)
-    });
-    return result;
-  }
-  auto point = [&](std::uint32_t s) { return Eigen::Map<const Eigen::Vector3d>(&ws->xyz_[3 * std::size_t{s}]); };
-
-  // 2. Each ray's candidates: the points in the cells its capsule of radius R
-  // reaches. Every along-ray pair among them gives its r̂ to the minimum;
+  void Bin(bool all);
+  // 2. Each ray's candidates: the points in the cells its capsule of radius
+  // R reaches. Every along-ray pair among them gives its r̂ to the minimum;
   // those with r̂ < d_0 are evaluated by the reference's pair function and
   // summed in ascending column, as the reference sums them.
-  const int ray_parts = ws->rays_.size() >= 2 ? parts : 1;
-  auto for_rays = [&](int part, const auto& body) {
+  void SumActingPairs();
+  // 3. No candidate within d_0: the smallest r̂, which may belong to a point
+  // outside every capsule (SmallestNearRHat(), then SmallestRHatOfAll()).
+  double SmallestRHat();
+
+ private:
+  // The rays (the usable OOI points), and the near box: the box of their
+  // segments, padded by the near distance ρ. Only points within ρ are
+  // binned at first: every point that can act (ρ ≥ R), and usually the one
+  // that gives min r̂. Points beyond it cost one test each.
+  void CollectRays();
+  // Each ray visits the capsule of radius min(ρ, best + d_c) (no point
+  // beyond best + d_c can beat best), each part keeping its own best; exact
+  // if best + d_c ≤ ρ, since every point not binned is farther than ρ from
+  // every segment.
+  double SmallestNearRHat();
+  // Every finite point binned, each ray's capsule grown from 2R until it
+  // holds `best` or the whole grid.
+  double SmallestRHatOfAll(double best);
+
+  // body(part) for each part, on both threads if there are two.
+  template <typename Body>
+  void Run(const Body& body) {
+    if (parts_ == 1) return body(0);
+    if (!ws_->helper_) ws_->helper_ = std::make_unique<HelperThread>();
+    ws_->helper_->RunPair(body);
+  }
+  Eigen::Index PartBegin(int part) const { return m_all_ * part / parts_; }
+  // body(ray) for the rays of `part`.
+  template <typename Body>
+  void ForRays(int part, const Body& body) {
+    const int ray_parts = ws_->rays_.size() >= 2 ? parts_ : 1;
     if (part >= ray_parts) return;
-    for (std::size_t k = static_cast<std::size_t>(part); k < ws->rays_.size(); k += static_cast<std::size_t>(ray_parts)) {
-      body(ws->rays_[k]);
+    for (std::size_t k = static_cast<std::size_t>(part); k < ws_->rays_.size(); k += static_cast<std::size_t>(ray_parts)) {
+      body(ws_->rays_[k]);
     }
-  };
-  run([&](int part) {
-    std::vector<OcclusionFieldWorkspace::Acting>& acting = ws->acting_[part];
-    for_rays(part, [&](OcclusionFieldWorkspace::Ray& ray) {
-      const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
+  }
+  Eigen::Map<const Eigen::Vector3d> Point(std::uint32_t s) const {
+    return Eigen::Map<const Eigen::Vector3d>(&ws_->xyz_[3 * std::size_t{s}]);
+  }
+
+  const OcclusionFieldParams& params_;
+  const Points3& p_ooi_C_;
+  const Points3& p_obstacle_C_;
+  OcclusionFieldWorkspace* ws_;
+  OcclusionFieldResult* result_;
+  const double radius_;
+  const Eigen::Index m_all_;
+  const int parts_;
+  const double near_;  // ρ
+  bool all_finite_{true};
+  Eigen::Vector3d near_lo_{Eigen::Vector3d::Zero()}, near_hi_{Eigen::Vector3d::Zero()};
+  Grid grid_;
+};
+
+void FastField::CollectRays() {
+  ws_->rays_.clear();
+  Eigen::Vector3d rays_lo = Eigen::Vector3d::Zero(), rays_hi = Eigen::Vector3d::Zero();  // (the camera centre)
+  for (Eigen::Index i = 0; i < p_ooi_C_.cols(); ++i) {
+    const Eigen::Vector3d p_i = p_ooi_C_.col(i);
+    if (!UsablePivot(p_i)) continue;
+    ws_->rays_.push_back({i, Eigen::Vector3d::Zero(), 0, 0, kInf});
+    rays_lo = rays_lo.cwiseMin(p_i);
+    rays_hi = rays_hi.cwiseMax(p_i);
+  }
+  const double pad = near_ * (1.0 + 1e-9) + 1e-9 * (rays_hi - rays_lo).cwiseAbs().maxCoeff() + 1e-12;
+  near_lo_ = rays_lo - Eigen::Vector3d::Constant(pad);
+  near_hi_ = rays_hi + Eigen::Vector3d::Constant(pad);
+  grid_ = no_rays() ? Grid() : MakeGrid(near_lo_, near_hi_, kCellRadii * radius_, m_all_);
+}
+
+void FastField::Bin(bool all) {
+  const std::size_t cells = static_cast<std::size_t>(grid_.Cells());
+  const bool none = no_rays();
+  Run([&](int part) {
+    std::vector<std::uint32_t>& count_of = ws_->offsets_[part];
+    count_of.assign(cells, 0);
+    std::uint32_t* const count = count_of.data();
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>& binned = ws_->binned_[part];  // (column, cell)
+    binned.clear();
+    const double* const xyz = p_obstacle_C_.data();
+    const Grid g = grid_;  // (locals: the stores below cannot alias them)
+    const Eigen::Index begin = PartBegin(part), end = PartBegin(part + 1);
+    auto add = [&](Eigen::Index j) {
+      const std::uint32_t cell = g.CellOf(xyz + 3 * j);
+      ++count[cell];
+      binned.emplace_back(static_cast<std::uint32_t>(j), cell);
+    };
+    if (all) {
+      for (Eigen::Index j = begin; j < end; ++j) {
+        if (all_finite_ || p_obstacle_C_.col(j).allFinite()) add(j);
+      }
+      return;
+    }
+    if (none) return;
+    const double lo0 = near_lo_[0], lo1 = near_lo_[1], lo2 = near_lo_[2];
+    const double hi0 = near_hi_[0], hi1 = near_hi_[1], hi2 = near_hi_[2];
+    for (Eigen::Index j = begin; j < end; ++j) {
+      const double* q = xyz + 3 * j;
+      if (q[2] >= lo2 && q[2] <= hi2 && q[0] >= lo0 && q[0] <= hi0 && q[1] >= lo1 && q[1] <= hi1) add(j);
+    }
+  });
+  ws_->cell_start_.resize(cells + 1);
+  std::uint32_t next = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    ws_->cell_start_[c] = next;
+    for (int part = 0; part < parts_; ++part) {
+      const std::uint32_t count = ws_->offsets_[part][c];
+      ws_->offsets_[part][c] = next;
+      next += count;
+    }
+  }
+  ws_->cell_start_[cells] = next;
+  ws_->points_.resize(next);
+  ws_->xyz_.resize(3 * static_cast<std::size_t>(next));
+  Run([&](int part) {
+    std::vector<std::uint32_t>& slot = ws_->offsets_[part];
+    for (const auto& [j, cell] : ws_->binned_[part]) {
+      const std::uint32_t s = slot[cell]++;
+      ws_->points_[s] = j;
+      const double* q = p_obstacle_C_.col(j).data();
+      double* to = &ws_->xyz_[3 * static_cast<std::size_t>(s)];
+      to[0] = q[0];
+      to[1] = q[1];
+      to[2] = q[2];
+    }
+  });
+}
+
+void FastField::SumActingPairs() {
+  Run([&](int part) {
+    std::vector<OcclusionFieldWorkspace::Acting>& acting = ws_->acting_[part];
+    ForRays(part, [&](OcclusionFieldWorkspace::Ray& ray) {
+      const Eigen::Vector3d p_i = p_ooi_C_.col(ray.column);
       const RayGeometry geometry(p_i);
       acting.clear();
-      VisitCapsule(grid, ws->cell_start_, p_i, radius, [&](std::uint32_t begin, std::uint32_t end) {
+      VisitCapsule(grid_, ws_->cell_start_, p_i, radius_, [&](std::uint32_t begin, std::uint32_t end) {
         for (std::uint32_t s = begin; s < end; ++s) {
-          const double r_hat = geometry.RHat(params, point(s));
+          const double r_hat = geometry.RHat(params_, Point(s));
           if (r_hat < ray.min_r_hat) ray.min_r_hat = r_hat;
-          if (!(r_hat < params.d_0)) continue;
-          const RayObstaclePair pair = ComputeRayObstaclePair(params, p_i, point(s));
+          if (!(r_hat < params_.d_0)) continue;
+          const RayObstaclePair pair = ComputeRayObstaclePair(params_, p_i, Point(s));
           if (pair.omega.isZero(0.0)) continue;
-          acting.push_back({ws->points_[s], pair.inside, pair.omega});
+          acting.push_back({ws_->points_[s], pair.inside, pair.omega});
         }
       });
       std::sort(acting.begin(), acting.end(), [](const auto& x, const auto& y) { return x.column < y.column; });
@@ -309,67 +351,82 @@ OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& param
       }
     });
   });
-  for (const auto& ray : ws->rays_) result.min_r_hat = std::min(result.min_r_hat, ray.min_r_hat);
+  for (const auto& ray : ws_->rays_) result_->min_r_hat = std::min(result_->min_r_hat, ray.min_r_hat);
+}
 
-  // 3. No candidate within d_0: the smallest r̂ may belong to a point outside
-  // every capsule. First among the near points: each ray visits the capsule
-  // of radius min(ρ, best + d_c) (no point beyond best + d_c can beat best),
-  // each part keeping its own best; exact if best + d_c ≤ ρ, since every
-  // point not binned is farther than ρ from every segment. Otherwise every
-  // finite point is binned and each ray's capsule grows from 2R until it
-  // holds the best or the whole grid.
-  if (!(result.min_r_hat < params.d_0) && result.m > 0) {
-    double best_of[2] = {result.min_r_hat, result.min_r_hat};
-    run([&](int part) {
-      double& best = best_of[part];
-      for_rays(part, [&](const OcclusionFieldWorkspace::Ray& ray) {
-        const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
-        const RayGeometry geometry(p_i);
-        const double reach = std::isfinite(best) ? std::min(near, best + params.d_c) : near;
-        VisitCapsule(grid, ws->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
-          for (std::uint32_t s = begin; s < end; ++s) best = std::min(best, geometry.RHat(params, point(s)));
-        });
+double FastField::SmallestRHat() {
+  const double best = SmallestNearRHat();
+  return best + params_.d_c <= near_ ? best : SmallestRHatOfAll(best);
+}
+
+double FastField::SmallestNearRHat() {
+  double best_of[2] = {result_->min_r_hat, result_->min_r_hat};
+  Run([&](int part) {
+    double& best = best_of[part];
+    ForRays(part, [&](const OcclusionFieldWorkspace::Ray& ray) {
+      const Eigen::Vector3d p_i = p_ooi_C_.col(ray.column);
+      const RayGeometry geometry(p_i);
+      const double reach = std::isfinite(best) ? std::min(near_, best + params_.d_c) : near_;
+      VisitCapsule(grid_, ws_->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
+        for (std::uint32_t s = begin; s < end; ++s) best = std::min(best, geometry.RHat(params_, Point(s)));
       });
     });
-    double best = std::min(best_of[0], best_of[1]);
-    if (!(best + params.d_c <= near)) {
-      // Every finite point, in a grid over their box.
-      Eigen::Vector3d lo_of[2], hi_of[2];
-      run([&](int part) {
-        Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
-        for (Eigen::Index j = part_begin(part), end = part_begin(part + 1); j < end; ++j) {
-          if (!all_finite && !p_obstacle_C.col(j).allFinite()) continue;
-          lo = lo.cwiseMin(p_obstacle_C.col(j));
-          hi = hi.cwiseMax(p_obstacle_C.col(j));
-        }
-        lo_of[part] = lo;
-        hi_of[part] = hi;
-      });
-      const Eigen::Vector3d lo = parts == 2 ? lo_of[0].cwiseMin(lo_of[1]) : lo_of[0];
-      const Eigen::Vector3d hi = parts == 2 ? hi_of[0].cwiseMax(hi_of[1]) : hi_of[0];
-      grid = MakeGrid(lo, hi, kCellRadii * radius, result.m);
-      bin(true);
-      best_of[0] = best_of[1] = best;
-      run([&](int part) {
-        double& part_best = best_of[part];
-        for_rays(part, [&](const OcclusionFieldWorkspace::Ray& ray) {
-          const Eigen::Vector3d p_i = p_ooi_C.col(ray.column);
-          const RayGeometry geometry(p_i);
-          double reach = std::isfinite(part_best) ? part_best + params.d_c : std::max(2.0 * radius, grid.side);
-          for (;;) {
-            VisitCapsule(grid, ws->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
-              for (std::uint32_t s = begin; s < end; ++s) part_best = std::min(part_best, geometry.RHat(params, point(s)));
-            });
-            if (part_best + params.d_c <= reach || CapsuleHoldsGrid(grid, p_i, reach)) break;
-            reach = std::isfinite(part_best) ? part_best + params.d_c : 2.0 * reach;
-          }
-        });
-      });
-      best = std::min(best_of[0], best_of[1]);
-    }
-    result.min_r_hat = best;
-  }
+  });
+  return std::min(best_of[0], best_of[1]);
+}
 
+double FastField::SmallestRHatOfAll(double best) {
+  // Every finite point, in a grid over their box.
+  Eigen::Vector3d lo_of[2], hi_of[2];
+  Run([&](int part) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = Eigen::Vector3d::Constant(-kInf);
+    for (Eigen::Index j = PartBegin(part), end = PartBegin(part + 1); j < end; ++j) {
+      if (!all_finite_ && !p_obstacle_C_.col(j).allFinite()) continue;
+      lo = lo.cwiseMin(p_obstacle_C_.col(j));
+      hi = hi.cwiseMax(p_obstacle_C_.col(j));
+    }
+    lo_of[part] = lo;
+    hi_of[part] = hi;
+  });
+  const Eigen::Vector3d lo = parts_ == 2 ? lo_of[0].cwiseMin(lo_of[1]) : lo_of[0];
+  const Eigen::Vector3d hi = parts_ == 2 ? hi_of[0].cwiseMax(hi_of[1]) : hi_of[0];
+  grid_ = MakeGrid(lo, hi, kCellRadii * radius_, result_->m);
+  Bin(true);
+  double best_of[2] = {best, best};
+  Run([&](int part) {
+    double& part_best = best_of[part];
+    ForRays(part, [&](const OcclusionFieldWorkspace::Ray& ray) {
+      const Eigen::Vector3d p_i = p_ooi_C_.col(ray.column);
+      const RayGeometry geometry(p_i);
+      double reach = std::isfinite(part_best) ? part_best + params_.d_c : std::max(2.0 * radius_, grid_.side);
+      for (;;) {
+        VisitCapsule(grid_, ws_->cell_start_, p_i, reach, [&](std::uint32_t begin, std::uint32_t end) {
+          for (std::uint32_t s = begin; s < end; ++s) part_best = std::min(part_best, geometry.RHat(params_, Point(s)));
+        });
+        if (part_best + params_.d_c <= reach || CapsuleHoldsGrid(grid_, p_i, reach)) break;
+        reach = std::isfinite(part_best) ? part_best + params_.d_c : 2.0 * reach;
+      }
+    });
+  });
+  return std::min(best_of[0], best_of[1]);
+}
+
+}  // namespace
+
+OcclusionFieldResult ComputeOcclusionFieldFast(const OcclusionFieldParams& params, const Points3& p_ooi_C,
+                                               const Points3& p_obstacle_C, OcclusionFieldWorkspace* ws) {
+  OcclusionFieldResult result;
+  result.min_r_hat = kInf;
+  FastField field(params, p_ooi_C, p_obstacle_C, ws, &result);
+  field.Bin(false);
+  if (field.no_rays()) {
+    SumOverPivots(params, p_ooi_C, &result, [](Eigen::Index, const Eigen::Vector3d&) -> Eigen::Vector3d {
+      return Eigen::Vector3d::Zero();  // (not called: no usable pivot)
+    });
+    return result;
+  }
+  field.SumActingPairs();
+  if (!(result.min_r_hat < params.d_0) && result.m > 0) result.min_r_hat = field.SmallestRHat();
   std::size_t next_ray = 0;
   SumOverPivots(params, p_ooi_C, &result, [&](Eigen::Index, const Eigen::Vector3d&) {
     const auto& ray = ws->rays_[next_ray++];
