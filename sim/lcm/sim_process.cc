@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/common/check.h"
+#include "lib/common/field_table.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
 #include "lib/common/ticks.h"
@@ -34,6 +35,57 @@ struct ServoMonitor {
   }
 };
 
+// The wall-clock schedule of the steps. More than a period late (the
+// machine was busy), the schedule slips rather than catching up with a burst
+// of states, which no real robot sends and which overflows the subscribers'
+// queues: simulated time then lags the wall clock. A shorter delay is made
+// up within the next step.
+struct Pacer {
+  Pacer(std::chrono::steady_clock::time_point start, double period_s)
+      : next(start),
+        period(std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(period_s))) {}
+  // Sleeps until the next step is due.
+  void Wait() {
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    max_lag_s = std::max(max_lag_s, std::chrono::duration<double>(now - next).count());
+    if (now - next > period) {
+      next = now;
+      ++late_steps;
+    }
+    std::this_thread::sleep_until(next);
+  }
+  std::chrono::steady_clock::time_point next;
+  std::chrono::steady_clock::duration period;
+  long long late_steps{0};  // steps that started over a period behind the wall clock
+  double max_lag_s{0.0};    // the most a step was behind its schedule
+};
+
+// run.json: the summary, and the parameters the servo ran with, as it
+// published them (the rates and the time limit are the simulator's).
+void FinishRecord(const SimNode& sim, const SimNodeConfig& config, const SimProcessOptions& options,
+                  const SimProcessResult& result, const std::optional<ServoParams>& servo, RunRecordWriter* writer) {
+  const bool settled = result.settled_at >= 0.0;
+  RunSummary summary = SummarizeRun(sim.first_frame(), sim.last_frame(), result.final_pose, settled,
+                                    settled ? result.quiet_since : options.t_max, sim.counters().frames,
+                                    sim.counters().states, result.wall_time_s);
+  summary.late_steps = result.late_steps;
+  summary.max_lag_s = result.max_lag_s;
+  const FieldTable<SimProcessOptions> fields = {
+      {"camera_rate", "Hz", 0, [&config](const SimProcessOptions&) -> FieldValue { return config.camera_rate; }},
+      {"control_rate", "Hz", 0, [&config](const SimProcessOptions&) -> FieldValue { return config.control_rate; }},
+      MemberField("t_max", "s", &SimProcessOptions::t_max)};
+  nlohmann::ordered_json parameters = ToNestedJsonObject(options, fields);
+  if (servo) {
+    parameters["controller"] = servo->controller;
+    parameters.update(nlohmann::ordered_json::parse(servo->parameters_json));
+  } else {
+    parameters["controller"] = nullptr;  // none received: run.json says so rather than guess
+  }
+  writer->Finish(ExperimentSetupJson(config.scene, config.segmentation), parameters, summary, sim.first_frame(),
+                 sim.last_frame());
+}
+
 }  // namespace
 
 void SimProcessOptions::Validate() const {
@@ -53,13 +105,10 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   std::unique_ptr<RunRecordWriter> writer;
   if (options.out) writer = std::make_unique<RunRecordWriter>(*options.out);
   const auto wall_start = std::chrono::steady_clock::now();
-  const auto period = std::chrono::duration<double>(1.0 / (config.control_rate * options.speed));
-  auto next = wall_start;
+  Pacer pacer(wall_start, 1.0 / (config.control_rate * options.speed));
   int last_second = -1;
   double settled_at = -1.0;  // when the servo first said "settled"
   double quiet_since = -1.0; // ... and since when, by its settle detector (s)
-  long long late_steps = 0;  // steps that started over a period behind the wall clock
-  double max_lag_s = 0.0;    // the most a step was behind its schedule
   const long long steps = PeriodsToCover(options.t_max, 1.0 / config.control_rate);
   while (!stop_requested() && sim->step() < steps) {
     StepRecord row;
@@ -89,19 +138,7 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
       last_second = static_cast<int>(sim->time());
       if (each_second) each_second();
     }
-    // More than a period late (the machine was busy): slip the schedule
-    // rather than catch up with a burst of states, which no real robot sends
-    // and which overflows the subscribers' queues. Simulated time then lags
-    // the wall clock; a shorter delay is made up within the next step.
-    const auto step = std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    next += step;
-    const auto now = std::chrono::steady_clock::now();
-    max_lag_s = std::max(max_lag_s, std::chrono::duration<double>(now - next).count());
-    if (now - next > step) {
-      next = now;
-      ++late_steps;
-    }
-    std::this_thread::sleep_until(next);
+    pacer.Wait();
   }
   sim->FinishFrame();  // the frame still rendering, if any, is the last one seen
   bus->unsubscribe(status_subscription);
@@ -109,33 +146,13 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   SimProcessResult result;
   result.time = sim->time();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.late_steps = late_steps;
-  result.max_lag_s = max_lag_s;
+  result.late_steps = pacer.late_steps;
+  result.max_lag_s = pacer.max_lag_s;
   result.settled_at = settled_at;
   result.quiet_since = quiet_since;
   result.have_servo_params = monitor.params.has_value();
   result.final_pose = ComputeFinalPose(sim->X_WC(), config.scene.roi_center_W);
-  if (writer) {
-    const bool settled = settled_at >= 0.0;
-    RunSummary summary =
-        SummarizeRun(sim->first_frame(), sim->last_frame(), result.final_pose, settled,
-                     settled ? quiet_since : options.t_max, sim->counters().frames, sim->counters().states,
-                     result.wall_time_s);
-    summary.late_steps = late_steps;
-    summary.max_lag_s = max_lag_s;
-    // The parameters the servo ran with, as it published them; the rates are the simulator's.
-    nlohmann::ordered_json parameters = {{"camera_rate", JsonNumber(config.camera_rate)},
-                                         {"control_rate", JsonNumber(config.control_rate)},
-                                         {"t_max", JsonNumber(options.t_max)}};
-    if (monitor.params) {
-      parameters["controller"] = monitor.params->controller;
-      parameters.update(nlohmann::ordered_json::parse(monitor.params->parameters_json));
-    } else {
-      parameters["controller"] = nullptr;  // none received: run.json says so rather than guess
-    }
-    writer->Finish(ExperimentSetupJson(config.scene, config.segmentation), parameters, summary, sim->first_frame(),
-                   sim->last_frame());
-  }
+  if (writer) FinishRecord(*sim, config, options, result, monitor.params, writer.get());
   return result;
 }
 
