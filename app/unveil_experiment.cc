@@ -55,7 +55,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   config.scene.camera.Validate();
   config.Validate();
 
-  unveil::RunRecordWriter writer(flags.out);
+  unveil::RunRecordWriter writer(flags.out, config.task.controller);
   int last_second = -1;
   const unveil::ClosedLoopResult r = unveil::RunClosedLoop(config, [&](const unveil::StepRecord& s) {
     writer.Row(s);

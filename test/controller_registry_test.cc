@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -160,6 +161,14 @@ TEST(ControllerRegistry, ItRunsThroughTheServoLoop) {
   EXPECT_EQ(records.front().diagnostics.status, TaskStatus::kOk);
   EXPECT_EQ(records.back().diagnostics.Own("clouds"), static_cast<double>(result.frames));
   EXPECT_EQ(result.frames, 16);  // 15 Hz for 1 s, the first at t = 0
+  // Its own diagnostic is a column of run.csv and the replay's CSV, after the shared ones.
+  std::ostringstream csv;
+  {
+    CsvTableWriter<StepRecord> writer(&csv, StepFieldsWithOwn({"t", "status"}, "sidestep"), "test.csv");
+    writer.Write(records.back());
+    writer.Write(StepRecord());  // a record without the controller's part: the cell is missing
+  }
+  EXPECT_EQ(csv.str(), "t,status,clouds\n1,ok,16\n0,no_roi,\n");
   // The camera stepped sideways (v_c1 turning it back to the ROI centre as it went).
   EXPECT_GT(camera.X_WC().translation().x(), 0.02);
 }

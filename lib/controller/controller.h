@@ -37,8 +37,9 @@ class ViewScorer;
 /// "remembered"), for monitors and the record; a count or a flag is a
 /// number too.
 struct DiagnosticValue {
-  std::string name;
+  std::string name;  ///< also its column in run.csv and the replay's CSV
   double value{0.0};
+  std::string unit{};  ///< SI, "" for counts and flags
 };
 
 /// What a controller sees of a cloud.

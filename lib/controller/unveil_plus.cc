@@ -229,7 +229,7 @@ class UnveilPlus final : public Controller {
     return {{"remembered", static_cast<double>(memory_.size())},  // OOI voxels remembered (a)
             {"hidden_pivots", static_cast<double>(hidden_pivots_)},  // of them, hidden in the last cloud: pivots
             {"searching", searching_ ? 1.0 : 0.0},                  // the scan (b) is on
-            {"roll", roll_}};                                       // rad from the reference (c)
+            {"roll", roll_, "rad"}};                                       // rad from the reference (c)
   }
 
  private:

@@ -1,5 +1,9 @@
 #include "lib/loop/step_record.h"
 
+#include <stdexcept>
+
+#include "lib/controller/registry.h"
+
 namespace unveil {
 namespace {
 
@@ -109,6 +113,25 @@ std::vector<std::string> ReplayCsvColumns() {
           "vy",     "vz",     "wx",     "wy",         "wz",           "v_c1_vx",   "v_c1_vy", "v_c1_vz",
           "v_c1_wx", "v_c1_wy", "v_c1_wz", "v_c2_vx",  "v_c2_vy",      "v_c2_vz",   "v_c2_wx", "v_c2_wy",
           "v_c2_wz", "status"};
+}
+
+FieldTable<StepRecord> StepFieldsWithOwn(const std::vector<std::string>& columns, const std::string& controller) {
+  FieldTable<StepRecord> fields = SelectFields(StepFields(), columns);
+  const ControllerEntry* entry = FindController(controller);
+  if (entry == nullptr) return fields;
+  for (const DiagnosticValue& d : entry->make(entry->defaults)->Diagnostics()) {
+    for (const Field<StepRecord>& field : StepFields()) {
+      if (field.name == d.name) throw std::logic_error(controller + "'s own diagnostic '" + d.name + "' is a column");
+    }
+    const std::string name = d.name;
+    fields.push_back({name, d.unit, 0, [name](const StepRecord& r) -> FieldValue {
+                        for (const DiagnosticValue& own : r.diagnostics.own) {
+                          if (own.name == name) return own.value;
+                        }
+                        return kMissing;
+                      }});
+  }
+  return fields;
 }
 
 }  // namespace unveil

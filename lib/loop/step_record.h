@@ -79,4 +79,11 @@ std::vector<std::string> TrajectoryCsvColumns();
 /// A replay's CSV, one row per cloud.
 std::vector<std::string> ReplayCsvColumns();
 
+/// The columns of `columns` from StepFields(), then one per own diagnostic
+/// of `controller` (Controller::Diagnostics(): its names and units, from a
+/// controller made with its registered defaults; a record without the value
+/// leaves the cell missing). Throws std::logic_error for an own name that is
+/// also a column (a programming error).
+FieldTable<StepRecord> StepFieldsWithOwn(const std::vector<std::string>& columns, const std::string& controller);
+
 }  // namespace unveil

@@ -37,7 +37,7 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
 
   LogReplaySummary summary;
   std::map<std::int64_t, twist_t> logged;  // the run's twists, by utime
-  CsvTableWriter<StepRecord> writer(csv, SelectFields(StepFields(), ReplayCsvColumns()), "the CSV");
+  CsvTableWriter<StepRecord> writer(csv, StepFieldsWithOwn(ReplayCsvColumns(), config.task.controller), "the CSV");
   StepRecord row;
   bool have_row = false;
   auto flush_row = [&]() {

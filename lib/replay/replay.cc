@@ -49,7 +49,7 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
   loop.stop_when_settled = false;
   loop.roi_center_W = config.roi_center_C;
 
-  CsvTableWriter<StepRecord> writer(csv, SelectFields(StepFields(), ReplayCsvColumns()), config.csv_name);
+  CsvTableWriter<StepRecord> writer(csv, StepFieldsWithOwn(ReplayCsvColumns(), config.task.controller), config.csv_name);
   ReplaySummary summary;
   RunServoLoop(loop, &camera, &frames, &task, [&](const StepRecord& step) {
     // The last cycle of a frame's period: its row, written before the next

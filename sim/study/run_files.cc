@@ -158,10 +158,10 @@ nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) 
   return p;
 }
 
-RunRecordWriter::RunRecordWriter(const std::string& dir) : dir_(dir) {
+RunRecordWriter::RunRecordWriter(const std::string& dir, const std::string& controller) : dir_(dir) {
   std::filesystem::create_directories(dir);
   file_ = OpenOutputFile(dir + "/run.csv");
-  csv_ = std::make_unique<CsvTableWriter<StepRecord>>(&file_, SelectFields(StepFields(), RunCsvColumns()),
+  csv_ = std::make_unique<CsvTableWriter<StepRecord>>(&file_, StepFieldsWithOwn(RunCsvColumns(), controller),
                                                       dir + "/run.csv");
 }
 

@@ -49,7 +49,9 @@ nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config);
 
 class RunRecordWriter {
  public:
-  explicit RunRecordWriter(const std::string& dir);
+  /// run.csv in `dir`, with the own diagnostics of `controller` (none for
+  /// "": over LCM the servo's status does not carry them).
+  explicit RunRecordWriter(const std::string& dir, const std::string& controller = "");
   void Row(const StepRecord& step) { csv_->Write(step); }
   /// run.json: `setup` with "parameters" and "summary" added; the images.
   void Finish(nlohmann::ordered_json setup, const nlohmann::ordered_json& parameters, const RunSummary& summary,
