@@ -6,8 +6,8 @@ add_library(unveil_sim
   se3.cc
   primitive.cc
   scene_world.cc
-  paper_scenes.cc
-  paper_sensor.cc
+  sphere_scenes.cc
+  point_visibility_sensor.cc
   free_camera.cc
   synthetic_frames.cc
   ur5e.cc

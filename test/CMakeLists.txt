@@ -77,11 +77,11 @@ unveil_test(lcm_loop_test unveil_sim_node unveil_servo unveil_log_replay unveil_
 target_compile_definitions(lcm_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_definitions(closed_loop_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 unveil_test(scene_world_test unveil_sim)
-unveil_test(paper_scenes_test unveil_sim)
+unveil_test(sphere_scenes_test unveil_sim)
 unveil_test(study_test unveil_study)
 unveil_test(study_request_test unveil_study)
 target_compile_definitions(study_request_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-unveil_test(paper_sensor_test unveil_study)
+unveil_test(point_visibility_sensor_test unveil_study)
 
 add_custom_target(unveil_threaded_tests DEPENDS ${UNVEIL_THREADED_TESTS})
 
@@ -138,7 +138,7 @@ set_tests_properties(study_protocols PROPERTIES TIMEOUT 300)
 # the simulator and the studies link no LCM (liblcm.so, not liblcms2).
 add_test(NAME product_links_no_simulator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_none_of_test.sh simulator
          "bullet|Bullet"
-         "unveil::(RaycastCamera|SceneWorld|SimNode|SimulatedUr5e|CameraSensor|PaperVisibilitySensor|FreeCamera|LoadSceneFile|RunClosedLoop|RunScene)"
+         "unveil::(RaycastCamera|SceneWorld|SimNode|SimulatedUr5e|CameraSensor|PointVisibilitySensor|FreeCamera|LoadSceneFile|RunClosedLoop|RunScene)"
          $<TARGET_FILE:unveil-servo> $<TARGET_FILE:unveil-replay>)
 add_test(NAME simulator_links_no_lcm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/links_none_of_test.sh LCM
          "liblcm[.]so"

@@ -8,7 +8,7 @@
 
 #include "lib/common/check.h"
 
-#include "test/paper_test_scenes.h"
+#include "test/sphere_test_scenes.h"
 
 namespace unveil {
 namespace {
@@ -33,14 +33,14 @@ TEST(Study, UnoccludedSceneSettlesCentred) {
 TEST(Study, UnsettledSceneIsReportedAtTMax) {
   StudyConfig config = StudyConfig::ForProtocol("paper");
   config.t_max = 0.1;
-  const SceneResult r = RunScene(config, GeneratePaperScene(3, 20));
+  const SceneResult r = RunScene(config, GenerateSphereScene(3, 20));
   EXPECT_FALSE(r.settled);
   EXPECT_DOUBLE_EQ(r.duration, 0.1);
   EXPECT_EQ(r.steps, 50);
   // A t_max that is not a whole number of steps never runs past it.
   config.dt = 0.003;
   config.t_max = 0.005;
-  EXPECT_EQ(RunScene(config, GeneratePaperScene(3, 20)).steps, 1);
+  EXPECT_EQ(RunScene(config, GenerateSphereScene(3, 20)).steps, 1);
 }
 
 // The commanded twist never exceeds the limits over whole runs, with the
@@ -53,7 +53,7 @@ TEST(Study, RespectsVelocityLimits) {
   config.task.max_angular_speed = 0.7;
   int saturated = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const SceneResult r = RunScene(config, GeneratePaperScene(seed, 30));
+    const SceneResult r = RunScene(config, GenerateSphereScene(seed, 30));
     EXPECT_LE(r.max_linear_speed, 0.2 + 1e-12);
     EXPECT_LE(r.max_angular_speed, 0.7 + 1e-12);
     saturated += r.saturated_steps;

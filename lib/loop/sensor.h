@@ -3,7 +3,7 @@
 /// The sensor seam of the servo loop: what is seen from camera pose X_WC at
 /// time t, as a classified cloud (OOI points and obstacle points in the
 /// camera frame). Implementations: the paper study's analytic visibility
-/// (sim/paper_sensor), the ray-cast camera with red segmentation
+/// (sim/point_visibility_sensor), the ray-cast camera with red segmentation
 /// (sim/camera_sensor), recorded frames (lib/replay/recorded_frames); clouds
 /// over LCM reach the servo node as messages.
 

@@ -9,7 +9,7 @@
 
 namespace unveil {
 
-SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
+SceneResult RunScene(const StudyConfig& config, const SphereScene& scene,
                      const std::function<void(const StepRecord&)>& on_step) {
   SceneWorld world;
   for (const Eigen::Vector3d& center : scene.obstacle_centers_W) {
@@ -20,7 +20,7 @@ SceneResult RunScene(const StudyConfig& config, const PaperScene& scene,
   task_params.control_period = config.dt;
   UnveilTask task(task_params);
   FreeCamera camera(scene.X_WC0);
-  PaperVisibilitySensor sensor(scene, cloud, world, config.fov);
+  PointVisibilitySensor sensor(scene, cloud, world, config.fov);
 
   const ServoLoopConfig loop = config.LoopConfig(scene.roi_center_W);
 
@@ -46,7 +46,7 @@ std::vector<SceneResult> RunStudy(const StudyConfig& config, const std::function
   ParallelFor(
       config.scenes, ResolvedThreads(config),
       [&](int i) {
-        const PaperScene scene = GeneratePaperScene(config.seed + static_cast<std::uint64_t>(i), config.points);
+        const SphereScene scene = GenerateSphereScene(config.seed + static_cast<std::uint64_t>(i), config.points);
         if (config.trajectory_dir.empty()) {
           results[static_cast<std::size_t>(i)] = RunScene(config, scene);
           return;

@@ -75,7 +75,7 @@ int ResolvedThreads(const StudyConfig& config) {
   return std::min(threads, config.scenes);
 }
 
-ObstacleCloud MakeObstacleCloud(const PaperScene& scene, const StudyConfig& config) {
+ObstacleCloud MakeObstacleCloud(const SphereScene& scene, const StudyConfig& config) {
   return MakeObstacleCloud(scene, config.obstacle_model, config.obstacle_radius, config.surface_spacing);
 }
 

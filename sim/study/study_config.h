@@ -9,7 +9,7 @@
 
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/servo_loop.h"
-#include "sim/paper_sensor.h"
+#include "sim/point_visibility_sensor.h"
 
 namespace unveil {
 
@@ -58,6 +58,6 @@ int ResolvedThreads(const StudyConfig& config);
 
 /// The study's obstacle points of `scene` (MakeObstacleCloud with the
 /// configured model, radius and spacing).
-ObstacleCloud MakeObstacleCloud(const PaperScene& scene, const StudyConfig& config);
+ObstacleCloud MakeObstacleCloud(const SphereScene& scene, const StudyConfig& config);
 
 }  // namespace unveil

@@ -6,7 +6,7 @@
 
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
-#include "sim/paper_scenes.h"
+#include "sim/sphere_scenes.h"
 #include "sim/study/run_files.h"
 
 namespace unveil {
@@ -35,7 +35,7 @@ nlohmann::ordered_json StudyParametersJson(const StudyConfig& config) {
   t.push_back({"params_file", "", 0, [](const C& c) -> FieldValue { return c.params_file; }});
   t.push_back(MemberField("seed", "", &C::seed));
   t.push_back(MemberField("points", "", &C::points));
-  t.push_back({"obstacles", "", 0, [](const C&) -> FieldValue { return static_cast<long long>(kPaperSceneObstacles); }});
+  t.push_back({"obstacles", "", 0, [](const C&) -> FieldValue { return static_cast<long long>(kSphereSceneObstacles); }});
   t.push_back(MemberField("obstacle_radius", "m", &C::obstacle_radius));
   t.push_back({"fov", "", 0, [](const C& c) -> FieldValue { return c.fov.ToString(); }});
   t.push_back({"obstacle_points", "", 0, [](const C& c) -> FieldValue { return ToString(c.obstacle_model); }});

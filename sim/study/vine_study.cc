@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
-#include "sim/paper_scenes.h"
+#include "sim/sphere_scenes.h"
 #include "sim/raycast_camera.h"
 #include "sim/scene_file.h"
 #include "sim/ur5e.h"

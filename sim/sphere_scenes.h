@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The paper's random scene generator ("Performance analysis through
-/// simulations"): five obstacle centres p_o,j = U3(−0.5, 0.5) + [1.8 −0.7 0.1],
-/// the camera at the origin with R_WC = [0 0 1; 1 0 0; 0 1 0], and the OOI the
+/// The sphere scenes of the paper's simulation study ("Performance analysis
+/// through simulations"), generated at random: five obstacle spheres,
+/// centres p_o,j = U3(−0.5, 0.5) + [1.8 −0.7 0.1], the camera at the origin with R_WC = [0 0 1; 1 0 0; 0 1 0], and the OOI the
 /// segment p_L(σ) = p_0 + σ(p_1 − p_0), p_0 = [3 −0.1 0.6], p_1 = [3 0.1 1.4],
 /// sampled at N points; ROI centre at its middle.
 
@@ -13,7 +13,7 @@
 
 namespace unveil {
 
-struct PaperScene {
+struct SphereScene {
   std::uint64_t seed{0};
   std::vector<Eigen::Vector3d> obstacle_centers_W;  ///< p_o,j
   std::vector<Eigen::Vector3d> ooi_samples_W;       ///< p_L(σ_i)
@@ -34,10 +34,10 @@ class SceneRandom {
 };
 
 /// The paper's obstacles per scene.
-inline constexpr int kPaperSceneObstacles = 5;
+inline constexpr int kSphereSceneObstacles = 5;
 
 /// Generates scene `seed` with `num_ooi_points` ≥ 2 samples at σ = i/(N−1).
-PaperScene GeneratePaperScene(std::uint64_t seed, int num_ooi_points,
-                              int num_obstacles = kPaperSceneObstacles);
+SphereScene GenerateSphereScene(std::uint64_t seed, int num_ooi_points,
+                              int num_obstacles = kSphereSceneObstacles);
 
 }  // namespace unveil

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The sensor of the paper's simulation study: analytic visibility in a
-/// random paper scene. The controller is handed the classified points
+/// sphere scene (sim/sphere_scenes.h). The controller is handed the classified points
 /// directly (no image): the OOI samples the camera can see and the obstacle
 /// points, in the camera frame.
 
@@ -11,7 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "lib/loop/sensor.h"
-#include "sim/paper_scenes.h"
+#include "sim/sphere_scenes.h"
 #include "sim/scene_world.h"
 
 namespace unveil {
@@ -44,10 +44,10 @@ struct ObstacleCloud {
 };
 /// kCenters: the sphere centres. kSurface: each sphere of `radius` carries
 /// ⌈4πR²/spacing²⌉ Fibonacci-lattice points.
-ObstacleCloud MakeObstacleCloud(const PaperScene& scene, ObstacleModel model, double radius,
+ObstacleCloud MakeObstacleCloud(const SphereScene& scene, ObstacleModel model, double radius,
                                 double surface_spacing);
 
-/// What the camera sees of a paper scene from a pose: the visible OOI
+/// What the camera sees of a sphere scene from a pose: the visible OOI
 /// samples and the obstacle points, both in the camera frame.
 struct Observation {
   Points3 p_ooi_C;
@@ -60,16 +60,16 @@ struct Observation {
 /// points given to the controller (which models each as a sphere of radius
 /// d_c) are every centre of `cloud`, and those of its surface points that
 /// face the camera, are in view and are not hidden by another sphere.
-Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
+Observation Observe(const SphereScene& scene, const ObstacleCloud& cloud,
                     const SceneWorld& world, const FieldOfView& fov,
                     const Eigen::Isometry3d& X_WC);
 
 /// Observe() behind the sensor interface; the record gets `visible`, and
 /// `unveiled` when every OOI sample is visible (the protocol's success).
-class PaperVisibilitySensor final : public Sensor {
+class PointVisibilitySensor final : public Sensor {
  public:
   /// Keeps references: scene, cloud and world must outlive the sensor.
-  PaperVisibilitySensor(const PaperScene& scene, const ObstacleCloud& cloud, const SceneWorld& world,
+  PointVisibilitySensor(const SphereScene& scene, const ObstacleCloud& cloud, const SceneWorld& world,
                         const FieldOfView& fov)
       : scene_(scene), cloud_(cloud), world_(world), fov_(fov) {}
   std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
@@ -78,7 +78,7 @@ class PaperVisibilitySensor final : public Sensor {
   int visible() const { return visible_; }
 
  private:
-  const PaperScene& scene_;
+  const SphereScene& scene_;
   const ObstacleCloud& cloud_;
   const SceneWorld& world_;
   FieldOfView fov_;

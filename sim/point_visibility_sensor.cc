@@ -1,4 +1,4 @@
-#include "sim/paper_sensor.h"
+#include "sim/point_visibility_sensor.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +40,7 @@ ObstacleModel ParseObstacleModel(const std::string& text) {
   return ObstacleModel::kCenters;
 }
 
-ObstacleCloud MakeObstacleCloud(const PaperScene& scene, ObstacleModel model, double radius,
+ObstacleCloud MakeObstacleCloud(const SphereScene& scene, ObstacleModel model, double radius,
                                 double surface_spacing) {
   ObstacleCloud cloud;
   const auto& centers = scene.obstacle_centers_W;
@@ -67,7 +67,7 @@ ObstacleCloud MakeObstacleCloud(const PaperScene& scene, ObstacleModel model, do
   return cloud;
 }
 
-Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
+Observation Observe(const SphereScene& scene, const ObstacleCloud& cloud,
                     const SceneWorld& world, const FieldOfView& fov,
                     const Eigen::Isometry3d& X_WC) {
   const Eigen::Isometry3d X_CW = X_WC.inverse();
@@ -103,13 +103,13 @@ Observation Observe(const PaperScene& scene, const ObstacleCloud& cloud,
   return observation;
 }
 
-std::optional<ClassifiedCloud> PaperVisibilitySensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
+std::optional<ClassifiedCloud> PointVisibilitySensor::Observe(const Eigen::Isometry3d& X_WC, double t) {
   Observation o = unveil::Observe(scene_, cloud_, world_, fov_, X_WC);
   visible_ = o.visible;
   return ClassifiedCloud(t, X_WC, std::move(o.p_ooi_C), std::move(o.p_obstacle_C));
 }
 
-void PaperVisibilitySensor::Record(StepRecord* record) const {
+void PointVisibilitySensor::Record(StepRecord* record) const {
   record->visible = visible_;
   record->unveiled = visible_ == static_cast<int>(scene_.ooi_samples_W.size());  // the protocol's success
 }

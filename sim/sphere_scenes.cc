@@ -1,4 +1,4 @@
-#include "sim/paper_scenes.h"
+#include "sim/sphere_scenes.h"
 
 #include "lib/common/check.h"
 
@@ -34,12 +34,12 @@ double SceneRandom::Uniform(double lo, double hi) {
   return lo + (hi - lo) * unit;
 }
 
-PaperScene GeneratePaperScene(std::uint64_t seed, int num_ooi_points, int num_obstacles) {
+SphereScene GenerateSphereScene(std::uint64_t seed, int num_ooi_points, int num_obstacles) {
   UNVEIL_THROW_UNLESS(num_ooi_points >= 2,
                       "the OOI needs at least 2 points, got " << num_ooi_points);
   UNVEIL_THROW_UNLESS(num_obstacles >= 0,
                       "the number of obstacles must be >= 0, got " << num_obstacles);
-  PaperScene scene;
+  SphereScene scene;
   scene.seed = seed;
   SceneRandom random(seed);
   const Eigen::Vector3d offset(1.8, -0.7, 0.1);

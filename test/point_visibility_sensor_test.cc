@@ -1,6 +1,6 @@
 // The paper study's sensor: field of view, occlusion and the obstacle points
 // the controller is given, against hand geometry.
-#include "sim/paper_sensor.h"
+#include "sim/point_visibility_sensor.h"
 
 #include <cmath>
 
@@ -9,7 +9,7 @@
 #include "lib/loop/step_record.h"
 #include "sim/study/study_config.h"
 
-#include "test/paper_test_scenes.h"
+#include "test/sphere_test_scenes.h"
 
 namespace unveil {
 namespace {
@@ -18,7 +18,7 @@ namespace {
 // the start pose (looking along world +x, camera y = world z) a sample at
 // height z_W and depth 3 is inside a 43° vertical FOV iff atan(z_W / 3) ≤ 21.5°.
 TEST(PaperSensor, FieldOfViewCountsAgainstHandGeometry) {
-  const PaperScene scene = SceneWithoutObstacles(101);
+  const SphereScene scene = SceneWithoutObstacles(101);
   SceneWorld world;
   FieldOfView fov;
   fov.limited = true;
@@ -40,7 +40,7 @@ TEST(PaperSensor, FieldOfViewCountsAgainstHandGeometry) {
 // A sphere on the line of sight hides exactly the samples whose segment
 // from the camera passes within its radius (computed here directly).
 TEST(PaperSensor, OcclusionAgainstHandGeometry) {
-  PaperScene scene = SceneWithoutObstacles(100);
+  SphereScene scene = SceneWithoutObstacles(100);
   const Eigen::Vector3d center(1.5, 0.0, 0.5);
   const double radius = 0.08;
   scene.obstacle_centers_W = {center};
@@ -63,7 +63,7 @@ TEST(PaperSensor, OcclusionAgainstHandGeometry) {
 // The surface model gives the controller the points a depth camera would
 // return: front-facing ones only, and none hidden behind a nearer sphere.
 TEST(PaperSensor, SurfaceObstaclePointsAreTheVisibleOnes) {
-  PaperScene scene = SceneWithoutObstacles(10);
+  SphereScene scene = SceneWithoutObstacles(10);
   const Eigen::Vector3d near(1.5, 0.0, 0.0), far(3.0, 0.0, 0.0);
   scene.obstacle_centers_W = {near, far};
   StudyConfig config;
@@ -97,13 +97,13 @@ TEST(PaperSensor, SurfaceObstaclePointsAreTheVisibleOnes) {
 
 // Behind the sensor interface: the same points, and `visible` in the record.
 TEST(PaperSensor, SensorInterfaceGivesTheObservation) {
-  const PaperScene scene = GeneratePaperScene(3, 40);
+  const SphereScene scene = GenerateSphereScene(3, 40);
   SceneWorld world;
   for (const Eigen::Vector3d& c : scene.obstacle_centers_W) world.AddSphere(c, 0.4);
   const ObstacleCloud cloud = MakeObstacleCloud(scene, ObstacleModel::kSurface, 0.4, 0.1);
   FieldOfView fov;
   fov.limited = true;
-  PaperVisibilitySensor sensor(scene, cloud, world, fov);
+  PointVisibilitySensor sensor(scene, cloud, world, fov);
   const Observation direct = Observe(scene, cloud, world, fov, scene.X_WC0);
   const std::optional<ClassifiedCloud> seen = sensor.Observe(scene.X_WC0, 0.25);
   ASSERT_TRUE(seen.has_value());

@@ -1,12 +1,12 @@
-#include "sim/paper_scenes.h"
+#include "sim/sphere_scenes.h"
 
 #include <gtest/gtest.h>
 
 namespace unveil {
 namespace {
 
-TEST(PaperScenes, LayoutFollowsThePaper) {
-  const PaperScene scene = GeneratePaperScene(42, 100);
+TEST(SphereScenes, LayoutFollowsThePaper) {
+  const SphereScene scene = GenerateSphereScene(42, 100);
   ASSERT_EQ(scene.obstacle_centers_W.size(), 5u);
   ASSERT_EQ(scene.ooi_samples_W.size(), 100u);
   for (const auto& c : scene.obstacle_centers_W) {
@@ -25,9 +25,9 @@ TEST(PaperScenes, LayoutFollowsThePaper) {
   EXPECT_LT(scene.roi_center_W.norm(), 3.262);
 }
 
-TEST(PaperScenes, SeedsAreReproducibleAndDistinct) {
-  const PaperScene a = GeneratePaperScene(7, 10), b = GeneratePaperScene(7, 10);
-  const PaperScene c = GeneratePaperScene(8, 10);
+TEST(SphereScenes, SeedsAreReproducibleAndDistinct) {
+  const SphereScene a = GenerateSphereScene(7, 10), b = GenerateSphereScene(7, 10);
+  const SphereScene c = GenerateSphereScene(8, 10);
   for (int j = 0; j < 5; ++j) {
     EXPECT_EQ(a.obstacle_centers_W[j], b.obstacle_centers_W[j]);
     EXPECT_NE(a.obstacle_centers_W[j], c.obstacle_centers_W[j]);
@@ -36,13 +36,13 @@ TEST(PaperScenes, SeedsAreReproducibleAndDistinct) {
 
 // The offsets are uniform on (−0.5, 0.5)³: over many scenes their mean is
 // ≈ 0 (σ of the mean ≈ 0.29/√5000 ≈ 0.004) and they fill the cube.
-TEST(PaperScenes, ObstaclesAreUniformInTheCube) {
+TEST(SphereScenes, ObstaclesAreUniformInTheCube) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1), hi = Eigen::Vector3d::Constant(-1);
   const Eigen::Vector3d offset(1.8, -0.7, 0.1);
   int count = 0;
   for (std::uint64_t seed = 0; seed < 1000; ++seed) {
-    for (const auto& c : GeneratePaperScene(seed, 2).obstacle_centers_W) {
+    for (const auto& c : GenerateSphereScene(seed, 2).obstacle_centers_W) {
       const Eigen::Vector3d u = c - offset;
       sum += u;
       lo = lo.cwiseMin(u);
