@@ -23,6 +23,7 @@
 
 #include "app/cli.h"
 #include "lib/common/check.h"
+#include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/replay/replay.h"
@@ -149,27 +150,29 @@ int Run(const Flags& flags) {
 
 int main(int argc, char** argv) {
   Flags flags;
+  const unveil::ReplayConfig d;  // the defaults, for the help
+  auto number = [](double value) { return unveil::FormatNumber(value, 0); };
   CLI::App app{"unveil-replay: recorded frames through perception and the servo task"};
   app.add_option("--input", flags.input, "a .pcd file, or a folder of .pcd files or RGB-D frames")
       ->required();
   app.add_option("--roi", flags.roi, "ROI centre X,Y,Z in the camera frame (m); for PCD and RGB-D input");
   app.add_option("--scene", flags.scene, "scene (or experiment) file giving the ROI in the world (its roi: map); for an LCM log (.lcm)");
   app.add_option("--out", flags.out, "the CSV to write, one row per frame")->required();
-  app.add_option("--roi-radius", flags.roi_radius, "ROI radius r (m; default the params' 0.5)");
+  app.add_option("--roi-radius", flags.roi_radius, "ROI radius r (m; default the params' " + number(d.task.reaching.roi_radius) + ")");
   unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML; default the paper's experiment, "
                  "data/params/paper_experiment.yaml)");
   app.add_option("--segmentation", flags.segmentation,
                  "red segmentation thresholds (YAML; default data/params/red_segmentation.yaml's)");
-  app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (default 5, as the paper)");
+  app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (default " + number(d.cloud.stride) + ", as the paper)");
   app.add_option("--voxel", flags.voxel, "RGB-D frames: voxel-grid leaf (m; 0 = none)");
   app.add_option("--depth-edge", flags.depth_edge,
                  "RGB-D frames: drop the pixels at depth edges, where a 4-neighbour differs by more than this "
                  "fraction of the depth (a real camera's flying pixels; 0 = off, the default)");
-  app.add_option("--min-depth", flags.min_depth, "RGB-D frames: nearest depth kept (m, 0.1)");
-  app.add_option("--max-depth", flags.max_depth, "RGB-D frames: farthest depth kept (m, 3)");
-  app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, 15)");
+  app.add_option("--min-depth", flags.min_depth, "RGB-D frames: nearest depth kept (m, " + number(d.cloud.min_depth) + ")");
+  app.add_option("--max-depth", flags.max_depth, "RGB-D frames: farthest depth kept (m, " + number(d.cloud.max_depth) + ")");
+  app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, " + number(d.frame_rate) + ")");
   app.add_option("--write-clouds", flags.write_clouds,
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");

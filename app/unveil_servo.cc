@@ -19,6 +19,7 @@
 
 #include "app/cli.h"
 #include "app/lcm_process.h"
+#include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/log_event.h"
 #include "lib/servo/servo_node.h"
@@ -30,7 +31,7 @@ struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
   std::optional<std::string> params, log, controller;
   double t_max{0.0};
-  double status_rate{50.0};
+  double status_rate{1.0 / unveil::ServoNodeConfig().status_period};
 };
 
 const char* StateName(unveil::ServoState s) {
@@ -107,7 +108,8 @@ int main(int argc, char** argv) {
                  "record every message the servo handled and published to this LCM log (complete, in "
                  "order: unveil-replay --input FILE replays it exactly)");
   app.add_option("--status-rate", flags.status_rate,
-                 "status messages per second (default 50; at once on a change of state)");
+                 "status messages per second (default " + unveil::FormatNumber(flags.status_rate, 0) +
+                     "; at once on a change of state)");
   app.add_option("--t-max", flags.t_max, "stop after this many wall-clock seconds (0: run until a signal)");
   return unveil::RunCli("unveil-servo", app, argc, argv, [&flags]() { return Run(flags); });
 }

@@ -14,6 +14,7 @@
 
 #include "app/cli.h"
 #include "lib/common/check.h"
+#include "sim/study/study_config.h"
 #include "sim/study/study_request.h"
 
 namespace {
@@ -71,16 +72,19 @@ int main(int argc, char** argv) {
                  "servo task parameters (YAML, e.g. data/params/paper_simulation.yaml); "
                  "flags below override it");
   app.add_option("--scenes", flags.scenes, "number of scenes (default " + PerProtocol(&P::scenes) + ")");
-  app.add_option("--seed", flags.seed, "seed of the first scene; scene i uses seed + i (default 1)");
-  app.add_option("--points", flags.points, "OOI samples N (default 100)");
+  const unveil::StudyConfig paper = unveil::StudyConfig::ForProtocol("paper");  // the paper protocols' defaults
+  using unveil::FormatNumber;
+  app.add_option("--seed", flags.seed, "seed of the first scene; scene i uses seed + i (default " +
+                                           std::to_string(unveil::kFirstSceneSeed) + ")");
+  app.add_option("--points", flags.points, "OOI samples N (default " + std::to_string(paper.points) + ")");
   app.add_option("--obstacle-radius", flags.obstacle_radius, "radius of the occluding spheres (m)");
   app.add_option("--fov", flags.fov, "field of view HxV in degrees, or none");
   app.add_option("--obstacle-points", flags.obstacle_points,
                  "what the controller sees of the occluders: centers (the paper) or surface "
                  "(points on their visible surfaces, as a depth camera)");
   app.add_option("--surface-spacing", flags.surface_spacing,
-                 "spacing of the surface points (m, default 0.1)");
-  app.add_option("--dt", flags.dt, "control and integration period (s, default 0.002)");
+                 "spacing of the surface points (m, default " + FormatNumber(paper.surface_spacing, 0) + ")");
+  app.add_option("--dt", flags.dt, "control and integration period (s, default " + FormatNumber(paper.dt, 0) + ")");
   app.add_option("--t-max", flags.t_max, "time limit per scene (s; default " + PerProtocol(&P::t_max) + ")");
   app.add_option("--settle-threshold", flags.settle_threshold,
                  "settled when the twist norm stays below this (default " + PerProtocol(&P::settle_threshold) + ")");
@@ -97,7 +101,7 @@ int main(int argc, char** argv) {
                  "K/N: run only the K-th of N slices of the scenes (K from 1), for --merge to combine");
   app.add_flag("--compare", flags.compare,
                "run every controller of --controllers on every protocol of --protocols (the same --scenes, "
-               "default 100, and seeds) "
+               "default " + std::to_string(unveil::kComparisonScenes) + ", and seeds) "
                "and write OUT/comparison.csv, comparison.md and comparison.png");
   app.add_option("--controllers", flags.controllers,
                  "with --compare (default " + flags.controllers + "; a controller that scores views of a "

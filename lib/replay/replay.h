@@ -23,6 +23,7 @@
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/step_record.h"
 #include "lib/perception/segmentation.h"
+#include "lib/loop/control_step.h"
 #include "lib/perception/rgbd_to_cloud.h"
 
 namespace unveil {
@@ -37,7 +38,7 @@ struct ReplayConfig {
     c.stride = 5;
     return c;
   }();
-  double frame_rate{15.0};           ///< Hz: clouds per second of control loop
+  double frame_rate{kCameraRate};    ///< Hz: clouds per second of control loop
   std::string write_clouds_dir;      ///< when set: the labelled cloud of each frame, as PCD
   bool skip_bad{false};              ///< go on past a bad frame (counted), else stop
   std::string csv_name{"the CSV"};   ///< the output's name, for its error messages

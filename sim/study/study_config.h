@@ -13,11 +13,14 @@
 
 namespace unveil {
 
+/// The seed of a study's first scene unless given (every protocol's).
+inline constexpr std::uint64_t kFirstSceneSeed = 1;
+
 /// Everything one study run is configured with.
 struct StudyConfig {
   std::string protocol{"paper"};
   int scenes{100};
-  std::uint64_t seed{1};  ///< scene i uses seed + i
+  std::uint64_t seed{kFirstSceneSeed};  ///< scene i uses seed + i
   int points{100};        ///< OOI samples N
   double obstacle_radius{0.1};  ///< radius of the Bullet spheres that occlude
   FieldOfView fov;

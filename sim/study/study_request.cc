@@ -176,9 +176,9 @@ StudySummary RunVine(const StudyRequest& flags) {
   config.scene_path = flags.scene;
   config.dense = flags.protocol == "vine-dense";
   config.noisy = flags.protocol == "vine-noisy";
-  config.scenes = flags.scenes.value_or(10);
+  if (flags.scenes) config.scenes = *flags.scenes;
   UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
-  config.seed = static_cast<std::uint64_t>(flags.seed.value_or(1));
+  if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);
   if (flags.params) config.loop.task = LoadTaskParams(*flags.params, config.loop.task);
   if (flags.controller) ApplyControllerSpec(*flags.controller, &config.loop.task.controller, &config.loop.task.own);
   if (flags.t_max) config.loop.t_max = *flags.t_max;
@@ -297,7 +297,7 @@ void RunCompare(const StudyRequest& flags) {
       cell.perception = IsVineProtocol(protocol) ? "camera" : "direct";
       cell.out = flags.out + "/" + protocol + "_" + controller;
       cell.quiet = true;
-      cell.scenes = flags.scenes.value_or(100);  // the same in every cell (the protocols' defaults differ)
+      cell.scenes = flags.scenes.value_or(kComparisonScenes);  // the same in every cell (the protocols' defaults differ)
       ComparisonRow row{protocol, controller, {}};
       row.summary = RunProtocol(cell);
       rows.push_back(row);

@@ -40,6 +40,9 @@ std::string PerProtocol(const std::function<double(const StudyProtocol&)>& value
 /// Every registered controller, comma-separated (--controllers' default).
 std::string EveryController();
 
+/// The scenes of each cell of --compare unless --scenes is given.
+inline constexpr int kComparisonScenes = 100;
+
 /// The flags of a study, as given.
 struct StudyRequest {
   std::string protocol{"paper"};

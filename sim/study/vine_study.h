@@ -16,6 +16,7 @@
 
 #include "sim/study/closed_loop.h"
 #include "sim/study/scene_result.h"
+#include "sim/study/study_config.h"
 
 namespace unveil {
 
@@ -28,7 +29,7 @@ struct VineStudyConfig {
   /// real segmentation, over LCM (NoisyPerception()).
   bool noisy{false};
   int scenes{10};
-  std::uint64_t seed{1};      ///< scene i uses seed + i
+  std::uint64_t seed{kFirstSceneSeed};  ///< scene i uses seed + i
   double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
   double leaf_yaw_jitter{20.0};  ///< and turns about the vertical by U(−a, a) (deg)
   double success_ratio{0.95};
