@@ -29,7 +29,6 @@ struct Flags {
 };
 
 int Run(const Flags& flags) {
-  flags.process.Validate();
   unveil::SimNodeConfig config;
   config.scene = unveil::LoadSceneFile(flags.scene);
   unveil::ApplyCameraFlags(flags.camera, &config.scene, &config.segmentation, &config.depth_cleaning, &config.faults);

@@ -17,7 +17,7 @@ namespace {
 // The field of view against angles worked out from the scene geometry: from
 // the start pose (looking along world +x, camera y = world z) a sample at
 // height z_W and depth 3 is inside a 43° vertical FOV iff atan(z_W / 3) ≤ 21.5°.
-TEST(PaperSensor, FieldOfViewCountsAgainstHandGeometry) {
+TEST(PointVisibilitySensor, FieldOfViewCountsAgainstHandGeometry) {
   const SphereScene scene = SceneWithoutObstacles(101);
   SceneWorld world;
   FieldOfView fov;
@@ -39,7 +39,7 @@ TEST(PaperSensor, FieldOfViewCountsAgainstHandGeometry) {
 
 // A sphere on the line of sight hides exactly the samples whose segment
 // from the camera passes within its radius (computed here directly).
-TEST(PaperSensor, OcclusionAgainstHandGeometry) {
+TEST(PointVisibilitySensor, OcclusionAgainstHandGeometry) {
   SphereScene scene = SceneWithoutObstacles(100);
   const Eigen::Vector3d center(1.5, 0.0, 0.5);
   const double radius = 0.08;
@@ -62,7 +62,7 @@ TEST(PaperSensor, OcclusionAgainstHandGeometry) {
 
 // The surface model gives the controller the points a depth camera would
 // return: front-facing ones only, and none hidden behind a nearer sphere.
-TEST(PaperSensor, SurfaceObstaclePointsAreTheVisibleOnes) {
+TEST(PointVisibilitySensor, SurfaceObstaclePointsAreTheVisibleOnes) {
   SphereScene scene = SceneWithoutObstacles(10);
   const Eigen::Vector3d near(1.5, 0.0, 0.0), far(3.0, 0.0, 0.0);
   scene.obstacle_centers_W = {near, far};
@@ -96,7 +96,7 @@ TEST(PaperSensor, SurfaceObstaclePointsAreTheVisibleOnes) {
 }
 
 // Behind the sensor interface: the same points, and `visible` in the record.
-TEST(PaperSensor, SensorInterfaceGivesTheObservation) {
+TEST(PointVisibilitySensor, SensorInterfaceGivesTheObservation) {
   const SphereScene scene = GenerateSphereScene(3, 40);
   SceneWorld world;
   for (const Eigen::Vector3d& c : scene.obstacle_centers_W) world.AddSphere(c, 0.4);

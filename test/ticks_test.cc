@@ -10,19 +10,17 @@ namespace {
 // A ratio that is a fraction of small whole numbers comes back as it, however
 // floating point rounded it.
 TEST(Ticks, RatiosAreTheirFractions) {
-  const Rational a = AsRational(15.0 / 500.0);
+  const Rational a = AsRational(15.0 / 500.0).value();
   EXPECT_EQ(a.p, 3);
   EXPECT_EQ(a.q, 100);
-  const Rational b = AsRational((1.0 / (33 * 0.002)) / 500.0);  // a frame every 33 cycles
+  const Rational b = AsRational((1.0 / (33 * 0.002)) / 500.0).value();  // a frame every 33 cycles
   EXPECT_EQ(b.p, 1);
   EXPECT_EQ(b.q, 33);
-  const Rational c = AsRational(0.0);
+  const Rational c = AsRational(0.0).value();
   EXPECT_EQ(c.p, 0);
   EXPECT_EQ(c.q, 1);
-  // π: the closest convergent with q <= 10^6 (355/113 is within 3e-7; the next ones are closer).
-  const Rational pi = AsRational(M_PI);
-  EXPECT_LE(pi.q, 1000000);
-  EXPECT_NEAR(static_cast<double>(pi.p) / static_cast<double>(pi.q), M_PI, 1e-10);
+  // A number 5e-7 from 15 is no fraction of whole numbers below 10^6 within 1e-12.
+  EXPECT_FALSE(AsRational(15.0000005).has_value());
 }
 
 TEST(Ticks, PeriodsInSecondsAreWhole) {
@@ -43,6 +41,24 @@ TEST(Ticks, PeriodsInSecondsAreWhole) {
   }
 }
 
+// A time that is no fraction of the period is rounded as it is: a latency
+// just over 15 periods is 16 to cover, not a fraction near 15.
+TEST(Ticks, OtherTimesAreRoundedAsTheyAre) {
+  EXPECT_FALSE(AsRational(0.030000001 / 0.002).has_value());
+  EXPECT_EQ(PeriodsToCover(0.030000001, 0.002), 16);
+  EXPECT_EQ(WholePeriods(0.030000001, 0.002), 15);
+  EXPECT_EQ(NearestPeriods(0.030000001, 0.002), 15);
+  EXPECT_EQ(NearestPeriods(0.5, 0.003), 167);  // 166.67
+  EXPECT_EQ(NearestPeriods(0.003, 0.002), 2);  // 1.5: a half rounded up
+  // Beyond every count (a timeout of 1e17 s, +inf): the most steps, never an overflow.
+  EXPECT_EQ(WholePeriods(1e17, 0.002), kMaxTicks);
+  EXPECT_EQ(PeriodsToCover(INFINITY, 0.002), kMaxTicks);
+  EXPECT_EQ(WholePeriods(NAN, 0.002), 0);
+  EXPECT_EQ(WholePeriods(-1.0, 0.002), 0);
+  EXPECT_FALSE(AsRational(-1e300).has_value());
+  EXPECT_FALSE(AsRational(NAN).has_value());
+}
+
 // 15 Hz at 500 Hz: frame k at step ⌈100k/3⌉, exactly, over an hour.
 TEST(Ticks, FramesComeAtTheCameraRateForEver) {
   long long frames = 0;
@@ -57,6 +73,12 @@ TEST(Ticks, FramesComeAtTheCameraRateForEver) {
   for (long long step = 0; step < 100000; ++step) {
     ASSERT_EQ(IsFrameStep(step, 1.0 / (33 * 0.002), 500.0), step % 33 == 0) << step;
   }
+  // A ratio that is no fraction: frames where ⌊step·x⌋ changes, as it is.
+  const double x = 0.0300000011;
+  ASSERT_FALSE(AsRational(x).has_value());
+  long long taken = 0;
+  for (long long step = 0; step < 500000; ++step) taken += IsFrameStep(step, 500.0 * x, 500.0);
+  EXPECT_EQ(taken, static_cast<long long>(std::floor(499999.0 * x)) + 1);
   // At or above the control rate: every step.
   EXPECT_TRUE(IsFrameStep(7, 500.0, 500.0));
   EXPECT_TRUE(IsFrameStep(7, INFINITY, 500.0));

@@ -131,7 +131,7 @@ TEST(VineStudy, NoisyPerceptionIsSeeded) {
 
   VineStudyConfig config;
   config.scene_path = kVine;
-  config.noisy = true;
+  config.protocol = "vine-noisy";
   config.loop.t_max = 1.0;
   config.loop.task.controller = "unveil+";
   const SceneDescription base = LoadSceneFile(kVine);
@@ -140,7 +140,7 @@ TEST(VineStudy, NoisyPerceptionIsSeeded) {
   EXPECT_EQ(a.final_visible, b.final_visible);
   EXPECT_EQ(a.frames, b.frames);
   VineStudyConfig clean = config;
-  clean.noisy = false;
+  clean.protocol = "vine";
   EXPECT_NE(RunVineScene(clean, base, 3).path_length, a.path_length);
 }
 

@@ -1,14 +1,17 @@
 #pragma once
 /// @file
 /// Time as whole control periods ("ticks"). The servo loop, the simulated
-/// robot and its camera, and the servo task's input ages count control
-/// steps in integers; a time given in seconds (a time limit, a timeout, a
-/// latency) or a ratio of rates becomes a count of steps here, and only
-/// here: the ratio is taken as the fraction p/q of whole numbers it is (or
-/// the nearest one with q ≤ 10^6), and the rest is exact integer arithmetic.
-/// So 0.7 s at 2 ms is 350 steps, although 0.7 / 0.002 is
+/// robot and its camera, the settle detector and the servo task's input
+/// ages count control steps in integers; every conversion of a time in
+/// seconds (a time limit, a timeout, a latency, a hold) or of a ratio of
+/// rates to control steps is made here. A ratio that is a fraction p/q of
+/// whole numbers (q ≤ 10^6, within 1e-12 of it) is taken as that fraction,
+/// and the rest is exact integer arithmetic; any other ratio is rounded as
+/// it is. So 0.7 s at 2 ms is 350 steps, although 0.7 / 0.002 is
 /// 349.99999999999994 in floating point, and a 15 Hz camera at 500 Hz takes
 /// frame k at step ⌈100·k/3⌉ exactly, for ever.
+
+#include <optional>
 
 namespace unveil {
 
@@ -18,14 +21,22 @@ struct Rational {
   long long q{1};
 };
 
-/// `x` (finite, ≥ 0) as a fraction p/q: the first convergent of its continued
-/// fraction within 1e-12·x of it, or the last one with q ≤ 10^6.
-Rational AsRational(double x);
+/// The counts of steps are at most this (about 1.5·10^18, so that sums of
+/// two stay exact): a longer time, or +∞, is this many steps.
+inline constexpr long long kMaxTicks = 1LL << 60;
 
-/// The whole periods in `seconds` (finite, ≥ 0): ⌊seconds / period⌋.
+/// `x` as the fraction p/q it is: the first convergent of its continued
+/// fraction with q ≤ 10^6 within 1e-12·x of it; nullopt for none, for x < 0,
+/// a non-finite x or p above kMaxTicks.
+std::optional<Rational> AsRational(double x);
+
+/// The whole periods in `seconds` (≥ 0; +∞ and more than kMaxTicks
+/// periods: kMaxTicks; NaN or < 0: 0): ⌊seconds / period⌋.
 long long WholePeriods(double seconds, double period);
-/// The periods that cover `seconds` (finite, ≥ 0): ⌈seconds / period⌉.
+/// The periods that cover `seconds`, likewise: ⌈seconds / period⌉.
 long long PeriodsToCover(double seconds, double period);
+/// The nearest whole number of periods, likewise (a half rounded up).
+long long NearestPeriods(double seconds, double period);
 
 /// True when control step `step` takes a camera frame: frame k is taken at
 /// the first step at or after k / camera_rate, so frames come at the camera

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lib/common/ticks.h"
+
 namespace unveil {
 
 SettleDetector::SettleDetector(double threshold, long long hold_steps)
     : threshold_(threshold), hold_steps_(std::max(1LL, hold_steps)) {}
 
 SettleDetector SettleDetector::ForDuration(double threshold, double hold, double control_period) {
-  return SettleDetector(threshold, std::llround(hold / control_period));
+  return SettleDetector(threshold, NearestPeriods(hold, control_period));
 }
 
 bool SettleDetector::Update(long long step, double twist_norm) {

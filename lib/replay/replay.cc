@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "lib/common/check.h"
+#include "lib/common/ticks.h"
 #include "lib/loop/servo_loop.h"
 #include "lib/perception/replay_inputs.h"
 #include "lib/replay/recorded_frames.h"
@@ -40,8 +41,8 @@ ReplaySummary RunReplay(const ReplayConfig& config, std::ostream* csv,
   StaticCamera camera;  // at the world origin: the ROI's world and camera coordinates agree
   UnveilTask task(config.task);
 
-  const int cycles_per_frame = std::max(
-      1, static_cast<int>(std::lround(1.0 / (config.frame_rate * config.task.control_period))));
+  const int cycles_per_frame =
+      static_cast<int>(std::max(1LL, NearestPeriods(1.0 / config.frame_rate, config.task.control_period)));
   ServoLoopConfig loop;
   loop.control_period = config.task.control_period;
   loop.camera_rate = 1.0 / (cycles_per_frame * config.task.control_period);  // a frame every cycles_per_frame

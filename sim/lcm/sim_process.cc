@@ -1,5 +1,6 @@
 #include "sim/lcm/sim_process.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -67,7 +68,8 @@ void FinishRecord(const SimNode& sim, const SimNodeConfig& config, const SimProc
                   const SimProcessResult& result, const std::optional<ServoParams>& servo, RunRecordWriter* writer) {
   const bool settled = result.settled_at >= 0.0;
   RunSummary summary = SummarizeRun(sim.first_frame(), sim.last_frame(), result.final_pose, settled,
-                                    settled ? result.quiet_since : options.t_max, sim.counters().frames,
+                                    settled ? result.quiet_since : std::min(options.t_max, result.time),
+                                    sim.counters().frames,
                                     sim.counters().states, result.wall_time_s);
   summary.late_steps = result.late_steps;
   summary.max_lag_s = result.max_lag_s;
@@ -89,7 +91,7 @@ void FinishRecord(const SimNode& sim, const SimNodeConfig& config, const SimProc
 }  // namespace
 
 void SimProcessOptions::Validate() const {
-  UNVEIL_THROW_UNLESS(std::isfinite(t_max) && t_max > 0.0, "--t-max must be > 0 s, got " << t_max);
+  UNVEIL_THROW_UNLESS(t_max > 0.0, "--t-max must be > 0 s (inf: until a stop), got " << t_max);
   UNVEIL_THROW_UNLESS(speed > 0.0 && speed <= 100.0, "--speed must be in (0, 100], got " << speed);
 }
 

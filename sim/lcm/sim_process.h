@@ -23,7 +23,7 @@
 namespace unveil {
 
 struct SimProcessOptions {
-  double t_max{30.0};  ///< s of simulated time
+  double t_max{30.0};  ///< s of simulated time; +inf: until a stop is requested
   double speed{1.0};   ///< simulated seconds per wall-clock second
   std::optional<std::string> out;  ///< run.csv, run.json, initial.png, final.png there
   bool stop_when_settled{false};

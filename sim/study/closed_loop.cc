@@ -10,14 +10,14 @@
 namespace unveil {
 
 void ClosedLoopConfig::Validate() const {
-  UNVEIL_THROW_UNLESS(std::isfinite(control_rate) && control_rate > 0.0 && control_rate <= 10000.0,
-                      "--control-rate must be in (0, 10000] Hz, got " << control_rate);
+  UNVEIL_THROW_UNLESS(std::isfinite(control_rate) && control_rate >= 10.0 && control_rate <= 10000.0,
+                      "--control-rate must be in [10, 10000] Hz, got " << control_rate);
   UNVEIL_THROW_UNLESS(std::isfinite(camera_rate) && camera_rate > 0.0 && camera_rate <= control_rate,
                       "--camera-rate must be in (0, control rate], got " << camera_rate);
   // A simulated run has no recording that ends: it needs a time limit.
   UNVEIL_THROW_UNLESS(std::isfinite(t_max), "--t-max must be finite, got " << t_max);
   LoopConfig().Validate();  // the time limit, settling, latency: checked where the loop owns them
-  task.Validate();
+  TaskParams().Validate();  // as run: the scene's ROI radius
   segmentation.Validate();
   faults.Validate();
 }

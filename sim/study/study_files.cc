@@ -53,9 +53,7 @@ nlohmann::ordered_json StudyParametersJson(const StudyConfig& config) {
 nlohmann::ordered_json VineStudyParametersJson(const VineStudyConfig& config) {
   using C = VineStudyConfig;
   FieldTable<C> t;
-  t.push_back({"protocol", "", 0, [](const C& c) -> FieldValue {
-                 return std::string(c.dense ? "vine-dense" : c.noisy ? "vine-noisy" : "vine");
-               }});
+  t.push_back({"protocol", "", 0, [](const C& c) -> FieldValue { return c.protocol; }});
   t.push_back({"perception", "", 0, [](const C&) -> FieldValue { return std::string("camera"); }});
   t.push_back({"scene", "", 0, [](const C& c) -> FieldValue { return c.scene_path; }});
   t.push_back(MemberField("seed", "", &C::seed));

@@ -174,8 +174,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   }
   VineStudyConfig config;
   config.scene_path = flags.scene;
-  config.dense = flags.protocol == "vine-dense";
-  config.noisy = flags.protocol == "vine-noisy";
+  config.protocol = flags.protocol;
   if (flags.scenes) config.scenes = *flags.scenes;
   UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
   if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);

@@ -15,6 +15,8 @@
 namespace unveil {
 
 void VineStudyConfig::Validate() const {
+  UNVEIL_THROW_UNLESS(protocol == "vine" || dense() || noisy(),
+                      "--protocol must be 'vine', 'vine-dense' or 'vine-noisy', got '" << protocol << "'");
   UNVEIL_THROW_UNLESS(scenes >= 1, "--scenes must be >= 1, got " << scenes);
   UNVEIL_THROW_UNLESS(leaf_jitter >= 0.0 && leaf_jitter <= 0.2,
                       "--leaf-jitter must be in [0, 0.2] m, got " << leaf_jitter);
@@ -104,9 +106,9 @@ double Fraction(int seen, int unoccluded) {
 
 SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& base, std::uint64_t seed) {
   ClosedLoopConfig loop = config.loop;
-  loop.scene = JitterLeaves(config.dense ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
+  loop.scene = JitterLeaves(config.dense() ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
                             config.leaf_yaw_jitter);
-  if (config.noisy) NoisyPerception(seed, &loop);
+  if (config.noisy()) NoisyPerception(seed, &loop);
   loop.unveiled_ratio = config.success_ratio;
   SceneResult result;
   result.seed = seed;

@@ -22,12 +22,13 @@ namespace unveil {
 
 struct VineStudyConfig {
   std::string scene_path;
-  /// `vine-dense`: the leaves 1.3x larger and three more between the start
-  /// view and the stalk (DenseLeaves()), then jittered as the others.
-  bool dense{false};
-  /// `vine-noisy`: the base scene seen as by a real RGB-D camera through a
-  /// real segmentation, over LCM (NoisyPerception()).
-  bool noisy{false};
+  /// `vine`; `vine-dense`: the leaves 1.3x larger and three more between
+  /// the start view and the stalk (DenseLeaves()), then jittered as the
+  /// others; `vine-noisy`: the base scene seen as by a real RGB-D camera
+  /// through a real segmentation, over LCM (NoisyPerception()).
+  std::string protocol{"vine"};
+  bool dense() const { return protocol == "vine-dense"; }
+  bool noisy() const { return protocol == "vine-noisy"; }
   int scenes{10};
   std::uint64_t seed{kFirstSceneSeed};  ///< scene i uses seed + i
   double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
