@@ -29,13 +29,13 @@
 
 #include <Eigen/Geometry>
 
+#include "lib/common/ticks.h"
 #include "lib/controller/servo_controller.h"
 #include "lib/loop/control_step.h"
 #include "lib/loop/robot.h"
 #include "lib/loop/run_metrics.h"
 #include "lib/loop/sensor.h"
 #include "lib/loop/step_record.h"
-#include "lib/common/ticks.h"
 
 namespace unveil {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "lib/common/check.h"
+#include "lib/common/ticks.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
-#include "lib/common/ticks.h"
 
 namespace unveil {
 

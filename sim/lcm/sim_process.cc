@@ -10,9 +10,9 @@
 
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
+#include "lib/common/ticks.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
-#include "lib/common/ticks.h"
 #include "sim/study/run_files.h"
 
 namespace unveil {
