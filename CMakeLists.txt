@@ -88,6 +88,13 @@ unveil_require(yaml-cpp_FOUND "yaml-cpp" libyaml-cpp-dev)
 find_package(nlohmann_json 3.10 QUIET)
 unveil_require(nlohmann_json_FOUND "nlohmann-json 3.10+" nlohmann-json3-dev)
 find_package(Threads REQUIRED)
+# Plant meshes: assimp reads them, stb_image their textures, Embree renders them.
+find_package(assimp 5.2 QUIET CONFIG)
+unveil_require(assimp_FOUND "assimp 5.2" libassimp-dev)
+find_package(embree 3.13 QUIET CONFIG)
+unveil_require(embree_FOUND "Embree 3.13" libembree-dev)
+pkg_check_modules(STB QUIET IMPORTED_TARGET stb)
+unveil_require(STB_FOUND "stb (stb.pc)" libstb-dev)
 message(STATUS "unveil: ViSP ${VISP_VERSION}, OpenCV ${OpenCV_VERSION}, PCL ${PCL_VERSION}, "
                "Bullet, LCM ${LCM_VERSION}, Eigen ${Eigen3_VERSION}")
 

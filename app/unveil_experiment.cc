@@ -49,7 +49,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
   }
   if (flags.camera_engine) {
     const auto engine = unveil::ParseRayEngine(*flags.camera_engine);
-    UNVEIL_THROW_UNLESS(engine, "--camera-engine must be analytic or bullet, got '" << *flags.camera_engine << "'");
+    UNVEIL_THROW_UNLESS(engine, "--camera-engine must be " << unveil::RayEngineChoices() << ", got '" << *flags.camera_engine << "'");
     config.scene.camera.engine = *engine;
   }
   config.scene.camera.Validate();
@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
   app.add_option("--camera-stride", flags.camera_stride,
                  "render every N-th pixel (overrides the scene's stride; 1 = full resolution)");
   app.add_option("--camera-engine", flags.camera_engine,
-                 "ray casts: analytic (default) or bullet (the reference engine); overrides the scene's");
+                 "ray casts: " + unveil::RayEngineChoices() +
+                     " (sim/raycast_camera.h); overrides the scene's");
   app.add_option("--settle-threshold", flags.settle_threshold,
                  "settled when |twist| stays below (default " + unveil::FormatNumber(defaults.settle_threshold, 0) + ")");
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");

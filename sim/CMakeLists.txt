@@ -1,10 +1,15 @@
 # libunveil_sim: the simulator alone (scenes, the ray-cast camera and its
-# perception faults, the UR5e, the free camera, the paper's scenes and their
+# perception faults, the triangle meshes (assimp, stb_image, Embree), the UR5e, the free camera, the paper's scenes and their
 # visibility sensor): the robots and sensors the servo loop drives in
 # simulation. It links no LCM.
 add_library(unveil_sim
   se3.cc
   primitive.cc
+  texture.cc
+  triangle_mesh.cc
+  mesh_file.cc
+  scene_geometry.cc
+  embree_scene.cc
   scene_world.cc
   sphere_scenes.cc
   point_visibility_sensor.cc
@@ -17,7 +22,8 @@ add_library(unveil_sim
   perception_faults.cc
   scene_file.cc
 )
-target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads PRIVATE yaml-cpp unveil_warnings)
+target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads
+                      PRIVATE yaml-cpp assimp::assimp embree PkgConfig::STB unveil_warnings)
 
 add_subdirectory(study)  # libunveil_study: experiments, studies, the comparison, their files
 add_subdirectory(lcm)    # libunveil_sim_node: the simulated robot and camera as an LCM node

@@ -16,7 +16,6 @@
 #include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_to_cloud.h"
 #include "sim/perception_faults.h"
-#include "sim/primitive.h"
 #include "sim/raycast_camera.h"
 
 namespace unveil {
@@ -43,7 +42,7 @@ struct ObservedFrame {
   int visible_ooi_px{0};    ///< ground truth: OOI pixels in the image
   int segmented_ooi_px{0};  ///< OOI pixels the segmentation found
   /// Ground truth, when the sensor judges the unveiling (JudgeUnveiling()):
-  /// the OOI pixels of the same view with every other primitive removed.
+  /// the OOI pixels of the same view with everything but the OOI removed.
   std::optional<int> unoccluded_ooi_px;
 };
 
@@ -72,11 +71,11 @@ ObservedFrame ObserveScene(RaycastCamera* camera, const Eigen::Isometry3d& X_WC,
 /// perception as the camera's).
 class RenderedViewScorer final : public ViewScorer {
  public:
-  RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera)
-      : camera_(primitives, camera) {}
-  RenderedViewScorer(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
+  RenderedViewScorer(const SceneGeometry& geometry, const RaycastCameraParams& camera)
+      : camera_(geometry, camera) {}
+  RenderedViewScorer(const SceneGeometry& geometry, const RaycastCameraParams& camera,
                      const SegmentationParams& segmentation, const PerceptionFaults& faults)
-      : camera_(primitives, camera), segmentation_(segmentation), faults_(faults) {}
+      : camera_(geometry, camera), segmentation_(segmentation), faults_(faults) {}
   double Score(const Eigen::Isometry3d& X_WC) const override;
 
  private:
@@ -89,17 +88,14 @@ class RenderedViewScorer final : public ViewScorer {
 class CameraSensor final : public Sensor {
  public:
   /// `cleaning`: the cloud's depth cleaning (off by default).
-  CameraSensor(const std::vector<Primitive>& primitives, const RaycastCameraParams& camera,
+  CameraSensor(const SceneGeometry& geometry, const RaycastCameraParams& camera,
                const SegmentationParams& segmentation, const PerceptionFaults& faults = {},
                const DepthCleaning& cleaning = {})
-      : camera_(primitives, camera), segmentation_(segmentation), faults_(faults),
+      : camera_(geometry, camera), ooi_(OoiPart(geometry)), segmentation_(segmentation), faults_(faults),
         cloud_(CameraCloudOptions(camera)) {
     faults_.Validate();
     cloud_.cleaning = cleaning;
     cloud_.Validate();
-    for (const Primitive& p : primitives) {
-      if (p.ooi) ooi_.push_back(p);
-    }
   }
   std::optional<ClassifiedCloud> Observe(const Eigen::Isometry3d& X_WC, double t) override;
   /// From now on each frame is also rendered with the OOI alone: the OOI is
@@ -114,7 +110,7 @@ class CameraSensor final : public Sensor {
 
  private:
   RaycastCamera camera_;
-  std::vector<Primitive> ooi_;                  // the OOI's primitives alone
+  SceneGeometry ooi_;                           // the OOI alone
   std::unique_ptr<RaycastCamera> unoccluded_;   // their camera, with JudgeUnveiling()
   double success_ratio_{1.0};
   SegmentationParams segmentation_;

@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
+#include "sim/embree_scene.h"
+#include "sim/primitive_intersect.h"
 #include "sim/scene_world.h"
 
 namespace unveil {
@@ -18,10 +20,23 @@ namespace unveil {
 std::optional<RayEngine> ParseRayEngine(const std::string& name) {
   if (name == "analytic") return RayEngine::kAnalytic;
   if (name == "bullet") return RayEngine::kBullet;
+  if (name == "embree") return RayEngine::kEmbree;
   return std::nullopt;
 }
 
-const char* RayEngineName(RayEngine engine) { return engine == RayEngine::kBullet ? "bullet" : "analytic"; }
+const char* RayEngineName(RayEngine engine) {
+  switch (engine) {
+    case RayEngine::kAnalytic: return "analytic";
+    case RayEngine::kBullet: return "bullet";
+    case RayEngine::kEmbree: return "embree";
+  }
+  return "analytic";
+}
+
+std::string RayEngineChoices() {
+  return ListOfChoices({RayEngineName(RayEngine::kAnalytic), RayEngineName(RayEngine::kBullet),
+                        RayEngineName(RayEngine::kEmbree)});
+}
 
 void RaycastCameraParams::Validate() const {
   intrinsics.Validate();
@@ -36,168 +51,16 @@ void RaycastCameraParams::Validate() const {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kTile = 16;  // rays per tile side (the analytic engine)
 
 struct Hit {
-  double fraction{kInf};  // along the ray's segment, in [0, 1]
+  double fraction{primitive_intersect::kInf};  // along the ray's segment, in [0, 1]
   Eigen::Vector3d normal_W{Eigen::Vector3d::Zero()};
-  int primitive{-1};
+  int primitive{-1};  // kAnalytic, kBullet: the primitive hit
+  bool found{false};
+  Eigen::Vector3d color_rgb{Eigen::Vector3d::Zero()};
+  bool ooi{false};
 };
-
-// Entry and exit of the ray o + t·d (t ∈ ℝ) through the slab |o_a + t d_a| ≤ e
-// on one axis; false if it misses it. `axis_normal` is −1 or +1: which face
-// the entry is on.
-bool Slab(double o, double d, double e, double* t_in, double* t_out, double* entry_sign) {
-  if (d == 0.0) {
-    if (std::abs(o) > e) return false;
-    *t_in = -kInf;
-    *t_out = kInf;
-    *entry_sign = 0.0;
-    return true;
-  }
-  const double t0 = (-e - o) / d, t1 = (e - o) / d;
-  *t_in = std::min(t0, t1);
-  *t_out = std::max(t0, t1);
-  *entry_sign = d > 0.0 ? -1.0 : 1.0;
-  return true;
-}
-
-// The roots t_in ≤ t_out of |o + t d|² = r² in the plane of x and y (the
-// infinite cylinder about z), or false: no real root. Parallel to the axis:
-// the whole line inside or outside.
-bool InfiniteCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double* t_in, double* t_out) {
-  const double a = d.x() * d.x() + d.y() * d.y();
-  const double c = o.x() * o.x() + o.y() * o.y() - r * r;
-  if (a == 0.0) {
-    if (c > 0.0) return false;
-    *t_in = -kInf;
-    *t_out = kInf;
-    return true;
-  }
-  const double b = o.x() * d.x() + o.y() * d.y();
-  const double disc = b * b - a * c;
-  if (disc < 0.0) return false;
-  const double root = std::sqrt(disc);
-  *t_in = (-b - root) / a;
-  *t_out = (-b + root) / a;
-  return true;
-}
-
-// The entry root of |o + t d − centre|² = r², or +∞.
-double SphereEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& centre, double r) {
-  const Eigen::Vector3d q = o - centre;
-  const double a = d.squaredNorm(), b = q.dot(d), c = q.squaredNorm() - r * r;
-  const double disc = b * b - a * c;
-  if (disc < 0.0) return kInf;
-  return (-b - std::sqrt(disc)) / a;
-}
-
-// The first hit in [0, 1] of the segment o + t·d, t ∈ [0, 1], with primitive
-// `p` in its own frame: t and the normal there (not normalised), or +∞.
-inline __attribute__((always_inline)) double IntersectLocal(const Primitive& p, const Eigen::Vector3d& o,
-                                                             const Eigen::Vector3d& d, Eigen::Vector3d* n) {
-  const Eigen::Vector3d& s = p.size;
-  switch (p.shape) {
-    case PrimitiveShape::kSphere: {
-      if (o.squaredNorm() < s.x() * s.x()) {  // from inside: at the origin, as SceneWorld::CastRay
-        *n = o;
-        return 0.0;
-      }
-      const double t = SphereEntry(o, d, Eigen::Vector3d::Zero(), s.x());
-      if (!(t >= 0.0 && t <= 1.0)) return kInf;
-      *n = o + t * d;
-      return t;
-    }
-    case PrimitiveShape::kBox:
-    case PrimitiveShape::kCylinder: {
-      double t_in = -kInf, t_out = kInf;
-      int entry_axis = -1;  // 0-2: a face of that axis; 3: the cylinder's side
-      double entry_sign = 0.0;
-      const int first_slab = p.shape == PrimitiveShape::kBox ? 0 : 2;
-      for (int a = first_slab; a < 3; ++a) {
-        double a_in, a_out, sign;
-        if (!Slab(o[a], d[a], s[a], &a_in, &a_out, &sign)) return kInf;
-        if (a_in > t_in) {
-          t_in = a_in;
-          entry_axis = a;
-          entry_sign = sign;
-        }
-        t_out = std::min(t_out, a_out);
-      }
-      if (p.shape == PrimitiveShape::kCylinder) {
-        double c_in, c_out;
-        if (!InfiniteCylinder(o, d, s.x(), &c_in, &c_out)) return kInf;
-        if (c_in > t_in) {
-          t_in = c_in;
-          entry_axis = 3;
-        }
-        t_out = std::min(t_out, c_out);
-      }
-      if (t_in > t_out || t_out < 0.0 || t_in > 1.0) return kInf;
-      if (t_in < 0.0) {  // from inside
-        *n = o;
-        return 0.0;
-      }
-      const Eigen::Vector3d q = o + t_in * d;
-      *n = entry_axis == 3 ? Eigen::Vector3d(q.x(), q.y(), 0.0) : entry_sign * Eigen::Vector3d::Unit(entry_axis);
-      return t_in;
-    }
-    case PrimitiveShape::kCapsule: {
-      const double r = s.x(), h = s.z();
-      const double z_in = std::clamp(o.z(), -h, h);
-      if ((o - Eigen::Vector3d(0, 0, z_in)).squaredNorm() < r * r) {
-        *n = o;
-        return 0.0;
-      }
-      double best = kInf;
-      double c_in, c_out;
-      // (From outside: every hit ahead has t ≥ 0; the nearest of the body's and the two ends'.)
-      if (InfiniteCylinder(o, d, r, &c_in, &c_out) && c_in >= 0.0 && std::abs(o.z() + c_in * d.z()) <= h) {
-        best = c_in;
-        const Eigen::Vector3d q = o + c_in * d;
-        *n = Eigen::Vector3d(q.x(), q.y(), 0.0);
-      }
-      for (const double z : {-h, h}) {
-        const Eigen::Vector3d centre(0, 0, z);
-        const double t = SphereEntry(o, d, centre, r);
-        if (t >= 0.0 && t < best) {
-          best = t;
-          *n = o + t * d - centre;
-        }
-      }
-      return best <= 1.0 ? best : kInf;
-    }
-    case PrimitiveShape::kDisc: {
-      if (d.z() == 0.0) return kInf;
-      const double t = -o.z() / d.z();
-      if (!(t >= 0.0 && t <= 1.0)) return kInf;
-      const double x = (o.x() + t * d.x()) / s.x(), y = (o.y() + t * d.y()) / s.y();
-      if (x * x + y * y > 1.0) return kInf;
-      *n = Eigen::Vector3d::UnitZ();
-      return t;
-    }
-  }
-  return kInf;
-}
-
-// The primitive's bounding box in its own frame.
-Eigen::Vector3d LocalHalfExtents(const Primitive& p) {
-  const Eigen::Vector3d& s = p.size;
-  switch (p.shape) {
-    case PrimitiveShape::kSphere:
-      return Eigen::Vector3d::Constant(s.x());
-    case PrimitiveShape::kBox:
-      return s;
-    case PrimitiveShape::kCylinder:
-      return Eigen::Vector3d(s.x(), s.x(), s.z());
-    case PrimitiveShape::kCapsule:
-      return Eigen::Vector3d(s.x(), s.x(), s.z() + s.x());
-    case PrimitiveShape::kDisc:
-      return Eigen::Vector3d(s.x(), s.y(), 0.0);
-  }
-  return s;
-}
 
 btVector3 ToBtVector(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
@@ -291,6 +154,7 @@ void AddNoise(const RaycastCameraParams& params, long long frame_number, Rendere
 
 struct RaycastCamera::Impl {
   std::vector<std::unique_ptr<SceneWorld>> worlds;  // kBullet: one per thread
+  std::unique_ptr<EmbreeScene> embree;               // kEmbree
   std::vector<Primitive> primitives;                 // body index -> primitive
   // kAnalytic: each primitive's world-to-local transform, and the tree of
   // their world bounding boxes (padded for the tree's single precision).
@@ -314,25 +178,41 @@ struct RaycastCamera::Impl {
     Eigen::Vector3d n_P = Eigen::Vector3d::Zero(), nearest_n_P = Eigen::Vector3d::Zero();
     for (const int i : candidates) {
       const std::size_t k = static_cast<std::size_t>(i);
-      const double t = IntersectLocal(primitives[k], views[k].origin, views[k].segment_of_ray * d_C, &n_P);
+      const double t = IntersectPrimitiveLocal(primitives[k], views[k].origin, views[k].segment_of_ray * d_C, &n_P);
       if (t < hit.fraction || (t == hit.fraction && i < hit.primitive)) {
         hit.fraction = t;
         hit.primitive = i;
         nearest_n_P = n_P;
       }
     }
-    if (hit.primitive >= 0) hit.normal_W = X_PW[static_cast<std::size_t>(hit.primitive)].linear().transpose() * nearest_n_P;
+    if (hit.primitive >= 0) {
+      hit.normal_W = X_PW[static_cast<std::size_t>(hit.primitive)].linear().transpose() * nearest_n_P;
+      Label(&hit);
+    }
     return hit;
+  }
+
+  // The colour and label of a hit of primitive hit->primitive.
+  void Label(Hit* hit) const {
+    const Primitive& p = primitives[static_cast<std::size_t>(hit->primitive)];
+    hit->found = true;
+    hit->color_rgb = p.color_rgb;
+    hit->ooi = p.ooi;
   }
 };
 
-RaycastCamera::RaycastCamera(const std::vector<Primitive>& primitives,
-                             const RaycastCameraParams& params)
+RaycastCamera::RaycastCamera(const SceneGeometry& geometry, const RaycastCameraParams& params)
     : params_(params), impl_(std::make_unique<Impl>()) {
   params_.Validate();
   impl_->threads = params_.threads > 0 ? params_.threads
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::vector<Primitive>& primitives = geometry.primitives;
   impl_->primitives = primitives;
+  CheckEngine(geometry, params_);
+  if (params_.engine == RayEngine::kEmbree) {
+    impl_->embree = std::make_unique<EmbreeScene>(geometry);
+    return;
+  }
   if (params_.engine == RayEngine::kBullet) {
     for (int t = 0; t < impl_->threads; ++t) {
       auto world = std::make_unique<SceneWorld>();
@@ -346,7 +226,7 @@ RaycastCamera::RaycastCamera(const std::vector<Primitive>& primitives,
     const Primitive& p = primitives[i];
     ValidatePrimitive(p);
     impl_->X_PW.push_back(p.X_WP.inverse());
-    const Eigen::Vector3d half = p.X_WP.linear().cwiseAbs() * LocalHalfExtents(p);
+    const Eigen::Vector3d half = p.X_WP.linear().cwiseAbs() * PrimitiveHalfExtents(p);
     const Eigen::Vector3d centre = p.X_WP.translation();
     const double pad = 1e-5 + 1e-6 * (centre.cwiseAbs().maxCoeff() + half.maxCoeff());
     const Eigen::Vector3d lo = centre - half - Eigen::Vector3d::Constant(pad);
@@ -357,6 +237,12 @@ RaycastCamera::RaycastCamera(const std::vector<Primitive>& primitives,
 }
 
 RaycastCamera::~RaycastCamera() = default;
+
+void RaycastCamera::CheckEngine(const SceneGeometry& geometry, const RaycastCameraParams& params) {
+  UNVEIL_THROW_UNLESS(geometry.meshes.empty() || params.engine == RayEngine::kEmbree,
+                      "camera: engine " << RayEngineName(params.engine) << " renders primitives only, and the scene has "
+                                        << geometry.meshes.size() << " meshes: use engine embree");
+}
 
 int RaycastCamera::threads() const { return impl_->threads; }
 
@@ -378,16 +264,15 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
   // The ray through strided pixel (c, r), camera frame, z = 1.
   auto ray_C = [&](double c, double r) { return Eigen::Vector3d((c * s - k.cx) / k.fx, (r * s - k.cy) / k.fy, 1.0); };
   auto shade = [&](int r, int c, const Eigen::Vector3d& d_W, const Hit& hit) {
-    if (hit.primitive < 0) {
+    if (!hit.found) {
       frame.bgr.at<cv::Vec3b>(r, c) = background;
       return;
     }
     const double z = hit.fraction * z_max;  // depth along the optical axis
-    const Primitive& primitive = impl_->primitives[static_cast<std::size_t>(hit.primitive)];
     const double cosine = std::abs(hit.normal_W.normalized().dot(d_W.normalized()));
-    frame.bgr.at<cv::Vec3b>(r, c) = to_bgr(primitive.color_rgb * (params_.ambient + (1.0 - params_.ambient) * cosine));
+    frame.bgr.at<cv::Vec3b>(r, c) = to_bgr(hit.color_rgb * (params_.ambient + (1.0 - params_.ambient) * cosine));
     frame.depth.at<float>(r, c) = z >= params_.min_depth ? static_cast<float>(z) : 0.0f;
-    frame.ooi_mask.at<std::uint8_t>(r, c) = primitive.ooi ? 255 : 0;
+    frame.ooi_mask.at<std::uint8_t>(r, c) = hit.ooi ? 255 : 0;
   };
   const int threads = impl_->threads;
   const int tiles_x = (cols + kTile - 1) / kTile, tiles_y = (rows + kTile - 1) / kTile;
@@ -405,8 +290,32 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
             hit.fraction = h->fraction;
             hit.normal_W = h->normal_W;
             hit.primitive = h->body;
+            impl_->Label(&hit);
           }
           shade(r, c, d_W, hit);
+        }
+      }
+    };
+  } else if (params_.engine == RayEngine::kEmbree) {
+    render_part = [&](int t) {  // tiles t, t + threads, ...
+      const EmbreeScene& scene = *impl_->embree;
+      for (int tile = t; tile < tiles_x * tiles_y; tile += threads) {
+        const int c0 = (tile % tiles_x) * kTile, r0 = (tile / tiles_x) * kTile;
+        const int c1 = std::min(cols, c0 + kTile) - 1, r1 = std::min(rows, r0 + kTile) - 1;
+        for (int r = r0; r <= r1; ++r) {
+          for (int c = c0; c <= c1; ++c) {
+            // t of the ray p_WC + t·d_W is the depth along the optical axis (d_C's z is 1).
+            const Eigen::Vector3d d_W = R_WC * ray_C(c, r);
+            Hit hit;
+            if (const auto h = scene.Intersect(p_WC, d_W, z_max)) {
+              hit.found = true;
+              hit.fraction = h->t / z_max;
+              hit.normal_W = h->normal_W;
+              hit.color_rgb = h->color_rgb;
+              hit.ooi = h->ooi;
+            }
+            shade(r, c, d_W, hit);
+          }
         }
       }
     };

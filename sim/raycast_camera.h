@@ -5,13 +5,17 @@
 /// with Lambert shading (the light at the camera), a depth image in metres
 /// and the ground-truth OOI mask.
 ///
-/// Two engines give the hits (the shading, labels and noise are shared):
-/// - kAnalytic (the default): Bullet's broadphase tree (btDbvt) of the
+/// Three engines give the hits (the shading, labels and noise are shared):
+/// - kEmbree: Intel Embree (sim/embree_scene.h), for scenes with triangle
+///   meshes (their textures and alpha cuts) as well as primitives, which it
+///   intersects as exactly as kAnalytic. Each thread renders its own tiles.
+/// - kAnalytic (the default for primitives alone): Bullet's broadphase tree (btDbvt) of the
 ///   primitives' bounding boxes gives, for each tile of 16x16 rays, the
 ///   primitives the tile's frustum can meet; each ray is then intersected
 ///   exactly, in double precision, with those (sphere, box, cylinder,
 ///   capsule: closed solids; the elliptic leaf: a zero-thickness disc, both
 ///   faces). A ray that starts inside a solid hits it at its origin.
+///   It renders primitives only.
 /// - kBullet (the reference): btCollisionWorld::rayTest
 ///   with the exact GJK convex cast, one collision world per thread (Bullet
 ///   is not thread-safe for rayTest on one world); its leaves are fans of 32
@@ -30,16 +34,18 @@
 #include <opencv2/core/mat.hpp>
 
 #include "lib/perception/intrinsics.h"
-#include "sim/primitive.h"
+#include "sim/scene_geometry.h"
 
 namespace unveil {
 
-enum class RayEngine { kAnalytic, kBullet };
+enum class RayEngine { kAnalytic, kBullet, kEmbree };
 
-/// "analytic" or "bullet", as scene files and --camera-engine spell them;
-/// nothing for another word.
+/// "analytic", "bullet" or "embree", as scene files and --camera-engine
+/// spell them; nothing for another word.
 std::optional<RayEngine> ParseRayEngine(const std::string& name);
 const char* RayEngineName(RayEngine engine);
+/// "analytic, bullet or embree", for messages and help.
+std::string RayEngineChoices();
 
 struct RaycastCameraParams {
   CameraIntrinsics intrinsics{910.0, 910.0, 640.0, 360.0, 0.001};  ///< full resolution
@@ -67,7 +73,15 @@ struct RenderedFrame {
 
 class RaycastCamera {
  public:
-  RaycastCamera(const std::vector<Primitive>& primitives, const RaycastCameraParams& params);
+  /// Throws InputError for a bad parameter or primitive, or for meshes
+  /// given to an engine that does not render them.
+  RaycastCamera(const SceneGeometry& geometry, const RaycastCameraParams& params);
+  /// A scene of primitives alone.
+  RaycastCamera(const std::vector<Primitive>& primitives, const RaycastCameraParams& params)
+      : RaycastCamera(SceneGeometry(primitives), params) {}
+  /// Throws InputError when params' engine cannot render `geometry` (meshes
+  /// need kEmbree).
+  static void CheckEngine(const SceneGeometry& geometry, const RaycastCameraParams& params);
   ~RaycastCamera();
   RaycastCamera(const RaycastCamera&) = delete;
   RaycastCamera& operator=(const RaycastCamera&) = delete;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <utility>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -9,6 +11,7 @@
 #include "lib/common/check.h"
 #include "lib/common/yaml_reader.h"
 #include "lib/loop/roi_file.h"
+#include "sim/mesh_file.h"
 
 namespace unveil {
 namespace {
@@ -96,6 +99,66 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
   return p;
 }
 
+bool Flag(const Reader& reader, const YAML::Node& map, const std::string& key, const std::string& where,
+          bool fallback) {
+  const YAML::Node node = map[key];
+  if (!node.IsDefined()) return fallback;
+  try {
+    return node.as<bool>();
+  } catch (const YAML::Exception&) {
+    UNVEIL_THROW_UNLESS(false, reader.At(node) << ": " << where << ": " << key << " must be true or false");
+  }
+  return fallback;
+}
+
+std::string FolderOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::Node& node, int index) {
+  std::string where = "meshes[" + std::to_string(index) + "]";
+  UNVEIL_THROW_UNLESS(node.IsMap(), reader.At(node) << ": " << where << ": expected a map");
+  MeshFileOptions options;
+  options.name = node["name"].IsDefined() ? reader.Text(node["name"], where + ": name") : "#" + std::to_string(index);
+  where += " '" + options.name + "'";
+  reader.OnlyKeys(node, {"name", "file", "position", "rpy", "scale", "ooi", "materials", "invert_opacity"}, where);
+  std::string file = reader.Text(reader.Required(node, "file", where), where + ": file");
+  if (!file.empty() && file[0] != '/') file = FolderOf(reader.path) + "/" + file;
+  options.X_WM = PoseOf(reader, node, where);
+  options.scale = reader.Number(node, "scale", where, options.scale);
+  UNVEIL_THROW_UNLESS(options.scale > 0.0, reader.At(node["scale"]) << ": " << where << ": scale must be > 0, got "
+                                                                    << options.scale);
+  options.ooi = Flag(reader, node, "ooi", where, options.ooi);
+  options.invert_opacity = Flag(reader, node, "invert_opacity", where, options.invert_opacity);
+  if (node["materials"].IsDefined()) {
+    const YAML::Node rules = node["materials"];
+    UNVEIL_THROW_UNLESS(rules.IsSequence(), reader.At(rules) << ": " << where << ": materials: expected a list");
+    for (std::size_t r = 0; r < rules.size(); ++r) {
+      const std::string rule_where = where + ": materials[" + std::to_string(r) + "]";
+      reader.Map(rules[r], rule_where);
+      reader.OnlyKeys(rules[r], {"match", "ooi", "color"}, rule_where);
+      MaterialRule rule;
+      rule.pattern = reader.Text(reader.Required(rules[r], "match", rule_where), rule_where + ": match");
+      if (rules[r]["ooi"].IsDefined()) rule.ooi = Flag(reader, rules[r], "ooi", rule_where, false);
+      if (rules[r]["color"].IsDefined()) {
+        rule.color_rgb = reader.Vector<3>(rules[r]["color"], rule_where + ": color");
+        UNVEIL_THROW_UNLESS((rule.color_rgb->array() >= 0.0).all() && (rule.color_rgb->array() <= 1.0).all(),
+                            reader.At(rules[r]["color"]) << ": " << rule_where
+                                                         << ": color components must be in [0, 1], got "
+                                                         << rule.color_rgb->transpose());
+      }
+      options.materials.push_back(rule);
+    }
+  }
+  try {
+    return std::make_shared<const TriangleMesh>(LoadMeshFile(file, options));
+  } catch (const InputError& e) {
+    // "FILE: mesh 'x': what" -> "scene.yaml:LINE: meshes[i] 'x': FILE: what"
+    RethrowWithContext(e, reader.At(node) + ": " + where + ": ");
+  }
+}
+
 }  // namespace
 
 Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
@@ -109,7 +172,7 @@ SceneDescription LoadSceneFile(const std::string& path) {
   Reader reader{path};
   const YAML::Node root = LoadYamlFile(path, "scene file");
   UNVEIL_THROW_UNLESS(root.IsMap(), path << ": expected a map with roi, robot, camera and primitives");
-  reader.OnlyKeys(root, {"roi", "robot", "camera", "primitives"}, "scene");
+  reader.OnlyKeys(root, {"roi", "robot", "camera", "primitives", "meshes"}, "scene");
   SceneDescription scene;
   scene.path = path;
 
@@ -151,9 +214,11 @@ SceneDescription LoadSceneFile(const std::string& path) {
   if (camera["engine"].IsDefined()) {
     const YAML::Node engine = camera["engine"];
     const auto parsed = ParseRayEngine(engine.IsScalar() ? engine.Scalar() : "");
-    UNVEIL_THROW_UNLESS(parsed, reader.At(engine) << ": camera: engine must be analytic or bullet, got '"
+    UNVEIL_THROW_UNLESS(parsed, reader.At(engine) << ": camera: engine must be " << RayEngineChoices() << ", got '"
                                                   << (engine.IsScalar() ? engine.Scalar() : "") << "'");
     c.engine = *parsed;
+  } else if (root["meshes"].IsDefined()) {
+    c.engine = RayEngine::kEmbree;
   }
   try {
     c.Validate();
@@ -161,15 +226,28 @@ SceneDescription LoadSceneFile(const std::string& path) {
     RethrowWithContext(e, reader.At(camera) + ": ");
   }
 
-  const YAML::Node primitives = reader.Required(root, "primitives", "scene");
-  UNVEIL_THROW_UNLESS(primitives.IsSequence() && primitives.size() > 0,
-                      reader.At(primitives) << ": primitives: expected a non-empty list");
-  for (std::size_t i = 0; i < primitives.size(); ++i) {
-    scene.primitives.push_back(ReadPrimitive(reader, primitives[i], static_cast<int>(i)));
+  const YAML::Node primitives = root["primitives"], meshes = root["meshes"];
+  UNVEIL_THROW_UNLESS(primitives.IsDefined() || meshes.IsDefined(),
+                      path << ": scene: missing field 'primitives' (or 'meshes')");
+  for (const auto& [list, key] : {std::pair{primitives, "primitives"}, std::pair{meshes, "meshes"}}) {
+    UNVEIL_THROW_UNLESS(!list.IsDefined() || (list.IsSequence() && list.size() > 0),
+                        reader.At(list) << ": " << key << ": expected a non-empty list");
   }
-  bool any_ooi = false;
-  for (const auto& p : scene.primitives) any_ooi = any_ooi || p.ooi;
-  UNVEIL_THROW_UNLESS(any_ooi, reader.At(primitives) << ": primitives: none is marked ooi: true");
+  for (std::size_t i = 0; primitives.IsDefined() && i < primitives.size(); ++i) {
+    scene.geometry.primitives.push_back(ReadPrimitive(reader, primitives[i], static_cast<int>(i)));
+  }
+  for (std::size_t i = 0; meshes.IsDefined() && i < meshes.size(); ++i) {
+    scene.geometry.meshes.push_back(ReadMesh(reader, meshes[i], static_cast<int>(i)));
+  }
+  UNVEIL_THROW_UNLESS(scene.geometry.any_ooi() || meshes.IsDefined(),
+                      reader.At(primitives) << ": primitives: none is marked ooi: true");
+  UNVEIL_THROW_UNLESS(scene.geometry.any_ooi(), reader.At(meshes) << ": scene: nothing is the OOI: mark a primitive "
+                                                                     "ooi: true, or a mesh or some of its materials");
+  try {
+    RaycastCamera::CheckEngine(scene.geometry, c);
+  } catch (const InputError& e) {
+    RethrowWithContext(e, reader.At(camera) + ": ");
+  }
   return scene;
 }
 

@@ -11,13 +11,20 @@
 ///   camera: {mount: {position: [...], rpy: [...]},    # the camera in the flange frame
 ///            width: 1280, height: 720, fx: 910, fy: 910, cx: 640, cy: 360,
 ///            stride: 5, depth_noise: 0, color_noise: 0, seed: 1,
-///            min_depth: 0.1, max_depth: 3, engine: analytic}  # or bullet (the reference)
+///            min_depth: 0.1, max_depth: 3,
+///            engine: analytic}  # or embree, or bullet (the reference); the
+///                               # default: analytic, embree with meshes
 ///   primitives:
 ///     - {name: stalk, shape: cylinder, position: [...], rpy: [...], radius: 0.004,
 ///        half_length: 0.02, color: [0.85, 0.05, 0.05], ooi: true}
 ///   shapes and their size fields: sphere (radius), box (half_extents: [x, y, z]),
 ///   cylinder and capsule (radius, half_length; axis z), disc (semi_axes: [a, b];
 ///   a flat ellipse in its xy plane, for leaves).
+///   meshes:                 # triangle meshes (sim/mesh_file.h: formats, units, cuts)
+///     - {name: plant, file: plant.dae,   # relative to the scene file's folder
+///        position: [...], rpy: [...], scale: 1, ooi: false, invert_opacity: false,
+///        materials: [{match: "frt", ooi: true, color: [0.8, 0.1, 0.1]}]}
+///   A scene has primitives, meshes or both, and some OOI among them.
 /// rpy is roll, pitch, yaw about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
 
 #include <string>
@@ -25,15 +32,15 @@
 
 #include <Eigen/Geometry>
 
-#include "sim/primitive.h"
 #include "sim/raycast_camera.h"
+#include "sim/scene_geometry.h"
 #include "sim/ur5e.h"
 
 namespace unveil {
 
 struct SceneDescription {
   std::string path;
-  std::vector<Primitive> primitives;
+  SceneGeometry geometry;
   Eigen::Vector3d roi_center_W{Eigen::Vector3d::Zero()};
   double roi_radius{0.5};
   Eigen::Isometry3d X_WB{Eigen::Isometry3d::Identity()};  ///< robot base

@@ -75,7 +75,7 @@ const std::vector<Cloud>& VineClouds(int stride) {
   static std::map<int, std::vector<Cloud>> clouds;
   auto found = clouds.find(stride);
   if (found != clouds.end()) return found->second;
-  unveil::RaycastCamera renderer(Experiment().scene.primitives, CameraAt(stride));
+  unveil::RaycastCamera renderer(Experiment().scene.geometry, CameraAt(stride));
   std::vector<Cloud> both;
   for (const Eigen::Isometry3d& X_WC : {StartPose(), MidRunPose()}) {
     Cloud cloud;
@@ -124,7 +124,7 @@ void Vc2Fast(benchmark::State& state, int stride) {
 }
 
 void Render(benchmark::State& state, int stride) {
-  unveil::RaycastCamera camera(Experiment().scene.primitives, CameraAt(stride));
+  unveil::RaycastCamera camera(Experiment().scene.geometry, CameraAt(stride));
   const Eigen::Isometry3d X_WC = StartPose();
   for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
   state.counters["threads"] = camera.threads();
@@ -134,7 +134,7 @@ void Render(benchmark::State& state, int stride) {
 // Bullet's default (fast, inexact) convex ray test, nothing else.
 void PlainRayTest(benchmark::State& state, int stride) {
   unveil::SceneWorld world;
-  for (const auto& p : Experiment().scene.primitives) world.AddPrimitive(p);
+  for (const auto& p : Experiment().scene.geometry.primitives) world.AddPrimitive(p);
   const unveil::RaycastCameraParams c = CameraAt(stride);
   const Eigen::Isometry3d X = StartPose();
   int hits = 0;
@@ -152,7 +152,7 @@ void PlainRayTest(benchmark::State& state, int stride) {
 }
 
 void Perception(benchmark::State& state) {
-  unveil::RaycastCamera camera(Experiment().scene.primitives, CameraAt(1));
+  unveil::RaycastCamera camera(Experiment().scene.geometry, CameraAt(1));
   const unveil::RenderedFrame frame = camera.Render(MidRunPose());
   unveil::Points3 ooi, obstacles;
   for (auto _ : state) {
@@ -166,7 +166,7 @@ void Perception(benchmark::State& state) {
 
 void Loop(benchmark::State& state) {
   const unveil::ClosedLoopConfig& config = Experiment();
-  unveil::CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation);
+  unveil::CameraSensor camera(config.scene.geometry, config.scene.camera, config.segmentation);
   unveil::ServoLoopConfig loop = config.LoopConfig();
   loop.camera_rate = std::numeric_limits<double>::infinity();  // a new frame at every step
   constexpr int kCycles = 10;
@@ -187,8 +187,8 @@ void Decision(benchmark::State& state, const std::string& kind) {
   const unveil::ClosedLoopConfig& config = Experiment();
   const Cloud& cloud = VineClouds(5).front();
   // As the closed loop scores them: nbv by the true mask, mts by segmenting its views.
-  const unveil::RenderedViewScorer truth(config.scene.primitives, config.scene.camera);
-  const unveil::RenderedViewScorer segmented(config.scene.primitives, config.scene.camera, config.segmentation,
+  const unveil::RenderedViewScorer truth(config.scene.geometry, config.scene.camera);
+  const unveil::RenderedViewScorer segmented(config.scene.geometry, config.scene.camera, config.segmentation,
                                              config.faults);
   const unveil::ViewScorer& views = kind == "mts" ? segmented : truth;
   unveil::UnveilTaskParams params = config.TaskParams();

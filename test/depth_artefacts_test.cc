@@ -95,7 +95,7 @@ TEST(DepthArtefacts, CleaningRestoresTheRaysAndTheCommand) {
   clean_camera.stride = 2;
   RaycastCameraParams noisy_camera = clean_camera;
   noisy_camera.depth_noise = PerceptionFaults::D435DepthNoise(noisy_camera.intrinsics.fx);
-  RaycastCamera clean(config.scene.primitives, clean_camera), noisy(config.scene.primitives, noisy_camera);
+  RaycastCamera clean(config.scene.geometry, clean_camera), noisy(config.scene.geometry, noisy_camera);
   const PerceptionFaults faults = PerceptionFaults::D435Depth(7);
   const CloudOptions raw = CameraCloudOptions(clean_camera);
   CloudOptions cleaned = raw;

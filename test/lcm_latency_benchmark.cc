@@ -34,7 +34,7 @@ struct Fixture {
   unveil::RobotState state;
   Fixture() {
     scene = unveil::LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
-    unveil::RaycastCamera camera(scene.primitives, scene.camera);
+    unveil::RaycastCamera camera(scene.geometry, scene.camera);
     const Eigen::Isometry3d X = unveil::CameraPose(unveil::RobotOf(scene), scene.start_joints);
     const unveil::ObservedFrame o = unveil::ObserveScene(&camera, X, unveil::ClosedLoopConfig().segmentation, 0.0,
                                                          &cloud.points.ooi_C, &cloud.points.obstacle_C);

@@ -297,7 +297,7 @@ TEST_F(LcmLoop, TheNodesCameraIsTheExperimentsWithItsFaults) {
   SimNodeConfig d435 = sim_config_;
   ApplyDepthArtefacts("d435", &d435.scene.camera, &d435.faults);
   const StampedCloud faulty = first_cloud(d435);
-  CameraSensor camera(d435.scene.primitives, d435.scene.camera, d435.segmentation, d435.faults, d435.depth_cleaning);
+  CameraSensor camera(d435.scene.geometry, d435.scene.camera, d435.segmentation, d435.faults, d435.depth_cleaning);
   const ClassifiedCloud in_process = *camera.Observe(faulty.X_WC, 0.0);
   // (The message carries float coordinates.)
   ASSERT_EQ(faulty.points.obstacle_C.cols(), in_process.obstacle_C.cols());

@@ -299,7 +299,7 @@ TEST(RaycastCamera, AnalyticEngineMatchesBullet) {
     params.stride = stride;
     RaycastCameraParams bullet_params = params;
     bullet_params.engine = RayEngine::kBullet;
-    RaycastCamera analytic(scene.primitives, params), bullet(scene.primitives, bullet_params);
+    RaycastCamera analytic(scene.geometry, params), bullet(scene.geometry, bullet_params);
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const RenderedFrame a = analytic.Render(poses[k]), b = bullet.Render(poses[k]);
       ASSERT_EQ(a.bgr.size(), b.bgr.size());

@@ -20,7 +20,7 @@ const std::string kVine = UNVEIL_DATA_DIR "/scenes/vine.yaml";
 TEST(SceneFile, VineLoads) {
   const SceneDescription s = LoadSceneFile(kVine);
   int ooi = 0, leaves = 0;
-  for (const auto& p : s.primitives) {
+  for (const auto& p : s.geometry.primitives) {
     ooi += p.ooi ? 1 : 0;
     leaves += p.shape == PrimitiveShape::kDisc ? 1 : 0;
   }
@@ -97,7 +97,7 @@ TEST_F(BadScene, ErrorsNameFileLineAndField) {
             path_ + ":3: camera: width must be an integer in [1, 8192], got 1e12");
   EXPECT_EQ(ErrorOf("roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, 0, 0, 0, 0, 0]}\n"
                     "camera: {engine: optix}\n"),
-            path_ + ":3: camera: engine must be analytic or bullet, got 'optix'");
+            path_ + ":3: camera: engine must be analytic, bullet or embree, got 'optix'");
   EXPECT_EQ(ErrorOf(head_ + "  - {name: [a, b], shape: sphere, radius: 0.1, ooi: true}\n"),
             path_ + ":5: primitives[0]: name: expected a name");
   // A key given twice is refused, at any depth, with both lines (the second

@@ -17,10 +17,10 @@ TEST(VineStudy, JitterMovesOnlyTheLeaves) {
   const SceneDescription a = JitterLeaves(base, 5, 0.02, 20.0), b = JitterLeaves(base, 5, 0.02, 20.0);
   const SceneDescription c = JitterLeaves(base, 6, 0.02, 20.0);
   int leaves = 0;
-  for (std::size_t i = 0; i < base.primitives.size(); ++i) {
-    const Primitive& p0 = base.primitives[i];
-    const Primitive& pa = a.primitives[i];
-    EXPECT_TRUE(pa.X_WP.isApprox(b.primitives[i].X_WP));
+  for (std::size_t i = 0; i < base.geometry.primitives.size(); ++i) {
+    const Primitive& p0 = base.geometry.primitives[i];
+    const Primitive& pa = a.geometry.primitives[i];
+    EXPECT_TRUE(pa.X_WP.isApprox(b.geometry.primitives[i].X_WP));
     if (p0.shape != PrimitiveShape::kDisc) {
       EXPECT_TRUE(pa.X_WP.isApprox(p0.X_WP)) << p0.name;
       continue;
@@ -31,7 +31,7 @@ TEST(VineStudy, JitterMovesOnlyTheLeaves) {
     EXPECT_GT(shift.norm(), 0.0);
     // A turn about the vertical only: the leaf's normal keeps its height.
     EXPECT_NEAR((pa.X_WP.linear().col(2)).z(), (p0.X_WP.linear().col(2)).z(), 1e-12);
-    EXPECT_FALSE(pa.X_WP.isApprox(c.primitives[i].X_WP));
+    EXPECT_FALSE(pa.X_WP.isApprox(c.geometry.primitives[i].X_WP));
   }
   EXPECT_EQ(leaves, 3);
 }
@@ -43,19 +43,19 @@ TEST(VineStudy, JitterMovesOnlyTheLeaves) {
 TEST(VineStudy, DenseLeavesCrossTheViewOfTheStalk) {
   const SceneDescription base = LoadSceneFile(kVine);
   const SceneDescription dense = DenseLeaves(base, 4);
-  ASSERT_EQ(dense.primitives.size(), base.primitives.size() + 3);
-  for (std::size_t i = 0; i < base.primitives.size(); ++i) {
-    const double scale = base.primitives[i].shape == PrimitiveShape::kDisc ? 1.3 : 1.0;
-    EXPECT_TRUE(dense.primitives[i].size.head<2>().isApprox(scale * base.primitives[i].size.head<2>()));
+  ASSERT_EQ(dense.geometry.primitives.size(), base.geometry.primitives.size() + 3);
+  for (std::size_t i = 0; i < base.geometry.primitives.size(); ++i) {
+    const double scale = base.geometry.primitives[i].shape == PrimitiveShape::kDisc ? 1.3 : 1.0;
+    EXPECT_TRUE(dense.geometry.primitives[i].size.head<2>().isApprox(scale * base.geometry.primitives[i].size.head<2>()));
   }
   Eigen::Vector3d stalk = Eigen::Vector3d::Zero();
-  for (const auto& p : base.primitives) {
+  for (const auto& p : base.geometry.primitives) {
     if (p.ooi) stalk = p.X_WP.translation();
   }
   const Eigen::Vector3d camera = CameraPose(RobotOf(base), base.start_joints).translation();
   const double fractions[] = {0.35, 0.55, 0.75};
   for (int k = 0; k < 3; ++k) {
-    const Primitive& leaf = dense.primitives[base.primitives.size() + static_cast<std::size_t>(k)];
+    const Primitive& leaf = dense.geometry.primitives[base.geometry.primitives.size() + static_cast<std::size_t>(k)];
     EXPECT_EQ(leaf.shape, PrimitiveShape::kDisc);
     EXPECT_NEAR(leaf.X_WP.linear().determinant(), 1.0, 1e-12);
     const Eigen::Vector3d offset = leaf.X_WP.translation() - (camera + fractions[k] * (stalk - camera));
@@ -63,8 +63,8 @@ TEST(VineStudy, DenseLeavesCrossTheViewOfTheStalk) {
     EXPECT_NEAR(offset.dot((stalk - camera).normalized()), 0.0, 1e-12);  // across the line only
   }
   const SceneDescription again = DenseLeaves(base, 4);
-  EXPECT_TRUE(again.primitives.back().X_WP.isApprox(dense.primitives.back().X_WP));
-  RaycastCamera plain(base.primitives, base.camera), crowded(dense.primitives, base.camera);
+  EXPECT_TRUE(again.geometry.primitives.back().X_WP.isApprox(dense.geometry.primitives.back().X_WP));
+  RaycastCamera plain(base.geometry, base.camera), crowded(dense.geometry, base.camera);
   const Eigen::Isometry3d X_WC = CameraPose(RobotOf(base), base.start_joints);
   EXPECT_LT(cv::countNonZero(crowded.Render(X_WC).ooi_mask), cv::countNonZero(plain.Render(X_WC).ooi_mask));
 }

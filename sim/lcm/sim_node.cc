@@ -13,7 +13,7 @@ namespace unveil {
 
 SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
     : bus_(bus), config_(config), arm_(RobotOf(config.scene), config.scene.start_joints),
-      camera_(std::make_unique<CameraSensor>(config.scene.primitives, config.scene.camera, config.segmentation,
+      camera_(std::make_unique<CameraSensor>(config.scene.geometry, config.scene.camera, config.segmentation,
                                              config.faults, config.depth_cleaning)),
       fault_rng_(config.fault_seed) {
   config.Validate();

@@ -47,7 +47,7 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step) {
   config.Validate();
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
-  CameraSensor camera(config.scene.primitives, config.scene.camera, config.segmentation, config.faults,
+  CameraSensor camera(config.scene.geometry, config.scene.camera, config.segmentation, config.faults,
                       config.depth_cleaning);
   if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
   UnveilTask task(config.TaskParams());
@@ -58,9 +58,9 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   std::unique_ptr<RenderedViewScorer> views;
   std::unique_ptr<ManipulabilityViewScorer> with_arm;
   if (needs.source == ViewNeeds::Source::kTruth) {  // an oracle's score: the true mask
-    views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera);
+    views = std::make_unique<RenderedViewScorer>(config.scene.geometry, config.scene.camera);
   } else if (needs.source == ViewNeeds::Source::kSegmented) {  // what its cameras' segmentation finds
-    views = std::make_unique<RenderedViewScorer>(config.scene.primitives, config.scene.camera, config.segmentation,
+    views = std::make_unique<RenderedViewScorer>(config.scene.geometry, config.scene.camera, config.segmentation,
                                                  config.faults);
   }
   if (views) task.setViewScorer(views.get());

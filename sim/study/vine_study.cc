@@ -29,7 +29,7 @@ SceneDescription JitterLeaves(const SceneDescription& base, std::uint64_t seed, 
                               double yaw_jitter_deg) {
   SceneDescription scene = base;
   SceneRandom random(seed);
-  for (Primitive& p : scene.primitives) {
+  for (Primitive& p : scene.geometry.primitives) {
     if (p.shape != PrimitiveShape::kDisc) continue;
     Eigen::Vector3d shift;
     for (int a = 0; a < 3; ++a) shift[a] = random.Uniform(-jitter, jitter);
@@ -44,11 +44,11 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed) {
   SceneDescription scene = base;
   const Primitive* leaf = nullptr;
   Eigen::Vector3d ooi_W = Eigen::Vector3d::Zero();
-  for (Primitive& p : scene.primitives) {
+  for (Primitive& p : scene.geometry.primitives) {
     if (p.shape == PrimitiveShape::kDisc) p.size.head<2>() *= 1.3;
     if (p.ooi) ooi_W = p.X_WP.translation();
   }
-  for (const Primitive& p : scene.primitives) {
+  for (const Primitive& p : scene.geometry.primitives) {
     if (p.shape == PrimitiveShape::kDisc) {
       leaf = &p;
       break;
@@ -74,7 +74,7 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed) {
     p.X_WP.setIdentity();
     p.X_WP.linear() = (Eigen::AngleAxisd(a, side) * Eigen::AngleAxisd(b, up)).toRotationMatrix() * facing;
     p.X_WP.translation() = centre;
-    scene.primitives.push_back(p);
+    scene.geometry.primitives.push_back(p);
   }
   return scene;
 }
