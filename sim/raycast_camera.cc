@@ -156,6 +156,7 @@ struct RaycastCamera::Impl {
   std::vector<std::unique_ptr<SceneWorld>> worlds;  // kBullet: one per thread
   std::unique_ptr<EmbreeScene> embree;               // kEmbree
   std::vector<Primitive> primitives;                 // body index -> primitive
+  std::vector<std::shared_ptr<const TriangleMesh>> meshes;  // kBullet: body P + i -> mesh i
   // kAnalytic: each primitive's world-to-local transform, and the tree of
   // their world bounding boxes (padded for the tree's single precision).
   std::vector<Eigen::Isometry3d> X_PW;
@@ -192,12 +193,21 @@ struct RaycastCamera::Impl {
     return hit;
   }
 
-  // The colour and label of a hit of primitive hit->primitive.
-  void Label(Hit* hit) const {
-    const Primitive& p = primitives[static_cast<std::size_t>(hit->primitive)];
+  // The colour and label of a hit of body hit->primitive: a primitive, or
+  // (kBullet) mesh body − P at `triangle`'s barycentric (u, v).
+  void Label(Hit* hit, int triangle = -1, float u = 0.0f, float v = 0.0f) const {
     hit->found = true;
-    hit->color_rgb = p.color_rgb;
-    hit->ooi = p.ooi;
+    const auto body = static_cast<std::size_t>(hit->primitive);
+    if (body < primitives.size()) {
+      hit->color_rgb = primitives[body].color_rgb;
+      hit->ooi = primitives[body].ooi;
+      return;
+    }
+    const TriangleMesh& mesh = *meshes[body - primitives.size()];
+    const auto t = static_cast<std::size_t>(triangle);
+    const MeshMaterial& m = mesh.materials[mesh.material[t]];
+    hit->color_rgb = m.ColorAt(mesh.UvAt(t, u, v));
+    hit->ooi = m.ooi;
   }
 };
 
@@ -208,6 +218,7 @@ RaycastCamera::RaycastCamera(const SceneGeometry& geometry, const RaycastCameraP
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const std::vector<Primitive>& primitives = geometry.primitives;
   impl_->primitives = primitives;
+  impl_->meshes = geometry.meshes;
   CheckEngine(geometry, params_);
   if (params_.engine == RayEngine::kEmbree) {
     impl_->embree = std::make_unique<EmbreeScene>(geometry);
@@ -217,7 +228,8 @@ RaycastCamera::RaycastCamera(const SceneGeometry& geometry, const RaycastCameraP
     for (int t = 0; t < impl_->threads; ++t) {
       auto world = std::make_unique<SceneWorld>();
       world->SetExactRayCasts(true);
-      for (const Primitive& p : primitives) world->AddPrimitive(p);
+      for (const Primitive& p : primitives) world->AddPrimitive(p);  // bodies 0 .. P − 1
+      for (const auto& mesh : geometry.meshes) world->AddMesh(mesh);  // bodies P ..
       impl_->worlds.push_back(std::move(world));
     }
     return;
@@ -239,9 +251,9 @@ RaycastCamera::RaycastCamera(const SceneGeometry& geometry, const RaycastCameraP
 RaycastCamera::~RaycastCamera() = default;
 
 void RaycastCamera::CheckEngine(const SceneGeometry& geometry, const RaycastCameraParams& params) {
-  UNVEIL_THROW_UNLESS(geometry.meshes.empty() || params.engine == RayEngine::kEmbree,
-                      "camera: engine " << RayEngineName(params.engine) << " renders primitives only, and the scene has "
-                                        << geometry.meshes.size() << " meshes: use engine embree");
+  UNVEIL_THROW_UNLESS(geometry.meshes.empty() || params.engine != RayEngine::kAnalytic,
+                      "camera: engine analytic renders primitives only, and the scene has "
+                          << geometry.meshes.size() << " meshes: use engine embree (or bullet, the reference)");
 }
 
 int RaycastCamera::threads() const { return impl_->threads; }
@@ -290,7 +302,7 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
             hit.fraction = h->fraction;
             hit.normal_W = h->normal_W;
             hit.primitive = h->body;
-            impl_->Label(&hit);
+            impl_->Label(&hit, h->triangle, h->u, h->v);
           }
           shade(r, c, d_W, hit);
         }

@@ -16,11 +16,14 @@
 ///   capsule: closed solids; the elliptic leaf: a zero-thickness disc, both
 ///   faces). A ray that starts inside a solid hits it at its origin.
 ///   It renders primitives only.
-/// - kBullet (the reference): btCollisionWorld::rayTest
+/// - kBullet (the reference): btCollisionWorld::rayTest, meshes as
+///   btBvhTriangleMeshShape with the alpha cut in the ray callback,
 ///   with the exact GJK convex cast, one collision world per thread (Bullet
 ///   is not thread-safe for rayTest on one world); its leaves are fans of 32
 ///   triangles inscribed in the ellipse, and it works in single precision.
-/// The two agree except at silhouettes and leaf rims (the 32-gon against the
+/// kAnalytic and kEmbree give the same images of primitives
+/// (test/embree_scene_test.cc); kAnalytic and kBullet agree except at
+/// silhouettes and leaf rims (the 32-gon against the
 /// ellipse; Bullet's collision margins round the edges of boxes and
 /// cylinders): test/raycast_camera_test.cc bounds the difference.
 /// Each thread renders its own tiles (rows for kBullet).
@@ -80,7 +83,7 @@ class RaycastCamera {
   RaycastCamera(const std::vector<Primitive>& primitives, const RaycastCameraParams& params)
       : RaycastCamera(SceneGeometry(primitives), params) {}
   /// Throws InputError when params' engine cannot render `geometry` (meshes
-  /// need kEmbree).
+  /// need kEmbree or kBullet).
   static void CheckEngine(const SceneGeometry& geometry, const RaycastCameraParams& params);
   ~RaycastCamera();
   RaycastCamera(const RaycastCamera&) = delete;

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "sim/primitive.h"
+#include "sim/triangle_mesh.h"
 
 namespace unveil {
 
@@ -20,6 +21,8 @@ struct RayHit {
   Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};
   Eigen::Vector3d normal_W{Eigen::Vector3d::Zero()};
   int body{-1};  ///< index returned by the Add*() call
+  int triangle{-1};  ///< a mesh body's triangle, else −1
+  float u{0.0f}, v{0.0f};  ///< its barycentric coordinates (TriangleMesh::UvAt())
 };
 
 class SceneWorld {
@@ -36,6 +39,12 @@ class SceneWorld {
   /// Adds any primitive (see PrimitiveShape); returns its body index.
   /// Throws InputError for a bad primitive.
   int AddPrimitive(const Primitive& primitive);
+
+  /// Adds a triangle mesh (a btBvhTriangleMeshShape over the mesh's own
+  /// arrays, which `mesh` keeps alive); returns its body index. Rays pass
+  /// through its alpha cut: a hit where the material is transparent is
+  /// skipped and the ray goes on. Throws InputError for a bad mesh.
+  int AddMesh(std::shared_ptr<const TriangleMesh> mesh);
 
   int num_bodies() const;
 

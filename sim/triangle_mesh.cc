@@ -66,6 +66,10 @@ void ValidateMesh(const TriangleMesh& mesh) {
                         who << ": vertex " << i << " must be finite and within 1 km, got "
                             << mesh.vertices_W[i].transpose());
   }
+  for (std::size_t i = 0; i < mesh.uv.size(); ++i) {
+    UNVEIL_THROW_UNLESS(mesh.uv[i].allFinite(), who << ": texture coordinate " << i << " must be finite, got "
+                                                    << mesh.uv[i].transpose());
+  }
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     for (const std::uint32_t k : mesh.triangles[i]) {
       UNVEIL_THROW_UNLESS(k < mesh.vertices_W.size(), who << ": triangle " << i << " names vertex " << k << " of "

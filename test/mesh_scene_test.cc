@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -87,10 +88,12 @@ class MeshScene : public ::testing::Test {
                  " color: [0.5, 0.5, 0.5]}\n" +
                      extra_primitive + "meshes:\n" + meshes);
   }
-  RenderedFrame Render(const std::string& scene_path) {
+  RenderedFrame Render(const std::string& scene_path, std::optional<RayEngine> engine = std::nullopt) {
     const SceneDescription scene = LoadSceneFile(scene_path);
     EXPECT_EQ(scene.camera.engine, RayEngine::kEmbree);  // the default with meshes
-    RaycastCamera camera(scene.geometry, scene.camera);
+    RaycastCameraParams params = scene.camera;
+    if (engine) params.engine = *engine;
+    RaycastCamera camera(scene.geometry, params);
     return camera.Render(LookAlongY());
   }
   // The COLLADA file: inches (unit 0.0254) and a node matrix that scales by 2,
@@ -203,6 +206,24 @@ TEST_F(MeshScene, ColladaTextureAlphaCutAndOoiByMaterial) {
   WriteLeafTextures();
   Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="A_ONE"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
   ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi)));
+}
+
+// Bullet's ray test (the reference engine) on the same meshes: the same
+// pixels, its cut in its ray callback.
+TEST_F(MeshScene, BulletReferenceRendersTheSame) {
+  WriteLeafTextures();
+  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="A_ONE"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
+  const std::string scene = Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi);
+  const RenderedFrame bullet = Render(scene, RayEngine::kBullet), embree = Render(scene);
+  ExpectLeafCutFruitOoi(bullet);
+  int differing = 0;
+  for (int r = 0; r < bullet.depth.rows; ++r) {
+    for (int c = 0; c < bullet.depth.cols; ++c) {
+      differing += std::abs(bullet.depth.at<float>(r, c) - embree.depth.at<float>(r, c)) > 1e-5f ||
+                   bullet.ooi_mask.at<std::uint8_t>(r, c) != embree.ooi_mask.at<std::uint8_t>(r, c);
+    }
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 TEST_F(MeshScene, ColladaYUpIsTurnedToTheScenesZUp) {
@@ -332,7 +353,8 @@ TEST_F(MeshScene, ErrorsNameTheFileTheMeshAndWhat) {
                                      "camera: {engine: analytic}\n"
                                      "meshes:\n  - {name: plant, file: plant.obj, ooi: true}\n");
   EXPECT_EQ(ErrorMessageOf([&] { LoadSceneFile(analytic); }),
-            analytic + ":3: camera: engine analytic renders primitives only, and the scene has 1 meshes: use engine embree");
+            analytic + ":3: camera: engine analytic renders primitives only, and the scene has 1 meshes: use engine "
+                            "embree (or bullet, the reference)");
 }
 
 }  // namespace

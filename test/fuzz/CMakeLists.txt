@@ -27,6 +27,7 @@ unveil_fuzz_target(segmentation_yaml unveil_perception)
 unveil_fuzz_target(task_params_yaml unveil)
 unveil_fuzz_target(roi_yaml unveil)
 unveil_fuzz_target(scene_yaml unveil_sim)
+unveil_fuzz_target(mesh_file unveil_sim)
 unveil_fuzz_target(lcm_messages unveil_lcm)
 unveil_fuzz_target(lcm_log unveil_log_replay)
 

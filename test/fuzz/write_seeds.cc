@@ -12,6 +12,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
@@ -117,6 +118,63 @@ int main(int argc, char** argv) {
   Copy(data / "scenes" / "vine.yaml", corpus / "scene_yaml" / "seed_vine.yaml");
   Copy(data / "scenes" / "vine.yaml", corpus / "roi_yaml" / "seed_vine.yaml");
   Copy(data / "params" / "paper_experiment.yaml", corpus / "roi_yaml" / "seed_experiment.yaml");
+
+  // Mesh files (fuzz_mesh_file.cc): the format byte, the mesh, its
+  // material library and a 4x4 leaf texture whose left half is transparent.
+  cv::Mat leaf(4, 4, CV_8UC4, cv::Scalar(40, 160, 30, 255));
+  leaf.colRange(0, 2).setTo(cv::Scalar(40, 160, 30, 0));
+  std::vector<std::uint8_t> png;
+  cv::imencode(".png", leaf, png);
+  const std::string texture(png.begin(), png.end()), sep = fuzz::kSeparator;
+  const std::string quad_v = "v -0.1 1 -0.1\nv 0.1 1 -0.1\nv 0.1 1 0.1\nv -0.1 1 0.1\n";
+  Write(corpus / "mesh_file" / "seed_obj",
+        "\x01mtllib plant.mtl\n" + quad_v + "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl leaf\nf 1/1 2/2 3/3 4/4\n" + sep +
+            "newmtl leaf\nKd 1 1 1\nmap_Kd leaf.png\nmap_d leaf.png\n" + sep + texture);
+  Write(corpus / "mesh_file" / "seed_dae",
+        std::string(1, '\0') + R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="inch" meter="0.0254"/><up_axis>Z_UP</up_axis></asset>
+  <library_images><image id="leaf_png"><init_from>leaf.png</init_from></image></library_images>
+  <library_effects><effect id="leaf_fx"><profile_COMMON>
+    <newparam sid="s"><surface type="2D"><init_from>leaf_png</init_from></surface></newparam>
+    <newparam sid="t"><sampler2D><source>s</source></sampler2D></newparam>
+    <technique sid="common"><lambert>
+      <diffuse><texture texture="t" texcoord="UVMap"/></diffuse>
+      <transparent opaque="RGB_ZERO"><texture texture="t" texcoord="UVMap"/></transparent>
+    </lambert></technique>
+  </profile_COMMON></effect></library_effects>
+  <library_materials><material id="leaf_mat" name="leaf"><instance_effect url="#leaf_fx"/></material></library_materials>
+  <library_geometries><geometry id="quad"><mesh>
+    <source id="pos"><float_array id="pa" count="12">-4 40 -4 4 40 -4 4 40 4 -4 40 4</float_array>
+      <technique_common><accessor source="#pa" count="4" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <source id="uv"><float_array id="ua" count="8">0 0 1 0 1 1 0 1</float_array>
+      <technique_common><accessor source="#ua" count="4" stride="2">
+        <param name="S" type="float"/><param name="T" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#pos"/></vertices>
+    <triangles material="m" count="2">
+      <input semantic="VERTEX" source="#v" offset="0"/><input semantic="TEXCOORD" source="#uv" offset="0" set="0"/>
+      <p>0 1 2 0 2 3</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="scene"><node id="plant">
+    <matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>
+    <instance_geometry url="#quad"><bind_material><technique_common>
+      <instance_material symbol="m" target="#leaf_mat">
+        <bind_vertex_input semantic="UVMap" input_semantic="TEXCOORD" input_set="0"/></instance_material>
+    </technique_common></bind_material></instance_geometry>
+  </node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)" + sep + sep + texture);
+  Write(corpus / "mesh_file" / "seed_ply",
+        "\x02ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float s\nproperty float t\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+        "-0.1 1 -0.1 0 0\n0.1 1 -0.1 1 0\n0.1 1 0.1 1 1\n-0.1 1 0.1 0 1\n4 0 1 2 3\n" + sep + sep);
+  Write(corpus / "mesh_file" / "seed_stl",
+        "\x03solid fruit\nfacet normal 0 -1 0\nouter loop\nvertex 0 1 0\nvertex 0.1 1 0\nvertex 0.1 1 0.1\n"
+        "endloop\nendfacet\nendsolid fruit\n" + sep + sep);
 
   // One message of each type, behind its selector byte (fuzz_lcm_messages.cc).
   RobotState state;
