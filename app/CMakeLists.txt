@@ -18,3 +18,6 @@ target_link_libraries(unveil-servo PRIVATE unveil_servo CLI11::CLI11 unveil_warn
 
 add_executable(unveil-fit-segmentation unveil_fit_segmentation.cc)
 target_link_libraries(unveil-fit-segmentation PRIVATE unveil_segmentation_fit CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-make-plant unveil_make_plant.cc)
+target_link_libraries(unveil-make-plant PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)

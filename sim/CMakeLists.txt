@@ -10,6 +10,7 @@ add_library(unveil_sim
   mesh_file.cc
   scene_geometry.cc
   embree_scene.cc
+  plant_generator.cc
   scene_world.cc
   sphere_scenes.cc
   point_visibility_sensor.cc
