@@ -33,7 +33,11 @@ def main(argv):
         print(f"plot_study.py: error: {out / 'scenes.csv'} has no rows", file=sys.stderr)
         return 1
     params = summary["parameters"]
-    if params["protocol"].startswith("vine"):
+    if "plant" in params:
+        start = params["start"]
+        subtitle = (f"protocol {params['protocol']} (camera), {summary['scenes']} scenes, start "
+                    f"{start['distance_min']}-{start['distance_max']} m within {start['angle_max']} deg")
+    elif params["protocol"].startswith("vine"):
         subtitle = (f"protocol {params['protocol']} (camera), {summary['scenes']} scenes, "
                     f"leaf jitter {params['leaf_jitter']} m")
     else:

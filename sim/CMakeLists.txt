@@ -7,6 +7,7 @@ add_library(unveil_sim
   primitive.cc
   texture.cc
   triangle_mesh.cc
+  assimp_import.cc
   mesh_file.cc
   scene_geometry.cc
   embree_scene.cc

@@ -9,13 +9,9 @@
 #include <regex>
 #include <sstream>
 
-#include <assimp/Importer.hpp>
-#include <assimp/config.h>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 #include "lib/common/check.h"
+#include "sim/assimp_import.h"
 
 namespace unveil {
 namespace {
@@ -100,16 +96,14 @@ class MaterialReader {
  public:
   MaterialReader(std::string path, std::string who) : path_(std::move(path)), who_(std::move(who)) {}
 
-  // The texture of `type` of material m, or null.
-  std::shared_ptr<const Texture> TextureOf(const aiMaterial& m, aiTextureType type, const std::string& material) {
-    if (m.GetTextureCount(type) == 0) return nullptr;
-    aiString name;
-    if (m.GetTexture(type, 0, &name) != AI_SUCCESS) return nullptr;
-    std::string file = name.C_Str();
+  // The texture the file names `name` for `material`, or null for "".
+  std::shared_ptr<const Texture> TextureOf(const std::string& name, const std::string& material) {
+    if (name.empty()) return nullptr;
+    std::string file = name;
     std::replace(file.begin(), file.end(), '\\', '/');
     if (file.rfind("file://", 0) == 0) file = file.substr(7);
     UNVEIL_THROW_UNLESS(!file.empty() && file[0] != '*',
-                        who_ << ": material '" << material << "': embedded textures ('" << name.C_Str()
+                        who_ << ": material '" << material << "': embedded textures ('" << name
                              << "') are not supported: save the texture beside the mesh");
     if (file[0] != '/') file = Directory(path_) + "/" + file;
     auto& cached = textures_[file];
@@ -128,17 +122,15 @@ class MaterialReader {
   std::map<std::string, std::shared_ptr<const Texture>> textures_;
 };
 
-MeshMaterial ReadMaterial(const aiMaterial& m, bool collada, const std::map<std::string, std::string>& modes,
+MeshMaterial ReadMaterial(const ImportedMaterial& m, bool collada, const std::map<std::string, std::string>& modes,
                           MaterialReader* textures) {
   MeshMaterial material;
-  aiString name;
-  if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) material.name = name.C_Str();
-  aiColor3D diffuse(0.5f, 0.5f, 0.5f);
-  if (m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS) {
-    material.color_rgb = Eigen::Vector3d(diffuse.r, diffuse.g, diffuse.b).cwiseMax(0.0).cwiseMin(1.0);
+  material.name = m.name;
+  if (m.diffuse_rgb && m.diffuse_rgb->allFinite()) {
+    material.color_rgb = m.diffuse_rgb->cast<double>().cwiseMax(0.0).cwiseMin(1.0);
   }
-  material.diffuse = textures->TextureOf(m, aiTextureType_DIFFUSE, material.name);
-  material.opacity = textures->TextureOf(m, aiTextureType_OPACITY, material.name);
+  material.diffuse = textures->TextureOf(m.diffuse_texture, material.name);
+  material.opacity = textures->TextureOf(m.opacity_texture, material.name);
   if (material.opacity) {
     bool alpha = material.opacity->has_alpha;  // OBJ's map_d: its alpha where it has one
     if (collada) {
@@ -202,12 +194,7 @@ TriangleMesh LoadMeshFile(const std::string& path, const MeshFileOptions& option
   UNVEIL_THROW_UNLESS(options.scale > 0.0 && std::isfinite(options.scale),
                       who << ": scale must be > 0, got " << options.scale);
   UNVEIL_THROW_UNLESS(std::ifstream(path).good(), who << ": cannot open the mesh file");
-  Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices);
-  UNVEIL_THROW_UNLESS(scene != nullptr && !(scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) && scene->mRootNode,
-                      who << ": cannot read the mesh file: " << internal::OneLine(importer.GetErrorString()));
+  const ImportedScene scene = ImportWithAssimp(path, who);
   const bool collada = Extension(path) == "dae";
 
   TriangleMesh mesh;
@@ -215,40 +202,36 @@ TriangleMesh LoadMeshFile(const std::string& path, const MeshFileOptions& option
   mesh.path = path;
   MaterialReader textures(path, who);
   const auto modes = collada ? ColladaOpaqueModes(path) : std::map<std::string, std::string>{};
-  for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
-    mesh.materials.push_back(ReadMaterial(*scene->mMaterials[i], collada, modes, &textures));
-  }
+  for (const ImportedMaterial& m : scene.materials) mesh.materials.push_back(ReadMaterial(m, collada, modes, &textures));
   if (mesh.materials.empty()) mesh.materials.emplace_back();
   ApplyRules(options, who, &mesh.materials);
 
   bool any_uv = false;
-  for (unsigned i = 0; i < scene->mNumMeshes; ++i) any_uv = any_uv || scene->mMeshes[i]->HasTextureCoords(0);
+  for (const ImportedPart& part : scene.parts) any_uv = any_uv || !part.uv.empty();
   // COLLADA comes out of assimp Y up (it turns a Z-up file so): back to the scene's Z up.
   Eigen::Matrix3d R_up = Eigen::Matrix3d::Identity();
   if (collada) R_up << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   const Eigen::Matrix3d A = options.X_WM.linear() * options.scale * R_up;
   const Eigen::Vector3d b = options.X_WM.translation();
-  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
-    const aiMesh& part = *scene->mMeshes[i];
-    if (!(part.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+  for (const ImportedPart& part : scene.parts) {
     const auto first = static_cast<std::uint32_t>(mesh.vertices_W.size());
-    const std::uint32_t material = std::min<std::uint32_t>(part.mMaterialIndex, mesh.materials.size() - 1);
+    const std::uint32_t material = std::min<std::uint32_t>(part.material, mesh.materials.size() - 1);
     const MeshMaterial& m = mesh.materials[material];
-    UNVEIL_THROW_UNLESS(part.HasTextureCoords(0) || !(m.diffuse || m.opacity),
-                        who << ": part '" << part.mName.C_Str() << "': its material '" << m.name
+    UNVEIL_THROW_UNLESS(!part.uv.empty() || !(m.diffuse || m.opacity),
+                        who << ": part '" << part.name << "': its material '" << m.name
                             << "' has a texture, but the part has no texture coordinates");
-    for (unsigned v = 0; v < part.mNumVertices; ++v) {
-      const aiVector3D& p = part.mVertices[v];
-      mesh.vertices_W.push_back((A * Eigen::Vector3d(p.x, p.y, p.z) + b).cast<float>());
-      if (any_uv) {
-        const aiVector3D uv = part.HasTextureCoords(0) ? part.mTextureCoords[0][v] : aiVector3D(0, 0, 0);
-        mesh.uv.emplace_back(uv.x, uv.y);
-      }
+    UNVEIL_THROW_UNLESS(part.uv.empty() || part.uv.size() == part.positions.size(),
+                        who << ": part '" << part.name << "': " << part.uv.size() << " texture coordinates for "
+                            << part.positions.size() << " vertices");
+    for (std::size_t v = 0; v < part.positions.size(); ++v) {
+      mesh.vertices_W.push_back((A * part.positions[v].cast<double>() + b).cast<float>());
+      if (any_uv) mesh.uv.push_back(part.uv.empty() ? Eigen::Vector2f::Zero() : part.uv[v]);
     }
-    for (unsigned f = 0; f < part.mNumFaces; ++f) {
-      const aiFace& face = part.mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      mesh.triangles.push_back({first + face.mIndices[0], first + face.mIndices[1], first + face.mIndices[2]});
+    for (const auto& t : part.triangles) {
+      UNVEIL_THROW_UNLESS(t[0] < part.positions.size() && t[1] < part.positions.size() && t[2] < part.positions.size(),
+                          who << ": part '" << part.name << "': a triangle names a vertex beyond its "
+                              << part.positions.size());
+      mesh.triangles.push_back({first + t[0], first + t[1], first + t[2]});
       mesh.material.push_back(material);
     }
   }

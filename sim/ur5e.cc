@@ -127,4 +127,25 @@ JointCommand StepJoints(const Ur5eModel& model, const Twist& V_C, double dt, Joi
   return command;
 }
 
+std::optional<Joints> SolveCameraPose(const Ur5eModel& model, const Eigen::Isometry3d& X_WC, const Joints& q_start,
+                                      int iterations) {
+  Joints q = q_start;
+  for (int i = 0; i < iterations; ++i) {
+    const Eigen::Isometry3d X = CameraPose(model, q);
+    Twist error;  // [position; rotation vector] to go, in the world
+    error.head<3>() = X_WC.translation() - X.translation();
+    const Eigen::AngleAxisd turn(X_WC.linear() * X.linear().transpose());
+    error.tail<3>() = turn.angle() * turn.axis();
+    if (error.head<3>().norm() < 1e-6 && error.tail<3>().norm() < 1e-6) return q;
+    const Jacobian6 J = CameraJacobian(model, q);
+    const Jacobian6 JJt = J * J.transpose() + 1e-6 * Jacobian6::Identity();
+    Joints step = J.transpose() * JJt.ldlt().solve(error);
+    const double largest = step.cwiseAbs().maxCoeff();
+    if (largest > 0.2) step *= 0.2 / largest;  // at most 0.2 rad a step: stay on this branch
+    q += step;
+    if ((q.array() < model.q_min.array()).any() || (q.array() > model.q_max.array()).any()) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 }  // namespace unveil

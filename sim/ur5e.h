@@ -11,6 +11,7 @@
 /// velocity twist matrices between E and C.
 
 #include <array>
+#include <optional>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -72,5 +73,12 @@ void ApplyJointCommand(const Ur5eModel& model, const JointCommand& command, doub
 
 /// One control step: ComputeJointVelocity, then ApplyJointCommand.
 JointCommand StepJoints(const Ur5eModel& model, const Twist& V_C, double dt, Joints* q);
+
+/// Inverse kinematics by damped least squares from `q_start`: joints that
+/// put the camera at X_WC (within 1e-6 m and 1e-6 rad), keeping to the
+/// joint limits, in at most `iterations` steps; nothing when it gets no
+/// nearer (an unreachable pose, a limit in the way).
+std::optional<Joints> SolveCameraPose(const Ur5eModel& model, const Eigen::Isometry3d& X_WC, const Joints& q_start,
+                                      int iterations = 300);
 
 }  // namespace unveil

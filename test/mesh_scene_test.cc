@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -17,6 +18,7 @@
 #include "sim/scene_file.h"
 #include "sim/texture.h"
 #include "test/error_message.h"
+#include "test/fuzz/fuzz_input.h"
 #include "test/temp_path.h"
 
 namespace unveil {
@@ -346,6 +348,20 @@ TEST_F(MeshScene, ErrorsNameTheFileTheMeshAndWhat) {
             scene + ":7: scene: nothing is the OOI: mark a primitive ooi: true, or a mesh or some of its materials");
   EXPECT_EQ(ErrorMessageOf([&] { LoadSceneFile(Scene("  - {name: plant, file: plant.obj, scale: 0, ooi: true}\n")); }),
             scene + ":7: meshes[0] 'plant': scale must be > 0, got 0");
+  // A file that crashes assimp 5.2.5 (found by fuzz_mesh_file: an OBJ whose
+  // material library is a PNG's bytes) is refused, and the program goes on.
+  const std::string crash = UNVEIL_FUZZ_CORPUS_DIR "/mesh_file/finding_obj_crashes_assimp";
+  std::ifstream in(crash, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 100u);
+  // The fuzz input's parts: its first byte picks the format, then the mesh and its plant.mtl.
+  const auto parts = fuzz::SplitInput(reinterpret_cast<const std::uint8_t*>(bytes.data()) + 1, bytes.size() - 1, 3);
+  fs::create_directories(dir_ + "/crash");
+  Write("crash/plant.mtl", parts[1]);
+  Write("crash/plant.obj", parts[0]);
+  EXPECT_EQ(ErrorMessageOf([&] { LoadSceneFile(Scene("  - {name: c, file: crash/plant.obj, ooi: true}\n")); }),
+            scene + ":7: meshes[0] 'c': " + dir_ + "/crash/plant.obj: mesh 'c': cannot read the mesh file: assimp "
+                                                   "crashed on it: the file is malformed");
   // An engine that renders primitives only.
   const std::string analytic = Write("analytic.yaml",
                                      "roi: {center: [0, 1, 0], radius: 0.5}\n"

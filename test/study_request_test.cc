@@ -26,7 +26,8 @@ std::vector<std::string> Lines(const std::string& path) {
 TEST(StudyRequest, ProtocolsCarryTheDefaultsTheStudiesUse) {
   std::vector<std::string> names;
   for (const StudyProtocol& p : StudyProtocols()) names.push_back(p.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"paper", "calibrated", "vine", "vine-dense", "vine-noisy"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"paper", "calibrated", "vine", "vine-dense", "vine-noisy", "plant-capsicum",
+                                            "plant-vine"}));
   const VineStudyConfig vine;
   for (const StudyProtocol& p : StudyProtocols()) {
     if (p.renders_scene) {

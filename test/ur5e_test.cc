@@ -210,3 +210,35 @@ TEST(Ur5e, ManipulabilityViewScorer) {
 
 }  // namespace
 }  // namespace unveil
+
+namespace unveil {
+namespace {
+
+// Inverse kinematics: to poses near a start (forward kinematics of nearby
+// joints), exactly; to a pose out of reach, nothing.
+TEST(Ur5e, SolveCameraPoseReachesNearbyPosesAndRefusesFarOnes) {
+  Ur5eModel model;
+  model.X_EC.translation() = Eigen::Vector3d(0, 0.05, 0.02);
+  const Joints q0 = (Joints() << -1.8, -1.66, 1.68, -0.44, -2.71, 2.75).finished();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.4, 0.4);
+  int solved = 0;
+  for (int k = 0; k < 20; ++k) {
+    Joints q_goal = q0;
+    for (int i = 0; i < 6; ++i) q_goal[i] += jitter(rng);
+    const Eigen::Isometry3d X_goal = CameraPose(model, q_goal);
+    const auto q = SolveCameraPose(model, X_goal, q0);
+    if (!q) continue;
+    ++solved;
+    const Eigen::Isometry3d X = CameraPose(model, *q);
+    EXPECT_LT((X.translation() - X_goal.translation()).norm(), 1e-6);
+    EXPECT_LT(Eigen::AngleAxisd(X.linear() * X_goal.linear().transpose()).angle(), 1e-6);
+  }
+  EXPECT_GE(solved, 18);
+  Eigen::Isometry3d far = CameraPose(model, q0);
+  far.translation() += Eigen::Vector3d(2.0, 0, 0);  // beyond the arm's 0.85 m reach
+  EXPECT_FALSE(SolveCameraPose(model, far, q0));
+}
+
+}  // namespace
+}  // namespace unveil

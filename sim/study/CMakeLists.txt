@@ -8,6 +8,8 @@ add_library(unveil_study
   study_files.cc
   closed_loop.cc
   run_files.cc
+  start_pose.cc
+  plant_scenes.cc
   vine_study.cc
   study_request.cc
 )

@@ -30,7 +30,7 @@ StudyConfig StudyConfig::ForProtocol(const std::string& protocol) {
     config.fov.horizontal_deg = 70.0;
     config.fov.vertical_deg = 43.0;
   } else {
-    UNVEIL_THROW_UNLESS(false, "--protocol must be 'paper', 'calibrated', 'vine', 'vine-dense' or 'vine-noisy', got '"
+    UNVEIL_THROW_UNLESS(false, "--protocol must be 'paper' or 'calibrated' for the paper's study, got '"
                                    << protocol << "'");
   }
   return config;

@@ -57,8 +57,17 @@ nlohmann::ordered_json VineStudyParametersJson(const VineStudyConfig& config) {
   t.push_back({"perception", "", 0, [](const C&) -> FieldValue { return std::string("camera"); }});
   t.push_back({"scene", "", 0, [](const C& c) -> FieldValue { return c.scene_path; }});
   t.push_back(MemberField("seed", "", &C::seed));
-  t.push_back(MemberField("leaf_jitter", "m", &C::leaf_jitter));
-  t.push_back(MemberField("leaf_yaw_jitter_deg", "deg", &C::leaf_yaw_jitter));
+  if (config.plant()) {
+    t.push_back({"plant.leaf_grid", "", 0,
+                 [](const C& c) -> FieldValue { return static_cast<long long>(c.plants.leaf_grid); }});
+    t.push_back({"start.distance_min", "m", 0, [](const C& c) -> FieldValue { return c.plants.start.distance_min; }});
+    t.push_back({"start.distance_max", "m", 0, [](const C& c) -> FieldValue { return c.plants.start.distance_max; }});
+    t.push_back({"start.angle_max", "deg", 0, [](const C& c) -> FieldValue { return c.plants.start.angle_max_deg; }});
+    t.push_back({"start.visible_max", "", 0, [](const C& c) -> FieldValue { return c.plants.start.visible_max; }});
+  } else {
+    t.push_back(MemberField("leaf_jitter", "m", &C::leaf_jitter));
+    t.push_back(MemberField("leaf_yaw_jitter_deg", "deg", &C::leaf_yaw_jitter));
+  }
   t.push_back(MemberField("success_ratio", "", &C::success_ratio));
   nlohmann::ordered_json p = ToNestedJsonObject(config, t);
   p.update(ClosedLoopParametersJson(config.loop));

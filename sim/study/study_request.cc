@@ -42,6 +42,10 @@ std::vector<StudyProtocol> MakeProtocols() {
   vine("vine-dense", "the same with its leaves 1.3x larger and three more across the view of the stalk");
   vine("vine-noisy", "the vine seen as by a real RGB-D camera (depth noise, flying pixels, segmentation errors, "
                      "clouds 30-70 ms late)");
+  vine("plant-capsicum", "a procedural capsicum plant per scene (alpha-cut leaves, a ripe red fruit the OOI), the "
+                         "start drawn with the fruit partly or wholly hidden");
+  vine("plant-vine", "a procedural vine cane per scene (palmate leaves, grape clusters, one red-tubed stalk the OOI), "
+                     "the start drawn with the stalk partly or wholly hidden");
   return protocols;
 }
 

@@ -28,7 +28,7 @@ struct StudyProtocol {
   double settle_threshold{0.0};  ///< default --settle-threshold
   double settle_hold{0.0};       ///< default --settle-hold (s)
 };
-/// Every protocol: paper, calibrated, vine, vine-dense, vine-noisy.
+/// Every protocol: paper, calibrated, vine, vine-dense, vine-noisy, plant-capsicum, plant-vine.
 const std::vector<StudyProtocol>& StudyProtocols();
 /// The protocol named `name`, or nullptr.
 const StudyProtocol* FindStudyProtocol(const std::string& name);

@@ -14,9 +14,19 @@
 
 namespace unveil {
 
+std::optional<PlantSpecies> VineStudyConfig::plant() const {
+  if (protocol.rfind("plant-", 0) != 0) return std::nullopt;
+  return ParsePlantSpecies(protocol.substr(6));
+}
+
 void VineStudyConfig::Validate() const {
-  UNVEIL_THROW_UNLESS(protocol == "vine" || dense() || noisy(),
-                      "--protocol must be 'vine', 'vine-dense' or 'vine-noisy', got '" << protocol << "'");
+  UNVEIL_THROW_UNLESS(protocol == "vine" || dense() || noisy() || plant(),
+                      "--protocol must be 'vine', 'vine-dense', 'vine-noisy', 'plant-capsicum' or 'plant-vine', got '"
+                          << protocol << "'");
+  PlantParams plant_params;
+  plant_params.leaf_grid = plants.leaf_grid;
+  plant_params.Validate();
+  plants.start.Validate();
   UNVEIL_THROW_UNLESS(scenes >= 1, "--scenes must be >= 1, got " << scenes);
   UNVEIL_THROW_UNLESS(leaf_jitter >= 0.0 && leaf_jitter <= 0.2,
                       "--leaf-jitter must be in [0, 0.2] m, got " << leaf_jitter);
@@ -106,8 +116,14 @@ double Fraction(int seen, int unoccluded) {
 
 SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& base, std::uint64_t seed) {
   ClosedLoopConfig loop = config.loop;
-  loop.scene = JitterLeaves(config.dense() ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
-                            config.leaf_yaw_jitter);
+  if (const auto species = config.plant()) {
+    PlantSceneOptions options = config.plants;
+    options.species = *species;
+    loop.scene = PlantScene(base, options, seed);
+  } else {
+    loop.scene = JitterLeaves(config.dense() ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
+                              config.leaf_yaw_jitter);
+  }
   if (config.noisy()) NoisyPerception(seed, &loop);
   loop.unveiled_ratio = config.success_ratio;
   SceneResult result;

@@ -1,20 +1,23 @@
 #pragma once
 /// @file
-/// The vine protocol of the study: the vine scene with its leaves placed at
-/// random (seeded), each run through the closed loop (camera, segmentation,
-/// servo task, UR5e), with the paper study's metrics.
+/// The scene families of the study, each run through the closed loop
+/// (camera, segmentation, servo task, UR5e) with the paper study's metrics:
+/// the vine scene with its leaves placed at random (seeded), and the plant
+/// families, a procedural plant per run (sim/study/plant_scenes.h).
 ///
 /// Visible fraction: the OOI pixels the camera sees, over those it would see
 /// from the same pose with every non-OOI primitive removed (an unoccluded
 /// view). Success: the final visible fraction is at least success_ratio
-/// (0.95): the stalk's visible area reaches 95 % of the unoccluded view's.
+/// (0.95): the OOI's visible area reaches 95 % of the unoccluded view's.
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/study/closed_loop.h"
+#include "sim/study/plant_scenes.h"
 #include "sim/study/scene_result.h"
 #include "sim/study/study_config.h"
 
@@ -25,10 +28,15 @@ struct VineStudyConfig {
   /// `vine`; `vine-dense`: the leaves 1.3x larger and three more between
   /// the start view and the stalk (DenseLeaves()), then jittered as the
   /// others; `vine-noisy`: the base scene seen as by a real RGB-D camera
-  /// through a real segmentation, over LCM (NoisyPerception()).
+  /// through a real segmentation, over LCM (NoisyPerception());
+  /// `plant-capsicum`, `plant-vine`: a procedural plant of that species per
+  /// run, in the scene's cell (PlantScene()).
   std::string protocol{"vine"};
   bool dense() const { return protocol == "vine-dense"; }
   bool noisy() const { return protocol == "vine-noisy"; }
+  std::optional<PlantSpecies> plant() const;
+  /// The plant families: the leaves' detail and the start poses' range.
+  PlantSceneOptions plants;
   int scenes{10};
   std::uint64_t seed{kFirstSceneSeed};  ///< scene i uses seed + i
   double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
