@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 #include <assimp/Importer.hpp>
@@ -22,7 +23,27 @@
 namespace unveil {
 namespace {
 
-constexpr int kTimeoutSeconds = 300;
+// The reader's time: 10 s, and 2 s a megabyte (assimp reads an OBJ at
+// tens of megabytes a second; a file it loops on is refused in seconds).
+double TimeoutSeconds(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const double megabytes = in ? static_cast<double>(in.tellg()) / 1e6 : 0.0;
+  return 10.0 + 2.0 * megabytes;
+}
+
+// assimp 5.2.5 loops for ever on a PLY file whose header never ends
+// (fuzzing found one): such a header is refused before assimp sees it.
+std::string CheckPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(65536, '\0');
+  in.read(&head[0], static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("ply", 0) != 0) return "";  // (not a PLY file: assimp decides)
+  if (head.find("\nend_header") == std::string::npos) {
+    return "its PLY header has no end_header in its first 64 KB";
+  }
+  return "";
+}
 
 // --- The wire format: counts and raw arrays, in this machine's byte order.
 
@@ -38,7 +59,9 @@ class Writer {
     U32(static_cast<std::uint32_t>(v.size()));
     Bytes(v.data(), v.size() * sizeof(T));
   }
-  void Bytes(const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); }
+  void Bytes(const void* p, std::size_t n) {
+    if (n > 0) out.append(static_cast<const char*>(p), n);
+  }
   std::string out;
 };
 
@@ -73,7 +96,7 @@ class Reader {
   }
   void Bytes(void* p, std::size_t n) {
     Need(n);
-    std::memcpy(p, in_.data() + at_, n);
+    if (n > 0) std::memcpy(p, in_.data() + at_, n);  // (an empty vector's data() may be null)
     at_ += n;
   }
   const std::string& in_;
@@ -208,6 +231,9 @@ std::string Import(const std::string& path, ImportedScene* out) {
 }  // namespace
 
 ImportedScene ImportWithAssimp(const std::string& path, const std::string& who) {
+  const std::string bad_header = CheckPlyHeader(path);
+  UNVEIL_THROW_UNLESS(bad_header.empty(), who << ": cannot read the mesh file: " << bad_header);
+  const double timeout = TimeoutSeconds(path);
   int fds[2];
   UNVEIL_THROW_UNLESS(::pipe(fds) == 0, who << ": cannot read the mesh file: pipe: " << std::strerror(errno));
   const pid_t pid = ::fork();
@@ -222,7 +248,8 @@ ImportedScene ImportWithAssimp(const std::string& path, const std::string& who) 
   }
   std::string bytes;
   char buffer[1 << 16];
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kTimeoutSeconds);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                             std::chrono::duration<double>(timeout));
   bool timed_out = false;
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
@@ -244,8 +271,8 @@ ImportedScene ImportWithAssimp(const std::string& path, const std::string& who) 
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  UNVEIL_THROW_UNLESS(!timed_out, who << ": cannot read the mesh file: assimp did not finish in " << kTimeoutSeconds
-                                      << " s");
+  UNVEIL_THROW_UNLESS(!timed_out, who << ": cannot read the mesh file: assimp did not finish in " << timeout
+                                      << " s (10 s and 2 s a megabyte): the file is malformed");
   // (A crash is a signal, or under a sanitizer its exit status: the same message.)
   UNVEIL_THROW_UNLESS(!bytes.empty() && WIFEXITED(status) && WEXITSTATUS(status) == 0,
                       who << ": cannot read the mesh file: assimp crashed on it: the file is malformed");

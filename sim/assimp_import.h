@@ -5,8 +5,9 @@
 /// child process: assimp 5.2 crashes on some malformed files (fuzzing found
 /// an OBJ whose trailing bytes make it dereference a bad pointer), and such
 /// a file must be refused with one line, not take the program down. The
-/// child sends what it read through a pipe; a crash, a hang (300 s) or a
-/// read error is an InputError.
+/// child sends what it read through a pipe; a crash, a hang (no answer in
+/// 10 s and 2 s a megabyte of the file), a PLY header without its end (on
+/// which assimp loops for ever) or a read error is an InputError.
 
 #include <array>
 #include <cstdint>

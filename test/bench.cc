@@ -14,6 +14,17 @@
 //     threads) from the vine scene's start pose; render/plain_rayTest_256x144,
 //     the baseline: the same rays, one thread, a plain loop of
 //     btCollisionWorld::rayTest (Bullet's default convex cast, no shading).
+//   render/plant_256x144, render/plant_1280x720: the Embree camera (all its
+//     threads) on plant-capsicum's scene 1 with leaf grid 8 (a procedural
+//     capsicum of 100k triangles and more, alpha-cut leaves) from its start
+//     pose; render/plant_bullet_256x144: Bullet's ray test (the reference
+//     engine, btBvhTriangleMeshShape) on the same; counter triangles.
+//   render/vine_embree_256x144, render/vine_embree_1280x720: the vine scene
+//     (primitives) through the Embree engine, beside render/vine_*.
+//   loop/plant_1280x720_15hz, loop/plant_1280x720_30hz: the closed loop
+//     (unveil+) on that plant scene with the camera at stride 1 and 15 or 30
+//     frames a second, 2 s simulated; counter realtime (simulated seconds
+//     per wall second: above 1 is faster than real time).
 //   perception/1280x720: segmentation and cloud conversion of the 1280x720
 //     frame of the mid-run pose, as the camera sensor does it.
 //   loop/vine_256x144: control cycles of the experiment, each with a new
@@ -34,6 +45,7 @@
 #include "lib/loop/servo_loop.h"
 #include "sim/camera_sensor.h"
 #include "sim/study/closed_loop.h"
+#include "sim/study/plant_scenes.h"
 #include "sim/scene_world.h"
 #include "sim/ur5e_robot.h"
 
@@ -151,6 +163,52 @@ void PlainRayTest(benchmark::State& state, int stride) {
   state.counters["hits"] = hits;
 }
 
+// plant-capsicum's scene 1 with leaves of grid 8 (over 100k triangles).
+const unveil::SceneDescription& PlantBenchScene() {
+  static const unveil::SceneDescription scene = [] {
+    unveil::PlantSceneOptions options;
+    options.leaf_grid = 8;
+    return unveil::PlantScene(Experiment().scene, options, 1);
+  }();
+  return scene;
+}
+
+void RenderPlant(benchmark::State& state, int stride, unveil::RayEngine engine) {
+  const unveil::SceneDescription& scene = PlantBenchScene();
+  unveil::RaycastCameraParams params = scene.camera;
+  params.stride = stride;
+  params.engine = engine;
+  unveil::RaycastCamera camera(scene.geometry, params);
+  const Eigen::Isometry3d X_WC = unveil::CameraPose(unveil::RobotOf(scene), scene.start_joints);
+  for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
+  state.counters["threads"] = camera.threads();
+  state.counters["triangles"] = static_cast<double>(scene.geometry.triangles());
+}
+
+void RenderVineEmbree(benchmark::State& state, int stride) {
+  unveil::RaycastCameraParams params = CameraAt(stride);
+  params.engine = unveil::RayEngine::kEmbree;
+  unveil::RaycastCamera camera(Experiment().scene.geometry, params);
+  const Eigen::Isometry3d X_WC = StartPose();
+  for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
+  state.counters["threads"] = camera.threads();
+}
+
+void LoopPlant(benchmark::State& state, double camera_rate) {
+  unveil::ClosedLoopConfig config = Experiment();
+  config.scene = PlantBenchScene();
+  config.scene.camera.stride = 1;
+  config.camera_rate = camera_rate;
+  config.t_max = 2.0;
+  config.settle_hold = 1e9;  // (never settles: the whole 2 s each time)
+  config.task.controller = "unveil+";
+  double simulated = 0.0;
+  for (auto _ : state) {
+    simulated += static_cast<double>(unveil::RunClosedLoop(config).loop.steps) / config.control_rate;
+  }
+  state.counters["realtime"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
 void Perception(benchmark::State& state) {
   unveil::RaycastCamera camera(Experiment().scene.geometry, CameraAt(1));
   const unveil::RenderedFrame frame = camera.Render(MidRunPose());
@@ -230,6 +288,36 @@ BENCHMARK_CAPTURE(Render, vine_1280x720, 1)->Name("render/vine_1280x720")->Unit(
 BENCHMARK_CAPTURE(PlainRayTest, plain_rayTest_256x144, 5)
     ->Name("render/plain_rayTest_256x144")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RenderPlant, plant_256x144, 5, unveil::RayEngine::kEmbree)
+    ->Name("render/plant_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(RenderPlant, plant_1280x720, 1, unveil::RayEngine::kEmbree)
+    ->Name("render/plant_1280x720")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(RenderPlant, plant_bullet_256x144, 5, unveil::RayEngine::kBullet)
+    ->Name("render/plant_bullet_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(RenderVineEmbree, vine_embree_256x144, 5)
+    ->Name("render/vine_embree_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(RenderVineEmbree, vine_embree_1280x720, 1)
+    ->Name("render/vine_embree_1280x720")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(LoopPlant, plant_1280x720_15hz, 15.0)
+    ->Name("loop/plant_1280x720_15hz")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK_CAPTURE(LoopPlant, plant_1280x720_30hz, 30.0)
+    ->Name("loop/plant_1280x720_30hz")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(Perception)->Name("perception/1280x720")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(Loop)->Name("loop/vine_256x144")->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -362,6 +362,11 @@ TEST_F(MeshScene, ErrorsNameTheFileTheMeshAndWhat) {
   EXPECT_EQ(ErrorMessageOf([&] { LoadSceneFile(Scene("  - {name: c, file: crash/plant.obj, ooi: true}\n")); }),
             scene + ":7: meshes[0] 'c': " + dir_ + "/crash/plant.obj: mesh 'c': cannot read the mesh file: assimp "
                                                    "crashed on it: the file is malformed");
+  // A PLY header without its end (assimp 5.2.5 loops for ever on one).
+  Write("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
+  EXPECT_EQ(ErrorMessageOf([&] { LoadSceneFile(Scene("  - {name: p, file: open.ply, ooi: true}\n")); }),
+            scene + ":7: meshes[0] 'p': " + dir_ + "/open.ply: mesh 'p': cannot read the mesh file: its PLY header "
+                                                   "has no end_header in its first 64 KB");
   // An engine that renders primitives only.
   const std::string analytic = Write("analytic.yaml",
                                      "roi: {center: [0, 1, 0], radius: 0.5}\n"
