@@ -15,6 +15,7 @@
 #include "app/cli.h"
 #include "lib/common/check.h"
 #include "sim/study/study_config.h"
+#include "sim/study/start_pose.h"
 #include "sim/study/study_request.h"
 
 namespace {
@@ -66,14 +67,29 @@ int main(int argc, char** argv) {
   app.add_option("--perception", flags.perception,
                  "direct (the simulator hands the classified points: paper, calibrated) or camera "
                  "(rendered images through the segmentation: vine)");
-  app.add_option("--scene", flags.scene, "scene file of the vine protocol (default data/scenes/vine.yaml)");
+  app.add_option("--scene", flags.scene,
+                 "scene file of the vine families; the plant families take its robot, camera and ROI radius; "
+                 "--protocol scene runs it as it is (default data/scenes/vine.yaml)");
+  const unveil::StartPoseRange start;
+  using unveil::FormatNumber;
+  app.add_option("--start-distance", flags.start_distance,
+                 "MIN,MAX: the start camera's distance to the ROI centre (m; plant families and scene; default " +
+                     FormatNumber(start.distance_min, 0) + "," + FormatNumber(start.distance_max, 0) + ")");
+  app.add_option("--start-angle", flags.start_angle,
+                 "the start's direction within this angle of --start-direction (deg; default " +
+                     FormatNumber(start.angle_max_deg, 0) + ")");
+  app.add_option("--start-direction", flags.start_direction,
+                 "X,Y,Z: from the ROI centre toward the start camera, world frame (default: toward the scene's "
+                 "own start camera)");
+  app.add_option("--start-visible-max", flags.start_visible_max,
+                 "a start shows at most this fraction of the OOI's unoccluded pixels (default " +
+                     FormatNumber(start.visible_max, 0) + ")");
   unveil::AddControllerFlag(app, &flags.controller);
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML, e.g. data/params/paper_simulation.yaml); "
                  "flags below override it");
   app.add_option("--scenes", flags.scenes, "number of scenes (default " + PerProtocol(&P::scenes) + ")");
   const unveil::StudyConfig paper = unveil::StudyConfig::ForProtocol("paper");  // the paper protocols' defaults
-  using unveil::FormatNumber;
   app.add_option("--seed", flags.seed, "seed of the first scene; scene i uses seed + i (default " +
                                            std::to_string(unveil::kFirstSceneSeed) + ")");
   app.add_option("--points", flags.points, "OOI samples N (default " + std::to_string(paper.points) + ")");

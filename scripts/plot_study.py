@@ -33,7 +33,7 @@ def main(argv):
         print(f"plot_study.py: error: {out / 'scenes.csv'} has no rows", file=sys.stderr)
         return 1
     params = summary["parameters"]
-    if "plant" in params:
+    if "start" in params:
         start = params["start"]
         subtitle = (f"protocol {params['protocol']} (camera), {summary['scenes']} scenes, start "
                     f"{start['distance_min']}-{start['distance_max']} m within {start['angle_max']} deg")

@@ -208,6 +208,9 @@ std::string Import(const std::string& path, ImportedScene* out) {
   // stay out of the program's output: the parent reports the failure.
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDERR_FILENO);
+  // A crash ends the child by its signal, not through the handlers it
+  // inherited (a sanitizer's or a fuzzer's, which would report it as theirs).
+  for (const int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(signal, SIG_DFL);
   std::string message;
   try {
     ImportedScene scene;

@@ -139,6 +139,9 @@ set_tests_properties(study_compare PROPERTIES TIMEOUT 300)
 add_test(NAME study_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_protocols_test.sh
          ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/study_protocols)
 set_tests_properties(study_protocols PROPERTIES TIMEOUT 300)
+add_test(NAME own_scene_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/own_scene_study_test.sh
+         ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/own_scene_study)
+set_tests_properties(own_scene_study PROPERTIES TIMEOUT 300)
 
 # The layering on the executables (and at configure time: unveil_check_no_link
 # in CMakeLists.txt): the servo and the replay link no simulator (no Bullet);

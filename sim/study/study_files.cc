@@ -59,11 +59,18 @@ nlohmann::ordered_json VineStudyParametersJson(const VineStudyConfig& config) {
   t.push_back(MemberField("seed", "", &C::seed));
   if (config.plant()) {
     t.push_back({"plant.leaf_grid", "", 0,
-                 [](const C& c) -> FieldValue { return static_cast<long long>(c.plants.leaf_grid); }});
-    t.push_back({"start.distance_min", "m", 0, [](const C& c) -> FieldValue { return c.plants.start.distance_min; }});
-    t.push_back({"start.distance_max", "m", 0, [](const C& c) -> FieldValue { return c.plants.start.distance_max; }});
-    t.push_back({"start.angle_max", "deg", 0, [](const C& c) -> FieldValue { return c.plants.start.angle_max_deg; }});
-    t.push_back({"start.visible_max", "", 0, [](const C& c) -> FieldValue { return c.plants.start.visible_max; }});
+                 [](const C& c) -> FieldValue { return static_cast<long long>(c.plant_leaf_grid); }});
+  }
+  if (config.draws_start()) {
+    t.push_back({"start.distance_min", "m", 0, [](const C& c) -> FieldValue { return c.start.distance_min; }});
+    t.push_back({"start.distance_max", "m", 0, [](const C& c) -> FieldValue { return c.start.distance_max; }});
+    t.push_back({"start.angle_max", "deg", 0, [](const C& c) -> FieldValue { return c.start.angle_max_deg; }});
+    t.push_back({"start.direction", "", 0, [](const C& c) -> FieldValue {
+                   if (!c.start.direction) return std::string("toward the scene's start camera");
+                   const Eigen::Vector3d& d = *c.start.direction;
+                   return FormatNumber(d.x(), 0) + "," + FormatNumber(d.y(), 0) + "," + FormatNumber(d.z(), 0);
+                 }});
+    t.push_back({"start.visible_max", "", 0, [](const C& c) -> FieldValue { return c.start.visible_max; }});
   } else {
     t.push_back(MemberField("leaf_jitter", "m", &C::leaf_jitter));
     t.push_back(MemberField("leaf_yaw_jitter_deg", "deg", &C::leaf_yaw_jitter));

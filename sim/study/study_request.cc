@@ -46,6 +46,8 @@ std::vector<StudyProtocol> MakeProtocols() {
                          "start drawn with the fruit partly or wholly hidden");
   vine("plant-vine", "a procedural vine cane per scene (palmate leaves, grape clusters, one red-tubed stalk the OOI), "
                      "the start drawn with the stalk partly or wholly hidden");
+  vine("scene", "your own scene (--scene FILE, primitives and meshes, its OOI by label), the start drawn around its "
+                "ROI per scene (--start-distance, --start-angle, --start-direction)");
   return protocols;
 }
 
@@ -161,6 +163,52 @@ void TakeShard(const StudyRequest& flags, Seed* seed, int* scenes, nlohmann::ord
   *scenes = count;
 }
 
+// "A,B,...": `count` finite numbers, or InputError naming the flag.
+std::vector<double> Numbers(const std::string& flag, const std::string& text, std::size_t count) {
+  std::vector<double> values;
+  for (const std::string& cell : SplitAtCommas(text)) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    UNVEIL_THROW_UNLESS(used == cell.size() && !cell.empty() && std::isfinite(v),
+                        flag << " must be " << count << " numbers separated by commas, got '" << text << "'");
+    values.push_back(v);
+  }
+  UNVEIL_THROW_UNLESS(values.size() == count,
+                      flag << " must be " << count << " numbers separated by commas, got '" << text << "'");
+  return values;
+}
+
+// The start's range from its flags (the families that draw their starts).
+void ApplyStartFlags(const StudyRequest& flags, VineStudyConfig* config) {
+  const bool given = flags.start_distance || flags.start_direction || flags.start_angle || flags.start_visible_max;
+  UNVEIL_THROW_UNLESS(!given || config->draws_start(),
+                      "--start-distance, --start-angle, --start-direction and --start-visible-max are for the "
+                      "protocols that draw their starts (plant-capsicum, plant-vine, scene), not "
+                          << flags.protocol);
+  StartPoseRange& start = config->start;
+  if (flags.start_distance) {
+    const auto d = Numbers("--start-distance", *flags.start_distance, 2);
+    start.distance_min = d[0];
+    start.distance_max = d[1];
+  }
+  if (flags.start_direction) {
+    const auto d = Numbers("--start-direction", *flags.start_direction, 3);
+    start.direction = Eigen::Vector3d(d[0], d[1], d[2]);
+  }
+  if (flags.start_angle) start.angle_max_deg = *flags.start_angle;
+  if (flags.start_visible_max) start.visible_max = *flags.start_visible_max;
+  try {
+    start.Validate();
+  } catch (const InputError& e) {
+    RethrowWithContext(e, "--start-*: ");
+  }
+}
+
 // The vine protocol: the closed loop through the camera, on jittered leaves.
 StudySummary RunVine(const StudyRequest& flags) {
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "camera",
@@ -179,6 +227,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   VineStudyConfig config;
   config.scene_path = flags.scene;
   config.protocol = flags.protocol;
+  ApplyStartFlags(flags, &config);
   if (flags.scenes) config.scenes = *flags.scenes;
   UNVEIL_THROW_UNLESS(!flags.seed || *flags.seed >= 0, "--seed must be >= 0, got " << *flags.seed);
   if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);

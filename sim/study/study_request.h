@@ -28,7 +28,7 @@ struct StudyProtocol {
   double settle_threshold{0.0};  ///< default --settle-threshold
   double settle_hold{0.0};       ///< default --settle-hold (s)
 };
-/// Every protocol: paper, calibrated, vine, vine-dense, vine-noisy, plant-capsicum, plant-vine.
+/// Every protocol: paper, calibrated, vine, vine-dense, vine-noisy, plant-capsicum, plant-vine, scene.
 const std::vector<StudyProtocol>& StudyProtocols();
 /// The protocol named `name`, or nullptr.
 const StudyProtocol* FindStudyProtocol(const std::string& name);
@@ -53,6 +53,9 @@ struct StudyRequest {
   std::optional<double> max_linear_speed, max_angular_speed, filter_pole;
   std::optional<std::string> fov, obstacle_points, params, perception, controller;
   std::string scene;  ///< the vine families' scene file
+  /// The start's range (plant families, scene): "MIN,MAX" m, deg, "X,Y,Z", fraction.
+  std::optional<std::string> start_distance, start_direction;
+  std::optional<double> start_angle, start_visible_max;
   std::optional<double> surface_spacing;
   bool trajectories{false};
   bool quiet{false};  ///< no progress display

@@ -20,13 +20,13 @@ std::optional<PlantSpecies> VineStudyConfig::plant() const {
 }
 
 void VineStudyConfig::Validate() const {
-  UNVEIL_THROW_UNLESS(protocol == "vine" || dense() || noisy() || plant(),
-                      "--protocol must be 'vine', 'vine-dense', 'vine-noisy', 'plant-capsicum' or 'plant-vine', got '"
-                          << protocol << "'");
+  UNVEIL_THROW_UNLESS(protocol == "vine" || dense() || noisy() || draws_start(),
+                      "--protocol must be 'vine', 'vine-dense', 'vine-noisy', 'plant-capsicum', 'plant-vine' or "
+                      "'scene', got '" << protocol << "'");
   PlantParams plant_params;
-  plant_params.leaf_grid = plants.leaf_grid;
+  plant_params.leaf_grid = plant_leaf_grid;
   plant_params.Validate();
-  plants.start.Validate();
+  start.Validate();
   UNVEIL_THROW_UNLESS(scenes >= 1, "--scenes must be >= 1, got " << scenes);
   UNVEIL_THROW_UNLESS(leaf_jitter >= 0.0 && leaf_jitter <= 0.2,
                       "--leaf-jitter must be in [0, 0.2] m, got " << leaf_jitter);
@@ -117,9 +117,10 @@ double Fraction(int seen, int unoccluded) {
 SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& base, std::uint64_t seed) {
   ClosedLoopConfig loop = config.loop;
   if (const auto species = config.plant()) {
-    PlantSceneOptions options = config.plants;
-    options.species = *species;
-    loop.scene = PlantScene(base, options, seed);
+    loop.scene = PlantScene(base, {*species, config.plant_leaf_grid, config.start}, seed);
+  } else if (config.own_scene()) {
+    loop.scene = base;
+    loop.scene.start_joints = DrawStartPose(base, config.start, seed).q;
   } else {
     loop.scene = JitterLeaves(config.dense() ? DenseLeaves(base, seed) : base, seed, config.leaf_jitter,
                               config.leaf_yaw_jitter);

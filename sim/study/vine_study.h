@@ -30,13 +30,17 @@ struct VineStudyConfig {
   /// others; `vine-noisy`: the base scene seen as by a real RGB-D camera
   /// through a real segmentation, over LCM (NoisyPerception());
   /// `plant-capsicum`, `plant-vine`: a procedural plant of that species per
-  /// run, in the scene's cell (PlantScene()).
+  /// run, in the scene's cell (PlantScene()); `scene`: the scene as it is
+  /// (a user's own plant), the start drawn per run.
   std::string protocol{"vine"};
   bool dense() const { return protocol == "vine-dense"; }
   bool noisy() const { return protocol == "vine-noisy"; }
   std::optional<PlantSpecies> plant() const;
-  /// The plant families: the leaves' detail and the start poses' range.
-  PlantSceneOptions plants;
+  bool own_scene() const { return protocol == "scene"; }
+  /// The plant families and `scene` draw each run's start pose in `start`.
+  bool draws_start() const { return plant().has_value() || own_scene(); }
+  StartPoseRange start;
+  int plant_leaf_grid{PlantParams().leaf_grid};  ///< the plant families' leaves' detail
   int scenes{10};
   std::uint64_t seed{kFirstSceneSeed};  ///< scene i uses seed + i
   double leaf_jitter{0.02};   ///< each leaf moves by U(−j, j)³ (m)
