@@ -1,6 +1,5 @@
 #include "sim/embree_scene.h"
 
-#include <cassert>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -15,15 +14,25 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Embree's context, with the ray in double precision and the nearest
-// primitive hit so far (the user geometry's callback writes them).
+constexpr int kPacket = 16;
+
+// Embree's context, with the rays in double precision (one origin, a
+// direction per lane of the packet) and each lane's nearest primitive hit
+// so far (the user geometry's callback writes them).
 struct RayContext {
   RTCIntersectContext embree;  // first: Embree passes a pointer to it
-  Eigen::Vector3d o, d;
+  Eigen::Vector3d o;
+  Eigen::Vector3d d[kPacket];
   double t_max{0.0};
-  double primitive_t{kInf};
-  int primitive{-1};
-  Eigen::Vector3d primitive_normal_W{Eigen::Vector3d::Zero()};
+  double primitive_t[kPacket];
+  int primitive[kPacket];
+  Eigen::Vector3d primitive_normal_W[kPacket];
+  RayContext() {
+    for (int i = 0; i < kPacket; ++i) {
+      primitive_t[i] = kInf;
+      primitive[i] = -1;
+    }
+  }
 };
 
 struct PrimitiveSet {
@@ -50,30 +59,39 @@ void PrimitiveBounds(const RTCBoundsFunctionArguments* args) {
 }
 
 void PrimitiveIntersect(const RTCIntersectFunctionNArguments* args) {
-  assert(args->N == 1);  // (rtcIntersect1 only)
-  if (args->valid[0] != -1) return;
   const auto* set = static_cast<const PrimitiveSet*>(args->geometryUserPtr);
   auto* context = reinterpret_cast<RayContext*>(args->context);
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
   const unsigned k = args->primID;
   const Eigen::Isometry3d& X_PW = set->X_PW[k];
-  Eigen::Vector3d n_P = Eigen::Vector3d::Zero();
-  // The segment o + s·t_max·d, s ∈ [0, 1], in the primitive's frame: the
-  // analytic engine's parametrisation, so that both give the same hits.
-  const double s = IntersectPrimitiveLocal(set->primitives[k], X_PW * context->o,
-                                           X_PW.linear() * (context->d * context->t_max), &n_P);
-  if (!(s <= 1.0)) return;
-  const double t = s * context->t_max;
-  if (t > context->primitive_t || (t == context->primitive_t && static_cast<int>(k) > context->primitive)) return;
-  auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
-  if (static_cast<float>(t) > rayhit->ray.tfar) return;  // a triangle is nearer
-  context->primitive_t = t;
-  context->primitive = static_cast<int>(k);
-  context->primitive_normal_W = X_PW.linear().transpose() * n_P;
-  rayhit->ray.tfar = static_cast<float>(t);
-  rayhit->hit.geomID = args->geomID;
-  rayhit->hit.primID = k;
-  rayhit->hit.u = rayhit->hit.v = 0.0f;
-  rayhit->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  const Eigen::Vector3d o_P = X_PW * context->o;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    // The lane of our packet this ray is (Embree may pass it in a packet of
+    // another width): its id.
+    const unsigned lane = RTCRayN_id(ray, args->N, i);
+    Eigen::Vector3d n_P = Eigen::Vector3d::Zero();
+    // The segment o + s·t_max·d, s ∈ [0, 1], in the primitive's frame: the
+    // analytic engine's parametrisation, so that both give the same hits.
+    const double s = IntersectPrimitiveLocal(set->primitives[k], o_P, X_PW.linear() * (context->d[lane] * context->t_max),
+                                             &n_P);
+    if (!(s <= 1.0)) continue;
+    const double t = s * context->t_max;
+    if (t > context->primitive_t[lane] ||
+        (t == context->primitive_t[lane] && static_cast<int>(k) > context->primitive[lane])) {
+      continue;
+    }
+    if (static_cast<float>(t) > RTCRayN_tfar(ray, args->N, i)) continue;  // a triangle is nearer
+    context->primitive_t[lane] = t;
+    context->primitive[lane] = static_cast<int>(k);
+    context->primitive_normal_W[lane] = X_PW.linear().transpose() * n_P;
+    RTCRayN_tfar(ray, args->N, i) = static_cast<float>(t);
+    RTCHitN_geomID(hit, args->N, i) = args->geomID;
+    RTCHitN_primID(hit, args->N, i) = k;
+    RTCHitN_u(hit, args->N, i) = RTCHitN_v(hit, args->N, i) = 0.0f;
+    RTCHitN_instID(hit, args->N, i, 0) = RTC_INVALID_GEOMETRY_ID;
+  }
 }
 
 // The alpha cut: a hit where the material is transparent is not one.
@@ -168,13 +186,51 @@ EmbreeScene::EmbreeScene(const SceneGeometry& geometry) : impl_(std::make_unique
 
 EmbreeScene::~EmbreeScene() = default;
 
+namespace {
+
+// Lane i's hit of a ray that Embree found to meet geometry `id` (triangle
+// primID at (u, v), or a primitive the context holds).
+SurfaceHit HitOf(const EmbreeScene::Impl& s, const RayContext& context, int i, unsigned id, unsigned primID, float u,
+                 float v, float tfar) {
+  SurfaceHit hit;
+  if (id == s.primitive_geometry) {
+    const Primitive& p = s.primitives.primitives[static_cast<std::size_t>(context.primitive[i])];
+    hit.t = context.primitive_t[i];
+    hit.normal_W = context.primitive_normal_W[i];
+    hit.color_rgb = p.color_rgb;
+    hit.ooi = p.ooi;
+    hit.primitive = context.primitive[i];
+    return hit;
+  }
+  const unsigned mesh_index = s.mesh_of_geometry[id];
+  const TriangleMesh& mesh = *s.meshes[mesh_index];
+  const auto& triangle = mesh.triangles[primID];
+  const Eigen::Vector3d v0 = mesh.vertices_W[triangle[0]].cast<double>();
+  const Eigen::Vector3d n = (mesh.vertices_W[triangle[1]].cast<double>() - v0)
+                                .cross(mesh.vertices_W[triangle[2]].cast<double>() - v0);
+  const Eigen::Vector3d& d = context.d[i];
+  const double dn = d.dot(n);
+  // The distance on the triangle's plane in double (Embree's is single precision).
+  hit.t = dn != 0.0 ? (v0 - context.o).dot(n) / dn : static_cast<double>(tfar);
+  if (!(hit.t >= 0.0 && hit.t <= context.t_max)) hit.t = static_cast<double>(tfar);
+  hit.normal_W = n;
+  const MeshMaterial& m = mesh.materials[mesh.material[primID]];
+  hit.color_rgb = m.ColorAt(mesh.UvAt(primID, u, v));
+  hit.ooi = m.ooi;
+  hit.mesh = static_cast<int>(mesh_index);
+  hit.triangle = primID;
+  return hit;
+}
+
+}  // namespace
+
 std::optional<SurfaceHit> EmbreeScene::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                                  double t_max) const {
   const Impl& s = *impl_;
   RayContext context;
   rtcInitIntersectContext(&context.embree);
   context.o = o;
-  context.d = d;
+  context.d[0] = d;
   context.t_max = t_max;
   RTCRayHit rayhit;
   rayhit.ray.org_x = static_cast<float>(o.x());
@@ -188,38 +244,51 @@ std::optional<SurfaceHit> EmbreeScene::Intersect(const Eigen::Vector3d& o, const
   rayhit.ray.mask = 0xFFFFFFFFu;
   rayhit.ray.time = 0.0f;
   rayhit.ray.flags = 0;
+  rayhit.ray.id = 0;  // the lane
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(s.scene, &context.embree, &rayhit);
-  const unsigned id = rayhit.hit.geomID;
-  if (id == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  SurfaceHit hit;
-  if (id == s.primitive_geometry) {
-    const Primitive& p = s.primitives.primitives[static_cast<std::size_t>(context.primitive)];
-    hit.t = context.primitive_t;
-    hit.normal_W = context.primitive_normal_W;
-    hit.color_rgb = p.color_rgb;
-    hit.ooi = p.ooi;
-    hit.primitive = context.primitive;
-    return hit;
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return HitOf(s, context, 0, rayhit.hit.geomID, rayhit.hit.primID, rayhit.hit.u, rayhit.hit.v, rayhit.ray.tfar);
+}
+
+void EmbreeScene::IntersectPacket(const Eigen::Vector3d& o, const Eigen::Vector3d* d, int count, double t_max,
+                                  std::optional<SurfaceHit>* hits) const {
+  const Impl& s = *impl_;
+  RayContext context;
+  rtcInitIntersectContext(&context.embree);
+  context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.o = o;
+  context.t_max = t_max;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[kPacket];
+  for (int i = 0; i < kPacket; ++i) {
+    const bool used = i < count;
+    valid[i] = used ? -1 : 0;
+    context.d[i] = used ? d[i] : Eigen::Vector3d::UnitZ();
+    packet.ray.org_x[i] = static_cast<float>(o.x());
+    packet.ray.org_y[i] = static_cast<float>(o.y());
+    packet.ray.org_z[i] = static_cast<float>(o.z());
+    packet.ray.dir_x[i] = static_cast<float>(context.d[i].x());
+    packet.ray.dir_y[i] = static_cast<float>(context.d[i].y());
+    packet.ray.dir_z[i] = static_cast<float>(context.d[i].z());
+    packet.ray.tnear[i] = 0.0f;
+    packet.ray.tfar[i] = static_cast<float>(t_max);
+    packet.ray.mask[i] = 0xFFFFFFFFu;
+    packet.ray.time[i] = 0.0f;
+    packet.ray.flags[i] = 0;
+    packet.ray.id[i] = static_cast<unsigned>(i);  // the lane, for the primitives' callback
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
-  const unsigned mesh_index = s.mesh_of_geometry[id];
-  const TriangleMesh& mesh = *s.meshes[mesh_index];
-  const auto& triangle = mesh.triangles[rayhit.hit.primID];
-  const Eigen::Vector3d v0 = mesh.vertices_W[triangle[0]].cast<double>();
-  const Eigen::Vector3d n = (mesh.vertices_W[triangle[1]].cast<double>() - v0)
-                                .cross(mesh.vertices_W[triangle[2]].cast<double>() - v0);
-  const double dn = d.dot(n);
-  // The distance on the triangle's plane in double (Embree's is single precision).
-  hit.t = dn != 0.0 ? (v0 - o).dot(n) / dn : static_cast<double>(rayhit.ray.tfar);
-  if (!(hit.t >= 0.0 && hit.t <= t_max)) hit.t = static_cast<double>(rayhit.ray.tfar);
-  hit.normal_W = n;
-  const MeshMaterial& m = mesh.materials[mesh.material[rayhit.hit.primID]];
-  hit.color_rgb = m.ColorAt(mesh.UvAt(rayhit.hit.primID, rayhit.hit.u, rayhit.hit.v));
-  hit.ooi = m.ooi;
-  hit.mesh = static_cast<int>(mesh_index);
-  hit.triangle = rayhit.hit.primID;
-  return hit;
+  rtcIntersect16(valid, s.scene, &context.embree, &packet);
+  for (int i = 0; i < count; ++i) {
+    const unsigned id = packet.hit.geomID[i];
+    hits[i] = id == RTC_INVALID_GEOMETRY_ID
+                  ? std::nullopt
+                  : std::optional<SurfaceHit>(HitOf(s, context, i, id, packet.hit.primID[i], packet.hit.u[i],
+                                                    packet.hit.v[i], packet.ray.tfar[i]));
+  }
 }
 
 }  // namespace unveil

@@ -40,9 +40,14 @@ class EmbreeScene {
 
   /// The first hit of the ray o + t·d with t in [0, t_max], or nothing.
   std::optional<SurfaceHit> Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const;
+  /// The same for `count` ≤ 16 rays from one origin, as one Embree packet
+  /// (faster for neighbouring rays, as a camera's): hits[i] for d[i].
+  void IntersectPacket(const Eigen::Vector3d& o, const Eigen::Vector3d* d, int count, double t_max,
+                       std::optional<SurfaceHit>* hits) const;
+
+  struct Impl;
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

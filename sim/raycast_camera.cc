@@ -314,19 +314,32 @@ RenderedFrame RaycastCamera::Render(const Eigen::Isometry3d& X_WC) {
       for (int tile = t; tile < tiles_x * tiles_y; tile += threads) {
         const int c0 = (tile % tiles_x) * kTile, r0 = (tile / tiles_x) * kTile;
         const int c1 = std::min(cols, c0 + kTile) - 1, r1 = std::min(rows, r0 + kTile) - 1;
-        for (int r = r0; r <= r1; ++r) {
-          for (int c = c0; c <= c1; ++c) {
-            // t of the ray p_WC + t·d_W is the depth along the optical axis (d_C's z is 1).
-            const Eigen::Vector3d d_W = R_WC * ray_C(c, r);
-            Hit hit;
-            if (const auto h = scene.Intersect(p_WC, d_W, z_max)) {
-              hit.found = true;
-              hit.fraction = h->t / z_max;
-              hit.normal_W = h->normal_W;
-              hit.color_rgb = h->color_rgb;
-              hit.ooi = h->ooi;
+        // 4x4 blocks of the tile, each one Embree packet. t of the ray
+        // p_WC + t·d_W is the depth along the optical axis (d_C's z is 1).
+        for (int br = r0; br <= r1; br += 4) {
+          for (int bc = c0; bc <= c1; bc += 4) {
+            Eigen::Vector3d d_W[16];
+            int pixel_r[16], pixel_c[16], count = 0;
+            for (int r = br; r <= std::min(r1, br + 3); ++r) {
+              for (int c = bc; c <= std::min(c1, bc + 3); ++c) {
+                d_W[count] = R_WC * ray_C(c, r);
+                pixel_r[count] = r;
+                pixel_c[count++] = c;
+              }
             }
-            shade(r, c, d_W, hit);
+            std::optional<SurfaceHit> hits[16];
+            scene.IntersectPacket(p_WC, d_W, count, z_max, hits);
+            for (int i = 0; i < count; ++i) {
+              Hit hit;
+              if (const auto& h = hits[i]) {
+                hit.found = true;
+                hit.fraction = h->t / z_max;
+                hit.normal_W = h->normal_W;
+                hit.color_rgb = h->color_rgb;
+                hit.ooi = h->ooi;
+              }
+              shade(pixel_r[i], pixel_c[i], d_W[i], hit);
+            }
           }
         }
       }
