@@ -222,6 +222,17 @@ class MeshBuilder {
   const PlantParams& params_;
 };
 
+// A vector of coordinates U(lo, hi) each, drawn x, then y, then z (the
+// order of a call's arguments is the compiler's: one draw per statement).
+Vector3d Draw(SceneRandom* random, std::pair<double, double> x, std::pair<double, double> y,
+              std::pair<double, double> z) {
+  Vector3d v;
+  v.x() = random->Uniform(x.first, x.second);
+  v.y() = random->Uniform(y.first, y.second);
+  v.z() = random->Uniform(z.first, z.second);
+  return v;
+}
+
 // A gently curving path of `n` + 1 points from `start` along `dir`, bending
 // toward `toward` by `bend` (rad over its length).
 std::vector<Vector3d> Curve(const Vector3d& start, const Vector3d& dir, double length, const Vector3d& toward,
@@ -246,7 +257,6 @@ std::vector<double> Taper(double r0, double r1, std::size_t n) {
 struct Part {
   std::size_t first, last;
   Vector3d centre;
-  double radius;
 };
 
 // --- Capsicum ----------------------------------------------------------
@@ -270,14 +280,16 @@ struct CapsicumBuilder {
     const Vector3d axis = (path.back() - path[path.size() - 2]).normalized();
     const Vector3d normal = Turned(Vector3d::UnitZ(), axis, random.Uniform(-0.5, 0.5));
     const double length = random.Uniform(0.07, 0.12);
-    mesh.Leaf(path.back(), axis, normal, length, 0.5 * length, random.Uniform(-0.5, -0.15), random.Uniform(0.05, 0.2),
-              leaf);
+    const double bend = random.Uniform(-0.5, -0.15);
+    const double cup = random.Uniform(0.05, 0.2);
+    mesh.Leaf(path.back(), axis, normal, length, 0.5 * length, bend, cup, leaf);
     ++leaves;
   }
 
   void FruitAt(const Vector3d& node) {
-    const Vector3d out = (Perpendicular(Vector3d::UnitZ()) * std::cos(random.Uniform(0, 2 * kPi)) +
-                          Vector3d::UnitY() * random.Uniform(-1, 1)).normalized();
+    const double azimuth = random.Uniform(0, 2 * kPi);
+    const double lateral = random.Uniform(-1, 1);
+    const Vector3d out = (Perpendicular(Vector3d::UnitZ()) * std::cos(azimuth) + Vector3d::UnitY() * lateral).normalized();
     const auto stalk = Curve(node, (out - 0.4 * Vector3d::UnitZ()).normalized(), random.Uniform(0.03, 0.045),
                              -Vector3d::UnitZ(), 1.2, 4);
     mesh.Tube(stalk, Taper(0.004, 0.003, stalk.size()), peduncle);
@@ -290,7 +302,7 @@ struct CapsicumBuilder {
               [&](double t) { return width * std::pow(std::sin(kPi * std::min(1.0, 0.15 + 0.95 * t)), 0.45) *
                                      (1.0 - 0.25 * t); },
               4, 0.06, rings, segments, fruit);
-    fruits.push_back({first, mesh.Triangles(), stalk.back() + 0.5 * height * axis, 0.5 * height + 0.01});
+    fruits.push_back({first, mesh.Triangles(), stalk.back() + 0.5 * height * axis});
   }
 
   void Branch(const Vector3d& start, const Vector3d& dir, double length, double radius, int depth) {
@@ -332,8 +344,9 @@ struct VineBuilder {
     const Vector3d blade = (Vector3d::UnitZ() * random.Uniform(-0.2, 0.6) + 0.5 * axis).normalized();
     const Vector3d normal = Vector3d(out.x(), out.y(), 0.0).normalized() + Vector3d(0, 0, random.Uniform(-0.3, 0.3));
     const double length = random.Uniform(0.12, 0.18);
-    mesh.Leaf(path.back() - 0.1 * length * blade, blade, normal, length, length, random.Uniform(-0.15, 0.15),
-              random.Uniform(0.0, 0.12), leaf);
+    const double bend = random.Uniform(-0.15, 0.15);
+    const double cup = random.Uniform(0.0, 0.12);
+    mesh.Leaf(path.back() - 0.1 * length * blade, blade, normal, length, length, bend, cup, leaf);
     ++leaves;
   }
 
@@ -342,7 +355,7 @@ struct VineBuilder {
     const std::size_t first = mesh.Triangles();
     const Vector3d stalk_end = top - Vector3d(0, 0, 0.04);
     mesh.Tube({top, top - Vector3d(0, 0, 0.02), stalk_end}, {0.004, 0.004, 0.004}, target ? stalk_red : stalk);
-    stalks.push_back({first, mesh.Triangles(), top - Vector3d(0, 0, 0.02), 0.022});
+    stalks.push_back({first, mesh.Triangles(), top - Vector3d(0, 0, 0.02)});
     const double length = random.Uniform(0.10, 0.15);
     const auto rachis = Curve(stalk_end, -Vector3d::UnitZ(), length, Vector3d::UnitX(), random.Uniform(-0.3, 0.3), 4);
     mesh.Tube(rachis, Taper(0.0025, 0.0015, rachis.size()), stalk);
@@ -369,6 +382,16 @@ void Centre(const Vector3d& c, TriangleMesh* mesh) {
   for (auto& v : mesh->vertices_W) v = (v.cast<double>() - c).cast<float>();
 }
 
+// The farthest OOI vertex from the origin.
+double OoiRadius(const TriangleMesh& mesh) {
+  double r = 0.0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (!mesh.materials[mesh.material[t]].ooi) continue;
+    for (const std::uint32_t k : mesh.triangles[t]) r = std::max(r, static_cast<double>(mesh.vertices_W[k].norm()));
+  }
+  return r;
+}
+
 GeneratedPlant MakeCapsicum(const PlantParams& params, SceneRandom& random) {
   GeneratedPlant plant;
   MeshBuilder mesh(&plant.mesh, params);
@@ -380,15 +403,17 @@ GeneratedPlant MakeCapsicum(const PlantParams& params, SceneRandom& random) {
   const std::uint32_t ripe = mesh.AddMaterial("frt_red", {0.78, 0.06, 0.04});
   plant.mesh.materials[ripe].ooi = true;
   const double h0 = random.Uniform(0.16, 0.22);
-  const auto stem = Curve(Vector3d::Zero(), Vector3d(random.Uniform(-0.1, 0.1), random.Uniform(-0.1, 0.1), 1.0), h0,
-                          Vector3d::UnitX(), random.Uniform(-0.1, 0.1), 4);
+  const Vector3d lean = Draw(&random, {-0.1, 0.1}, {-0.1, 0.1}, {1.0, 1.0});
+  const double stem_bend = random.Uniform(-0.1, 0.1);
+  const auto stem = Curve(Vector3d::Zero(), lean, h0, Vector3d::UnitX(), stem_bend, 4);
   mesh.Tube(stem, Taper(0.008, 0.007, stem.size()), b.bark);
   b.LeafAt(stem[2], stem[2] - stem[1]);
   const int forks = 3;
   for (int f = 0; f < forks; ++f) {
     const Vector3d away = Turned(Vector3d::UnitX(), Vector3d::UnitZ(), 2 * kPi * f / forks + random.Uniform(-0.3, 0.3));
-    b.Branch(stem.back(), Turned(Vector3d::UnitZ(), Vector3d::UnitZ().cross(away), random.Uniform(0.35, 0.6)),
-             random.Uniform(0.11, 0.15), 0.0065, 3);
+    const double tilt = random.Uniform(0.35, 0.6);
+    const double length = random.Uniform(0.11, 0.15);
+    b.Branch(stem.back(), Turned(Vector3d::UnitZ(), Vector3d::UnitZ().cross(away), tilt), length, 0.0065, 3);
   }
   if (b.fruits.empty()) b.FruitAt(stem.back());
   // The ripe fruit: one of those not at the plant's top (the camera looks at it from the side).
@@ -401,7 +426,7 @@ GeneratedPlant MakeCapsicum(const PlantParams& params, SceneRandom& random) {
   const Part& target = b.fruits[order[std::min(order.size() - 1, static_cast<std::size_t>(random.Uniform(0, 1) * lower_half))]];
   for (std::size_t t = target.first; t < target.last; ++t) plant.mesh.material[t] = ripe;
   Centre(target.centre, &plant.mesh);
-  plant.ooi_radius = target.radius;
+  plant.ooi_radius = OoiRadius(plant.mesh);
   plant.leaves = b.leaves;
   plant.fruits = static_cast<int>(b.fruits.size());
   return plant;
@@ -433,19 +458,21 @@ GeneratedPlant MakeVine(const PlantParams& params, SceneRandom& random) {
   for (double y = -0.42; y < 0.42; y += random.Uniform(0.10, 0.14), ++shoot) {
     const Vector3d node(0.0, y, 0.455);
     const double side = shoot % 2 == 0 ? -1.0 : 1.0;
-    const auto path = Curve(node, Vector3d(0.3 * side, random.Uniform(-0.2, 0.2), 1.0), random.Uniform(0.18, 0.3),
-                            Vector3d(side, 0, 0), random.Uniform(0.2, 0.6), 6);
+    const Vector3d shoot_dir = Draw(&random, {0.3 * side, 0.3 * side}, {-0.2, 0.2}, {1.0, 1.0});
+    const double shoot_length = random.Uniform(0.18, 0.3);
+    const double shoot_bend = random.Uniform(0.2, 0.6);
+    const auto path = Curve(node, shoot_dir, shoot_length, Vector3d(side, 0, 0), shoot_bend, 6);
     mesh.Tube(path, Taper(0.006, 0.004, path.size()), b.cane);
     for (int k = 2; k < static_cast<int>(path.size()); k += 2) {
       const double out = k % 4 == 0 ? side : -side;
-      b.LeafFrom(path[static_cast<std::size_t>(k)], Vector3d(out, random.Uniform(-0.5, 0.5), random.Uniform(-0.6, 0.2)));
+      b.LeafFrom(path[static_cast<std::size_t>(k)], Draw(&random, {out, out}, {-0.5, 0.5}, {-0.6, 0.2}));
     }
     if (shoot % 2 == 1 || shoot == target_shoot) {
       b.Cluster(node + Vector3d(random.Uniform(-0.02, 0.02), 0.02, -0.012), shoot == target_shoot);
       // Leaves hanging around the cluster, on both sides: what hides it.
-      b.LeafFrom(node + Vector3d(0, -0.03, 0), Vector3d(-1.0, random.Uniform(-0.6, 0.6), random.Uniform(-0.9, -0.4)));
+      b.LeafFrom(node + Vector3d(0, -0.03, 0), Draw(&random, {-1.0, -1.0}, {-0.6, 0.6}, {-0.9, -0.4}));
       if (random.Uniform(0, 1) < 0.6) {
-        b.LeafFrom(node + Vector3d(0, 0.03, 0), Vector3d(1.0, random.Uniform(-0.6, 0.6), random.Uniform(-0.9, -0.4)));
+        b.LeafFrom(node + Vector3d(0, 0.03, 0), Draw(&random, {1.0, 1.0}, {-0.6, 0.6}, {-0.9, -0.4}));
       }
     }
   }
@@ -455,7 +482,7 @@ GeneratedPlant MakeVine(const PlantParams& params, SceneRandom& random) {
   }
   UNVEIL_THROW_UNLESS(target != nullptr, "plant vine: no target cluster (seed " << params.seed << ")");
   Centre(target->centre, &plant.mesh);
-  plant.ooi_radius = target->radius;
+  plant.ooi_radius = OoiRadius(plant.mesh);
   plant.leaves = b.leaves;
   plant.fruits = b.clusters;
   return plant;

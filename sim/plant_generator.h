@@ -44,7 +44,7 @@ struct PlantParams {
 struct GeneratedPlant {
   TriangleMesh mesh;                                   ///< in the plant's frame
   Eigen::Vector3d ooi_center{Eigen::Vector3d::Zero()};  ///< the origin, by construction
-  double ooi_radius{0.0};  ///< the OOI's bounding radius about its centre (m)
+  double ooi_radius{0.0};  ///< its farthest vertex from the origin (m)
   int leaves{0}, fruits{0};
 };
 

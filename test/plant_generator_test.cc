@@ -3,6 +3,7 @@
 // by the mesh loader as the same plant.
 #include "sim/plant_generator.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -117,6 +118,42 @@ TEST(PlantGeneratorSize, BenchmarkCapsicumHasAtLeast100kTriangles) {
 
 INSTANTIATE_TEST_SUITE_P(Species, PlantGenerator, ::testing::Values(PlantSpecies::kCapsicum, PlantSpecies::kVine),
                          [](const auto& info) { return std::string(PlantSpeciesName(info.param)); });
+
+}  // namespace
+}  // namespace unveil
+
+namespace unveil {
+namespace {
+
+// The same seed gives the same plant on every build (every compiler): the
+// plants of seed 1 as this project's figures show them. (An expression
+// with two draws would differ between GCC and clang, which evaluate a
+// call's arguments in other orders.)
+TEST(PlantGeneratorBuilds, SeedOneIsThePlantOfTheFigures) {
+  struct Expected {
+    PlantSpecies species;
+    std::size_t triangles;
+    int leaves, fruits;
+    Eigen::Vector3f lo, hi;  // mm
+  };
+  const Expected expected[] = {
+      {PlantSpecies::kCapsicum, 69200, 374, 26, {-282, -319, -356}, {358, 236, 372}},
+      {PlantSpecies::kVine, 20160, 30, 4, {-275, -515, -160}, {279, 685, 296}},
+  };
+  for (const Expected& e : expected) {
+    const GeneratedPlant plant = GeneratePlant(Params(e.species, 1));
+    Eigen::Vector3f lo, hi;
+    ASSERT_TRUE(plant.mesh.Bounds(&lo, &hi));
+    std::printf("%s: %zu triangles, %d leaves, %d fruits, bounds [%.0f %.0f %.0f] [%.0f %.0f %.0f] mm\n",
+                PlantSpeciesName(e.species), plant.mesh.triangles.size(), plant.leaves, plant.fruits, 1e3f * lo.x(),
+                1e3f * lo.y(), 1e3f * lo.z(), 1e3f * hi.x(), 1e3f * hi.y(), 1e3f * hi.z());
+    EXPECT_EQ(plant.mesh.triangles.size(), e.triangles);
+    EXPECT_EQ(plant.leaves, e.leaves);
+    EXPECT_EQ(plant.fruits, e.fruits);
+    EXPECT_LT((1e3f * lo - e.lo).cwiseAbs().maxCoeff(), 1.0f);  // (the printed figures are rounded)
+    EXPECT_LT((1e3f * hi - e.hi).cwiseAbs().maxCoeff(), 1.0f);
+  }
+}
 
 }  // namespace
 }  // namespace unveil

@@ -75,8 +75,11 @@ SceneDescription DenseLeaves(const SceneDescription& base, std::uint64_t seed) {
   for (const double fraction : {0.35, 0.55, 0.75}) {
     Primitive p = model;
     p.name = "dense_leaf_" + std::to_string(k++);
-    const Eigen::Vector3d centre =
-        camera_W + fraction * along + random.Uniform(-0.03, 0.03) * side + random.Uniform(-0.03, 0.03) * up;
+    // One draw per statement (an expression's operands go in an order the
+    // compiler picks): upward, then across, the order of the docs' figures.
+    const double upward = random.Uniform(-0.03, 0.03);
+    const double across = random.Uniform(-0.03, 0.03);
+    const Eigen::Vector3d centre = camera_W + fraction * along + across * side + upward * up;
     const double a = random.Uniform(-30.0, 30.0) * M_PI / 180.0, b = random.Uniform(-30.0, 30.0) * M_PI / 180.0;
     // Facing the camera (the disc's normal along the view), then turned.
     Eigen::Matrix3d facing;
