@@ -27,7 +27,7 @@ TEST(StudyRequest, ProtocolsCarryTheDefaultsTheStudiesUse) {
   std::vector<std::string> names;
   for (const StudyProtocol& p : StudyProtocols()) names.push_back(p.name);
   EXPECT_EQ(names, (std::vector<std::string>{"paper", "calibrated", "vine", "vine-dense", "vine-noisy", "plant-capsicum",
-                                            "plant-vine"}));
+                                            "plant-vine", "scene"}));
   const VineStudyConfig vine;
   for (const StudyProtocol& p : StudyProtocols()) {
     if (p.renders_scene) {
