@@ -515,7 +515,7 @@ void SavePlantObj(const TriangleMesh& mesh, const std::string& dir, const std::s
     mtl << "newmtl " << m.name << "\n" << kd << "\n";
     if (m.diffuse) {
       const std::string png = stem + "_" + m.name + ".png";
-      SaveTexturePng(*m.diffuse, dir + "/" + png);
+      SaveTexture(*m.diffuse, dir + "/" + png);
       // The texture's alpha is the cut: map_d names it too, for other viewers.
       mtl << "map_Kd " << png << "\nmap_d " << png << "\n";
     }

@@ -6,26 +6,27 @@
 /// and the ground-truth OOI mask.
 ///
 /// Three engines give the hits (the shading, labels and noise are shared):
-/// - kEmbree: Intel Embree (sim/embree_scene.h), for scenes with triangle
-///   meshes (their textures and alpha cuts) as well as primitives, which it
-///   intersects as exactly as kAnalytic. Each thread renders its own tiles.
-/// - kAnalytic (the default for primitives alone): Bullet's broadphase tree (btDbvt) of the
-///   primitives' bounding boxes gives, for each tile of 16x16 rays, the
-///   primitives the tile's frustum can meet; each ray is then intersected
-///   exactly, in double precision, with those (sphere, box, cylinder,
-///   capsule: closed solids; the elliptic leaf: a zero-thickness disc, both
-///   faces). A ray that starts inside a solid hits it at its origin.
-///   It renders primitives only.
-/// - kBullet (the reference): btCollisionWorld::rayTest, meshes as
-///   btBvhTriangleMeshShape with the alpha cut in the ray callback,
-///   with the exact GJK convex cast, one collision world per thread (Bullet
-///   is not thread-safe for rayTest on one world); its leaves are fans of 32
-///   triangles inscribed in the ellipse, and it works in single precision.
+/// - kAnalytic (RaycastCameraParams' default; scene files of primitives
+///   alone): Bullet's broadphase tree (btDbvt) of the primitives' bounding
+///   boxes gives, for each tile of 16x16 rays, the primitives the tile's
+///   frustum can meet; each ray is then intersected exactly, in double
+///   precision, with those (sphere, box, cylinder, capsule: closed solids;
+///   the elliptic leaf: a zero-thickness disc, both faces). A ray that
+///   starts inside a solid hits it at its origin. Primitives only.
+/// - kEmbree (scene files with meshes): Intel Embree (sim/embree_scene.h),
+///   triangle meshes with their textures and alpha cuts, and the primitives
+///   intersected as kAnalytic does; 4x4 blocks of a tile as 16-ray packets.
+/// - kBullet (the reference): btCollisionWorld::rayTest with the exact GJK
+///   convex cast, one collision world per thread (Bullet is not thread-safe
+///   for rayTest on one world), single precision; its leaves are fans of 32
+///   triangles inscribed in the ellipse; meshes as btBvhTriangleMeshShape,
+///   the alpha cut in the ray callback.
 /// kAnalytic and kEmbree give the same images of primitives
-/// (test/embree_scene_test.cc); kAnalytic and kBullet agree except at
-/// silhouettes and leaf rims (the 32-gon against the
-/// ellipse; Bullet's collision margins round the edges of boxes and
-/// cylinders): test/raycast_camera_test.cc bounds the difference.
+/// (test/embree_scene_test.cc); kEmbree and kBullet the same of the test
+/// plant (test/mesh_scene_test.cc); kAnalytic and kBullet agree except at
+/// silhouettes and leaf rims (the 32-gon against the ellipse; Bullet's
+/// collision margins round the edges of boxes and cylinders):
+/// test/raycast_camera_test.cc bounds the difference.
 /// Each thread renders its own tiles (rows for kBullet).
 
 #include <memory>

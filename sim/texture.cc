@@ -1,6 +1,7 @@
 #include "sim/texture.h"
 
 #include <cmath>
+#include <vector>
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -25,15 +26,26 @@ Texture LoadTexture(const std::string& path) {
   return texture;
 }
 
-void SaveTexturePng(const Texture& texture, const std::string& path) {
+void SaveTexture(const Texture& texture, const std::string& path) {
   UNVEIL_THROW_UNLESS(texture.width > 0 && texture.height > 0 &&
                           texture.rgba.size() == static_cast<std::size_t>(texture.width) *
                                                      static_cast<std::size_t>(texture.height) * 4,
                       path << ": texture of " << texture.width << "x" << texture.height << " has "
                            << texture.rgba.size() << " bytes");
-  UNVEIL_THROW_UNLESS(stbi_write_png(path.c_str(), texture.width, texture.height, 4, texture.rgba.data(),
-                                     texture.width * 4) != 0,
-                      path << ": cannot write the PNG file");
+  const std::string extension = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  int written = 0;
+  if (extension == ".png") {
+    written = stbi_write_png(path.c_str(), texture.width, texture.height, 4, texture.rgba.data(), texture.width * 4);
+  } else if (extension == ".tga") {
+    written = stbi_write_tga(path.c_str(), texture.width, texture.height, 4, texture.rgba.data());
+  } else if (extension == ".jpg") {
+    std::vector<std::uint8_t> rgb;
+    for (std::size_t i = 0; i < texture.rgba.size(); i += 4) rgb.insert(rgb.end(), &texture.rgba[i], &texture.rgba[i] + 3);
+    written = stbi_write_jpg(path.c_str(), texture.width, texture.height, 3, rgb.data(), 95);
+  } else {
+    UNVEIL_THROW_UNLESS(false, path << ": cannot write a texture as '" << extension << "' (.png, .tga or .jpg)");
+  }
+  UNVEIL_THROW_UNLESS(written != 0, path << ": cannot write the image file");
 }
 
 }  // namespace unveil

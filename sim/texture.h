@@ -40,7 +40,9 @@ struct Texture {
 /// (a missing file, an unknown or corrupt format).
 Texture LoadTexture(const std::string& path);
 
-/// Writes `texture` as a PNG file; throws InputError naming the path.
-void SaveTexturePng(const Texture& texture, const std::string& path);
+/// Writes `texture` as an image file of the format its extension names
+/// (.png, .tga, or .jpg at quality 95, without the alpha); throws
+/// InputError naming the path.
+void SaveTexture(const Texture& texture, const std::string& path);
 
 }  // namespace unveil

@@ -169,7 +169,7 @@ class MeshScene : public ::testing::Test {
   }
   void WriteLeafTextures() {
     // Diffuse: green, its left half (u < 1/2) with alpha 0.
-    SaveTexturePng(Filled(8, 8, {30, 160, 40, 255}, [](int c, int) { return c < 4; }), dir_ + "/leaf.png");
+    SaveTexture(Filled(8, 8, {30, 160, 40, 255}, [](int c, int) { return c < 4; }), dir_ + "/leaf.png");
     // The separate opacity map: white (opaque) right half, black left half; no alpha.
     Texture a = Filled(8, 8, {255, 255, 255, 255}, [](int, int) { return false; });
     for (int r = 0; r < 8; ++r) {
@@ -177,7 +177,7 @@ class MeshScene : public ::testing::Test {
         for (int k = 0; k < 3; ++k) a.rgba[static_cast<std::size_t>((r * 8 + c) * 4 + k)] = 0;
       }
     }
-    SaveTexturePng(a, dir_ + "/leaf_a.png");
+    SaveTexture(a, dir_ + "/leaf_a.png");
   }
   void ExpectLeafCutFruitOoi(const RenderedFrame& f) {
     // The leaf's transparent half: the wall behind, at 2 m, grey.
@@ -295,6 +295,29 @@ TEST_F(MeshScene, ObjDiffuseAlphaCutsAndColourOverride) {
   const RenderedFrame grey = Render(Scene("  - {name: plant, file: plant.obj,\n" + kFruitIsOoi));
   EXPECT_NEAR(grey.depth.at<float>(kRow, kLeafCutColumn), 2.0f, 1e-5f);
   EXPECT_NEAR(grey.depth.at<float>(kRow, kLeafColumn), 1.0f, 1e-5f);
+}
+
+// TGA and JPEG textures (stb_image reads both): the TGA's alpha cuts, the
+// JPEG's colour shows (within its compression's error).
+TEST_F(MeshScene, TgaAndJpegTextures) {
+  SaveTexture(Filled(8, 8, {30, 160, 40, 255}, [](int c, int) { return c < 4; }), dir_ + "/leaf.tga");
+  SaveTexture(Filled(8, 8, {200, 40, 30, 255}, [](int, int) { return false; }), dir_ + "/fruit.jpg");
+  Write("plant.mtl",
+        "newmtl leaf\nKd 1 1 1\nmap_Kd leaf.tga\n"
+        "newmtl frt_red\nKd 1 1 1\nmap_Kd fruit.jpg\n");
+  Write("plant.obj",
+        "mtllib plant.mtl\n"
+        "v -0.195 1 -0.095\nv 0.005 1 -0.095\nv 0.005 1 0.105\nv -0.195 1 0.105\n"
+        "v 0.055 1 -0.095\nv 0.255 1 -0.095\nv 0.255 1 0.105\nv 0.055 1 0.105\n"
+        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+        "usemtl leaf\nf 1/1 2/2 3/3 4/4\n"
+        "usemtl frt_red\nf 5/1 6/2 7/3 8/4\n");
+  const RenderedFrame f = Render(Scene("  - {name: plant, file: plant.obj,\n" + kFruitIsOoi));
+  EXPECT_NEAR(f.depth.at<float>(kRow, kLeafCutColumn), 2.0f, 1e-5f);  // the TGA's alpha 0
+  EXPECT_NEAR(f.bgr.at<cv::Vec3b>(kRow, kLeafColumn)[1], Shaded(160, kLeafColumn, kRow), 0.5);
+  const cv::Vec3b fruit = f.bgr.at<cv::Vec3b>(kRow, kFruitColumn);
+  EXPECT_NEAR(fruit[2], Shaded(200, kFruitColumn, kRow), 4.0);
+  EXPECT_NEAR(fruit[1], Shaded(40, kFruitColumn, kRow), 4.0);
 }
 
 TEST_F(MeshScene, PlyAndStlLoad) {
