@@ -11,6 +11,8 @@ expect_study_error("--obstacle-radius must be > 0, got -0.2" --obstacle-radius -
 expect_study_error("--fov must be HxV" --fov wide)
 expect_study_error("--protocol must be 'paper', 'calibrated', 'vine', 'vine-dense', 'vine-noisy', 'plant-capsicum', 'plant-vine' or 'scene', got 'literal'" --protocol literal)
 expect_study_error("--start-distance, --start-angle, --start-direction and --start-visible-max are for the protocols that draw their starts [(]plant-capsicum, plant-vine, scene[)], not vine" --protocol vine --start-angle 10)
+expect_study_error("--start-distance, --start-angle, --start-direction and --start-visible-max are for the protocols that draw their starts [(]plant-capsicum, plant-vine, scene[)], not paper" --start-angle 10)
+expect_study_error("--start-distance, --start-angle, --start-direction and --start-visible-max are for the protocols that draw their starts [(]plant-capsicum, plant-vine, scene[)], not vine" --compare --protocols plant-vine,vine --start-angle 10)
 expect_study_error("--start-distance must be 2 numbers separated by commas, got '0.5'" --protocol scene --start-distance 0.5)
 expect_study_error("--start-[*]: start angle must be in [[]0, 90[]] deg, got 120" --protocol plant-vine --start-angle 120)
 expect_study_error("--controller unveil[+]-wings: unveil[+] has no part 'wings'" --controller unveil+-wings)

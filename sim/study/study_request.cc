@@ -183,13 +183,19 @@ std::vector<double> Numbers(const std::string& flag, const std::string& text, st
   return values;
 }
 
-// The start's range from its flags (the families that draw their starts).
-void ApplyStartFlags(const StudyRequest& flags, VineStudyConfig* config) {
+// The --start-* flags are for the protocols that draw their starts: refused
+// for `protocol` unless it does.
+void RefuseStartFlagsUnless(bool draws_start, const StudyRequest& flags, const std::string& protocol) {
   const bool given = flags.start_distance || flags.start_direction || flags.start_angle || flags.start_visible_max;
-  UNVEIL_THROW_UNLESS(!given || config->draws_start(),
+  UNVEIL_THROW_UNLESS(!given || draws_start,
                       "--start-distance, --start-angle, --start-direction and --start-visible-max are for the "
                       "protocols that draw their starts (plant-capsicum, plant-vine, scene), not "
-                          << flags.protocol);
+                          << protocol);
+}
+
+// The start's range from its flags (the families that draw their starts).
+void ApplyStartFlags(const StudyRequest& flags, VineStudyConfig* config) {
+  RefuseStartFlagsUnless(config->draws_start(), flags, flags.protocol);
   StartPoseRange& start = config->start;
   if (flags.start_distance) {
     const auto d = Numbers("--start-distance", *flags.start_distance, 2);
@@ -282,6 +288,7 @@ StudySummary RunMerge(const StudyRequest& flags) {
 
 StudySummary RunProtocol(const StudyRequest& flags) {
   if (IsVineProtocol(flags.protocol)) return RunVine(flags);
+  RefuseStartFlagsUnless(false, flags, flags.protocol);
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
                       "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
                           << *flags.perception << "'");
@@ -331,6 +338,9 @@ void RunCompare(const StudyRequest& flags) {
   for (const std::string& p : protocols) {
     UNVEIL_THROW_UNLESS(FindStudyProtocol(p) != nullptr,
                         "--protocols: no protocol '" << p << "' (" << StudyProtocolNames() << ")");
+    VineStudyConfig family;
+    family.protocol = p;
+    RefuseStartFlagsUnless(family.draws_start(), flags, p);  // (before any study runs)
   }
   std::vector<ComparisonRow> rows;
   for (const std::string& protocol : protocols) {
