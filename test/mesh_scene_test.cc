@@ -244,7 +244,13 @@ TEST_F(MeshScene, ColladaOpacityMapModes) {
   const RenderedFrame zero = Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi));
   EXPECT_NEAR(zero.depth.at<float>(kRow, kLeafCutColumn), 1.0f, 1e-5f);
   EXPECT_NEAR(zero.depth.at<float>(kRow, kLeafColumn), 2.0f, 1e-5f);
-  // ... and invert_opacity, for the exporters that mean white opaque, brings it back.
+  // A_ZERO: the alpha is a transparency: the diffuse texture's alpha-0 half is the opaque one.
+  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="A_ZERO"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
+  const RenderedFrame a_zero = Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi));
+  EXPECT_NEAR(a_zero.depth.at<float>(kRow, kLeafCutColumn), 1.0f, 1e-5f);
+  EXPECT_NEAR(a_zero.depth.at<float>(kRow, kLeafColumn), 2.0f, 1e-5f);
+  // RGB_ZERO again; invert_opacity, for the exporters that mean white opaque, brings the cut back.
+  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="RGB_ZERO"><texture texture="leaf_a_sampler" texcoord="UVMap"/></transparent>)"));
   ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.dae, invert_opacity: true,\n" + kFruitIsOoi)));
 }
 
