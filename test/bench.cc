@@ -135,8 +135,10 @@ void Vc2Fast(benchmark::State& state, int stride) {
   });
 }
 
-void Render(benchmark::State& state, int stride) {
-  unveil::RaycastCamera camera(Experiment().scene.geometry, CameraAt(stride));
+void Render(benchmark::State& state, int stride, unveil::RayEngine engine = unveil::RayEngine::kAnalytic) {
+  unveil::RaycastCameraParams params = CameraAt(stride);
+  params.engine = engine;
+  unveil::RaycastCamera camera(Experiment().scene.geometry, params);
   const Eigen::Isometry3d X_WC = StartPose();
   for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
   state.counters["threads"] = camera.threads();
@@ -183,15 +185,6 @@ void RenderPlant(benchmark::State& state, int stride, unveil::RayEngine engine) 
   for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
   state.counters["threads"] = camera.threads();
   state.counters["triangles"] = static_cast<double>(scene.geometry.triangles());
-}
-
-void RenderVineEmbree(benchmark::State& state, int stride) {
-  unveil::RaycastCameraParams params = CameraAt(stride);
-  params.engine = unveil::RayEngine::kEmbree;
-  unveil::RaycastCamera camera(Experiment().scene.geometry, params);
-  const Eigen::Isometry3d X_WC = StartPose();
-  for (auto _ : state) benchmark::DoNotOptimize(camera.Render(X_WC).bgr.data);
-  state.counters["threads"] = camera.threads();
 }
 
 void LoopPlant(benchmark::State& state, double camera_rate) {
@@ -300,11 +293,11 @@ BENCHMARK_CAPTURE(RenderPlant, plant_bullet_256x144, 5, unveil::RayEngine::kBull
     ->Name("render/plant_bullet_256x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(RenderVineEmbree, vine_embree_256x144, 5)
+BENCHMARK_CAPTURE(Render, vine_embree_256x144, 5, unveil::RayEngine::kEmbree)
     ->Name("render/vine_embree_256x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(RenderVineEmbree, vine_embree_1280x720, 1)
+BENCHMARK_CAPTURE(Render, vine_embree_1280x720, 1, unveil::RayEngine::kEmbree)
     ->Name("render/vine_embree_1280x720")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

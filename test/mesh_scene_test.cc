@@ -66,6 +66,19 @@ double Shaded(double value, int column, int row) {
   return value * (0.3 + 0.7 * cosine);
 }
 
+// The two quads as OBJ: the leaf (material "leaf") and the fruit ("frt_red"),
+// their materials in plant.mtl.
+const std::string kPlantObj =
+    "mtllib plant.mtl\n"
+    "v -0.195 1 -0.095\nv 0.005 1 -0.095\nv 0.005 1 0.105\nv -0.195 1 0.105\n"
+    "v 0.055 1 -0.095\nv 0.255 1 -0.095\nv 0.255 1 0.105\nv 0.055 1 0.105\n"
+    "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+    "usemtl leaf\nf 1/1 2/2 3/3 4/4\n"
+    "usemtl frt_red\nf 5/1 6/2 7/3 8/4\n";
+
+// The mesh entry's end: materials matching "frt" are the OOI.
+const std::string kFruitIsOoi = "    materials: [{match: frt, ooi: true}]}\n";
+
 class MeshScene : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -167,6 +180,16 @@ class MeshScene : public ::testing::Test {
 </COLLADA>
 )";
   }
+  // The test plant's COLLADA file (Collada()), its leaf's <transparent> of
+  // `mode` over `sampler`'s texture.
+  void WriteCollada(const std::string& up, const std::string& mode, const std::string& sampler) {
+    Write("plant.dae", Collada(up, "<transparent opaque=\"" + mode + "\"><texture texture=\"" + sampler +
+                                       "\" texcoord=\"UVMap\"/></transparent>"));
+  }
+  // The scene of the plant in `file`, its fruit the OOI; `fields`: more of the mesh's.
+  std::string PlantScene(const std::string& file, const std::string& fields = "") {
+    return Scene("  - {name: plant, file: " + file + "," + fields + "\n" + kFruitIsOoi);
+  }
   void WriteLeafTextures() {
     // Diffuse: green, its left half (u < 1/2) with alpha 0.
     SaveTexture(Filled(8, 8, {30, 160, 40, 255}, [](int c, int) { return c < 4; }), dir_ + "/leaf.png");
@@ -202,20 +225,18 @@ class MeshScene : public ::testing::Test {
   std::string dir_;
 };
 
-const std::string kFruitIsOoi = "    materials: [{match: frt, ooi: true}]}\n";
-
 TEST_F(MeshScene, ColladaTextureAlphaCutAndOoiByMaterial) {
   WriteLeafTextures();
-  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="A_ONE"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
-  ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi)));
+  WriteCollada("Z_UP", "A_ONE", "leaf_sampler");
+  ExpectLeafCutFruitOoi(Render(PlantScene("plant.dae")));
 }
 
 // Bullet's ray test (the reference engine) on the same meshes: the same
 // pixels, its cut in its ray callback.
 TEST_F(MeshScene, BulletReferenceRendersTheSame) {
   WriteLeafTextures();
-  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="A_ONE"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
-  const std::string scene = Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi);
+  WriteCollada("Z_UP", "A_ONE", "leaf_sampler");
+  const std::string scene = PlantScene("plant.dae");
   const RenderedFrame bullet = Render(scene, RayEngine::kBullet), embree = Render(scene);
   ExpectLeafCutFruitOoi(bullet);
   int differing = 0;
@@ -230,28 +251,28 @@ TEST_F(MeshScene, BulletReferenceRendersTheSame) {
 
 TEST_F(MeshScene, ColladaYUpIsTurnedToTheScenesZUp) {
   WriteLeafTextures();
-  Write("plant.dae", Collada("Y_UP", R"(<transparent opaque="A_ONE"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
-  ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi)));
+  WriteCollada("Y_UP", "A_ONE", "leaf_sampler");
+  ExpectLeafCutFruitOoi(Render(PlantScene("plant.dae")));
 }
 
 TEST_F(MeshScene, ColladaOpacityMapModes) {
   WriteLeafTextures();
   // RGB_ONE: the separate map's luminance, white opaque: the same cut.
-  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="RGB_ONE"><texture texture="leaf_a_sampler" texcoord="UVMap"/></transparent>)"));
-  ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi)));
+  WriteCollada("Z_UP", "RGB_ONE", "leaf_a_sampler");
+  ExpectLeafCutFruitOoi(Render(PlantScene("plant.dae")));
   // RGB_ZERO: white is transparent (the COLLADA specification): the other half is cut...
-  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="RGB_ZERO"><texture texture="leaf_a_sampler" texcoord="UVMap"/></transparent>)"));
-  const RenderedFrame zero = Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi));
+  WriteCollada("Z_UP", "RGB_ZERO", "leaf_a_sampler");
+  const RenderedFrame zero = Render(PlantScene("plant.dae"));
   EXPECT_NEAR(zero.depth.at<float>(kRow, kLeafCutColumn), 1.0f, 1e-5f);
   EXPECT_NEAR(zero.depth.at<float>(kRow, kLeafColumn), 2.0f, 1e-5f);
   // A_ZERO: the alpha is a transparency: the diffuse texture's alpha-0 half is the opaque one.
-  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="A_ZERO"><texture texture="leaf_sampler" texcoord="UVMap"/></transparent>)"));
-  const RenderedFrame a_zero = Render(Scene("  - {name: plant, file: plant.dae,\n" + kFruitIsOoi));
+  WriteCollada("Z_UP", "A_ZERO", "leaf_sampler");
+  const RenderedFrame a_zero = Render(PlantScene("plant.dae"));
   EXPECT_NEAR(a_zero.depth.at<float>(kRow, kLeafCutColumn), 1.0f, 1e-5f);
   EXPECT_NEAR(a_zero.depth.at<float>(kRow, kLeafColumn), 2.0f, 1e-5f);
   // RGB_ZERO again; invert_opacity, for the exporters that mean white opaque, brings the cut back.
-  Write("plant.dae", Collada("Z_UP", R"(<transparent opaque="RGB_ZERO"><texture texture="leaf_a_sampler" texcoord="UVMap"/></transparent>)"));
-  ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.dae, invert_opacity: true,\n" + kFruitIsOoi)));
+  WriteCollada("Z_UP", "RGB_ZERO", "leaf_a_sampler");
+  ExpectLeafCutFruitOoi(Render(PlantScene("plant.dae", " invert_opacity: true,")));
 }
 
 TEST_F(MeshScene, ColladaUnitsAndNodeMatrixGiveMetres) {
@@ -280,14 +301,8 @@ TEST_F(MeshScene, ObjDiffuseAlphaCutsAndColourOverride) {
   Write("plant.mtl",
         "newmtl leaf\nKd 1 1 1\nmap_Kd leaf.png\n"
         "newmtl frt_red\nKd 0.8 0.1 0.1\n");
-  Write("plant.obj",
-        "mtllib plant.mtl\n"
-        "v -0.195 1 -0.095\nv 0.005 1 -0.095\nv 0.005 1 0.105\nv -0.195 1 0.105\n"
-        "v 0.055 1 -0.095\nv 0.255 1 -0.095\nv 0.255 1 0.105\nv 0.055 1 0.105\n"
-        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-        "usemtl leaf\nf 1/1 2/2 3/3 4/4\n"
-        "usemtl frt_red\nf 5/1 6/2 7/3 8/4\n");
-  ExpectLeafCutFruitOoi(Render(Scene("  - {name: plant, file: plant.obj,\n" + kFruitIsOoi)));
+  Write("plant.obj", kPlantObj);
+  ExpectLeafCutFruitOoi(Render(PlantScene("plant.obj")));
   const RenderedFrame blue = Render(Scene(
       "  - {name: plant, file: plant.obj,\n"
       "    materials: [{match: frt, ooi: true}, {match: '^leaf$', color: [0, 0, 1]}]}\n"));
@@ -298,7 +313,7 @@ TEST_F(MeshScene, ObjDiffuseAlphaCutsAndColourOverride) {
   Write("plant.mtl",
         "newmtl leaf\nKd 0.2 0.6 0.2\nmap_d leaf_a.png\n"
         "newmtl frt_red\nKd 0.8 0.1 0.1\n");
-  const RenderedFrame grey = Render(Scene("  - {name: plant, file: plant.obj,\n" + kFruitIsOoi));
+  const RenderedFrame grey = Render(PlantScene("plant.obj"));
   EXPECT_NEAR(grey.depth.at<float>(kRow, kLeafCutColumn), 2.0f, 1e-5f);
   EXPECT_NEAR(grey.depth.at<float>(kRow, kLeafColumn), 1.0f, 1e-5f);
 }
@@ -311,14 +326,8 @@ TEST_F(MeshScene, TgaAndJpegTextures) {
   Write("plant.mtl",
         "newmtl leaf\nKd 1 1 1\nmap_Kd leaf.tga\n"
         "newmtl frt_red\nKd 1 1 1\nmap_Kd fruit.jpg\n");
-  Write("plant.obj",
-        "mtllib plant.mtl\n"
-        "v -0.195 1 -0.095\nv 0.005 1 -0.095\nv 0.005 1 0.105\nv -0.195 1 0.105\n"
-        "v 0.055 1 -0.095\nv 0.255 1 -0.095\nv 0.255 1 0.105\nv 0.055 1 0.105\n"
-        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-        "usemtl leaf\nf 1/1 2/2 3/3 4/4\n"
-        "usemtl frt_red\nf 5/1 6/2 7/3 8/4\n");
-  const RenderedFrame f = Render(Scene("  - {name: plant, file: plant.obj,\n" + kFruitIsOoi));
+  Write("plant.obj", kPlantObj);
+  const RenderedFrame f = Render(PlantScene("plant.obj"));
   EXPECT_NEAR(f.depth.at<float>(kRow, kLeafCutColumn), 2.0f, 1e-5f);  // the TGA's alpha 0
   EXPECT_NEAR(f.bgr.at<cv::Vec3b>(kRow, kLeafColumn)[1], Shaded(160, kLeafColumn, kRow), 0.5);
   const cv::Vec3b fruit = f.bgr.at<cv::Vec3b>(kRow, kFruitColumn);
@@ -351,7 +360,7 @@ TEST_F(MeshScene, ErrorsNameTheFileTheMeshAndWhat) {
   Write("plant.obj",
         "mtllib plant.mtl\nv -0.2 1 -0.1\nv 0 1 -0.1\nv 0 1 0.1\nvt 0 0\nvt 1 0\nvt 1 1\n"
         "usemtl leaf\nf 1/1 2/2 3/3\nusemtl frt_red\nf 1/1 3/3 2/2\n");
-  const std::string scene = Scene("  - {name: plant, file: plant.obj,\n" + kFruitIsOoi);
+  const std::string scene = PlantScene("plant.obj");
   const std::string obj = dir_ + "/plant.obj";
   EXPECT_EQ(ErrorMessageOf([&] { LoadSceneFile(scene); }),
             scene + ":7: meshes[0] 'plant': " + obj + ": mesh 'plant': material 'leaf': " + dir_ +
