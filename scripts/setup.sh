@@ -25,6 +25,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libassimp-dev libembree-dev libstb-dev
   python3 python3-matplotlib python3-numpy python3-pil python3-venv
+  munge slurmctld slurmd slurm-client  # (test/slurm_array_test.sh starts its own daemons)
 )
 if [ "$sanitizers" -eq 1 ]; then
   packages+=(clang-14 libclang-rt-14-dev libomp-14-dev)

@@ -133,6 +133,11 @@ set_tests_properties(golden_outputs PROPERTIES TIMEOUT 300)
 add_test(NAME study_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_shards_test.sh
          ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:golden_compare>)
 set_tests_properties(study_shards PROPERTIES TIMEOUT 900)  # (several times slower under ASan)
+# The same on a one-node Slurm cluster the test starts: a plant study as a job array.
+# Label "cluster": left out of the sanitizer suites (its unveil-study is study_shards').
+add_test(NAME slurm_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh
+         ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:golden_compare>)
+set_tests_properties(slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS cluster)
 add_test(NAME study_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_compare_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(study_compare PROPERTIES TIMEOUT 300)
 # Every protocol once, with its figures.

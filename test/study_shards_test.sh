@@ -9,12 +9,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-check_equal() {  # check_equal SINGLE MERGED
-  cmp "$1/scenes.csv" "$2/scenes.csv" || { echo "FAIL: $2/scenes.csv differs from $1's"; exit 1; }
-  local out
-  out=$("$compare" "$1/summary.json" "$2/summary.json") || { echo "$out"; echo "FAIL: summary.json differs"; exit 1; }
-  grep -q "largest difference 0: equal" <<< "$out" || { echo "$out"; echo "FAIL: summary.json not exactly equal"; exit 1; }
-}
+source test/study_equal.sh
 
 # The calibrated protocol, 7 scenes in 3 uneven shards, merged in another order.
 args=(--protocol calibrated --scenes 7 --seed 3 --controller unveil+ --no-plots --quiet)

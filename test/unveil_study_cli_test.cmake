@@ -20,6 +20,7 @@ expect_study_error("--controller nbv renders its views from a simulated scene" -
 expect_study_error("unveil[+]-memory-wings: unveil[+] has no part 'wings'" --compare --controllers unveil+-memory-wings)
 expect_study_error("--perception camera is for --protocol vine" --perception camera)
 expect_study_error("--fov is not used by --protocol vine" --protocol vine --fov 70x43)
+expect_study_error("--threads is not used by --protocol plant-capsicum" --protocol plant-capsicum --threads 1)
 expect_study_error("--dt must be in" --dt 0)
 expect_study_error("--t-max" --t-max -1)
 expect_study_error("--points must be >= 2, got 1" --points 1)

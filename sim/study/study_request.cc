@@ -227,8 +227,8 @@ StudySummary RunVine(const StudyRequest& flags) {
       {"--surface-spacing", flags.surface_spacing.has_value()}, {"--dt", flags.dt.has_value()},
       {"--filter-pole", flags.filter_pole.has_value()}, {"--trajectories", flags.trajectories}};
   for (const auto& [flag, given] : paper_only) {
-    UNVEIL_THROW_UNLESS(!given, flag << " is not used by --protocol vine (the scene file and the task's "
-                                        "parameters set the closed loop)");
+    UNVEIL_THROW_UNLESS(!given, flag << " is not used by --protocol " << flags.protocol
+                                      << " (the scene file and the task's parameters set the closed loop)");
   }
   VineStudyConfig config;
   config.scene_path = flags.scene;
