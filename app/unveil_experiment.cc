@@ -35,7 +35,7 @@ struct Flags {
 
 int Run(const Flags& flags, const std::string& exe_dir) {
   unveil::ClosedLoopConfig config;
-  config.scene = unveil::LoadSceneFile(flags.scene);
+  config.scene = unveil::LoadSceneFile(flags.scene, unveil::StderrProgress("unveil-experiment"));
   if (flags.params) config.task = unveil::LoadTaskParams(*flags.params, config.task);
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::ApplyCameraFlags(flags.camera, &config.scene, &config.segmentation, &config.depth_cleaning, &config.faults);

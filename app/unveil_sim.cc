@@ -30,7 +30,7 @@ struct Flags {
 
 int Run(const Flags& flags) {
   unveil::SimNodeConfig config;
-  config.scene = unveil::LoadSceneFile(flags.scene);
+  config.scene = unveil::LoadSceneFile(flags.scene, unveil::StderrProgress("unveil-sim"));
   unveil::ApplyCameraFlags(flags.camera, &config.scene, &config.segmentation, &config.depth_cleaning, &config.faults);
   config.async_camera = true;  // the states keep their 500 Hz while a frame renders
   // One thread per core by default. Measured on 2 cores (4 s runs): 2 threads

@@ -1,6 +1,8 @@
 #include "sim/scene_file.h"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <utility>
@@ -116,7 +118,22 @@ std::string FolderOf(const std::string& path) {
   return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
-std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::Node& node, int index) {
+// The size of `path` in bytes if it is a long step's (kLongLoadBytes or more), else 0.
+std::uintmax_t LongFileBytes(const std::string& path, const LoadProgress& progress) {
+  if (!progress) return 0;
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  return !error && bytes >= kLongLoadBytes ? bytes : 0;
+}
+
+std::string Megabytes(std::uintmax_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return text;
+}
+
+std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::Node& node, int index,
+                                             const LoadProgress& progress) {
   std::string where = "meshes[" + std::to_string(index) + "]";
   UNVEIL_THROW_UNLESS(node.IsMap(), reader.At(node) << ": " << where << ": expected a map");
   MeshFileOptions options;
@@ -152,7 +169,11 @@ std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::N
     }
   }
   try {
-    return std::make_shared<const TriangleMesh>(LoadMeshFile(file, options));
+    const std::uintmax_t bytes = LongFileBytes(file, progress);
+    if (bytes) progress(reader.path + ": " + where + ": reading " + file + " (" + Megabytes(bytes) + ")");
+    auto mesh = std::make_shared<const TriangleMesh>(LoadMeshFile(file, options));
+    if (bytes) progress(reader.path + ": " + where + ": " + std::to_string(mesh->triangles.size()) + " triangles");
+    return mesh;
   } catch (const InputError& e) {
     // "FILE: mesh 'x': what" -> "scene.yaml:LINE: meshes[i] 'x': FILE: what"
     RethrowWithContext(e, reader.At(node) + ": " + where + ": ");
@@ -168,8 +189,10 @@ Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
       .toRotationMatrix();
 }
 
-SceneDescription LoadSceneFile(const std::string& path) {
+SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& progress) {
   Reader reader{path};
+  const std::uintmax_t bytes = LongFileBytes(path, progress);
+  if (bytes) progress("reading the scene " + path + " (" + Megabytes(bytes) + ")");
   const YAML::Node root = LoadYamlFile(path, "scene file");
   UNVEIL_THROW_UNLESS(root.IsMap(), path << ": expected a map with roi, robot, camera and primitives");
   reader.OnlyKeys(root, {"roi", "robot", "camera", "primitives", "meshes"}, "scene");
@@ -236,8 +259,9 @@ SceneDescription LoadSceneFile(const std::string& path) {
   for (std::size_t i = 0; primitives.IsDefined() && i < primitives.size(); ++i) {
     scene.geometry.primitives.push_back(ReadPrimitive(reader, primitives[i], static_cast<int>(i)));
   }
+  if (bytes) progress(path + ": " + std::to_string(scene.geometry.primitives.size()) + " primitives");
   for (std::size_t i = 0; meshes.IsDefined() && i < meshes.size(); ++i) {
-    scene.geometry.meshes.push_back(ReadMesh(reader, meshes[i], static_cast<int>(i)));
+    scene.geometry.meshes.push_back(ReadMesh(reader, meshes[i], static_cast<int>(i), progress));
   }
   UNVEIL_THROW_UNLESS(scene.geometry.any_ooi() || meshes.IsDefined(),
                       reader.At(primitives) << ": primitives: none is marked ooi: true");
@@ -249,6 +273,10 @@ SceneDescription LoadSceneFile(const std::string& path) {
     RethrowWithContext(e, reader.At(camera) + ": ");
   }
   return scene;
+}
+
+LoadProgress StderrProgress(const std::string& program) {
+  return [program](const std::string& line) { std::fprintf(stderr, "%s: %s\n", program.c_str(), line.c_str()); };
 }
 
 Ur5eModel RobotOf(const SceneDescription& scene) {

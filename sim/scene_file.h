@@ -27,6 +27,8 @@
 ///   A scene has primitives, meshes or both, and some OOI among them.
 /// rpy is roll, pitch, yaw about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,8 +51,21 @@ struct SceneDescription {
   RaycastCameraParams camera;
 };
 
+/// Where a long load says what it is doing: one line per step, no newline.
+using LoadProgress = std::function<void(const std::string&)>;
+
+/// A LoadProgress that writes "PROGRAM: LINE" to stderr.
+LoadProgress StderrProgress(const std::string& program);
+
+/// A file of this size or more (the scene file, or a mesh file) is a long
+/// step: its reading is reported to the LoadProgress, before and after. (The
+/// scene file holds about 10^4 primitives per MB and reads at about 1 s per
+/// MB; a mesh file of 4 MB is about 2·10^5 triangles.)
+constexpr std::uintmax_t kLongLoadBytes = std::uintmax_t{4} << 20;
+
 /// Reads and validates a scene file; throws InputError (file:line: field).
-SceneDescription LoadSceneFile(const std::string& path);
+/// The long steps are reported to `progress` if given.
+SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& progress = {});
 
 /// The robot model of a scene: the UR5e with the scene's base and mount.
 Ur5eModel RobotOf(const SceneDescription& scene);

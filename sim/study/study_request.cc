@@ -247,13 +247,13 @@ StudySummary RunVine(const StudyRequest& flags) {
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
   // The base scene (each run jitters its leaves; the task's ROI radius is its).
-  config.loop.scene = LoadSceneFile(config.scene_path);
+  config.loop.scene = LoadSceneFile(config.scene_path, flags.quiet ? LoadProgress() : StderrProgress("unveil-study"));
   config.Validate();
   nlohmann::ordered_json params = VineStudyParametersJson(config);
   TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
   const auto start = std::chrono::steady_clock::now();
-  const auto results = RunVineStudy(config, [&](int done, int total) {
+  const auto results = RunVineStudy(config, config.loop.scene, [&](int done, int total) {
     if (!flags.quiet) ShowProgress(done, total, start);
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

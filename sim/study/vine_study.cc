@@ -144,10 +144,9 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   return result;
 }
 
-std::vector<SceneResult> RunVineStudy(const VineStudyConfig& config,
+std::vector<SceneResult> RunVineStudy(const VineStudyConfig& config, const SceneDescription& base,
                                       const std::function<void(int, int)>& on_progress) {
   config.Validate();
-  const SceneDescription base = LoadSceneFile(config.scene_path);
   std::vector<SceneResult> results;
   for (int i = 0; i < config.scenes; ++i) {
     results.push_back(RunVineScene(config, base, config.seed + static_cast<std::uint64_t>(i)));

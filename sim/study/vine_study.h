@@ -78,7 +78,7 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
                          std::uint64_t seed);
 
 /// Runs the scenes one after the other (each camera renders on every core).
-std::vector<SceneResult> RunVineStudy(const VineStudyConfig& config,
+std::vector<SceneResult> RunVineStudy(const VineStudyConfig& config, const SceneDescription& base,
                                       const std::function<void(int, int)>& on_progress = {});
 
 }  // namespace unveil
