@@ -24,7 +24,9 @@
 //   loop/plant_1280x720_15hz, loop/plant_1280x720_30hz: the closed loop
 //     (unveil+) on that plant scene with the camera at stride 1 and 15 or 30
 //     frames a second, 2 s simulated; counter realtime (simulated seconds
-//     per wall second: above 1 is faster than real time).
+//     per wall second: above 1 is faster than real time), decision_s (the
+//     time in the controller's per-cloud decisions, v_c2 among them), and
+//     per frame: n, m and the active pairs of v_c2.
 //   perception/1280x720: segmentation and cloud conversion of the 1280x720
 //     frame of the mid-run pose, as the camera sensor does it.
 //   loop/vine_256x144: control cycles of the experiment, each with a new
@@ -195,11 +197,24 @@ void LoopPlant(benchmark::State& state, double camera_rate) {
   config.t_max = 2.0;
   config.settle_hold = 1e9;  // (never settles: the whole 2 s each time)
   config.task.controller = "unveil+";
-  double simulated = 0.0;
+  double simulated = 0.0, decision_s = 0.0;
+  double frames = 0.0, n = 0.0, m = 0.0, pairs = 0.0;  // per-frame sums
   for (auto _ : state) {
-    simulated += static_cast<double>(unveil::RunClosedLoop(config).loop.steps) / config.control_rate;
+    const unveil::ServoLoopResult loop = unveil::RunClosedLoop(config, [&](const unveil::StepRecord& r) {
+      if (!r.new_frame) return;
+      frames += 1.0;
+      n += r.diagnostics.n;
+      m += r.diagnostics.m;
+      pairs += r.diagnostics.active_pairs;
+    }).loop;
+    simulated += static_cast<double>(loop.steps) / config.control_rate;
+    decision_s += loop.frame_time_s;
   }
   state.counters["realtime"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["decision_s"] = benchmark::Counter(decision_s, benchmark::Counter::kAvgIterations);
+  state.counters["n"] = n / frames;
+  state.counters["m"] = m / frames;
+  state.counters["active_pairs"] = pairs / frames;
 }
 
 void Perception(benchmark::State& state) {
