@@ -58,9 +58,9 @@ using LoadProgress = std::function<void(const std::string&)>;
 LoadProgress StderrProgress(const std::string& program);
 
 /// A file of this size or more (the scene file, or a mesh file) is a long
-/// step: its reading is reported to the LoadProgress, before and after. (The
-/// scene file holds about 10^4 primitives per MB and reads at about 1 s per
-/// MB; a mesh file of 4 MB is about 2·10^5 triangles.)
+/// step: its reading is reported to the LoadProgress, before and after. (A
+/// scene file holds about 10^4 primitives per MB and reads at about 0.7 s
+/// per MB; a binary PLY of 4 MiB is about 2·10^5 triangles.)
 constexpr std::uintmax_t kLongLoadBytes = std::uintmax_t{4} << 20;
 
 /// Reads and validates a scene file; throws InputError (file:line: field).
