@@ -28,7 +28,8 @@
 //     time in the controller's per-cloud decisions, v_c2 among them), and
 //     per frame: n, m and the active pairs of v_c2.
 //   perception/1280x720: segmentation and cloud conversion of the 1280x720
-//     frame of the mid-run pose, as the camera sensor does it.
+//     frame of the mid-run pose, as the camera sensor does it; its baseline
+//     perception/cvtcolor_1280x720, OpenCV's BGR to HSV of the same frame.
 //   loop/vine_256x144: control cycles of the experiment, each with a new
 //     frame (render, segment, control, arm): the servo loop over 10 steps
 //     with the camera at every step; counter time_per_cycle (s).
@@ -42,6 +43,7 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
 
 #include "lib/controller/occlusion_field_fast.h"
 #include "lib/loop/servo_loop.h"
@@ -230,6 +232,18 @@ void Perception(benchmark::State& state) {
   state.counters["m"] = static_cast<double>(obstacles.cols());
 }
 
+// The baseline of perception/1280x720: OpenCV's BGR to HSV conversion of the
+// same frame (the first step of the segmentation).
+void CvtColor(benchmark::State& state) {
+  unveil::RaycastCamera camera(Experiment().scene.geometry, CameraAt(1));
+  const unveil::RenderedFrame frame = camera.Render(MidRunPose());
+  cv::Mat hsv;
+  for (auto _ : state) {
+    cv::cvtColor(frame.bgr, hsv, cv::COLOR_BGR2HSV);
+    benchmark::DoNotOptimize(hsv.data);
+  }
+}
+
 void Loop(benchmark::State& state) {
   const unveil::ClosedLoopConfig& config = Experiment();
   unveil::CameraSensor camera(config.scene.geometry, config.scene.camera, config.segmentation);
@@ -327,6 +341,7 @@ BENCHMARK_CAPTURE(LoopPlant, plant_1280x720_30hz, 30.0)
     ->UseRealTime()
     ->Iterations(1);
 BENCHMARK(Perception)->Name("perception/1280x720")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(CvtColor)->Name("perception/cvtcolor_1280x720")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(Loop)->Name("loop/vine_256x144")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
