@@ -8,6 +8,10 @@ include(GoogleTest)
 # scripts/sanitize.sh builds only these: target unveil_threaded_tests).
 set(UNVEIL_THREADED_TESTS helper_thread_test occlusion_field_fast_test raycast_camera_test closed_loop_test
     study_test lcm_loop_test)
+# Label "heavy": whole studies that repeat, at several times the cost, study
+# code that lighter tests run too; the sanitizer suite leaves them out
+# (CMakePresets.json), the release suite runs them.
+set(UNVEIL_HEAVY_TESTS vine_study_search_test)
 
 function(unveil_test name)
   add_executable(${name} ${name}.cc)
@@ -16,6 +20,8 @@ function(unveil_test name)
   set(labels "")
   if(name IN_LIST UNVEIL_THREADED_TESTS)
     set(labels threads)
+  elseif(name IN_LIST UNVEIL_HEAVY_TESTS)
+    set(labels heavy)
   endif()
   # Sanitized builds run several times slower: a longer discovery timeout.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}")
@@ -75,6 +81,8 @@ unveil_test(closed_loop_test unveil_study)
 unveil_test(perception_faults_test unveil_sim)
 unveil_test(vine_study_test unveil_study)
 target_compile_definitions(vine_study_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+unveil_test(vine_study_search_test unveil_study)
+target_compile_definitions(vine_study_search_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The fault tests' bad messages, for the in-process loop and the two processes.
 add_library(unveil_bad_messages STATIC bad_messages.cc)
 target_link_libraries(unveil_bad_messages PUBLIC unveil_lcm PRIVATE unveil_warnings)
