@@ -1,7 +1,13 @@
 #include "sim/study/vine_study.h"
 
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+#include "lib/loop/step_record.h"
 #include "sim/ur5e.h"
 #include "sim/raycast_camera.h"
 #include <opencv2/core.hpp>
@@ -80,6 +86,58 @@ TEST(VineStudy, OneRun) {
   EXPECT_LE(r.final_visible, 1.0);
   EXPECT_EQ(r.success, r.final_visible >= 0.95);
   EXPECT_GT(r.final_visible, r.initial_visible);
+}
+
+// --trajectories on the closed-loop protocols: each run's steps in
+// DIR/scene_<seed>.csv, run.csv's columns with the twist's two terms, the
+// saturation, the unoccluded pixels and the verdict, and the controller's
+// own diagnostics; the camera path summed from its rows is the run's.
+TEST(VineStudy, TrajectoriesHoldEveryStep) {
+  VineStudyConfig config;
+  config.scene_path = kVine;
+  config.loop.t_max = 0.3;
+  config.loop.task.controller = "unveil+";
+  config.trajectory_dir = ::testing::TempDir() + "vine_trajectories_" + std::to_string(::getpid());
+  std::filesystem::create_directories(config.trajectory_dir);
+  const SceneResult r = RunVineScene(config, LoadSceneFile(kVine), 4);
+  std::ifstream in(config.trajectory_dir + "/scene_4.csv");
+  ASSERT_TRUE(in.good());
+  std::string header;
+  std::getline(in, header);
+  std::string expected;
+  for (const std::string& c : ClosedLoopTrajectoryColumns()) expected += c + ",";
+  EXPECT_EQ(header, expected + "remembered,hidden_pivots,searching,roll");
+  const auto columns = [&header] {
+    std::vector<std::string> names;
+    std::stringstream ss(header);
+    for (std::string name; std::getline(ss, name, ',');) names.push_back(name);
+    return names;
+  }();
+  const auto at = [&columns](const std::string& name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> row;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(cell);
+    ASSERT_EQ(row.size(), columns.size()) << line;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 151u);  // t = 0, 2 ms, ..., 0.3 s
+  double path = 0.0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    Eigen::Vector3d a, b;
+    for (int i = 0; i < 3; ++i) {
+      a[i] = std::stod(rows[k - 1][at(std::string("p") + "xyz"[i])]);
+      b[i] = std::stod(rows[k][at(std::string("p") + "xyz"[i])]);
+    }
+    path += (b - a).norm();
+  }
+  EXPECT_NEAR(path, r.path_length, 1e-9);
+  EXPECT_EQ(std::stod(rows.back()[at("t")]), 0.3);
+  EXPECT_GT(std::stoi(rows.front()[at("unoccluded_ooi_px")]), 0);
+  std::filesystem::remove_all(config.trajectory_dir);
 }
 
 // vine-noisy: its perception is set (a RealSense's depth noise, flying

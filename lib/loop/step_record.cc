@@ -108,6 +108,15 @@ std::vector<std::string> TrajectoryCsvColumns() {
           "min_r_hat", "theta", "f", "vx", "vy", "vz", "wx", "wy", "wz"};
 }
 
+std::vector<std::string> ClosedLoopTrajectoryColumns() {
+  std::vector<std::string> columns = RunCsvColumns();
+  for (const char* term : {"v_c1_", "v_c2_"}) {
+    for (const char* axis : {"vx", "vy", "vz", "wx", "wy", "wz"}) columns.push_back(std::string(term) + axis);
+  }
+  for (const char* name : {"saturation_scale", "unoccluded_ooi_px", "unveiled"}) columns.push_back(name);
+  return columns;
+}
+
 std::vector<std::string> ReplayCsvColumns() {
   return {"frame",  "file",   "n_ooi",  "n_obstacle", "active_pairs", "min_r_hat", "theta",  "vx",
           "vy",     "vz",     "wx",     "wy",         "wz",           "v_c1_vx",   "v_c1_vy", "v_c1_vz",

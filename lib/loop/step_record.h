@@ -74,8 +74,14 @@ const FieldTable<StepRecord>& StepFields();
 /// The columns of each per-step output.
 /// run.csv of an experiment (in one process or over LCM).
 std::vector<std::string> RunCsvColumns();
-/// A study scene's trajectory (unveil-study --trajectories).
+/// A study scene's trajectory (unveil-study --trajectories): the paper's
+/// protocols.
 std::vector<std::string> TrajectoryCsvColumns();
+/// A closed-loop study scene's trajectory (unveil-study --trajectories on
+/// the vine and plant protocols): run.csv's columns, then the twist's two
+/// terms before saturation (v_c1_*, v_c2_*), the saturation's factor, and
+/// the frame's unoccluded OOI pixels and the 95 % rule's verdict.
+std::vector<std::string> ClosedLoopTrajectoryColumns();
 /// A replay's CSV, one row per cloud.
 std::vector<std::string> ReplayCsvColumns();
 

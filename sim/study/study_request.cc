@@ -225,7 +225,7 @@ StudySummary RunVine(const StudyRequest& flags) {
       {"--obstacle-radius", flags.obstacle_radius.has_value()}, {"--fov", flags.fov.has_value()},
       {"--obstacle-points", flags.obstacle_points.has_value()},
       {"--surface-spacing", flags.surface_spacing.has_value()}, {"--dt", flags.dt.has_value()},
-      {"--filter-pole", flags.filter_pole.has_value()}, {"--trajectories", flags.trajectories}};
+      {"--filter-pole", flags.filter_pole.has_value()}};
   for (const auto& [flag, given] : paper_only) {
     UNVEIL_THROW_UNLESS(!given, flag << " is not used by --protocol " << flags.protocol
                                       << " (the scene file and the task's parameters set the closed loop)");
@@ -252,6 +252,10 @@ StudySummary RunVine(const StudyRequest& flags) {
   nlohmann::ordered_json params = VineStudyParametersJson(config);
   TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
+  if (flags.trajectories) {
+    config.trajectory_dir = flags.out + "/trajectories";
+    std::filesystem::create_directories(config.trajectory_dir);
+  }
   const auto start = std::chrono::steady_clock::now();
   const auto results = RunVineStudy(config, config.loop.scene, [&](int done, int total) {
     if (!flags.quiet) ShowProgress(done, total, start);

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
+#include "lib/common/field_table.h"
+#include "lib/loop/step_record.h"
 #include "sim/sphere_scenes.h"
 #include "sim/raycast_camera.h"
 #include "sim/scene_file.h"
@@ -132,7 +135,16 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   loop.unveiled_ratio = config.success_ratio;
   SceneResult result;
   result.seed = seed;
-  const ClosedLoopResult r = RunClosedLoop(loop);
+  ClosedLoopResult r;
+  if (config.trajectory_dir.empty()) {
+    r = RunClosedLoop(loop);
+  } else {
+    const std::string path = config.trajectory_dir + "/scene_" + std::to_string(seed) + ".csv";
+    std::ofstream out = OpenOutputFile(path);
+    CsvTableWriter<StepRecord> writer(
+        &out, StepFieldsWithOwn(ClosedLoopTrajectoryColumns(), loop.task.controller), path);
+    r = RunClosedLoop(loop, [&writer](const StepRecord& step) { writer.Write(step); });
+  }
   const int unoccluded_first = r.first.unoccluded_ooi_px.value_or(0);
   const int unoccluded_last = r.last.unoccluded_ooi_px.value_or(0);
   const int seen_first = r.first.visible_ooi_px;

@@ -47,6 +47,9 @@ struct VineStudyConfig {
   double leaf_yaw_jitter{20.0};  ///< and turns about the vertical by U(−a, a) (deg)
   double success_ratio{0.95};
   ClosedLoopConfig loop;      ///< scene filled per run; t_max 8 s by default
+  /// When set, each run's steps go to DIR/scene_<seed>.csv
+  /// (ClosedLoopTrajectoryColumns() and the controller's own diagnostics).
+  std::string trajectory_dir;
   VineStudyConfig() { loop.t_max = 8.0; }
   void Validate() const;
 };
