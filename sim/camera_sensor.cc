@@ -27,8 +27,9 @@ ObservedFrame PerceiveFrame(RenderedFrame frame, const SegmentationParams& segme
   }
   o.segmentation = Segment(o.frame.bgr, segmentation);
   if (faults != nullptr) AddSegmentationErrors(*faults, frame_number, o.frame.depth, &o.segmentation);
-  const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options);
-  ClassifiedPoints points = SplitByLabel(*cloud);
+  CloudStats stats;
+  const auto cloud = RgbdToCloud(o.frame.bgr, o.frame.depth, o.segmentation, o.frame.intrinsics, options, &stats);
+  ClassifiedPoints points = SplitByLabel(*cloud, stats.ooi_points);
   o.n_ooi = static_cast<int>(points.ooi_C.cols());
   o.n_obstacle = static_cast<int>(points.obstacle_C.cols());
   o.visible_ooi_px = cv::countNonZero(o.frame.ooi_mask);

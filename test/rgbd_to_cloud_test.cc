@@ -3,6 +3,7 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <stdexcept>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -52,6 +53,14 @@ TEST(RgbdToCloud, HandComputedPoints) {
   ASSERT_EQ(split.obstacle_C.cols(), 1);
   EXPECT_NEAR(split.ooi_C(0, 0), 1.125, 1e-6);
   EXPECT_NEAR(split.obstacle_C(2, 0), 0.8, 1e-6);
+  // Given the stats' count, the one pass gives the same; a wrong count is refused.
+  const ClassifiedPoints counted = SplitByLabel(*cloud, stats.ooi_points);
+  EXPECT_EQ(counted.ooi_C, split.ooi_C);
+  EXPECT_EQ(counted.obstacle_C, split.obstacle_C);
+  EXPECT_THROW(SplitByLabel(*cloud, 0), std::logic_error);
+  EXPECT_THROW(SplitByLabel(*cloud, 2), std::logic_error);
+  EXPECT_THROW(SplitByLabel(*cloud, 3), std::logic_error);
+  EXPECT_THROW(SplitByLabel(*cloud, -1), std::logic_error);
 }
 
 // Float depth in metres: NaN, inf, 0 and negative are invalid.

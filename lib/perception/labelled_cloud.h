@@ -34,5 +34,9 @@ struct ClassifiedPoints {
   Points3 obstacle_C;
 };
 ClassifiedPoints SplitByLabel(const LabelledCloud& cloud);
+/// The same in one pass, for a cloud known to hold `n_ooi` OOI points (as
+/// RgbdToCloud's CloudStats::ooi_points counts them); throws
+/// std::logic_error if it does not.
+ClassifiedPoints SplitByLabel(const LabelledCloud& cloud, long n_ooi);
 
 }  // namespace unveil

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <pcl/filters/voxel_grid.h>
@@ -39,19 +42,32 @@ std::vector<YamlField> DepthCleaningFields(DepthCleaning* c) {
 }
 
 ClassifiedPoints SplitByLabel(const LabelledCloud& cloud) {
-  Eigen::Index n_ooi = 0;
+  long n_ooi = 0;
   for (const auto& p : cloud.points) n_ooi += p.label == kLabelOoi ? 1 : 0;
+  return SplitByLabel(cloud, n_ooi);
+}
+
+ClassifiedPoints SplitByLabel(const LabelledCloud& cloud, long n_ooi) {
+  const auto size = static_cast<long>(cloud.size());
+  if (n_ooi < 0 || n_ooi > size) {
+    throw std::logic_error("SplitByLabel: " + std::to_string(n_ooi) + " OOI points of " + std::to_string(size));
+  }
   ClassifiedPoints out;
   out.ooi_C.resize(3, n_ooi);
-  out.obstacle_C.resize(3, static_cast<Eigen::Index>(cloud.size()) - n_ooi);
-  Eigen::Index i = 0, j = 0;
+  out.obstacle_C.resize(3, size - n_ooi);
+  double* ooi = out.ooi_C.data();
+  double* obstacle = out.obstacle_C.data();
+  double* const ooi_end = ooi + 3 * n_ooi;
+  double* const obstacle_end = obstacle + 3 * (size - n_ooi);
   for (const auto& p : cloud.points) {
-    const Eigen::Vector3d xyz(p.x, p.y, p.z);
-    if (p.label == kLabelOoi) {
-      out.ooi_C.col(i++) = xyz;
-    } else {
-      out.obstacle_C.col(j++) = xyz;
+    double*& to = p.label == kLabelOoi ? ooi : obstacle;
+    if (to == (p.label == kLabelOoi ? ooi_end : obstacle_end)) {
+      throw std::logic_error("SplitByLabel: the cloud holds more than " + std::to_string(n_ooi) + " OOI points");
     }
+    to[0] = p.x;
+    to[1] = p.y;
+    to[2] = p.z;
+    to += 3;
   }
   return out;
 }
@@ -82,21 +98,17 @@ struct DepthGrid {
 };
 
 // The depth of every grid pixel in range and, with the cleaning's range test
-// (DepthCleaning::edge_ratio), off a depth edge.
-DepthGrid KeepDepths(const cv::Mat& depth, const CameraIntrinsics& k, const CloudOptions& options, CloudStats* stats) {
-  DepthGrid grid;
-  const int s = grid.stride = options.stride;
-  grid.rows = (depth.rows + s - 1) / s;
-  grid.cols = (depth.cols + s - 1) / s;
-  grid.kept.assign(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols), 0.0f);
-  const bool millimetres = depth.type() == CV_16UC1;
-  const float scale = static_cast<float>(k.depth_scale);
+// (DepthCleaning::edge_ratio), off a depth edge. Depth of type T: uint16_t
+// (units of depth_scale) or float (m).
+template <typename T>
+void KeepDepthsOf(const cv::Mat& depth, const CameraIntrinsics& k, const CloudOptions& options, DepthGrid* grid,
+                  CloudStats* stats) {
+  const int s = grid->stride;
+  const float scale = std::is_same_v<T, float> ? 1.0f : static_cast<float>(k.depth_scale);
   const float z_min = static_cast<float>(options.min_depth);
   const float z_max = static_cast<float>(options.max_depth);
   const float edge_ratio = static_cast<float>(options.cleaning.edge_ratio);
-  auto depth_at = [&](int v, int u) {
-    return millimetres ? static_cast<float>(depth.at<std::uint16_t>(v, u)) * scale : depth.at<float>(v, u);
-  };
+  auto depth_at = [&](int v, int u) { return static_cast<float>(depth.ptr<T>(v)[u]) * scale; };
   auto at_depth_edge = [&](int v, int u, float z) {
     const int dv[4] = {-s, s, 0, 0}, du[4] = {0, 0, -s, s};
     for (int i = 0; i < 4; ++i) {
@@ -107,11 +119,14 @@ DepthGrid KeepDepths(const cv::Mat& depth, const CameraIntrinsics& k, const Clou
     }
     return false;
   };
-  for (int gv = 0; gv < grid.rows; ++gv) {
-    for (int gu = 0; gu < grid.cols; ++gu) {
-      ++stats->pixels;
-      const int v = gv * s, u = gu * s;
-      const float z = depth_at(v, u);
+  stats->pixels += grid->rows * grid->cols;
+  for (int gv = 0; gv < grid->rows; ++gv) {
+    const int v = gv * s;
+    const T* row = depth.ptr<T>(v);
+    float* kept = &grid->at(gv, 0);
+    for (int gu = 0; gu < grid->cols; ++gu) {
+      const int u = gu * s;
+      const float z = static_cast<float>(row[u]) * scale;
       if (!(z > 0.0f) || !std::isfinite(z)) {  // 0, negative, NaN or inf
         ++stats->invalid_depth;
       } else if (z < z_min || z > z_max) {
@@ -119,9 +134,22 @@ DepthGrid KeepDepths(const cv::Mat& depth, const CameraIntrinsics& k, const Clou
       } else if (edge_ratio > 0.0f && at_depth_edge(v, u, z)) {
         ++stats->depth_edge;
       } else {
-        grid.at(gv, gu) = z;
+        kept[gu] = z;
       }
     }
+  }
+}
+
+DepthGrid KeepDepths(const cv::Mat& depth, const CameraIntrinsics& k, const CloudOptions& options, CloudStats* stats) {
+  DepthGrid grid;
+  const int s = grid.stride = options.stride;
+  grid.rows = (depth.rows + s - 1) / s;
+  grid.cols = (depth.cols + s - 1) / s;
+  grid.kept.assign(static_cast<std::size_t>(grid.rows) * static_cast<std::size_t>(grid.cols), 0.0f);
+  if (depth.type() == CV_16UC1) {
+    KeepDepthsOf<std::uint16_t>(depth, k, options, &grid, stats);
+  } else {
+    KeepDepthsOf<float>(depth, k, options, &grid, stats);
   }
   return grid;
 }
@@ -159,16 +187,20 @@ void DropSpeckles(const DepthCleaning& cleaning, DepthGrid* grid, CloudStats* st
   }
 }
 
-// Every kept pixel back-projected, with its colour and label.
-LabelledCloudPtr BackProject(const DepthGrid& grid, const cv::Mat& bgr, const cv::Mat& mask, const CameraIntrinsics& k) {
+// Every kept pixel back-projected, with its colour and label; `n_ooi`
+// counts those labelled OOI.
+LabelledCloudPtr BackProject(const DepthGrid& grid, const cv::Mat& bgr, const cv::Mat& mask, const CameraIntrinsics& k,
+                             int* n_ooi) {
   const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
   const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
   auto cloud = std::make_shared<LabelledCloud>();
-  // Sized once for every visited pixel and trimmed at the end: filling by
-  // index is ~2x faster than push_back at 1280x720 (the point is 32 bytes).
-  cloud->points.resize(grid.kept.size());
-  pcl::PointXYZRGBL* out = cloud->points.data();
-  std::size_t count = 0;
+  // Reserved for the kept pixels and filled in place: each point is written
+  // while its cache line is hot (a resize first would write the 32-byte
+  // points of the whole frame twice).
+  std::size_t kept = 0;
+  for (const float z : grid.kept) kept += z != 0.0f ? 1 : 0;
+  cloud->points.reserve(kept);
+  int ooi = 0;
   for (int gv = 0; gv < grid.rows; ++gv) {
     const int v = gv * grid.stride;
     const cv::Vec3b* color = bgr.ptr<cv::Vec3b>(v);
@@ -179,7 +211,7 @@ LabelledCloudPtr BackProject(const DepthGrid& grid, const cv::Mat& bgr, const cv
       const float z = z_row[gu];
       if (z == 0.0f) continue;
       const int u = gu * grid.stride;
-      pcl::PointXYZRGBL& p = out[count++];
+      pcl::PointXYZRGBL& p = cloud->points.emplace_back();
       p.x = (static_cast<float>(u) - cx) * inv_fx * z;
       p.y = y_factor * z;
       p.z = z;
@@ -187,10 +219,12 @@ LabelledCloudPtr BackProject(const DepthGrid& grid, const cv::Mat& bgr, const cv
       p.g = color[u][1];
       p.r = color[u][2];
       p.a = 255;
-      p.label = (m != nullptr && m[u] != 0) ? kLabelOoi : kLabelOther;
+      const bool is_ooi = m != nullptr && m[u] != 0;
+      p.label = is_ooi ? kLabelOoi : kLabelOther;
+      ooi += is_ooi ? 1 : 0;
     }
   }
-  cloud->points.resize(count);
+  *n_ooi = ooi;
   cloud->width = static_cast<std::uint32_t>(cloud->points.size());
   cloud->height = 1;
   cloud->is_dense = true;
@@ -229,10 +263,13 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
   CloudStats stats;
   DepthGrid grid = KeepDepths(depth, k, options, &stats);
   if (options.cleaning.speckle_max_area > 0) DropSpeckles(options.cleaning, &grid, &stats);
-  LabelledCloudPtr cloud = BackProject(grid, bgr, mask, k);
-  if (options.voxel_leaf > 0.0 && !cloud->empty()) cloud = VoxelFilter(cloud, options.voxel_leaf);
+  LabelledCloudPtr cloud = BackProject(grid, bgr, mask, k, &stats.ooi_points);
+  if (options.voxel_leaf > 0.0 && !cloud->empty()) {
+    cloud = VoxelFilter(cloud, options.voxel_leaf);
+    stats.ooi_points = 0;
+    for (const auto& p : cloud->points) stats.ooi_points += p.label == kLabelOoi ? 1 : 0;
+  }
   stats.points = static_cast<int>(cloud->size());
-  for (const auto& p : cloud->points) stats.ooi_points += p.label == kLabelOoi ? 1 : 0;
   if (stats_out != nullptr) *stats_out = stats;
   return cloud;
 }
