@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The sanitizer builds and the fuzzers (docs/robustness.md): every test
+# The sanitizer builds and the fuzzers (docs/robustness.md): every test but
+# the ctest labels cluster and heavy (CMakePresets.json)
 # under AddressSanitizer + UndefinedBehaviorSanitizer (preset asan, clang 14,
 # in build-asan/), each libFuzzer target for a while (scripts/fuzz.sh), and
 # the threaded tests (ctest label "threads": the study's workers, the
@@ -16,7 +17,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --fuzz-seconds) fuzz_seconds="$2"; shift 2 ;;
     --skip) skip+="$2 "; shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "sanitize.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -31,7 +32,7 @@ if [[ "$skip" != *" asan "* ]] || [[ "$skip" != *" fuzz "* ]]; then
   cmake --build --preset asan -j "$jobs"
 fi
 if [[ "$skip" != *" asan "* ]]; then
-  step "asan: every test"
+  step "asan: every test but the labels cluster and heavy"
   ctest --preset asan
 fi
 if [[ "$skip" != *" fuzz "* ]]; then

@@ -1,9 +1,9 @@
 #include "lib/perception/rgbd_to_cloud.h"
 
 #include <limits>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
-#include <stdexcept>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The shards of a study, merged, are the single run: scenes.csv byte for
 # byte, summary.json value for value (but wall_time_s); a missing, repeated
-# or foreign part is refused with one line naming it.
+# or foreign part is refused with one line naming it; each part keeps its
+# own trajectories.
 #   study_shards_test.sh BIN_DIR GOLDEN_COMPARE
 set -euo pipefail
 bin=$1 compare=$2
@@ -21,9 +22,13 @@ check_equal "$work/single" "$work/merged"
 # The vine protocol, 3 scenes in 2 shards.
 vine=(--protocol vine --perception camera --scenes 3 --seed 5 --no-plots --quiet)
 "$bin/unveil-study" "${vine[@]}" --out "$work/vine_single" > /dev/null
-for k in 1 2; do "$bin/unveil-study" "${vine[@]}" --shard "$k/2" --out "$work/vine$k" > /dev/null; done
+for k in 1 2; do "$bin/unveil-study" "${vine[@]}" --shard "$k/2" --trajectories --out "$work/vine$k" > /dev/null; done
 "$bin/unveil-study" --merge "$work/vine1" "$work/vine2" --out "$work/vine_merged" --no-plots > /dev/null
 check_equal "$work/vine_single" "$work/vine_merged"
+# Each part's trajectories, named by their scenes' seeds (shard 1/2 holds seed 5, 2/2 seeds 6 and 7).
+[ "$(ls "$work/vine1/trajectories")" = "scene_5.csv" ] || { echo "FAIL: vine1 trajectories: $(ls "$work/vine1/trajectories")"; exit 1; }
+[ "$(ls "$work/vine2/trajectories" | tr '\n' ' ')" = "scene_6.csv scene_7.csv " ] \
+  || { echo "FAIL: vine2 trajectories: $(ls "$work/vine2/trajectories")"; exit 1; }
 
 refused() {  # refused EXPECTED_PART_OF_THE_LINE ARGS...
   local expected=$1 err

@@ -4,12 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
+#include "lib/common/field_table.h"
 #include "lib/loop/step_record.h"
 #include "sim/ur5e.h"
 #include "sim/raycast_camera.h"
+#include "test/temp_path.h"
 #include <opencv2/core.hpp>
 
 namespace unveil {
@@ -97,47 +96,36 @@ TEST(VineStudy, TrajectoriesHoldEveryStep) {
   config.scene_path = kVine;
   config.loop.t_max = 0.3;
   config.loop.task.controller = "unveil+";
-  config.trajectory_dir = ::testing::TempDir() + "vine_trajectories_" + std::to_string(::getpid());
+  config.trajectory_dir = TempPath("vine_trajectories");
   std::filesystem::create_directories(config.trajectory_dir);
+  struct RemoveAtExit {
+    std::string dir;
+    ~RemoveAtExit() { std::filesystem::remove_all(dir); }
+  } remove{config.trajectory_dir};
   const SceneResult r = RunVineScene(config, LoadSceneFile(kVine), 4);
-  std::ifstream in(config.trajectory_dir + "/scene_4.csv");
-  ASSERT_TRUE(in.good());
-  std::string header;
-  std::getline(in, header);
-  std::string expected;
-  for (const std::string& c : ClosedLoopTrajectoryColumns()) expected += c + ",";
-  EXPECT_EQ(header, expected + "remembered,hidden_pivots,searching,roll");
-  const auto columns = [&header] {
-    std::vector<std::string> names;
-    std::stringstream ss(header);
-    for (std::string name; std::getline(ss, name, ',');) names.push_back(name);
-    return names;
-  }();
-  const auto at = [&columns](const std::string& name) {
-    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  const auto cells = internal::ReadCsvCells(config.trajectory_dir + "/scene_4.csv");
+  std::vector<std::string> expected = ClosedLoopTrajectoryColumns();
+  for (const char* own : {"remembered", "hidden_pivots", "searching", "roll"}) expected.push_back(own);
+  ASSERT_EQ(cells.front(), expected);
+  const auto at = [&expected](const std::string& name) {
+    return static_cast<std::size_t>(std::find(expected.begin(), expected.end(), name) - expected.begin());
   };
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(cell);
-    ASSERT_EQ(row.size(), columns.size()) << line;
-    rows.push_back(row);
-  }
-  ASSERT_EQ(rows.size(), 151u);  // t = 0, 2 ms, ..., 0.3 s
+  ASSERT_EQ(cells.size(), 1u + 151u);  // the header, then t = 0, 2 ms, ..., 0.3 s
   double path = 0.0;
-  for (std::size_t k = 1; k < rows.size(); ++k) {
+  for (std::size_t k = 1; k < cells.size(); ++k) {
+    ASSERT_EQ(cells[k].size(), expected.size()) << "row " << k;
+    if (k == 1) continue;
     Eigen::Vector3d a, b;
     for (int i = 0; i < 3; ++i) {
-      a[i] = std::stod(rows[k - 1][at(std::string("p") + "xyz"[i])]);
-      b[i] = std::stod(rows[k][at(std::string("p") + "xyz"[i])]);
+      const std::size_t column = at(std::string("p") + "xyz"[i]);
+      a[i] = std::stod(cells[k - 1][column]);
+      b[i] = std::stod(cells[k][column]);
     }
     path += (b - a).norm();
   }
   EXPECT_NEAR(path, r.path_length, 1e-9);
-  EXPECT_EQ(std::stod(rows.back()[at("t")]), 0.3);
-  EXPECT_GT(std::stoi(rows.front()[at("unoccluded_ooi_px")]), 0);
-  std::filesystem::remove_all(config.trajectory_dir);
+  EXPECT_EQ(std::stod(cells.back()[at("t")]), 0.3);
+  EXPECT_GT(std::stoi(cells[1][at("unoccluded_ooi_px")]), 0);
 }
 
 // vine-noisy: its perception is set (a RealSense's depth noise, flying

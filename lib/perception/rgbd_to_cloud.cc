@@ -60,9 +60,11 @@ ClassifiedPoints SplitByLabel(const LabelledCloud& cloud, long n_ooi) {
   double* const ooi_end = ooi + 3 * n_ooi;
   double* const obstacle_end = obstacle + 3 * (size - n_ooi);
   for (const auto& p : cloud.points) {
-    double*& to = p.label == kLabelOoi ? ooi : obstacle;
-    if (to == (p.label == kLabelOoi ? ooi_end : obstacle_end)) {
-      throw std::logic_error("SplitByLabel: the cloud holds more than " + std::to_string(n_ooi) + " OOI points");
+    const bool is_ooi = p.label == kLabelOoi;
+    double*& to = is_ooi ? ooi : obstacle;
+    if (to == (is_ooi ? ooi_end : obstacle_end)) {
+      throw std::logic_error("SplitByLabel: the cloud holds " + std::string(is_ooi ? "more" : "fewer") + " than " +
+                             std::to_string(n_ooi) + " OOI points");
     }
     to[0] = p.x;
     to[1] = p.y;

@@ -51,9 +51,7 @@ std::vector<SceneResult> RunStudy(const StudyConfig& config, const std::function
           results[static_cast<std::size_t>(i)] = RunScene(config, scene);
           return;
         }
-        const std::string path = config.trajectory_dir + "/scene_" + std::to_string(scene.seed) + ".csv";
-        std::ofstream out = OpenOutputFile(path);
-        CsvTableWriter<StepRecord> writer(&out, SelectFields(StepFields(), TrajectoryCsvColumns()), path);
+        TrajectoryWriter writer(config.trajectory_dir, scene.seed, SelectFields(StepFields(), TrajectoryCsvColumns()));
         results[static_cast<std::size_t>(i)] =
             RunScene(config, scene, [&writer](const StepRecord& step) { writer.Write(step); });
       },

@@ -160,4 +160,9 @@ const FieldTable<StudySummary>& StudySummaryFields() {
   return table;
 }
 
+TrajectoryWriter::TrajectoryWriter(const std::string& dir, std::uint64_t seed, FieldTable<StepRecord> fields)
+    : path_(dir + "/scene_" + std::to_string(seed) + ".csv"),
+      out_(OpenOutputFile(path_)),
+      writer_(&out_, std::move(fields), path_) {}
+
 }  // namespace unveil

@@ -5,7 +5,9 @@
 /// as every other table (lib/common/field_table.h).
 
 #include <cstdint>
+#include <fstream>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "lib/common/field_table.h"
@@ -103,5 +105,18 @@ inline StudySummary Summarize(const std::vector<SceneResult>& results, double wa
 
 /// summary.json's members, in order.
 const FieldTable<StudySummary>& StudySummaryFields();
+
+/// A scene's trajectory file (unveil-study --trajectories):
+/// DIR/scene_<seed>.csv, one row per step through `fields`.
+class TrajectoryWriter {
+ public:
+  TrajectoryWriter(const std::string& dir, std::uint64_t seed, FieldTable<StepRecord> fields);
+  void Write(const StepRecord& step) { writer_.Write(step); }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  CsvTableWriter<StepRecord> writer_;
+};
 
 }  // namespace unveil

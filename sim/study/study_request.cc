@@ -215,6 +215,14 @@ void ApplyStartFlags(const StudyRequest& flags, VineStudyConfig* config) {
   }
 }
 
+// With --trajectories: OUT/trajectories, made; otherwise "" (none written).
+std::string TrajectoryDir(const StudyRequest& flags) {
+  if (!flags.trajectories) return "";
+  const std::string dir = flags.out + "/trajectories";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 // The vine protocol: the closed loop through the camera, on jittered leaves.
 StudySummary RunVine(const StudyRequest& flags) {
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "camera",
@@ -252,10 +260,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   nlohmann::ordered_json params = VineStudyParametersJson(config);
   TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
-  if (flags.trajectories) {
-    config.trajectory_dir = flags.out + "/trajectories";
-    std::filesystem::create_directories(config.trajectory_dir);
-  }
+  config.trajectory_dir = TrajectoryDir(flags);
   const auto start = std::chrono::steady_clock::now();
   const auto results = RunVineStudy(config, config.loop.scene, [&](int done, int total) {
     if (!flags.quiet) ShowProgress(done, total, start);
@@ -300,10 +305,7 @@ StudySummary RunProtocol(const StudyRequest& flags) {
   nlohmann::ordered_json params = StudyParametersJson(config);
   TakeShard(flags, &config.seed, &config.scenes, &params);
   std::filesystem::create_directories(flags.out);
-  if (flags.trajectories) {
-    config.trajectory_dir = flags.out + "/trajectories";
-    std::filesystem::create_directories(config.trajectory_dir);
-  }
+  config.trajectory_dir = TrajectoryDir(flags);
 
   const auto start = std::chrono::steady_clock::now();
   const auto results = RunStudy(config, [&](int done, int total) {

@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
-#include "lib/common/field_table.h"
 #include "lib/loop/step_record.h"
 #include "sim/sphere_scenes.h"
 #include "sim/raycast_camera.h"
@@ -139,10 +137,8 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   if (config.trajectory_dir.empty()) {
     r = RunClosedLoop(loop);
   } else {
-    const std::string path = config.trajectory_dir + "/scene_" + std::to_string(seed) + ".csv";
-    std::ofstream out = OpenOutputFile(path);
-    CsvTableWriter<StepRecord> writer(
-        &out, StepFieldsWithOwn(ClosedLoopTrajectoryColumns(), loop.task.controller), path);
+    TrajectoryWriter writer(config.trajectory_dir, seed,
+                            StepFieldsWithOwn(ClosedLoopTrajectoryColumns(), loop.task.controller));
     r = RunClosedLoop(loop, [&writer](const StepRecord& step) { writer.Write(step); });
   }
   const int unoccluded_first = r.first.unoccluded_ooi_px.value_or(0);
