@@ -189,18 +189,16 @@ void DropSpeckles(const DepthCleaning& cleaning, DepthGrid* grid, CloudStats* st
   }
 }
 
-// Every kept pixel back-projected, with its colour and label; `n_ooi`
-// counts those labelled OOI.
-LabelledCloudPtr BackProject(const DepthGrid& grid, const cv::Mat& bgr, const cv::Mat& mask, const CameraIntrinsics& k,
-                             int* n_ooi) {
+// Every kept pixel back-projected (`kept` of them, as the stats count them),
+// with its colour and label; `n_ooi` counts those labelled OOI.
+LabelledCloudPtr BackProject(const DepthGrid& grid, std::size_t kept, const cv::Mat& bgr, const cv::Mat& mask,
+                             const CameraIntrinsics& k, int* n_ooi) {
   const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
   const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
   auto cloud = std::make_shared<LabelledCloud>();
   // Reserved for the kept pixels and filled in place: each point is written
   // while its cache line is hot (a resize first would write the 32-byte
   // points of the whole frame twice).
-  std::size_t kept = 0;
-  for (const float z : grid.kept) kept += z != 0.0f ? 1 : 0;
   cloud->points.reserve(kept);
   int ooi = 0;
   for (int gv = 0; gv < grid.rows; ++gv) {
@@ -265,7 +263,8 @@ LabelledCloudPtr RgbdToCloud(const cv::Mat& bgr, const cv::Mat& depth, const cv:
   CloudStats stats;
   DepthGrid grid = KeepDepths(depth, k, options, &stats);
   if (options.cleaning.speckle_max_area > 0) DropSpeckles(options.cleaning, &grid, &stats);
-  LabelledCloudPtr cloud = BackProject(grid, bgr, mask, k, &stats.ooi_points);
+  const int kept = stats.pixels - stats.invalid_depth - stats.out_of_range - stats.depth_edge - stats.speckle;
+  LabelledCloudPtr cloud = BackProject(grid, static_cast<std::size_t>(kept), bgr, mask, k, &stats.ooi_points);
   if (options.voxel_leaf > 0.0 && !cloud->empty()) {
     cloud = VoxelFilter(cloud, options.voxel_leaf);
     stats.ooi_points = 0;
