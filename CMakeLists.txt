@@ -103,6 +103,9 @@ find_package(embree 3.13 QUIET CONFIG)
 unveil_require(embree_FOUND "Embree 3.13" libembree-dev)
 pkg_check_modules(STB QUIET IMPORTED_TARGET stb)
 unveil_require(STB_FOUND "stb (stb.pc)" libstb-dev)
+# Collision queries of the simulated robot against the scene (sim/collision).
+find_package(fcl 0.7 QUIET CONFIG)
+unveil_require(fcl_FOUND "FCL 0.7" libfcl-dev)
 message(STATUS "unveil: ViSP ${VISP_VERSION}, OpenCV ${OpenCV_VERSION}, PCL ${PCL_VERSION}, "
                "Bullet, LCM ${LCM_VERSION}, Eigen ${Eigen3_VERSION}")
 

@@ -1,4 +1,5 @@
-# libunveil: the controller, the servo loop and its seams, the one record
+# libunveil: the controller, the servo loop and its seams, the UR5e model and
+# its collision bodies, the one record
 # writer, parameter files.
 add_library(unveil
   controller/region_reaching.cc
@@ -22,6 +23,10 @@ add_library(unveil
   loop/servo_loop.cc
   loop/control_step.cc
   loop/roi_file.cc
+  loop/contact.cc
+  robot/ur5e.cc
+  robot/convex_distance.cc
+  robot/ur5e_bodies.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

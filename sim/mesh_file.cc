@@ -149,6 +149,7 @@ MeshMaterial ReadMaterial(const ImportedMaterial& m, bool collada, const std::ma
 void ApplyRules(const MeshFileOptions& options, const std::string& who, std::vector<MeshMaterial>* materials) {
   for (MeshMaterial& m : *materials) {
     m.ooi = options.ooi;
+    if (options.object_class) m.object_class = options.object_class;
     if (options.invert_opacity) m.opaque_at_zero = !m.opaque_at_zero;
   }
   for (std::size_t r = 0; r < options.materials.size(); ++r) {
@@ -167,6 +168,7 @@ void ApplyRules(const MeshFileOptions& options, const std::string& who, std::vec
       if (!std::regex_search(m.name, pattern)) continue;
       any = true;
       if (rule.ooi) m.ooi = *rule.ooi;
+      if (rule.object_class) m.object_class = rule.object_class;
       if (rule.color_rgb) {
         m.color_rgb = *rule.color_rgb;
         m.diffuse = m.opacity_source == OpacitySource::kDiffuseAlpha ? m.diffuse : nullptr;

@@ -37,6 +37,7 @@ struct MaterialRule {
   std::string pattern;
   std::optional<bool> ooi;
   std::optional<Eigen::Vector3d> color_rgb;
+  std::optional<ObjectClass> object_class;
 };
 
 struct MeshFileOptions {
@@ -44,6 +45,7 @@ struct MeshFileOptions {
   Eigen::Isometry3d X_WM{Eigen::Isometry3d::Identity()};    ///< the file's frame in the world
   double scale{1.0};                                        ///< after the file's own units
   bool ooi{false};                                          ///< every material is the OOI
+  std::optional<ObjectClass> object_class;                  ///< every material's class (ClassOf())
   std::vector<MaterialRule> materials;
   bool invert_opacity{false};
 };

@@ -109,10 +109,11 @@ class MeshBuilder {
  public:
   MeshBuilder(TriangleMesh* mesh, const PlantParams& params) : mesh_(mesh), params_(params) {}
 
-  std::uint32_t AddMaterial(const std::string& name, const Eigen::Vector3d& rgb,
+  std::uint32_t AddMaterial(const std::string& name, ObjectClass object_class, const Eigen::Vector3d& rgb,
                             std::shared_ptr<const Texture> texture = nullptr) {
     MeshMaterial m;
     m.name = name;
+    m.object_class = object_class;
     m.color_rgb = rgb;
     m.diffuse = std::move(texture);
     if (m.diffuse) m.opacity_source = OpacitySource::kDiffuseAlpha;
@@ -396,11 +397,11 @@ GeneratedPlant MakeCapsicum(const PlantParams& params, SceneRandom& random) {
   GeneratedPlant plant;
   MeshBuilder mesh(&plant.mesh, params);
   CapsicumBuilder b{mesh, random, params, 0, 0, 0, 0, {}, 0, 0.0};
-  b.bark = mesh.AddMaterial("bark", {0.30, 0.40, 0.18});
-  b.leaf = mesh.AddMaterial("leaf", {0.16, 0.42, 0.10}, CapsicumLeafTexture());
-  b.fruit = mesh.AddMaterial("frt_green", {0.20, 0.50, 0.12});
-  b.peduncle = mesh.AddMaterial("peduncle", {0.25, 0.45, 0.15});
-  const std::uint32_t ripe = mesh.AddMaterial("frt_red", {0.78, 0.06, 0.04});
+  b.bark = mesh.AddMaterial("bark", ObjectClass::kRigid, {0.30, 0.40, 0.18});
+  b.leaf = mesh.AddMaterial("leaf", ObjectClass::kLeaf, {0.16, 0.42, 0.10}, CapsicumLeafTexture());
+  b.fruit = mesh.AddMaterial("frt_green", ObjectClass::kFruit, {0.20, 0.50, 0.12});
+  b.peduncle = mesh.AddMaterial("peduncle", ObjectClass::kRigid, {0.25, 0.45, 0.15});
+  const std::uint32_t ripe = mesh.AddMaterial("frt_red", ObjectClass::kFruit, {0.78, 0.06, 0.04});
   plant.mesh.materials[ripe].ooi = true;
   const double h0 = random.Uniform(0.16, 0.22);
   const Vector3d lean = Draw(&random, {-0.1, 0.1}, {-0.1, 0.1}, {1.0, 1.0});
@@ -436,13 +437,13 @@ GeneratedPlant MakeVine(const PlantParams& params, SceneRandom& random) {
   GeneratedPlant plant;
   MeshBuilder mesh(&plant.mesh, params);
   VineBuilder b{mesh, random, params, 0, 0, 0, 0, 0, 0, 0, {}, 0, 0};
-  b.cane = mesh.AddMaterial("cane", {0.45, 0.30, 0.15});
-  b.wire = mesh.AddMaterial("wire", {0.60, 0.60, 0.62});
-  b.leaf = mesh.AddMaterial("leaf", {0.20, 0.45, 0.12}, VineLeafTexture());
-  b.berry = mesh.AddMaterial("berry", {0.30, 0.10, 0.38});
-  b.stalk = mesh.AddMaterial("stalk", {0.35, 0.45, 0.20});
-  b.stalk_red = mesh.AddMaterial("stalk_red", {0.80, 0.06, 0.05});
-  b.petiole = mesh.AddMaterial("petiole", {0.30, 0.50, 0.18});
+  b.cane = mesh.AddMaterial("cane", ObjectClass::kRigid, {0.45, 0.30, 0.15});
+  b.wire = mesh.AddMaterial("wire", ObjectClass::kRigid, {0.60, 0.60, 0.62});
+  b.leaf = mesh.AddMaterial("leaf", ObjectClass::kLeaf, {0.20, 0.45, 0.12}, VineLeafTexture());
+  b.berry = mesh.AddMaterial("berry", ObjectClass::kFruit, {0.30, 0.10, 0.38});
+  b.stalk = mesh.AddMaterial("stalk", ObjectClass::kRigid, {0.35, 0.45, 0.20});
+  b.stalk_red = mesh.AddMaterial("stalk_red", ObjectClass::kRigid, {0.80, 0.06, 0.05});
+  b.petiole = mesh.AddMaterial("petiole", ObjectClass::kRigid, {0.30, 0.50, 0.18});
   plant.mesh.materials[b.stalk_red].ooi = true;
   // The cane along y at 0.45 m, the wire above it.
   std::vector<Vector3d> cane;

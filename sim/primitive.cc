@@ -6,6 +6,12 @@
 
 namespace unveil {
 
+ObjectClass ClassOf(const Primitive& p) {
+  if (p.ooi) return ObjectClass::kOoi;
+  if (p.object_class) return *p.object_class;
+  return p.shape == PrimitiveShape::kDisc ? ObjectClass::kLeaf : ObjectClass::kRigid;
+}
+
 void ValidatePrimitive(const Primitive& p) {
   const std::string who = "primitive '" + p.name + "'";
   UNVEIL_THROW_UNLESS(p.X_WP.matrix().allFinite(), who << ": pose must be finite");

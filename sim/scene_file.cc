@@ -55,6 +55,18 @@ PrimitiveShape ShapeOf(const Reader& reader, const YAML::Node& node, const std::
   return PrimitiveShape::kSphere;
 }
 
+// The optional `class:` of a primitive, a mesh or a material rule.
+std::optional<ObjectClass> ClassField(const Reader& reader, const YAML::Node& map, const std::string& where) {
+  const YAML::Node node = map["class"];
+  if (!node.IsDefined()) return std::nullopt;
+  const std::string name = reader.Text(node, where + ": class");
+  const std::optional<ObjectClass> object_class = ParseObjectClass(name);
+  UNVEIL_THROW_UNLESS(object_class, reader.At(node) << ": " << where << ": class must be "
+                                                    << ListOfChoices({ObjectClassNames().begin(), ObjectClassNames().end()})
+                                                    << ", got '" << name << "'");
+  return object_class;
+}
+
 Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index) {
   std::string where = "primitives[" + std::to_string(index) + "]";
   UNVEIL_THROW_UNLESS(node.IsMap(), reader.At(node) << ": " << where << ": expected a map");
@@ -62,7 +74,7 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
   p.name = node["name"].IsDefined() ? reader.Text(node["name"], where + ": name") : "#" + std::to_string(index);
   where += " '" + p.name + "'";
   reader.OnlyKeys(node, {"name", "shape", "position", "rpy", "radius", "half_extents", "half_length",
-                         "semi_axes", "color", "ooi"}, where);
+                         "semi_axes", "color", "ooi", "class"}, where);
   p.shape = ShapeOf(reader, reader.Required(node, "shape", where), where);
   p.X_WP = PoseOf(reader, node, where);
   switch (p.shape) {
@@ -91,6 +103,7 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
       UNVEIL_THROW_UNLESS(false, reader.At(node["ooi"]) << ": " << where << ": ooi must be true or false");
     }
   }
+  p.object_class = ClassField(reader, node, where);
   try {
     ValidatePrimitive(p);
   } catch (const InputError& e) {
@@ -139,7 +152,8 @@ std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::N
   MeshFileOptions options;
   options.name = node["name"].IsDefined() ? reader.Text(node["name"], where + ": name") : "#" + std::to_string(index);
   where += " '" + options.name + "'";
-  reader.OnlyKeys(node, {"name", "file", "position", "rpy", "scale", "ooi", "materials", "invert_opacity"}, where);
+  reader.OnlyKeys(node, {"name", "file", "position", "rpy", "scale", "ooi", "class", "materials", "invert_opacity"},
+                  where);
   std::string file = reader.Text(reader.Required(node, "file", where), where + ": file");
   if (!file.empty() && file[0] != '/') file = FolderOf(reader.path) + "/" + file;
   options.X_WM = PoseOf(reader, node, where);
@@ -147,6 +161,7 @@ std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::N
   UNVEIL_THROW_UNLESS(options.scale > 0.0, reader.At(node["scale"]) << ": " << where << ": scale must be > 0, got "
                                                                     << options.scale);
   options.ooi = Flag(reader, node, "ooi", where, options.ooi);
+  options.object_class = ClassField(reader, node, where);
   options.invert_opacity = Flag(reader, node, "invert_opacity", where, options.invert_opacity);
   if (node["materials"].IsDefined()) {
     const YAML::Node rules = node["materials"];
@@ -154,10 +169,11 @@ std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::N
     for (std::size_t r = 0; r < rules.size(); ++r) {
       const std::string rule_where = where + ": materials[" + std::to_string(r) + "]";
       reader.Map(rules[r], rule_where);
-      reader.OnlyKeys(rules[r], {"match", "ooi", "color"}, rule_where);
+      reader.OnlyKeys(rules[r], {"match", "ooi", "class", "color"}, rule_where);
       MaterialRule rule;
       rule.pattern = reader.Text(reader.Required(rules[r], "match", rule_where), rule_where + ": match");
       if (rules[r]["ooi"].IsDefined()) rule.ooi = Flag(reader, rules[r], "ooi", rule_where, false);
+      rule.object_class = ClassField(reader, rules[r], rule_where);
       if (rules[r]["color"].IsDefined()) {
         rule.color_rgb = reader.Vector<3>(rules[r]["color"], rule_where + ": color");
         UNVEIL_THROW_UNLESS((rule.color_rgb->array() >= 0.0).all() && (rule.color_rgb->array() <= 1.0).all(),
@@ -204,8 +220,20 @@ SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& prog
   scene.roi_radius = roi.radius;
 
   const YAML::Node robot = reader.Required(root, "robot", "scene");
-  reader.OnlyKeys(robot, {"base", "start_joints"}, "robot");
+  reader.OnlyKeys(robot, {"base", "start_joints", "tool"}, "robot");
   if (robot["base"].IsDefined()) scene.X_WB = Pose(reader, robot["base"], "robot: base");
+  if (robot["tool"].IsDefined()) {
+    const YAML::Node tool = robot["tool"];
+    reader.Map(tool, "robot: tool");
+    reader.OnlyKeys(tool, {"radius", "length"}, "robot: tool");
+    scene.bodies.tool_radius = reader.Number(tool, "radius", "robot: tool", scene.bodies.tool_radius);
+    scene.bodies.tool_length = reader.Number(tool, "length", "robot: tool", scene.bodies.tool_length);
+    try {
+      ValidateBodyParams(scene.bodies);
+    } catch (const InputError& e) {
+      RethrowWithContext(e, reader.At(tool) + ": ");
+    }
+  }
   const Eigen::Matrix<double, 6, 1> q_deg =
       reader.Vector<6>(reader.Required(robot, "start_joints", "robot"), "robot: start_joints");
   scene.start_joints = q_deg * kDeg;

@@ -7,7 +7,8 @@
 ///
 /// Format (lengths in metres, angles in degrees, colours RGB in [0, 1]):
 ///   roi: {center: [x, y, z], radius: r}
-///   robot: {base: {position: [x, y, z], rpy: [r, p, y]}, start_joints: [q1, ..., q6]}
+///   robot: {base: {position: [x, y, z], rpy: [r, p, y]}, start_joints: [q1, ..., q6],
+///           tool: {radius: 0.02, length: 0.06}}   # a capsule on the flange; length 0: none
 ///   camera: {mount: {position: [...], rpy: [...]},    # the camera in the flange frame
 ///            width: 1280, height: 720, fx: 910, fy: 910, cx: 640, cy: 360,
 ///            stride: 5, depth_noise: 0, color_noise: 0, seed: 1,
@@ -16,14 +17,18 @@
 ///                               # default: analytic, embree with meshes
 ///   primitives:
 ///     - {name: stalk, shape: cylinder, position: [...], rpy: [...], radius: 0.004,
-///        half_length: 0.02, color: [0.85, 0.05, 0.05], ooi: true}
+///        half_length: 0.02, color: [0.85, 0.05, 0.05], ooi: true,
+///        class: rigid}    # leaf, rigid, fruit, ooi or env, for the collision
+///                         # accounting (lib/loop/contact.h); by default the
+///                         # OOI's is ooi, a disc's leaf, any other's rigid
 ///   shapes and their size fields: sphere (radius), box (half_extents: [x, y, z]),
 ///   cylinder and capsule (radius, half_length; axis z), disc (semi_axes: [a, b];
 ///   a flat ellipse in its xy plane, for leaves).
 ///   meshes:                 # triangle meshes (sim/mesh_file.h: formats, units, cuts)
 ///     - {name: plant, file: plant.dae,   # relative to the scene file's folder
 ///        position: [...], rpy: [...], scale: 1, ooi: false, invert_opacity: false,
-///        materials: [{match: "frt", ooi: true, color: [0.8, 0.1, 0.1]}]}
+///        class: rigid,    # every material's; by default a cut one's leaf
+///        materials: [{match: "frt", ooi: true, class: fruit, color: [0.8, 0.1, 0.1]}]}
 ///   A scene has primitives, meshes or both, and some OOI among them.
 /// rpy is roll, pitch, yaw about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
 
@@ -36,7 +41,8 @@
 
 #include "sim/raycast_camera.h"
 #include "sim/scene_geometry.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
+#include "lib/robot/ur5e_bodies.h"
 
 namespace unveil {
 
@@ -48,6 +54,7 @@ struct SceneDescription {
   Eigen::Isometry3d X_WB{Eigen::Isometry3d::Identity()};  ///< robot base
   Joints start_joints{Joints::Zero()};                    ///< rad
   Eigen::Isometry3d X_EC{Eigen::Isometry3d::Identity()};  ///< camera mount
+  Ur5eBodyParams bodies;  ///< the tool on the flange (the collision model)
   RaycastCameraParams camera;
 };
 

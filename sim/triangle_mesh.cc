@@ -6,6 +6,12 @@
 
 namespace unveil {
 
+ObjectClass ClassOf(const MeshMaterial& m) {
+  if (m.ooi) return ObjectClass::kOoi;
+  if (m.object_class) return *m.object_class;
+  return m.cuts() ? ObjectClass::kLeaf : ObjectClass::kRigid;
+}
+
 bool MeshMaterial::Opaque(const Eigen::Vector2f& uv) const {
   const std::uint8_t* texel = nullptr;
   switch (opacity_source) {

@@ -11,11 +11,13 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "lib/loop/contact.h"
 #include "sim/texture.h"
 
 namespace unveil {
@@ -36,6 +38,7 @@ struct MeshMaterial {
   OpacitySource opacity_source{OpacitySource::kOpaque};
   bool opaque_at_zero{false};  ///< the opacity value is a transparency (A_ZERO, RGB_ZERO)
   bool ooi{false};             ///< part of the object of interest
+  std::optional<ObjectClass> object_class;  ///< for the collision accounting; none: ClassOf()'s default
 
   bool cuts() const { return opacity_source != OpacitySource::kOpaque; }
   /// Whether the surface is there at texture coordinate uv (opacity ≥ 1/2).
@@ -43,6 +46,11 @@ struct MeshMaterial {
   /// The colour at texture coordinate uv, each in [0, 1].
   Eigen::Vector3d ColorAt(const Eigen::Vector2f& uv) const;
 };
+
+/// The material's class for the collision accounting: the OOI's is kOoi;
+/// else its own, if set; else a material with an alpha cut is a leaf (cut
+/// quads are how plant models draw leaves) and any other rigid.
+ObjectClass ClassOf(const MeshMaterial& material);
 
 struct TriangleMesh {
   std::string name;  ///< the scene's name for it

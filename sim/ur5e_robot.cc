@@ -1,5 +1,6 @@
 #include "sim/ur5e_robot.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/LU>
@@ -35,6 +36,35 @@ void SimulatedUr5e::Record(StepRecord* record) const {
   arm.joint_speed_scale = command_.speed_scale;
   arm.at_position_limit = command_.at_position_limit;
   record->arm = arm;
+  if (!scene_) return;
+  const std::vector<PlacedBody> placed = PlaceBodies(model_, bodies_, q_);
+  std::vector<BodyClearance> all(bodies_.size());
+  for (const auto& [i, j] : self_pairs_) {
+    const double d = SignedDistance(placed[static_cast<std::size_t>(i)], placed[static_cast<std::size_t>(j)]);
+    all[static_cast<std::size_t>(i)].to_self = std::min(all[static_cast<std::size_t>(i)].to_self, d);
+    all[static_cast<std::size_t>(j)].to_self = std::min(all[static_cast<std::size_t>(j)].to_self, d);
+  }
+  ContactStep contact;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_[b].fixed()) continue;  // the base stands where it was put
+    all[b].to_class = scene_->Clearance(placed[b]);
+    contact.bodies.push_back(all[b]);
+  }
+  record->contact = std::move(contact);
+}
+
+void SimulatedUr5e::MonitorCollisions(std::shared_ptr<const SceneCollision> scene, const Ur5eBodyParams& params) {
+  scene_ = std::move(scene);
+  bodies_ = Ur5eBodies(model_, params);
+  self_pairs_ = SelfCollisionPairs(model_, bodies_);
+}
+
+std::vector<std::string> MovingBodyNames(const std::vector<RobotBody>& bodies) {
+  std::vector<std::string> names;
+  for (const RobotBody& b : bodies) {
+    if (!b.fixed()) names.push_back(b.name);
+  }
+  return names;
 }
 
 }  // namespace unveil

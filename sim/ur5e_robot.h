@@ -5,9 +5,15 @@
 /// the joint limits (sim/ur5e.h), integrated over each control period. The
 /// in-process experiment and unveil-sim's LCM node drive the same arm.
 
+#include <memory>
+#include <utility>
+#include <vector>
+
 #include "lib/controller/view_scorer.h"
 #include "lib/loop/robot.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
+#include "lib/robot/ur5e_bodies.h"
+#include "sim/scene_collision.h"
 
 namespace unveil {
 
@@ -19,8 +25,17 @@ class SimulatedUr5e final : public Robot {
   void SetVelocity(const Twist& V_C) override { command_ = ComputeJointVelocity(model_, q_, V_C); }
   /// q ← clamp(q + q̇ dt) (ApplyJointCommand).
   void Advance(double dt) override { ApplyJointCommand(model_, command_, dt, &q_); }
-  /// q (before the step's motion), σ_min, the speed scale, a joint at its limit.
+  /// q (before the step's motion), σ_min, the speed scale, a joint at its
+  /// limit; with MonitorCollisions(), the clearances of its moving bodies
+  /// (all but the base) to the scene and to itself.
   void Record(StepRecord* record) const override;
+
+  /// From now on, each step's record holds the clearances of the bodies
+  /// Ur5eBodies(model, params) to `scene`, and to the pairs of
+  /// SelfCollisionPairs().
+  void MonitorCollisions(std::shared_ptr<const SceneCollision> scene, const Ur5eBodyParams& params = {});
+  /// The monitored bodies (empty without MonitorCollisions()).
+  const std::vector<RobotBody>& bodies() const { return bodies_; }
 
   const Joints& q() const { return q_; }
   /// What the arm makes of the current command.
@@ -31,7 +46,14 @@ class SimulatedUr5e final : public Robot {
   Ur5eModel model_;
   Joints q_;
   JointCommand command_;
+  std::shared_ptr<const SceneCollision> scene_;
+  std::vector<RobotBody> bodies_;
+  std::vector<std::pair<int, int>> self_pairs_;
 };
+
+/// The moving bodies of `bodies` (all but the fixed ones), in order: the
+/// bodies a ContactStep lists.
+std::vector<std::string> MovingBodyNames(const std::vector<RobotBody>& bodies);
 
 /// The manipulability |det J(q)| of the arm at joints q (J: the camera
 /// Jacobian, 6x6).

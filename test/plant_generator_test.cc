@@ -84,7 +84,7 @@ TEST_P(PlantGenerator, TheObjFilesReadBackAsThePlant) {
   SavePlantObj(plant.mesh, dir, "plant");
   MeshFileOptions options;
   options.name = "plant";
-  options.materials.push_back({"^(frt_red|stalk_red)$", true, std::nullopt});
+  options.materials.push_back({"^(frt_red|stalk_red)$", true, std::nullopt, std::nullopt});
   const TriangleMesh read = LoadMeshFile(dir + "/plant.obj", options);
   std::filesystem::remove_all(dir);
   EXPECT_EQ(read.triangles.size(), plant.mesh.triangles.size());

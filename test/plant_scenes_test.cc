@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "sim/raycast_camera.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 #include "test/error_message.h"
 
 namespace unveil {

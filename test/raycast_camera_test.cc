@@ -7,7 +7,7 @@
 
 #include "lib/common/check.h"
 #include "sim/scene_file.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 
 namespace unveil {
 namespace {

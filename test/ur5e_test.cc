@@ -1,4 +1,4 @@
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 
 #include <cmath>
 #include <random>

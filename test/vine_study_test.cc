@@ -6,7 +6,7 @@
 #include <filesystem>
 #include "lib/common/field_table.h"
 #include "lib/loop/step_record.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 #include "sim/raycast_camera.h"
 #include "test/temp_path.h"
 #include <opencv2/core.hpp>

@@ -57,26 +57,39 @@ bool ParseCell(const std::string& cell, bool* value);
 bool ParseCell(const std::string& cell, long long* value);
 bool ParseCell(const std::string& cell, double* value);
 
-/// A field bound to a member of the record (bool, an integer type, double
-/// or std::optional<double>, whose nullopt is missing), written and read
+namespace internal {
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+}  // namespace internal
+
+/// A field bound to a member of the record (bool, an integer type, double,
+/// or a std::optional of one, whose nullopt is missing), written and read
 /// back through it.
 template <typename Record, typename T>
 Field<Record> MemberField(std::string name, std::string unit, T Record::*member) {
   Field<Record> field;
   field.name = std::move(name);
   field.unit = std::move(unit);
-  if constexpr (std::is_same_v<T, std::optional<double>>) {
-    field.get = [member](const Record& r) -> FieldValue {
-      return (r.*member) ? FieldValue(*(r.*member)) : FieldValue(kMissing);
+  if constexpr (internal::IsOptional<T>::value) {
+    // The value's own field, on a record holding just it.
+    using Value = typename T::value_type;
+    struct Holder {
+      Value value{};
     };
-    field.set = [member](const std::string& cell, Record* r) {
-      double v = 0.0;
+    const Field<Holder> inner = MemberField<Holder, Value>("", "", &Holder::value);
+    field.get = [member, get = inner.get](const Record& r) -> FieldValue {
+      return (r.*member) ? get(Holder{*(r.*member)}) : FieldValue(kMissing);
+    };
+    field.set = [member, set = inner.set](const std::string& cell, Record* r) {
       if (cell.empty()) {
         r->*member = std::nullopt;
         return true;
       }
-      if (!ParseCell(cell, &v)) return false;
-      r->*member = v;
+      Holder holder;
+      if (!set(cell, &holder)) return false;
+      r->*member = holder.value;
       return true;
     };
   } else {
@@ -106,6 +119,31 @@ Field<Record> MemberField(std::string name, std::string unit, T Record::*member)
 
 template <typename Record>
 using FieldTable = std::vector<Field<Record>>;
+
+/// The fields of a part held as std::optional by a larger record: each
+/// missing while the part is absent; reading a cell makes the part.
+template <typename Record, typename Part>
+FieldTable<Record> OptionalPartFields(const FieldTable<Part>& part_fields, std::optional<Part> Record::*member) {
+  FieldTable<Record> table;
+  for (const Field<Part>& f : part_fields) {
+    Field<Record> field;
+    field.name = f.name;
+    field.unit = f.unit;
+    field.precision = f.precision;
+    field.get = [member, get = f.get](const Record& r) -> FieldValue {
+      return (r.*member) ? get(*(r.*member)) : FieldValue(kMissing);
+    };
+    if (f.set) {
+      field.set = [member, set = f.set](const std::string& cell, Record* r) {
+        if (cell.empty()) return true;  // the part stays as it is (absent, or made by another cell)
+        if (!(r->*member)) (r->*member).emplace();
+        return set(cell, &*(r->*member));
+      };
+    }
+    table.push_back(std::move(field));
+  }
+  return table;
+}
 
 /// `value` as a CSV cell (quoted when it holds a comma, a quote or a newline).
 std::string FormatCsvCell(const FieldValue& value, int precision);

@@ -22,6 +22,11 @@ void RunMetrics::Add(const StepRecord& s) {
   max_angular_speed = std::max(max_angular_speed, s.twist.tail<3>().norm());
   nearest_obstacle = std::min(nearest_obstacle, d.nearest_obstacle);
   if (!time_to_unveil && s.unveiled.value_or(false)) time_to_unveil = s.t;
+  if (s.arm) joint_limit_steps = joint_limit_steps.value_or(0) + (s.arm->at_position_limit ? 1 : 0);
+  if (s.contact) {
+    if (!collisions) collisions.emplace();
+    collisions->Add(*s.contact, s.t);
+  }
   const Eigen::Vector3d position = s.X_WC.translation();
   if (!have_first_) {
     have_first_ = true;

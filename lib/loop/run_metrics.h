@@ -9,6 +9,8 @@
 
 #include <Eigen/Geometry>
 
+#include "lib/loop/contact.h"
+
 namespace unveil {
 
 struct StepRecord;
@@ -28,6 +30,10 @@ struct RunMetrics {
   /// The first time a step's record said `unveiled` (s); none if never, or
   /// if the sensor does not know.
   std::optional<double> time_to_unveil;
+  /// Steps where the arm held a joint at its position limit; none without an arm.
+  std::optional<long long> joint_limit_steps;
+  /// The collision accounting, where the robot gives it (StepRecord::contact).
+  std::optional<CollisionMetrics> collisions;
   RunMetrics();
   void Add(const StepRecord& step);
 

@@ -75,6 +75,15 @@ FieldTable<Record> MakeStepFields() {
   t.push_back({"at_position_limit", "", 0, [](const Record& r) -> FieldValue {
                  return r.arm ? FieldValue(r.arm->at_position_limit) : FieldValue(kMissing);
                }});
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    t.push_back({"clearance_" + ObjectClassNames()[static_cast<std::size_t>(c)], "m", 0,
+                 [c](const Record& r) -> FieldValue {
+                   return r.contact ? FieldValue(r.contact->Clearance(static_cast<ObjectClass>(c))) : FieldValue(kMissing);
+                 }});
+  }
+  t.push_back({"clearance_self", "m", 0, [](const Record& r) -> FieldValue {
+                 return r.contact ? FieldValue(r.contact->SelfClearance()) : FieldValue(kMissing);
+               }});
   t.push_back({"frame", "", 0, [](const Record& r) { return Optional(r.frame); }});
   t.push_back({"file", "", 0, [](const Record& r) -> FieldValue {
                  return r.file ? FieldValue(*r.file) : FieldValue(kMissing);
@@ -100,7 +109,8 @@ std::vector<std::string> RunCsvColumns() {
   return {"t",  "q1", "q2", "q3", "q4", "q5", "q6", "px", "py", "pz", "qw", "qx", "qy", "qz", "n_ooi",
           "n_obstacle", "dist_roi", "theta", "vx", "vy", "vz", "wx", "wy", "wz", "active_pairs", "min_r_hat",
           "visible_ooi_px", "segmented_ooi_px", "new_frame", "status", "sigma_min", "joint_speed_scale",
-          "at_position_limit"};
+          "at_position_limit", "clearance_leaf", "clearance_rigid", "clearance_fruit", "clearance_ooi",
+          "clearance_env", "clearance_self"};
 }
 
 std::vector<std::string> TrajectoryCsvColumns() {

@@ -17,6 +17,7 @@
 #include "lib/controller/servo_controller.h"
 #include "lib/controller/types.h"
 #include "lib/controller/unveil_task.h"
+#include "lib/loop/contact.h"
 
 namespace unveil {
 
@@ -44,6 +45,9 @@ struct StepRecord {
   UnveilDiagnostics diagnostics;
   // The robot, when it has joints.
   std::optional<ArmStep> arm;
+  /// A simulated robot's clearances to the scene and to itself (before the
+  /// step's motion).
+  std::optional<ContactStep> contact;
   // The sensor's own figures, where it has them.
   std::optional<int> visible;           ///< paper study: OOI samples visible
   std::optional<int> visible_ooi_px;    ///< camera: ground-truth OOI pixels of the last frame
@@ -68,7 +72,10 @@ void RecordController(const ServoController& controller, StepRecord* record);
 /// unveil+, mts's climb, nbv's motion to its goal, zero for reach),
 /// saturation_scale, cloud_age (s), status, new_frame, visible,
 /// visible_ooi_px, segmented_ooi_px, unoccluded_ooi_px, unveiled, sigma_min, joint_speed_scale,
-/// at_position_limit, frame, file.
+/// at_position_limit, clearance_leaf, clearance_rigid, clearance_fruit,
+/// clearance_ooi, clearance_env, clearance_self (m: the smallest signed
+/// clearance of the robot's bodies, lib/loop/contact.h; missing without the
+/// accounting), frame, file.
 const FieldTable<StepRecord>& StepFields();
 
 /// The columns of each per-step output.

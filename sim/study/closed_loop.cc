@@ -47,6 +47,9 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step) {
   config.Validate();
   SimulatedUr5e arm(RobotOf(config.scene), config.scene.start_joints);
+  if (config.account_collisions) {
+    arm.MonitorCollisions(std::make_shared<const SceneCollision>(config.scene.geometry), config.scene.bodies);
+  }
   CameraSensor camera(config.scene.geometry, config.scene.camera, config.segmentation, config.faults,
                       config.depth_cleaning);
   if (config.unveiled_ratio) camera.JudgeUnveiling(*config.unveiled_ratio);
@@ -70,6 +73,7 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
   }
   ClosedLoopResult result;
   result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step);
+  result.body_names = MovingBodyNames(arm.bodies());
   result.first = camera.first();
   result.last = camera.last();
   return result;

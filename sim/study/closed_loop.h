@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/servo_loop.h"
@@ -40,6 +41,9 @@ struct ClosedLoopConfig {
   /// JudgeUnveiling) at this ratio: the run's time to unveil, and the
   /// first and last frames' unoccluded_ooi_px.
   std::optional<double> unveiled_ratio;
+  /// The collision accounting (StepRecord::contact, RunMetrics::collisions):
+  /// the arm's bodies (the scene's tool) against the scene, every step.
+  bool account_collisions{true};
   void Validate() const;
   /// The task's parameters as run: the scene's ROI radius, the control period.
   UnveilTaskParams TaskParams() const;
@@ -50,6 +54,9 @@ struct ClosedLoopConfig {
 struct ClosedLoopResult {
   ObservedFrame first, last;  ///< the first and the last camera frame of the run
   ServoLoopResult loop;       ///< what the loop reports: duration, settled, final pose, metrics
+  /// The arm's moving bodies, in the order of the collision accounting
+  /// (empty without it).
+  std::vector<std::string> body_names;
 };
 
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,

@@ -7,6 +7,7 @@
 
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
+#include "sim/study/scene_result.h"
 
 namespace unveil {
 namespace {
@@ -46,7 +47,13 @@ const FieldTable<RunSummary>& RunSummaryFields() {
        [](const S& s) -> FieldValue { return s.late_steps ? FieldValue(*s.late_steps) : FieldValue(kMissing); }},
       MemberField<S>("max_lag_s", "s", &S::max_lag_s),
   };
-  return table;
+  static const FieldTable<RunSummary> with_collisions = [] {
+    FieldTable<RunSummary> t = table;
+    for (Field<S>& f : OptionalPartFields(CollisionSummaryFields(), &S::collisions)) t.push_back(std::move(f));
+    t.push_back(MemberField("joint_limit_steps", "", &S::joint_limit_steps));
+    return t;
+  }();
+  return with_collisions;
 }
 
 RunSummary SummarizeRun(const ObservedFrame& first, const ObservedFrame& last, const FinalPose& final_pose,
@@ -68,8 +75,11 @@ RunSummary SummarizeRun(const ObservedFrame& first, const ObservedFrame& last, c
 
 RunSummary SummarizeRun(const ClosedLoopResult& r) {
   const ServoLoopResult& loop = r.loop;
-  return SummarizeRun(r.first, r.last, loop.final_pose, loop.settled, loop.duration, loop.frames, loop.steps,
-                      loop.wall_time_s);
+  RunSummary s = SummarizeRun(r.first, r.last, loop.final_pose, loop.settled, loop.duration, loop.frames,
+                              loop.steps, loop.wall_time_s);
+  if (loop.metrics.collisions) s.collisions = loop.metrics.collisions->Summary();
+  s.joint_limit_steps = loop.metrics.joint_limit_steps;
+  return s;
 }
 
 nlohmann::ordered_json ExperimentSetupJson(const SceneDescription& scene, const SegmentationParams& g) {
@@ -176,8 +186,21 @@ void RunRecordWriter::Finish(nlohmann::ordered_json setup, const nlohmann::order
 }
 
 void RunRecordWriter::Finish(const ClosedLoopConfig& config, const ClosedLoopResult& r) {
-  Finish(ExperimentSetupJson(config.scene, config.segmentation), ClosedLoopParametersJson(config), SummarizeRun(r),
-         r.first, r.last);
+  nlohmann::ordered_json setup = ExperimentSetupJson(config.scene, config.segmentation);
+  if (const auto& c = r.loop.metrics.collisions) {
+    // Each body's smallest clearances (body_clearance.csv's columns but the seed).
+    const FieldTable<BodyClearanceRow> fields = [] {
+      FieldTable<BodyClearanceRow> t = BodyClearanceFields();
+      t.erase(t.begin());
+      return t;
+    }();
+    nlohmann::ordered_json bodies = nlohmann::ordered_json::array();
+    for (std::size_t b = 0; b < c->min_clearance.size() && b < r.body_names.size(); ++b) {
+      bodies.push_back(ToJsonObject(BodyClearanceRow{0, r.body_names[b], c->min_clearance[b]}, fields));
+    }
+    setup["body_clearance"] = bodies;
+  }
+  Finish(std::move(setup), ClosedLoopParametersJson(config), SummarizeRun(r), r.first, r.last);
 }
 
 }  // namespace unveil

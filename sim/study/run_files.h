@@ -33,6 +33,10 @@ struct RunSummary {
   /// Missing for a run that is not paced (the in-process experiment).
   std::optional<long long> late_steps;
   std::optional<double> max_lag_s;
+  /// The collision accounting and the steps at a joint limit, where the run
+  /// has them (scene_result.h's SceneResult has the same).
+  std::optional<CollisionSummary> collisions;
+  std::optional<long long> joint_limit_steps;
 };
 const FieldTable<RunSummary>& RunSummaryFields();
 /// The summary of a run from its first and last frames and the loop's

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace unveil {
 
-void FillFromLoop(const ServoLoopResult& loop, SceneResult* r) {
+void FillFromLoop(const ServoLoopResult& loop, SceneResult* r, const std::vector<std::string>& body_names) {
   r->steps = static_cast<int>(loop.steps);
   r->settled = loop.settled;
   r->duration = loop.duration;
@@ -24,6 +25,53 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* r) {
   r->controller_time_s = loop.controller_time_s;
   r->frame_time_s = loop.frame_time_s;
   r->frame_time_max_s = loop.frame_time_max_s;
+  r->joint_limit_steps = loop.metrics.joint_limit_steps;
+  if (const auto& c = loop.metrics.collisions) {
+    r->collisions = c->Summary();
+    r->body_clearance = c->min_clearance;
+    r->body_names = body_names;
+    if (r->body_names.size() != r->body_clearance.size()) {
+      throw std::logic_error("FillFromLoop: " + std::to_string(body_names.size()) + " body names for " +
+                             std::to_string(r->body_clearance.size()) + " bodies");
+    }
+  }
+}
+
+const FieldTable<BodyClearanceRow>& BodyClearanceFields() {
+  using B = BodyClearanceRow;
+  static const FieldTable<BodyClearanceRow> table = [] {
+    FieldTable<BodyClearanceRow> t = {MemberField("seed", "", &B::seed)};
+    Field<B> body;
+    body.name = "body";
+    body.get = [](const B& b) -> FieldValue { return b.body; };
+    body.set = [](const std::string& cell, B* b) {
+      b->body = cell;
+      return !cell.empty();
+    };
+    t.push_back(body);
+    for (int c = 0; c <= kObjectClassCount; ++c) {  // the classes, then the robot itself
+      Field<B> field;
+      field.name = "clearance_" + (c < kObjectClassCount ? ObjectClassNames()[static_cast<std::size_t>(c)] : "self");
+      field.unit = "m";
+      const std::size_t i = static_cast<std::size_t>(c);
+      const bool self = c == kObjectClassCount;
+      field.get = [i, self](const B& b) -> FieldValue { return self ? b.clearance.to_self : b.clearance.to_class[i]; };
+      field.set = [i, self](const std::string& cell, B* b) {
+        return ParseCell(cell, self ? &b->clearance.to_self : &b->clearance.to_class[i]);
+      };
+      t.push_back(field);
+    }
+    return t;
+  }();
+  return table;
+}
+
+std::vector<BodyClearanceRow> BodyClearanceRows(const std::vector<SceneResult>& results) {
+  std::vector<BodyClearanceRow> rows;
+  for (const SceneResult& r : results) {
+    for (std::size_t b = 0; b < r.body_clearance.size(); ++b) rows.push_back({r.seed, r.body_names[b], r.body_clearance[b]});
+  }
+  return rows;
 }
 
 StudyTiming TimingOf(const std::vector<SceneResult>& results, double wall_time_s) {
@@ -60,7 +108,13 @@ const FieldTable<SceneResult>& SceneResultFields() {
       MemberField("time_to_unveil", "s", &R::time_to_unveil),
       MemberField("frames", "", &R::frames),
   };
-  return table;
+  static const FieldTable<SceneResult> with_collisions = [] {
+    FieldTable<SceneResult> t = table;
+    for (Field<R>& f : OptionalPartFields(CollisionSummaryFields(), &R::collisions)) t.push_back(std::move(f));
+    t.push_back(MemberField("joint_limit_steps", "", &R::joint_limit_steps));
+    return t;
+  }();
+  return with_collisions;
 }
 
 StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTiming& timing) {
@@ -78,6 +132,7 @@ StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTimin
   int successes = 0;
   long long saturated = 0, steps = 0, frames = 0;
   double unveil_time_sum = 0.0;
+  int accounted = 0;  // scenes with the collision accounting
   for (const SceneResult& r : results) {
     frames += r.frames;
     if (r.time_to_unveil) {
@@ -101,6 +156,27 @@ StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTimin
     summary.path_length_mean += r.path_length;
     summary.max_roll_change = std::max(summary.max_roll_change, r.max_roll_change);
     summary.nearest_obstacle = std::min(summary.nearest_obstacle, r.nearest_obstacle);
+    if (r.joint_limit_steps) {
+      summary.joint_limit_runs = summary.joint_limit_runs.value_or(0) + (*r.joint_limit_steps > 0 ? 1 : 0);
+    }
+    if (const auto& c = r.collisions) {
+      ++accounted;
+      const auto least = [&c](std::optional<double>* into, ObjectClass k) {
+        const double value = c->clearance[static_cast<std::size_t>(k)];
+        *into = std::min(into->value_or(value), value);
+      };
+      summary.collision_runs = summary.collision_runs.value_or(0) + (c->collision() ? 1 : 0);
+      summary.leaf_contact_runs = summary.leaf_contact_runs.value_or(0) + (c->leaf_contact() ? 1 : 0);
+      summary.self_collision_runs = summary.self_collision_runs.value_or(0) + (c->self_collision() ? 1 : 0);
+      summary.max_penetration = std::max(summary.max_penetration.value_or(0.0), c->max_penetration);
+      least(&summary.clearance_rigid, ObjectClass::kRigid);
+      least(&summary.clearance_ooi, ObjectClass::kOoi);
+      least(&summary.clearance_leaf, ObjectClass::kLeaf);
+    }
+  }
+  if (accounted > 0) {
+    summary.collision_run_share = static_cast<double>(*summary.collision_runs) / accounted;
+    summary.leaf_contact_run_share = static_cast<double>(*summary.leaf_contact_runs) / accounted;
   }
   const double count = static_cast<double>(results.size());
   summary.success_rate = successes / count;
@@ -150,6 +226,16 @@ const FieldTable<StudySummary>& StudySummaryFields() {
       MemberField("nearest_obstacle", "m", &S::nearest_obstacle),
       MemberField("scenes_unveiled", "", &S::scenes_unveiled),
       MemberField("time_to_unveil_mean_s", "s", &S::time_to_unveil_mean_s),
+      MemberField("collision_runs", "", &S::collision_runs),
+      MemberField("collision_run_share", "", &S::collision_run_share),
+      MemberField("leaf_contact_runs", "", &S::leaf_contact_runs),
+      MemberField("leaf_contact_run_share", "", &S::leaf_contact_run_share),
+      MemberField("self_collision_runs", "", &S::self_collision_runs),
+      MemberField("joint_limit_runs", "", &S::joint_limit_runs),
+      MemberField("max_penetration", "m", &S::max_penetration),
+      MemberField("clearance_rigid", "m", &S::clearance_rigid),
+      MemberField("clearance_ooi", "m", &S::clearance_ooi),
+      MemberField("clearance_leaf", "m", &S::clearance_leaf),
       MemberField("wall_time_s", "s", &S::wall_time_s),
       MemberField("controller_time_s", "s", &S::controller_time_s),
       MemberField("frame_time_s", "s", &S::frame_time_s),

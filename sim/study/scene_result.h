@@ -4,6 +4,7 @@
 /// (summary.json), with their field tables: the same writer and spellings
 /// as every other table (lib/common/field_table.h).
 
+#include <array>
 #include <cstdint>
 #include <fstream>
 #include <optional>
@@ -40,6 +41,15 @@ struct SceneResult {
   /// When the protocol's success criterion first held (s); none if never.
   std::optional<double> time_to_unveil;
   int frames{0};                   ///< clouds given to the controller
+  /// The collision accounting (lib/loop/contact.h; none where the run has
+  /// none, as the free camera's), and the steps with a joint held at its
+  /// limit (none without an arm).
+  std::optional<CollisionSummary> collisions;
+  std::optional<long long> joint_limit_steps;
+  /// Per moving body, its name and smallest clearances (not in scenes.csv:
+  /// the study's body_clearance.csv).
+  std::vector<std::string> body_names;
+  std::vector<BodyClearance> body_clearance;
   /// The controller's compute (wall clock, s; not in scenes.csv: it is the
   /// machine's, not the run's): all of it, and its per-cloud decisions.
   double controller_time_s{0.0};
@@ -48,15 +58,31 @@ struct SceneResult {
 };
 
 /// Fills the loop's figures of a scene: steps, settled, duration, the final
-/// pose and the accumulated metrics (the visibility is the protocol's).
-void FillFromLoop(const ServoLoopResult& loop, SceneResult* result);
+/// pose and the accumulated metrics (the visibility is the protocol's);
+/// `body_names` name the bodies of the collision accounting, if any.
+void FillFromLoop(const ServoLoopResult& loop, SceneResult* result,
+                  const std::vector<std::string>& body_names = {});
 
 /// scenes.csv's columns: seed, initial_visible, final_visible, duration_s
 /// (s), settled, success, min_r_hat (m), final_distance_roi (m), final_theta
 /// (rad), max_linear_speed (m/s), max_angular_speed (rad/s),
 /// saturated_steps, steps, path_length (m), max_roll_change (rad),
-/// nearest_obstacle (m), time_to_unveil (s; empty if never), frames.
+/// nearest_obstacle (m), time_to_unveil (s; empty if never), frames, and the
+/// collision accounting's CollisionSummaryFields() and joint_limit_steps
+/// (each empty where the run has none).
 const FieldTable<SceneResult>& SceneResultFields();
+
+/// A row of body_clearance.csv: one body's smallest clearances in one scene.
+struct BodyClearanceRow {
+  std::uint64_t seed{0};
+  std::string body;
+  BodyClearance clearance;
+};
+/// body_clearance.csv's columns: seed, body, clearance_leaf, _rigid,
+/// _fruit, _ooi, _env, _self (m).
+const FieldTable<BodyClearanceRow>& BodyClearanceFields();
+/// The rows of the results' bodies, scene by scene.
+std::vector<BodyClearanceRow> BodyClearanceRows(const std::vector<SceneResult>& results);
 
 struct StudySummary {
   int scenes{0};
@@ -79,6 +105,14 @@ struct StudySummary {
   int scenes_unveiled{0};               ///< scenes unveiled at some time (success: at the end)
   /// Over scenes_unveiled (s); missing when none.
   std::optional<double> time_to_unveil_mean_s;
+  /// The collision accounting over the scenes that have it (missing when
+  /// none has): the scenes with a collision (contact with anything but a
+  /// leaf, or the arm with itself), with a leaf contact, with a
+  /// self-collision, with a joint at its limit; the shares of the first
+  /// two; the deepest penetration (m) and the smallest clearances (m).
+  std::optional<int> collision_runs, leaf_contact_runs, self_collision_runs, joint_limit_runs;
+  std::optional<double> collision_run_share, leaf_contact_run_share, max_penetration;
+  std::optional<double> clearance_rigid, clearance_ooi, clearance_leaf;
   // The machine's figures (wall clock; not compared between runs):
   double wall_time_s{0.0};
   double controller_time_s{0.0};      ///< in the controller, every scene (s)

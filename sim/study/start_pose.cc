@@ -7,7 +7,7 @@
 #include "lib/common/check.h"
 #include "sim/raycast_camera.h"
 #include "sim/sphere_scenes.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 
 namespace unveil {
 

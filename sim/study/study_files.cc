@@ -1,6 +1,7 @@
 #include "sim/study/study_files.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -15,6 +16,25 @@ void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& res
   std::ofstream out = OpenOutputFile(path);
   CsvTableWriter<SceneResult> writer(&out, SceneResultFields(), path);
   for (const SceneResult& r : results) writer.Write(r);
+}
+
+void WriteBodyClearanceCsv(const std::string& path, const std::vector<SceneResult>& results) {
+  const std::vector<BodyClearanceRow> rows = BodyClearanceRows(results);
+  if (rows.empty()) return;
+  std::ofstream out = OpenOutputFile(path);
+  CsvTableWriter<BodyClearanceRow> writer(&out, BodyClearanceFields(), path);
+  for (const BodyClearanceRow& row : rows) writer.Write(row);
+}
+
+void ReadBodyClearanceCsv(const std::string& path, std::vector<SceneResult>* results) {
+  if (!std::filesystem::exists(path)) return;
+  for (const BodyClearanceRow& row : ReadCsvTable(path, BodyClearanceFields())) {
+    const auto it = std::find_if(results->begin(), results->end(),
+                                 [&](const SceneResult& r) { return r.seed == row.seed; });
+    UNVEIL_THROW_UNLESS(it != results->end(), path << ": seed " << row.seed << " is not a scene of scenes.csv");
+    it->body_names.push_back(row.body);
+    it->body_clearance.push_back(row.clearance);
+  }
 }
 
 std::vector<SceneResult> ReadScenesCsv(const std::string& path) { return ReadCsvTable(path, SceneResultFields()); }
@@ -150,7 +170,9 @@ MergedStudy MergeStudyParts(const std::vector<std::string>& dirs) {
     merged.timing.controller_time_s += number("controller_time_s");
     merged.timing.frame_time_s += number("frame_time_s");
     merged.timing.frame_time_max_s = std::max(merged.timing.frame_time_max_s, 1e-3 * number("compute_frame_max_ms"));
-    for (SceneResult& r : ReadScenesCsv(dir + "/scenes.csv")) merged.results.push_back(r);
+    std::vector<SceneResult> part = ReadScenesCsv(dir + "/scenes.csv");
+    ReadBodyClearanceCsv(dir + "/body_clearance.csv", &part);
+    for (SceneResult& r : part) merged.results.push_back(std::move(r));
   }
   for (std::size_t k = 0; k < have.size(); ++k) {
     UNVEIL_THROW_UNLESS(have[k], "--merge: shard " << k + 1 << "/" << have.size() << " is missing");
@@ -189,7 +211,9 @@ const FieldTable<ComparisonRow>& ComparisonFields() {
     };
     for (const char* name : {"scenes", "success_rate", "final_visible_mean", "scenes_unveiled", "time_to_unveil_mean_s",
                              "duration_mean_s", "unsettled", "path_length_mean", "max_roll_change",
-                             "nearest_obstacle", "compute_step_mean_ms", "compute_frame_mean_ms",
+                             "nearest_obstacle", "collision_runs", "collision_run_share", "leaf_contact_runs",
+                             "leaf_contact_run_share", "self_collision_runs", "max_penetration",
+                             "clearance_rigid", "clearance_ooi", "compute_step_mean_ms", "compute_frame_mean_ms",
                              "compute_frame_max_ms", "wall_time_s"}) {
       t.push_back(from_summary(name));
     }

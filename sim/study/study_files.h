@@ -18,6 +18,12 @@ namespace unveil {
 
 /// PATH: one row per scene (SceneResultFields()).
 void WriteScenesCsv(const std::string& path, const std::vector<SceneResult>& results);
+/// body_clearance.csv (BodyClearanceFields(): each scene's bodies), when
+/// some result has the collision accounting; nothing otherwise.
+void WriteBodyClearanceCsv(const std::string& path, const std::vector<SceneResult>& results);
+/// Gives each result its rows of the body_clearance.csv at `path`, if the
+/// file exists; throws InputError for a row whose seed is not a result's.
+void ReadBodyClearanceCsv(const std::string& path, std::vector<SceneResult>* results);
 /// The rows of a scenes.csv, as written (every number reads back exactly).
 std::vector<SceneResult> ReadScenesCsv(const std::string& path);
 /// PATH: the summary's members, "parameters" (given) and "units" (of the
@@ -68,7 +74,9 @@ struct ComparisonRow {
 /// summary.json has them exactly): protocol, controller, scenes, success_rate,
 /// final_visible_mean, scenes_unveiled, time_to_unveil_mean_s (s), duration_mean_s (s),
 /// unsettled, path_length_mean (m), max_roll_change (rad), nearest_obstacle
-/// (m), compute_step_mean_ms, compute_frame_mean_ms, compute_frame_max_ms
+/// (m), collision_runs, collision_run_share, leaf_contact_runs,
+/// leaf_contact_run_share, self_collision_runs, max_penetration (m),
+/// clearance_rigid, clearance_ooi (m), compute_step_mean_ms, compute_frame_mean_ms, compute_frame_max_ms
 /// (ms), wall_time_s (s).
 const FieldTable<ComparisonRow>& ComparisonFields();
 /// DIR/comparison.csv and DIR/comparison.md (the same table in Markdown).

@@ -269,6 +269,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   const StudySummary s = Summarize(results, wall);
   const std::string dir = flags.out + "/";
   WriteScenesCsv(dir + "scenes.csv", results);
+  WriteBodyClearanceCsv(dir + "body_clearance.csv", results);
   WriteSummaryJson(dir + "summary.json", s, params);
   std::printf("unveil-study: protocol %s (camera perception), %d scenes (seeds %llu..%llu), %s\n",
               flags.protocol.c_str(), s.scenes,
@@ -287,6 +288,7 @@ StudySummary RunMerge(const StudyRequest& flags) {
   std::filesystem::create_directories(flags.out);
   const std::string dir = flags.out + "/";
   WriteScenesCsv(dir + "scenes.csv", merged.results);
+  WriteBodyClearanceCsv(dir + "body_clearance.csv", merged.results);
   WriteSummaryJson(dir + "summary.json", s, merged.parameters);
   std::printf("unveil-study: merged %zu parts of protocol %s, %d scenes\n", flags.merge.size(),
               merged.parameters.value("protocol", std::string("?")).c_str(), s.scenes);

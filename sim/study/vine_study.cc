@@ -11,7 +11,7 @@
 #include "sim/sphere_scenes.h"
 #include "sim/raycast_camera.h"
 #include "sim/scene_file.h"
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 
 namespace unveil {
 
@@ -148,7 +148,7 @@ SceneResult RunVineScene(const VineStudyConfig& config, const SceneDescription& 
   result.initial_visible = Fraction(seen_first, unoccluded_first);
   result.final_visible = Fraction(seen_last, unoccluded_last);
   result.success = unoccluded_last > 0 && seen_last >= config.success_ratio * unoccluded_last;
-  FillFromLoop(r.loop, &result);
+  FillFromLoop(r.loop, &result, r.body_names);
   return result;
 }
 

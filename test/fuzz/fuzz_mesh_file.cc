@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     MeshFileOptions options;
     options.name = "plant";
     options.ooi = true;
-    options.materials.push_back({"leaf", false, Eigen::Vector3d(0.1, 0.6, 0.1)});
+    options.materials.push_back({"leaf", false, Eigen::Vector3d(0.1, 0.6, 0.1), std::nullopt});
     TriangleMesh mesh;
     try {
       mesh = LoadMeshFile(file, options);

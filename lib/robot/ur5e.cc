@@ -1,4 +1,4 @@
-#include "sim/ur5e.h"
+#include "lib/robot/ur5e.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +28,13 @@ vpHomogeneousMatrix ToVisp(const Eigen::Isometry3d& X) {
 }
 
 }  // namespace
+
+std::array<Eigen::Isometry3d, 7> LinkFrames(const Ur5eModel& model, const Joints& q) {
+  std::array<Eigen::Isometry3d, 7> X;
+  X[0] = model.X_WB;
+  for (int i = 0; i < 6; ++i) X[i + 1] = X[i] * DhTransform(q[i], model.d[i], model.a[i], model.alpha[i]);
+  return X;
+}
 
 Eigen::Isometry3d FlangePose(const Ur5eModel& model, const Joints& q) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -40,6 +40,10 @@ struct Ur5eModel {
   double singular_zone{0.05};
 };
 
+/// The frames of the DH chain in the world: [0] the base (X_WB), [i] the
+/// frame after joint i (carried by link i), [6] the flange (X_WE).
+std::array<Eigen::Isometry3d, 7> LinkFrames(const Ur5eModel& model, const Joints& q);
+
 /// X_BE(q): the flange in the base frame.
 Eigen::Isometry3d FlangePose(const Ur5eModel& model, const Joints& q);
 /// X_WC(q): the camera in the world.

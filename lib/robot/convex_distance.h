@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// Exact distances between the convex shapes of a robot's collision model:
+/// points, segments, capsules and boxes. The robot's self-collision and the
+/// safety filter use them; the simulator's scene queries (sim/collision)
+/// use FCL and are checked against these.
+///
+/// A signed distance is the gap between two shapes when they are apart and
+/// minus the penetration when they overlap. For a capsule the penetration is
+/// that of its axis segment's nearest point (exact for a sphere, and for a
+/// capsule whose axis stays outside the other shape).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace unveil {
+
+/// A capsule: the points within `radius` of the segment a_W–b_W.
+struct Capsule {
+  Eigen::Vector3d a_W{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d b_W{Eigen::Vector3d::Zero()};
+  double radius{0.0};
+};
+
+/// A box: half extents along the axes of its pose X_WB, centred on it.
+struct Box {
+  Eigen::Isometry3d X_WB{Eigen::Isometry3d::Identity()};
+  Eigen::Vector3d half_extents{Eigen::Vector3d::Zero()};
+};
+
+/// The closest points of segments p0–p1 and q0–q1: p0 + s (p1 − p0) and
+/// q0 + t (q1 − q0), s and t in [0, 1] (Ericson, Real-Time Collision
+/// Detection, 5.1.9; parallel segments take the first minimum found).
+void ClosestPointsOfSegments(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                             const Eigen::Vector3d& q1, double* s, double* t);
+
+/// The parameter in [0, 1] of the point of segment a–b nearest to p.
+double ClosestParameterOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p);
+
+/// |p − nearest point of segment a–b|.
+double PointSegmentDistance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W);
+
+/// The signed distance from p to the box's surface (negative inside: minus
+/// the distance to the nearest face).
+double SignedDistanceToBox(const Box& box, const Eigen::Vector3d& p_W);
+
+/// min over the segment of SignedDistanceToBox (a convex function along the
+/// segment, minimised by golden-section search to 1e-12 of its length);
+/// `t` gets the parameter of the minimum when given.
+double SegmentBoxSignedDistance(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, const Box& box,
+                                double* t = nullptr);
+
+/// Signed distances of two capsules, a capsule and a box, and a point and a
+/// capsule (see the file's comment).
+double SignedDistance(const Capsule& a, const Capsule& b);
+double SignedDistance(const Capsule& capsule, const Box& box);
+double SignedDistance(const Eigen::Vector3d& p_W, const Capsule& capsule);
+
+}  // namespace unveil

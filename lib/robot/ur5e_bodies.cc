@@ -1,0 +1,140 @@
+#include "lib/robot/ur5e_bodies.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <stdexcept>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+// UR's lateral offsets along the joint axes (m): the upper arm's plane, the
+// forearm's plane.
+constexpr double kShoulderOffset = 0.138;
+constexpr double kForearmOffset = 0.007;
+
+RobotBody CapsuleOn(const std::string& name, int frame, const Eigen::Vector3d& a_F, const Eigen::Vector3d& b_F,
+                    double radius) {
+  RobotBody body;
+  body.name = name;
+  body.frame = frame;
+  body.shape = BodyShape::kCapsule;
+  body.a_F = a_F;
+  body.b_F = b_F;
+  body.radius = radius;
+  return body;
+}
+
+}  // namespace
+
+void ValidateBodyParams(const Ur5eBodyParams& params) {
+  UNVEIL_THROW_UNLESS(std::isfinite(params.tool_radius) && params.tool_radius > 0.0,
+                      "robot: tool: radius must be > 0 m, got " << params.tool_radius);
+  UNVEIL_THROW_UNLESS(std::isfinite(params.tool_length) && params.tool_length >= 0.0,
+                      "robot: tool: length must be >= 0 m, got " << params.tool_length);
+  UNVEIL_THROW_UNLESS(std::isfinite(params.mount_radius) && params.mount_radius > 0.0,
+                      "robot: mount_radius must be > 0 m, got " << params.mount_radius);
+  UNVEIL_THROW_UNLESS(params.camera_half_extents.allFinite() && (params.camera_half_extents.array() > 0.0).all(),
+                      "robot: camera_half_extents must be > 0 m, got " << params.camera_half_extents.transpose());
+  UNVEIL_THROW_UNLESS(params.camera_center_C.allFinite(),
+                      "robot: camera_center must be finite, got " << params.camera_center_C.transpose());
+}
+
+std::vector<RobotBody> Ur5eBodies(const Ur5eModel& model, const Ur5eBodyParams& params) {
+  ValidateBodyParams(params);
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  std::vector<RobotBody> bodies;
+  bodies.push_back(CapsuleOn("base", 0, 0.080 * z, 0.160 * z, 0.075));
+  // Frame 1 sits on the shoulder's axis where it meets the base's; its z is
+  // joint 2's axis, the lateral direction of the upper arm.
+  bodies.push_back(CapsuleOn("shoulder", 1, Eigen::Vector3d::Zero(), kShoulderOffset * z, 0.075));
+  // Frame 2 is the elbow (a2 < 0: the shoulder at −a2 along its x).
+  const double upper = -model.a[1], fore = -model.a[2];
+  bodies.push_back(CapsuleOn("upper_arm", 2, Eigen::Vector3d(upper, 0, kShoulderOffset),
+                             Eigen::Vector3d(0, 0, kShoulderOffset), 0.060));
+  bodies.push_back(CapsuleOn("elbow", 2, kForearmOffset * z, kShoulderOffset * z, 0.060));
+  // Frame 3 is wrist 1's axis point (a3 < 0: the elbow at −a3 along its x).
+  bodies.push_back(CapsuleOn("forearm", 3, Eigen::Vector3d(fore, 0, kForearmOffset),
+                             Eigen::Vector3d(0, 0, kForearmOffset), 0.050));
+  bodies.push_back(CapsuleOn("wrist_1", 3, kForearmOffset * z, model.d[3] * z, 0.045));
+  // Frame 4 sits on wrist 2's axis (its z), d5 before frame 5.
+  bodies.push_back(CapsuleOn("wrist_2", 4, Eigen::Vector3d::Zero(), model.d[4] * z, 0.045));
+  // Frame 5 on wrist 3's axis, d6 before the flange: the cap ends on the flange.
+  const double wrist_3_radius = 0.045;
+  bodies.push_back(CapsuleOn("wrist_3", 5, Eigen::Vector3d::Zero(),
+                             std::max(0.0, model.d[5] - wrist_3_radius) * z, wrist_3_radius));
+  // On the flange (frame 6 = E).
+  const Eigen::Vector3d camera_center_E = model.X_EC * params.camera_center_C;
+  bodies.push_back(CapsuleOn("mount", 6, Eigen::Vector3d::Zero(), camera_center_E, params.mount_radius));
+  RobotBody camera;
+  camera.name = "camera";
+  camera.frame = 6;
+  camera.shape = BodyShape::kBox;
+  camera.X_FB = model.X_EC * Eigen::Translation3d(params.camera_center_C);
+  camera.half_extents = params.camera_half_extents;
+  bodies.push_back(camera);
+  if (params.tool_length > 0.0) {
+    // A capsule whose rounded tip ends tool_length from the flange's face.
+    const double r = params.tool_radius;
+    const double start = std::min(r, params.tool_length / 2), end = std::max(start, params.tool_length - r);
+    bodies.push_back(CapsuleOn("tool", 6, start * z, end * z, r));
+  }
+  return bodies;
+}
+
+std::vector<PlacedBody> PlaceBodies(const Ur5eModel& model, const std::vector<RobotBody>& bodies, const Joints& q) {
+  const std::array<Eigen::Isometry3d, 7> X = LinkFrames(model, q);
+  std::vector<PlacedBody> placed(bodies.size());
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const RobotBody& body = bodies[i];
+    const Eigen::Isometry3d& X_WF = X[static_cast<std::size_t>(body.frame)];
+    placed[i].shape = body.shape;
+    if (body.shape == BodyShape::kCapsule) {
+      placed[i].capsule = {X_WF * body.a_F, X_WF * body.b_F, body.radius};
+    } else {
+      placed[i].box = {X_WF * body.X_FB, body.half_extents};
+    }
+  }
+  return placed;
+}
+
+double SignedDistance(const PlacedBody& a, const PlacedBody& b) {
+  if (a.shape == BodyShape::kCapsule && b.shape == BodyShape::kCapsule) return SignedDistance(a.capsule, b.capsule);
+  if (a.shape == BodyShape::kCapsule) return SignedDistance(a.capsule, b.box);
+  if (b.shape == BodyShape::kCapsule) return SignedDistance(b.capsule, a.box);
+  throw std::logic_error("SignedDistance: two boxes (the robot model has one)");
+}
+
+std::vector<std::pair<int, int>> SelfCollisionPairs(const Ur5eModel& model, const std::vector<RobotBody>& bodies) {
+  const std::vector<PlacedBody> stretched = PlaceBodies(model, bodies, Joints::Zero());
+  std::vector<std::vector<PlacedBody>> samples;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int k = 0; k < 64; ++k) {
+    Joints q;
+    for (int i = 0; i < 6; ++i) q[i] = angle(rng);
+    samples.push_back(PlaceBodies(model, bodies, q));
+  }
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    for (std::size_t j = i + 1; j < bodies.size(); ++j) {
+      if (std::abs(bodies[i].frame - bodies[j].frame) <= 1) continue;
+      if (bodies[i].shape == BodyShape::kBox && bodies[j].shape == BodyShape::kBox) continue;
+      const double at_zero = SignedDistance(stretched[i], stretched[j]);
+      if (at_zero < 1e-3) continue;
+      double lo = at_zero, hi = at_zero;
+      for (const auto& placed : samples) {
+        const double d = SignedDistance(placed[i], placed[j]);
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+      if (hi - lo < 1e-3) continue;
+      pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  return pairs;
+}
+
+}  // namespace unveil

@@ -1,0 +1,137 @@
+#include "sim/scene_collision.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/broadphase/default_broadphase_callbacks.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/ellipsoid.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+namespace unveil {
+namespace {
+
+using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+
+Geometry ShapeOf(const Primitive& p) {
+  switch (p.shape) {
+    case PrimitiveShape::kSphere: return std::make_shared<fcl::Sphered>(p.size.x());
+    case PrimitiveShape::kBox: return std::make_shared<fcl::Boxd>(2.0 * p.size);
+    case PrimitiveShape::kCylinder: return std::make_shared<fcl::Cylinderd>(p.size.x(), 2.0 * p.size.z());
+    case PrimitiveShape::kCapsule: return std::make_shared<fcl::Capsuled>(p.size.x(), 2.0 * p.size.z());
+    case PrimitiveShape::kDisc:
+      return std::make_shared<fcl::Ellipsoidd>(p.size.x(), p.size.y(), kDiscHalfThickness);
+  }
+  return nullptr;
+}
+
+// A capsule's FCL pose: centred on its segment, its z along it.
+fcl::Transform3d CapsulePose(const Capsule& c) {
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.translation() = 0.5 * (c.a_W + c.b_W);
+  const Eigen::Vector3d axis = c.b_W - c.a_W;
+  if (axis.norm() > 1e-12) {
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  }
+  return X;
+}
+
+}  // namespace
+
+struct SceneCollision::Impl {
+  // Each class's objects, their geometry kept alive here, in a broad phase.
+  struct Group {
+    std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+    std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager;
+  };
+  std::array<Group, kObjectClassCount> groups;
+};
+
+SceneCollision::SceneCollision(const SceneGeometry& geometry) : impl_(std::make_unique<Impl>()) {
+  for (const Primitive& p : geometry.primitives) {
+    auto object = std::make_unique<fcl::CollisionObjectd>(ShapeOf(p), fcl::Transform3d(p.X_WP.matrix()));
+    impl_->groups[static_cast<std::size_t>(ClassOf(p))].objects.push_back(std::move(object));
+  }
+  for (const auto& mesh : geometry.meshes) {
+    // One hierarchy per class of the mesh's materials.
+    std::map<int, std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
+    for (std::size_t t = 0; t < mesh->triangles.size(); ++t) {
+      const int c = static_cast<int>(ClassOf(mesh->materials[mesh->material[t]]));
+      auto& model = models[c];
+      if (!model) {
+        model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        model->beginModel();
+      }
+      const auto& tri = mesh->triangles[t];
+      model->addTriangle(mesh->vertices_W[tri[0]].cast<double>(), mesh->vertices_W[tri[1]].cast<double>(),
+                         mesh->vertices_W[tri[2]].cast<double>());
+    }
+    for (auto& [c, model] : models) {
+      model->endModel();
+      impl_->groups[static_cast<std::size_t>(c)].objects.push_back(
+          std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity()));
+    }
+  }
+  for (Impl::Group& group : impl_->groups) {
+    group.manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    for (auto& object : group.objects) {
+      object->computeAABB();
+      group.manager->registerObject(object.get());
+    }
+    group.manager->setup();
+  }
+}
+
+SceneCollision::~SceneCollision() = default;
+
+int SceneCollision::objects(ObjectClass object_class) const {
+  return static_cast<int>(impl_->groups[static_cast<std::size_t>(object_class)].objects.size());
+}
+
+std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody& body) const {
+  Geometry shape;
+  fcl::Transform3d X;
+  if (body.shape == BodyShape::kCapsule) {
+    shape = std::make_shared<fcl::Capsuled>(body.capsule.radius, (body.capsule.b_W - body.capsule.a_W).norm());
+    X = CapsulePose(body.capsule);
+  } else {
+    shape = std::make_shared<fcl::Boxd>(2.0 * body.box.half_extents);
+    X = fcl::Transform3d(body.box.X_WB.matrix());
+  }
+  fcl::CollisionObjectd query(shape, X);
+  query.computeAABB();
+  std::array<double, kObjectClassCount> clearance;
+  clearance.fill(std::numeric_limits<double>::infinity());
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    const Impl::Group& group = impl_->groups[static_cast<std::size_t>(c)];
+    if (group.objects.empty()) continue;
+    fcl::DefaultDistanceData<double> distance;
+    group.manager->distance(&query, &distance, fcl::DefaultDistanceFunction<double>);
+    double d = distance.result.min_distance;
+    if (d <= 0.0) {
+      // In contact: minus the deepest penetration of its contacts.
+      fcl::DefaultCollisionData<double> contact;
+      contact.request.enable_contact = true;
+      contact.request.num_max_contacts = 1000;
+      group.manager->collide(&query, &contact, fcl::DefaultCollisionFunction<double>);
+      double depth = 0.0;
+      for (std::size_t i = 0; i < contact.result.numContacts(); ++i) {
+        depth = std::max(depth, contact.result.getContact(i).penetration_depth);
+      }
+      d = -depth;
+    }
+    clearance[static_cast<std::size_t>(c)] = d;
+  }
+  return clearance;
+}
+
+}  // namespace unveil

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// The scene's solids for the collision accounting, queried with FCL 0.7
+/// (the collision library MoveIt uses): the signed clearance of a robot body
+/// (lib/robot/ur5e_bodies.h) to the nearest object of each class
+/// (lib/loop/contact.h). Primitives are FCL's shapes, a disc a flat
+/// ellipsoid (kDiscHalfThickness thick each side); a mesh's triangles go into
+/// one bounding-volume hierarchy per class, a leaf's cut-out quad as the
+/// whole quad (its contacts are an upper bound). The distance when apart is
+/// FCL's (GJK); when overlapping, minus the deepest contact's penetration
+/// (EPA).
+
+#include <array>
+#include <memory>
+
+#include "lib/loop/contact.h"
+#include "lib/robot/ur5e_bodies.h"
+#include "sim/scene_geometry.h"
+
+namespace unveil {
+
+/// Half the thickness a disc (a leaf primitive) is given (m).
+inline constexpr double kDiscHalfThickness = 0.0005;
+
+class SceneCollision {
+ public:
+  explicit SceneCollision(const SceneGeometry& geometry);
+  ~SceneCollision();
+  SceneCollision(const SceneCollision&) = delete;
+  SceneCollision& operator=(const SceneCollision&) = delete;
+
+  /// The body's signed clearance to each class (m), +∞ for a class the scene
+  /// does not have.
+  std::array<double, kObjectClassCount> Clearance(const PlacedBody& body) const;
+
+  /// How many objects of the class (primitives, and a mesh's triangles of
+  /// the class as one).
+  int objects(ObjectClass object_class) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace unveil

@@ -1,0 +1,108 @@
+#include "lib/robot/convex_distance.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace unveil {
+namespace {
+
+Eigen::Isometry3d RandomPose(std::mt19937* rng) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(uni(*rng), uni(*rng), uni(*rng));
+  return X;
+}
+
+// Two parallel capsules side by side, two crossing at right angles one
+// above the other, two end to end on one line, two overlapping: the gap is
+// the axes' distance minus the radii.
+TEST(ConvexDistance, CapsuleCapsuleClosedForms) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d X = RandomPose(&rng);  // the same answer in any frame
+    const auto capsule = [&](Eigen::Vector3d a, Eigen::Vector3d b, double r) { return Capsule{X * a, X * b, r}; };
+    // Parallel, 0.3 apart, overlapping in x.
+    EXPECT_NEAR(SignedDistance(capsule({0, 0, 0}, {1, 0, 0}, 0.05), capsule({0.5, 0.3, 0}, {1.5, 0.3, 0}, 0.1)),
+                0.3 - 0.15, 1e-12);
+    // Crossing at right angles, 0.2 apart along z, the nearest points inside both.
+    EXPECT_NEAR(SignedDistance(capsule({-1, 0, 0}, {1, 0, 0}, 0.02), capsule({0.3, -1, 0.2}, {0.3, 1, 0.2}, 0.03)),
+                0.2 - 0.05, 1e-12);
+    // End to end on one line, 0.4 between the ends.
+    EXPECT_NEAR(SignedDistance(capsule({0, 0, 0}, {1, 0, 0}, 0.1), capsule({1.4, 0, 0}, {2, 0, 0}, 0.1)), 0.2, 1e-12);
+    // Skew, the nearest point of one at its end: from (1, 0, 0) to the
+    // line x = 2 (z = 0.5) is √(1 + 0.25).
+    EXPECT_NEAR(SignedDistance(capsule({0, 0, 0}, {1, 0, 0}, 0.1), capsule({2, -1, 0.5}, {2, 1, 0.5}, 0.1)),
+                std::sqrt(1.25) - 0.2, 1e-12);
+    // Overlapping by 0.05.
+    EXPECT_NEAR(SignedDistance(capsule({0, 0, 0}, {1, 0, 0}, 0.1), capsule({0, 0.15, 0}, {1, 0.15, 0}, 0.1)), -0.05,
+                1e-12);
+    // A point and a degenerate (zero-length) capsule: a sphere.
+    EXPECT_NEAR(SignedDistance(capsule({0, 0, 0}, {0, 0, 0}, 0.1), capsule({0, 0.5, 0}, {0, 0.5, 0}, 0.2)), 0.2, 1e-12);
+  }
+}
+
+// A capsule above a box's face, parallel to it; pointing at a corner; at an
+// edge; through the box: against the closed forms.
+TEST(ConvexDistance, CapsuleBoxClosedForms) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d X = RandomPose(&rng);
+    const Box box{X, Eigen::Vector3d(0.2, 0.1, 0.05)};
+    const auto capsule = [&](Eigen::Vector3d a, Eigen::Vector3d b, double r) { return Capsule{X * a, X * b, r}; };
+    // Parallel to the top face (z = 0.05), 0.3 above it, over the face.
+    EXPECT_NEAR(SignedDistance(capsule({-0.1, 0, 0.35}, {0.1, 0, 0.35}, 0.02), box), 0.3 - 0.02, 1e-9);
+    // Along the diagonal, its end 0.1·√3 from the corner (0.2, 0.1, 0.05).
+    const Eigen::Vector3d corner(0.2, 0.1, 0.05), out = Eigen::Vector3d(1, 1, 1).normalized();
+    EXPECT_NEAR(SignedDistance(capsule(corner + 0.1 * out, corner + 0.5 * out, 0.01), box), 0.1 - 0.01, 1e-9);
+    // Parallel to the edge x = 0.2, z = 0.05 (along y), at 45° from both faces.
+    EXPECT_NEAR(SignedDistance(capsule({0.3, -0.5, 0.15}, {0.3, 0.5, 0.15}, 0.01), box), 0.1 * std::sqrt(2.0) - 0.01,
+                1e-9);
+    // Through the box along x, on its centre line: the deepest point is the
+    // centre, 0.05 from the nearest faces (z).
+    EXPECT_NEAR(SignedDistance(capsule({-1, 0, 0}, {1, 0, 0}, 0.01), box), -0.05 - 0.01, 1e-9);
+  }
+}
+
+// SignedDistanceToBox: outside a face, off a corner, inside.
+TEST(ConvexDistance, PointBoxClosedForms) {
+  const Box box{Eigen::Isometry3d(Eigen::Translation3d(1, 2, 3)), Eigen::Vector3d(0.5, 0.25, 0.125)};
+  EXPECT_NEAR(SignedDistanceToBox(box, Eigen::Vector3d(1, 2, 4)), 1.0 - 0.125, 1e-15);
+  // Off the box by (1, 1, 0) beyond its faces: off the edge x = 1.5, y = 2.25.
+  EXPECT_NEAR(SignedDistanceToBox(box, Eigen::Vector3d(2.5, 3.25, 3.125)), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(SignedDistanceToBox(box, Eigen::Vector3d(2.5, 3.25, 4.125)), std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(SignedDistanceToBox(box, Eigen::Vector3d(1.1, 2.0, 3.0)), -0.125, 1e-15);
+  EXPECT_NEAR(SignedDistanceToBox(box, Eigen::Vector3d(1.45, 2.0, 3.0)), -0.05, 1e-12);
+}
+
+// Random capsule pairs and capsule-box pairs against the minimum over dense
+// samples of the segments (the closed forms of point-segment and point-box
+// distance): never below it, and within the sampling's resolution.
+TEST(ConvexDistance, RandomPairsAgainstSampling) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uni(-0.5, 0.5), radius(0.01, 0.1);
+  constexpr int kSamples = 2000;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Capsule a{{uni(rng), uni(rng), uni(rng)}, {uni(rng), uni(rng), uni(rng)}, radius(rng)};
+    const Capsule b{{uni(rng), uni(rng), uni(rng)}, {uni(rng), uni(rng), uni(rng)}, radius(rng)};
+    const Box box{RandomPose(&rng), Eigen::Vector3d(radius(rng), radius(rng), radius(rng)) * 2};
+    double capsules = std::numeric_limits<double>::infinity(), with_box = capsules;
+    for (int i = 0; i <= kSamples; ++i) {
+      const Eigen::Vector3d p = a.a_W + (a.b_W - a.a_W) * (static_cast<double>(i) / kSamples);
+      capsules = std::min(capsules, PointSegmentDistance(p, b.a_W, b.b_W) - a.radius - b.radius);
+      with_box = std::min(with_box, SignedDistanceToBox(box, p) - a.radius);
+    }
+    const double step = (a.b_W - a.a_W).norm() / kSamples;
+    const double exact_capsules = SignedDistance(a, b), exact_box = SignedDistance(a, box);
+    EXPECT_LE(exact_capsules, capsules + 1e-12) << trial;
+    EXPECT_GE(exact_capsules, capsules - step) << trial;
+    EXPECT_LE(exact_box, with_box + 1e-12) << trial;
+    EXPECT_GE(exact_box, with_box - step) << trial;
+  }
+}
+
+}  // namespace
+}  // namespace unveil
