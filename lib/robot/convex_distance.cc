@@ -50,19 +50,29 @@ double PointSegmentDistance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& a
   return (p_W - (a_W + t * (b_W - a_W))).norm();
 }
 
-double SignedDistanceToBox(const Box& box, const Eigen::Vector3d& p_W) {
-  const Eigen::Vector3d p_B = box.X_WB.inverse() * p_W;
-  const Eigen::Vector3d q = p_B.cwiseAbs() - box.half_extents;
+namespace {
+
+// The signed distance of p_B (in the box's frame) to a box centred there.
+double SignedDistanceInBox(const Eigen::Vector3d& half_extents, const Eigen::Vector3d& p_B) {
+  const Eigen::Vector3d q = p_B.cwiseAbs() - half_extents;
   const double outside = q.cwiseMax(0.0).norm();
   const double inside = std::min(q.maxCoeff(), 0.0);
   return outside + inside;
+}
+
+}  // namespace
+
+double SignedDistanceToBox(const Box& box, const Eigen::Vector3d& p_W) {
+  return SignedDistanceInBox(box.half_extents, box.X_WB.inverse() * p_W);
 }
 
 double SegmentBoxSignedDistance(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, const Box& box, double* t) {
   // The signed distance of a convex set is a convex function of the point,
   // hence of the parameter along the segment: golden-section search finds
   // its minimum. 60 rounds shrink [0, 1] to 0.618^60 ≈ 3e-13.
-  const auto f = [&](double u) { return SignedDistanceToBox(box, a_W + u * (b_W - a_W)); };
+  const Eigen::Isometry3d X_BW = box.X_WB.inverse();
+  const Eigen::Vector3d a_B = X_BW * a_W, ab_B = X_BW.linear() * (b_W - a_W);
+  const auto f = [&](double u) { return SignedDistanceInBox(box.half_extents, a_B + u * ab_B); };
   const double golden = (std::sqrt(5.0) - 1.0) / 2.0;
   double lo = 0.0, hi = 1.0;
   double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
