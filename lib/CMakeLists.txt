@@ -27,6 +27,7 @@ add_library(unveil
   robot/ur5e.cc
   robot/convex_distance.cc
   robot/ur5e_bodies.cc
+  safety/projection_qp.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
