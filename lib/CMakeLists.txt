@@ -28,6 +28,7 @@ add_library(unveil
   robot/convex_distance.cc
   robot/ur5e_bodies.cc
   safety/projection_qp.cc
+  safety/voxel_map.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

@@ -1,0 +1,141 @@
+#include "lib/safety/voxel_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+
+void VoxelMapParams::Validate() const {
+  UNVEIL_THROW_UNLESS(std::isfinite(voxel_size) && voxel_size >= 0.002 && voxel_size <= 0.5,
+                      "safety: voxel_size must be in [0.002, 0.5] m, got " << voxel_size);
+  UNVEIL_THROW_UNLESS(min_W.allFinite() && max_W.allFinite() && (max_W.array() > min_W.array()).all(),
+                      "safety: the map's box must have max > min, got min " << min_W.transpose() << ", max "
+                                                                           << max_W.transpose());
+  const Eigen::Vector3d cells = (max_W - min_W) / voxel_size;
+  UNVEIL_THROW_UNLESS(cells.prod() <= 2e8, "safety: the map would hold " << cells.prod()
+                                                                         << " voxels (at most 2e8): a coarser "
+                                                                            "voxel_size or a smaller box");
+  UNVEIL_THROW_UNLESS(std::isfinite(max_range) && max_range > 0.0,
+                      "safety: max_range must be > 0 m, got " << max_range);
+}
+
+VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
+  params_.Validate();
+  dims_ = ((params_.max_W - params_.min_W) / params_.voxel_size).array().ceil().cast<int>();
+  blocks_ = (dims_.array() + kBlock - 1) / kBlock;
+  const std::size_t n = static_cast<std::size_t>(dims_.cast<long long>().prod());
+  log_odds_.assign(n, 0);
+  flags_.assign(n, 0);
+  stamp_.assign(n, 0);
+  block_occupied_.assign(static_cast<std::size_t>(blocks_.cast<long long>().prod()), 0);
+}
+
+Eigen::Vector3i VoxelMap::Cell(const Eigen::Vector3d& p_W) const {
+  return ((p_W - params_.min_W) / params_.voxel_size).array().floor().cast<int>();
+}
+
+Eigen::Vector3d VoxelMap::Center(long long index) const {
+  const long long x = index % dims_.x(), yz = index / dims_.x();
+  const long long y = yz % dims_.y(), z = yz / dims_.y();
+  return params_.min_W + params_.voxel_size * (Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
+                                                                static_cast<double>(z)) +
+                                               Eigen::Vector3d::Constant(0.5));
+}
+
+VoxelState VoxelMap::StateAt(long long index) const {
+  const std::size_t i = static_cast<std::size_t>(index);
+  if ((flags_[i] & 1) == 0) return VoxelState::kUnknown;
+  return log_odds_[i] > 0 ? VoxelState::kOccupied : VoxelState::kFree;
+}
+
+bool VoxelMap::Inside(const Eigen::Vector3d& p_W) const { return InGrid(Cell(p_W)); }
+
+VoxelState VoxelMap::State(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3i c = Cell(p_W);
+  return InGrid(c) ? StateAt(Index(c)) : VoxelState::kUnknown;
+}
+
+bool VoxelMap::Ooi(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3i c = Cell(p_W);
+  if (!InGrid(c)) return false;
+  const std::size_t i = static_cast<std::size_t>(Index(c));
+  return log_odds_[i] > 0 && (flags_[i] & 2) != 0;
+}
+
+void VoxelMap::Update(long long index, const Eigen::Vector3i& cell, int delta) {
+  const std::size_t i = static_cast<std::size_t>(index);
+  if ((flags_[i] & 1) == 0) {
+    flags_[i] |= 1;
+    ++observed_;
+  }
+  const bool was = log_odds_[i] > 0;
+  log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + delta, kMin, kMax));
+  const bool is = log_odds_[i] > 0;
+  if (was != is) {
+    const int change = is ? 1 : -1;
+    occupied_ += change;
+    block_occupied_[static_cast<std::size_t>(BlockIndex(cell))] =
+        static_cast<std::uint16_t>(block_occupied_[static_cast<std::size_t>(BlockIndex(cell))] + change);
+    if (!is) flags_[i] &= static_cast<std::uint8_t>(~2u);  // freed: no longer the OOI
+  }
+}
+
+void VoxelMap::Insert(const ClassifiedCloud& cloud) {
+  InsertWorld(cloud.X_WC.translation(), cloud.X_WC * cloud.ooi_C, cloud.X_WC * cloud.obstacle_C);
+}
+
+void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W, const Points3& obstacle_W) {
+  ++insertion_;
+  if (insertion_ == 0) {  // the stamps wrapped: clear them so that none is mistaken for this insertion's
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    insertion_ = 1;
+  }
+  const double range2 = params_.max_range * params_.max_range;
+  const Eigen::Vector3d origin_g = (origin_W - params_.min_W) / params_.voxel_size;
+  // The end voxels: each hit once per insertion, its ray cast once.
+  std::vector<std::pair<long long, Eigen::Vector3d>> ends;  // (voxel, the first point's grid coordinates)
+  std::vector<long long> ooi_cells;
+  const auto collect = [&](const Points3& points, bool ooi) {
+    for (Eigen::Index k = 0; k < points.cols(); ++k) {
+      const Eigen::Vector3d p = points.col(k);
+      if (!p.allFinite()) continue;
+      const Eigen::Vector3d ray = p - origin_W;
+      const double r2 = ray.squaredNorm();
+      if (r2 > range2) {
+        // Beyond range: the ray frees up to max_range, nothing is hit.
+        const Eigen::Vector3d end = origin_W + ray * (params_.max_range / std::sqrt(r2));
+        ends.emplace_back(-1, (end - params_.min_W) / params_.voxel_size);
+        continue;
+      }
+      const Eigen::Vector3i c = Cell(p);
+      if (!InGrid(c)) continue;
+      const long long i = Index(c);
+      if (ooi) ooi_cells.push_back(i);
+      if (stamp_[static_cast<std::size_t>(i)] == insertion_) continue;
+      stamp_[static_cast<std::size_t>(i)] = insertion_;
+      ends.emplace_back(i, (p - params_.min_W) / params_.voxel_size);
+    }
+  };
+  collect(ooi_W, true);
+  collect(obstacle_W, false);
+  // Rays first: they free what they cross, but not this insertion's hits.
+  for (const auto& [index, end_g] : ends) {
+    Walk(origin_g, end_g, index >= 0, [&](const Eigen::Vector3i& cell) {
+      const long long i = Index(cell);
+      if (stamp_[static_cast<std::size_t>(i)] != insertion_) Update(i, cell, -kMiss);
+      return true;
+    });
+  }
+  for (const auto& [index, end_g] : ends) {
+    if (index < 0) continue;
+    Update(index, end_g.array().floor().cast<int>(), kHit);
+  }
+  for (const long long i : ooi_cells) {
+    if (log_odds_[static_cast<std::size_t>(i)] > 0) flags_[static_cast<std::size_t>(i)] |= 2;
+  }
+}
+
+}  // namespace unveil

@@ -1,0 +1,190 @@
+#pragma once
+/// @file
+/// The robot's own obstacle map: a dense world-frame voxel grid over the
+/// arm's workspace, built from the classified clouds the servo receives
+/// (not from a simulator's ground truth). Each voxel holds OctoMap's
+/// clamped log-odds of occupancy (a hit +kHit, a ray passing through
+/// −kMiss), whether it was ever observed, and whether an OOI point fell in
+/// it. A cloud's points occupy their voxels; a ray is cast (3-D DDA,
+/// Amanatides and Woo) from the camera to each distinct end voxel and frees
+/// the voxels it crosses, except those hit in the same cloud.
+///
+/// Dense rather than an octree: the workspace of a UR5e at 1 cm is 5·10^6
+/// voxels (15 MB), and a voxel is one array access; unveil-bench compares
+/// it with OctoMap (safety/map_update_256x144).
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "lib/loop/sensor.h"
+
+namespace unveil {
+
+struct VoxelMapParams {
+  double voxel_size{0.01};  ///< m
+  /// The grid's box in the world: a UR5e's reach (0.85 m) and some around
+  /// its base at the origin.
+  Eigen::Vector3d min_W{-1.0, -1.0, -0.2};
+  Eigen::Vector3d max_W{1.0, 1.0, 1.2};
+  double max_range{2.0};  ///< m: farther points are not inserted, their rays cut there
+  /// Throws InputError naming the field.
+  void Validate() const;
+};
+
+enum class VoxelState : std::uint8_t { kUnknown, kFree, kOccupied };
+
+class VoxelMap {
+ public:
+  static constexpr int kHit = 3;      ///< log-odds units (0.28 each: OctoMap's 0.85 hit)
+  static constexpr int kMiss = 1;     ///< (OctoMap's 0.4 miss)
+  static constexpr int kMin = -8, kMax = 12;  ///< the clamp
+  static constexpr int kBlock = 8;    ///< voxels per side of the blocks that count occupied voxels
+
+  explicit VoxelMap(const VoxelMapParams& params = {});
+
+  /// Inserts a cloud (its points in the camera frame, X_WC its pose).
+  void Insert(const ClassifiedCloud& cloud);
+  /// The same for world-frame points seen from `origin_W`.
+  void InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W, const Points3& obstacle_W);
+
+  VoxelState State(const Eigen::Vector3d& p_W) const;
+  /// An OOI point fell in the voxel (and it is occupied).
+  bool Ooi(const Eigen::Vector3d& p_W) const;
+  bool Inside(const Eigen::Vector3d& p_W) const;
+
+  /// Calls f(centre_W, ooi) for each occupied voxel whose centre lies in
+  /// the box [lo, hi], skipping blocks without any.
+  template <typename F>
+  void ForEachOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& f) const;
+  /// Calls f(centre_W) for each unknown voxel whose centre lies in [lo, hi].
+  template <typename F>
+  void ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& f) const;
+
+  /// Walks the voxels a segment crosses, in order, calling f(index, state)
+  /// until it returns false or the segment leaves the grid (nbv's rays).
+  template <typename F>
+  void Traverse(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, F&& f) const;
+
+  long long occupied() const { return occupied_; }
+  long long observed() const { return observed_; }
+  const VoxelMapParams& params() const { return params_; }
+  Eigen::Vector3d Center(long long index) const;
+  long long Index(const Eigen::Vector3i& cell) const { return (cell.z() * dims_.y() + cell.y()) * dims_.x() + cell.x(); }
+  VoxelState StateAt(long long index) const;
+
+ private:
+  Eigen::Vector3i Cell(const Eigen::Vector3d& p_W) const;
+  bool InGrid(const Eigen::Vector3i& c) const {
+    return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
+  }
+  long long BlockIndex(const Eigen::Vector3i& cell) const {
+    const Eigen::Vector3i b = cell / kBlock;
+    return (static_cast<long long>(b.z()) * blocks_.y() + b.y()) * blocks_.x() + b.x();
+  }
+  void Update(long long index, const Eigen::Vector3i& cell, int delta);
+  // Visits the cells of the segment a→b (grid coordinates), the last one
+  // excluded when `skip_last`; f(cell) returns false to stop.
+  template <typename F>
+  void Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_last, F&& f) const;
+
+  VoxelMapParams params_;
+  Eigen::Vector3i dims_, blocks_;
+  std::vector<std::int8_t> log_odds_;
+  std::vector<std::uint8_t> flags_;  // bit 0 observed, bit 1 OOI
+  std::vector<std::uint8_t> stamp_;  // the insertion that last hit the voxel (mod 256)
+  std::vector<std::uint16_t> block_occupied_;
+  std::uint8_t insertion_{0};
+  long long occupied_{0}, observed_{0};
+};
+
+// --- templates -------------------------------------------------------------
+
+template <typename F>
+void VoxelMap::ForEachOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& f) const {
+  const Eigen::Vector3i lo = Cell(lo_W).cwiseMax(0), hi = Cell(hi_W).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  if ((hi.array() < lo.array()).any()) return;
+  const Eigen::Vector3i blo = lo / kBlock, bhi = hi / kBlock;
+  for (int bz = blo.z(); bz <= bhi.z(); ++bz) {
+    for (int by = blo.y(); by <= bhi.y(); ++by) {
+      for (int bx = blo.x(); bx <= bhi.x(); ++bx) {
+        if (block_occupied_[static_cast<std::size_t>((static_cast<long long>(bz) * blocks_.y() + by) * blocks_.x() + bx)] == 0) continue;
+        const Eigen::Vector3i c0 = (Eigen::Vector3i(bx, by, bz) * kBlock).cwiseMax(lo);
+        const Eigen::Vector3i c1 = (Eigen::Vector3i(bx, by, bz) * kBlock + Eigen::Vector3i::Constant(kBlock - 1)).cwiseMin(hi);
+        for (int z = c0.z(); z <= c1.z(); ++z) {
+          for (int y = c0.y(); y <= c1.y(); ++y) {
+            for (int x = c0.x(); x <= c1.x(); ++x) {
+              const long long i = Index({x, y, z});
+              if (log_odds_[static_cast<std::size_t>(i)] > 0) f(Center(i), (flags_[static_cast<std::size_t>(i)] & 2) != 0);
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+template <typename F>
+void VoxelMap::ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& f) const {
+  const Eigen::Vector3i lo = Cell(lo_W).cwiseMax(0), hi = Cell(hi_W).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const long long i = Index({x, y, z});
+        if ((flags_[static_cast<std::size_t>(i)] & 1) == 0) f(Center(i));
+      }
+    }
+  }
+}
+
+template <typename F>
+void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_last, F&& f) const {
+  Eigen::Vector3i cell = a_g.array().floor().cast<int>();
+  const Eigen::Vector3i last = b_g.array().floor().cast<int>();
+  const Eigen::Vector3d d = b_g - a_g;
+  Eigen::Vector3i step;
+  Eigen::Vector3d t_max, t_delta;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] > 0) {
+      step[k] = 1;
+      t_max[k] = (cell[k] + 1 - a_g[k]) / d[k];
+      t_delta[k] = 1.0 / d[k];
+    } else if (d[k] < 0) {
+      step[k] = -1;
+      t_max[k] = (a_g[k] - cell[k]) / -d[k];
+      t_delta[k] = -1.0 / d[k];
+    } else {
+      step[k] = 0;
+      t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+  // At most the cells a straight walk of |d|₁ + 3 can cross.
+  const int limit = static_cast<int>(d.cwiseAbs().sum()) + 4;
+  for (int n = 0; n < limit; ++n) {
+    const bool at_end = cell == last;
+    if (at_end && skip_last) return;
+    if (!InGrid(cell) || !f(cell)) return;
+    if (at_end) return;
+    int k = 0;
+    if (t_max[1] < t_max[k]) k = 1;
+    if (t_max[2] < t_max[k]) k = 2;
+    if (t_max[k] > 1.0) return;  // past the end point
+    cell[k] += step[k];
+    t_max[k] += t_delta[k];
+  }
+}
+
+template <typename F>
+void VoxelMap::Traverse(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, F&& f) const {
+  const Eigen::Vector3d a = (from_W - params_.min_W) / params_.voxel_size;
+  const Eigen::Vector3d b = (to_W - params_.min_W) / params_.voxel_size;
+  Walk(a, b, false, [&](const Eigen::Vector3i& cell) {
+    const long long i = Index(cell);
+    return f(i, StateAt(i));
+  });
+}
+
+}  // namespace unveil

@@ -1,0 +1,118 @@
+#include "lib/safety/voxel_map.h"
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+VoxelMapParams SmallMap() {
+  VoxelMapParams p;
+  p.voxel_size = 0.01;
+  p.min_W = Eigen::Vector3d(-0.5, -0.5, -0.5);
+  p.max_W = Eigen::Vector3d(0.5, 0.5, 0.5);
+  return p;
+}
+
+// A known cloud: a 20 x 20 cm square of points 1 mm apart, 30 cm in front of
+// a camera at the origin looking along z (world = camera frame), a few of
+// them the OOI. Exactly the voxels holding points are occupied (400 of
+// them), those on the rays in front are free, those behind the square
+// unknown; the OOI voxels are marked.
+TEST(VoxelMap, MarksTheVoxelsOfAKnownCloud) {
+  VoxelMap map(SmallMap());
+  std::vector<Eigen::Vector3d> points, ooi;
+  std::set<long long> cells;
+  for (int i = 0; i < 200; ++i) {
+    for (int j = 0; j < 200; ++j) {
+      const Eigen::Vector3d p(-0.0995 + 0.001 * i, -0.0995 + 0.001 * j, 0.305);
+      (i < 10 && j < 10 ? ooi : points).push_back(p);
+    }
+  }
+  const auto to_points = [](const std::vector<Eigen::Vector3d>& v) {
+    Points3 m(3, static_cast<Eigen::Index>(v.size()));
+    for (std::size_t k = 0; k < v.size(); ++k) m.col(static_cast<Eigen::Index>(k)) = v[k];
+    return m;
+  };
+  map.Insert(ClassifiedCloud(0.0, Eigen::Isometry3d::Identity(), to_points(ooi), to_points(points)));
+  EXPECT_EQ(map.occupied(), 400);
+  for (double x = -0.095; x < 0.1; x += 0.01) {
+    for (double y = -0.095; y < 0.1; y += 0.01) {
+      EXPECT_EQ(map.State({x, y, 0.305}), VoxelState::kOccupied) << x << " " << y;
+      EXPECT_EQ(map.Ooi({x, y, 0.305}), x < -0.09 && y < -0.09) << x << " " << y;
+      EXPECT_EQ(map.State({x * 0.5, y * 0.5, 0.15}), VoxelState::kFree);  // on the rays, halfway
+      EXPECT_EQ(map.State({x, y, 0.35}), VoxelState::kUnknown);          // behind the square
+    }
+  }
+  EXPECT_EQ(map.State({0.3, 0.0, 0.1}), VoxelState::kUnknown);  // off every ray
+  std::set<long long> seen;
+  map.ForEachOccupied(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5),
+                      [&](const Eigen::Vector3d& c, bool) { EXPECT_NEAR(c.z(), 0.305, 0.0051); seen.insert(std::lround(c.x() * 1000) * 10000 + std::lround(c.y() * 1000)); });
+  EXPECT_EQ(seen.size(), 400u);
+}
+
+// An occupied voxel seen through again and again (the leaf that hid it
+// moved away): its log-odds fall by kMiss a ray until it is free.
+TEST(VoxelMap, RaysFreeWhatIsNoLongerThere) {
+  VoxelMap map(SmallMap());
+  Points3 near(3, 1), far(3, 1), none(3, 0);
+  near << 0.0, 0.0, 0.2;
+  far << 0.0, 0.0, 0.4;
+  map.InsertWorld(Eigen::Vector3d::Zero(), none, near);
+  ASSERT_EQ(map.State(near.col(0)), VoxelState::kOccupied);
+  int insertions = 0;
+  while (map.State(near.col(0)) == VoxelState::kOccupied && insertions < 100) {
+    map.InsertWorld(Eigen::Vector3d::Zero(), none, far);
+    ++insertions;
+  }
+  EXPECT_EQ(insertions, VoxelMap::kHit / VoxelMap::kMiss);  // log-odds 3 → 0 by 3 rays
+  EXPECT_EQ(map.State(near.col(0)), VoxelState::kFree);
+  EXPECT_EQ(map.occupied(), 1);  // the far point
+}
+
+// Traverse visits exactly the voxels a segment passes through (dense
+// samples of random segments), in order along it.
+TEST(VoxelMap, TraverseVisitsTheCellsOfASegment) {
+  const VoxelMap map(SmallMap());
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> uni(-0.45, 0.45);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d a(uni(rng), uni(rng), uni(rng)), b(uni(rng), uni(rng), uni(rng));
+    std::vector<long long> walked;
+    map.Traverse(a, b, [&](long long i, VoxelState) {
+      walked.push_back(i);
+      return true;
+    });
+    std::vector<long long> sampled;
+    for (int k = 0; k <= 20000; ++k) {
+      const Eigen::Vector3d p = a + (b - a) * (k / 20000.0);
+      const Eigen::Vector3i c = ((p - map.params().min_W) / map.params().voxel_size).array().floor().cast<int>();
+      const long long i = map.Index(c);
+      if (sampled.empty() || sampled.back() != i) sampled.push_back(i);
+    }
+    // Sampling can miss a corner a segment only grazes: the walk holds every sampled cell, in order.
+    std::size_t at = 0;
+    for (const long long i : walked) {
+      if (at < sampled.size() && sampled[at] == i) ++at;
+    }
+    EXPECT_EQ(at, sampled.size()) << trial;
+    EXPECT_LE(walked.size(), sampled.size() + 3) << trial;
+  }
+}
+
+TEST(VoxelMap, RefusesBadParams) {
+  VoxelMapParams p;
+  p.voxel_size = 0.0;
+  EXPECT_THROW(VoxelMap{p}, InputError);
+  p = VoxelMapParams();
+  p.max_W.x() = p.min_W.x();
+  EXPECT_THROW(VoxelMap{p}, InputError);
+}
+
+}  // namespace
+}  // namespace unveil
