@@ -29,6 +29,7 @@ add_library(unveil
   robot/ur5e_bodies.cc
   safety/projection_qp.cc
   safety/voxel_map.cc
+  safety/safety_filter.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

@@ -38,6 +38,7 @@ class SimulatedUr5e final : public Robot {
   const std::vector<RobotBody>& bodies() const { return bodies_; }
 
   const Joints& q() const { return q_; }
+  std::optional<Joints> joints() const override { return q_; }
   /// What the arm makes of the current command.
   const JointCommand& command() const { return command_; }
   const Ur5eModel& model() const { return model_; }

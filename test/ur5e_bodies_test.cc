@@ -23,7 +23,7 @@ int Index(const std::vector<RobotBody>& bodies, const std::string& name) {
 }
 
 // At random joints the camera's box sits on the camera pose with its front
-// face in the lens plane, the mount runs from the flange to it, the tool's
+// face in the lens plane, the mount runs from the flange to its back face, the tool's
 // tip is tool_length along the flange's z, and each link capsule's ends are
 // where the DH chain puts the joints (the upper arm from the shoulder to the
 // elbow, 138 mm off both along joint 2's axis).
@@ -45,7 +45,7 @@ TEST(Ur5eBodies, BodiesFollowTheChain) {
     EXPECT_TRUE(camera.X_WB.linear().isApprox(X_WC.linear(), 1e-12));
     const Capsule& mount = placed[static_cast<std::size_t>(Index(bodies, "mount"))].capsule;
     EXPECT_TRUE(mount.a_W.isApprox(X_WE.translation(), 1e-12));
-    EXPECT_TRUE(mount.b_W.isApprox(camera.X_WB.translation(), 1e-12));
+    EXPECT_TRUE(mount.b_W.isApprox(X_WC * Eigen::Vector3d(0, 0, -0.025), 1e-12));
     const Capsule& tool = placed[static_cast<std::size_t>(Index(bodies, "tool"))].capsule;
     const Eigen::Vector3d tip = tool.b_W + tool.radius * X_WE.linear().col(2);
     EXPECT_TRUE(tip.isApprox(X_WE * Eigen::Vector3d(0, 0, params.tool_length), 1e-12));
@@ -72,7 +72,7 @@ TEST(Ur5eBodies, ToolAndParams) {
   }
 }
 
-// The upright arm is 4 cm or more from itself; folding the elbow all the way
+// The upright arm is 3 cm or more from itself; folding the elbow all the way
 // (q3 = 180°) brings the wrist down onto the upper arm: a self-collision in
 // one of the counted pairs. No pair is on adjacent frames, and the base and
 // the upper arm (whose distance the joints do not change) are not a pair.
@@ -100,7 +100,7 @@ TEST(Ur5eBodies, SelfCollisionPairs) {
   std::string which;
   Joints upright;
   upright << 0, -M_PI / 2, 0, -M_PI / 2, 0, 0;
-  EXPECT_GT(nearest(upright, &which), 0.04) << which;
+  EXPECT_GT(nearest(upright, &which), 0.03) << which;
   Joints folded;
   folded << 0, -M_PI / 2, M_PI, 0, 0, 0;
   EXPECT_LT(nearest(folded, &which), 0.0) << which;

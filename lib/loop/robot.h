@@ -7,6 +7,8 @@
 /// behind unveil-sim's LCM node), the camera of a replay that does not move
 /// (StaticCamera); a real driver is one more.
 
+#include <optional>
+
 #include <Eigen/Geometry>
 
 #include "lib/controller/types.h"
@@ -27,6 +29,8 @@ class Robot {
   virtual void Advance(double dt) = 0;
   /// Adds what the robot knows of this step to the record (joints, ...).
   virtual void Record(StepRecord* /*record*/) const {}
+  /// The joint positions (rad), for a robot that has joints.
+  virtual std::optional<Joints> joints() const { return std::nullopt; }
 };
 
 /// A camera that never moves, at X_WC (a replay of recorded frames).

@@ -23,6 +23,10 @@ void RunMetrics::Add(const StepRecord& s) {
   nearest_obstacle = std::min(nearest_obstacle, d.nearest_obstacle);
   if (!time_to_unveil && s.unveiled.value_or(false)) time_to_unveil = s.t;
   if (s.arm) joint_limit_steps = joint_limit_steps.value_or(0) + (s.arm->at_position_limit ? 1 : 0);
+  if (s.safety) {
+    safety_changed_steps = safety_changed_steps.value_or(0) + (s.safety->changed ? 1 : 0);
+    safety_infeasible_steps = safety_infeasible_steps.value_or(0) + (s.safety->feasible ? 0 : 1);
+  }
   if (s.contact) {
     if (!collisions) collisions.emplace();
     collisions->Add(*s.contact, s.t);

@@ -34,6 +34,9 @@ struct RunMetrics {
   std::optional<long long> joint_limit_steps;
   /// The collision accounting, where the robot gives it (StepRecord::contact).
   std::optional<CollisionMetrics> collisions;
+  /// With a safety filter: the steps where it changed the controller's
+  /// twist, and where it found no safe twist (and commanded zero).
+  std::optional<long long> safety_changed_steps, safety_infeasible_steps;
   RunMetrics();
   void Add(const StepRecord& step);
 

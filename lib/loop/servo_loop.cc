@@ -44,7 +44,7 @@ double Uniform01(std::uint64_t seed, std::uint64_t k) {
 
 ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor* sensor,
                              ServoController* controller,
-                             const std::function<void(const StepRecord&)>& on_step) {
+                             const std::function<void(const StepRecord&)>& on_step, SafetyFilter* safety) {
   config.Validate();
   const auto wall_start = std::chrono::steady_clock::now();
   const double dt = config.control_period;
@@ -90,6 +90,11 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
       const auto start = Clock::now();
       ControlStep::TakeCloud(in_flight.front().second, controller);
       const double took = seconds_since(start);
+      if (safety) {
+        const auto map_start = Clock::now();
+        safety->AddCloud(in_flight.front().second);
+        result.safety_map_time_s += seconds_since(map_start);
+      }
       result.frame_time_s += took;
       result.controller_time_s += took;
       result.frame_time_max_s = std::max(result.frame_time_max_s, took);
@@ -104,7 +109,15 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
     const bool judged = config.stop_when_settled && step != max_steps;
     const bool settled = control.Command(step, record.X_WC, controller, &record, judged);
     result.controller_time_s += seconds_since(start);
-    robot->SetVelocity(controller->twist());
+    if (safety) {
+      const auto filter_start = Clock::now();
+      const Twist safe = safety->Filter(controller->twist(), *robot);
+      result.safety_filter_time_s += seconds_since(filter_start);
+      robot->SetVelocity(safe);
+      safety->Record(&record);
+    } else {
+      robot->SetVelocity(controller->twist());
+    }
     robot->Record(&record);
     sensor->Record(&record);
     result.metrics.Add(record);

@@ -34,6 +34,7 @@
 #include "lib/loop/control_step.h"
 #include "lib/loop/robot.h"
 #include "lib/loop/run_metrics.h"
+#include "lib/loop/safety.h"
 #include "lib/loop/sensor.h"
 #include "lib/loop/step_record.h"
 
@@ -76,6 +77,10 @@ struct ServoLoopResult {
   double frame_time_s{0.0};
   double controller_time_s{0.0};
   double frame_time_max_s{0.0};
+  /// Time in the safety filter (wall clock, s): its map updates, and its
+  /// per-step filtering.
+  double safety_map_time_s{0.0};
+  double safety_filter_time_s{0.0};
   bool settled{false};
   bool input_ended{false};  ///< the sensor's recording ended
   double duration{0.0};     ///< s: when the final quiet stretch began; else t_max, or the time run when the input ended
@@ -85,8 +90,11 @@ struct ServoLoopResult {
   double wall_time_s{0.0};
 };
 
+/// With `safety`, each cloud the controller takes goes to it too, and the
+/// robot gets its twist for the controller's (lib/loop/safety.h).
 ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor* sensor,
                              ServoController* controller,
-                             const std::function<void(const StepRecord&)>& on_step = {});
+                             const std::function<void(const StepRecord&)>& on_step = {},
+                             SafetyFilter* safety = nullptr);
 
 }  // namespace unveil

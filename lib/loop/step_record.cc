@@ -84,6 +84,27 @@ FieldTable<Record> MakeStepFields() {
   t.push_back({"clearance_self", "m", 0, [](const Record& r) -> FieldValue {
                  return r.contact ? FieldValue(r.contact->SelfClearance()) : FieldValue(kMissing);
                }});
+  const char* safe[] = {"safe_vx", "safe_vy", "safe_vz", "safe_wx", "safe_wy", "safe_wz"};
+  for (int i = 0; i < 6; ++i) {
+    t.push_back({safe[i], i < 3 ? "m/s" : "rad/s", 0, [i](const Record& r) -> FieldValue {
+                   return r.safety ? FieldValue(r.safety->twist[i]) : FieldValue(kMissing);
+                 }});
+  }
+  t.push_back({"safety_constraints", "", 0, [](const Record& r) -> FieldValue {
+                 return r.safety ? FieldValue(static_cast<long long>(r.safety->constraints)) : FieldValue(kMissing);
+               }});
+  t.push_back({"safety_active", "", 0, [](const Record& r) -> FieldValue {
+                 return r.safety ? FieldValue(static_cast<long long>(r.safety->active)) : FieldValue(kMissing);
+               }});
+  t.push_back({"safety_map_clearance", "m", 0, [](const Record& r) -> FieldValue {
+                 return r.safety ? FieldValue(r.safety->map_clearance) : FieldValue(kMissing);
+               }});
+  t.push_back({"safety_changed", "", 0, [](const Record& r) -> FieldValue {
+                 return r.safety ? FieldValue(r.safety->changed) : FieldValue(kMissing);
+               }});
+  t.push_back({"safety_feasible", "", 0, [](const Record& r) -> FieldValue {
+                 return r.safety ? FieldValue(r.safety->feasible) : FieldValue(kMissing);
+               }});
   t.push_back({"frame", "", 0, [](const Record& r) { return Optional(r.frame); }});
   t.push_back({"file", "", 0, [](const Record& r) -> FieldValue {
                  return r.file ? FieldValue(*r.file) : FieldValue(kMissing);
@@ -110,7 +131,8 @@ std::vector<std::string> RunCsvColumns() {
           "n_obstacle", "dist_roi", "theta", "vx", "vy", "vz", "wx", "wy", "wz", "active_pairs", "min_r_hat",
           "visible_ooi_px", "segmented_ooi_px", "new_frame", "status", "sigma_min", "joint_speed_scale",
           "at_position_limit", "clearance_leaf", "clearance_rigid", "clearance_fruit", "clearance_ooi",
-          "clearance_env", "clearance_self"};
+          "clearance_env", "clearance_self", "safe_vx", "safe_vy", "safe_vz", "safe_wx", "safe_wy", "safe_wz",
+          "safety_constraints", "safety_active", "safety_map_clearance", "safety_changed", "safety_feasible"};
 }
 
 std::vector<std::string> TrajectoryCsvColumns() {

@@ -18,6 +18,7 @@
 #include "lib/controller/types.h"
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/contact.h"
+#include "lib/loop/safety.h"
 
 namespace unveil {
 
@@ -48,6 +49,9 @@ struct StepRecord {
   /// A simulated robot's clearances to the scene and to itself (before the
   /// step's motion).
   std::optional<ContactStep> contact;
+  /// The safety filter's step, when there is one (its twist is the one
+  /// commanded; `twist` above is the controller's).
+  std::optional<SafetyStep> safety;
   // The sensor's own figures, where it has them.
   std::optional<int> visible;           ///< paper study: OOI samples visible
   std::optional<int> visible_ooi_px;    ///< camera: ground-truth OOI pixels of the last frame
@@ -75,7 +79,9 @@ void RecordController(const ServoController& controller, StepRecord* record);
 /// at_position_limit, clearance_leaf, clearance_rigid, clearance_fruit,
 /// clearance_ooi, clearance_env, clearance_self (m: the smallest signed
 /// clearance of the robot's bodies, lib/loop/contact.h; missing without the
-/// accounting), frame, file.
+/// accounting), the safety filter's commanded twist safe_vx .. safe_wz,
+/// safety_constraints, safety_active, safety_map_clearance (m),
+/// safety_changed, safety_feasible (missing without a filter), frame, file.
 const FieldTable<StepRecord>& StepFields();
 
 /// The columns of each per-step output.

@@ -83,6 +83,42 @@ Twist CameraTwistInWorld(const Ur5eModel& model, const Joints& q, const Twist& V
   return V_W;
 }
 
+namespace {
+
+// λ² = damping_max² (1 − (σ_min/singular_zone)²) below the singular zone.
+double Damping(const Ur5eModel& model, double sigma_min) {
+  if (sigma_min >= model.singular_zone) return 0.0;
+  const double ratio = sigma_min / model.singular_zone;
+  return model.damping_max * model.damping_max * (1.0 - ratio * ratio);
+}
+
+double SigmaMin(const Jacobian6& JJt) {
+  // σ_min² is the smallest eigenvalue of the symmetric J Jᵀ.
+  const Eigen::SelfAdjointEigenSolver<Jacobian6> eigen(JJt, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
+}
+
+}  // namespace
+
+Jacobian6 JointVelocityMap(const Ur5eModel& model, const Joints& q) {
+  const Jacobian6 J = CameraJacobian(model, q);
+  const Jacobian6 JJt0 = J * J.transpose();
+  const Jacobian6 JJt = JJt0 + Damping(model, SigmaMin(JJt0)) * Jacobian6::Identity();
+  Jacobian6 T;
+  for (int i = 0; i < 6; ++i) T.col(i) = CameraTwistInWorld(model, q, Twist::Unit(i));
+  return J.transpose() * JJt.ldlt().solve(T);
+}
+
+Eigen::Matrix<double, 3, 6> PointJacobian(const Ur5eModel& model, const Joints& q, int frame, const Eigen::Vector3d& p_W) {
+  const std::array<Eigen::Isometry3d, 7> X = LinkFrames(model, q);
+  Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();
+  for (int i = 0; i < frame && i < 6; ++i) {
+    // Joint i+1 turns about z of frame i through its origin.
+    J.col(i) = X[static_cast<std::size_t>(i)].linear().col(2).cross(p_W - X[static_cast<std::size_t>(i)].translation());
+  }
+  return J;
+}
+
 JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const Twist& V_C) {
   JointCommand command;
   Jacobian6 J = CameraJacobian(model, q);
@@ -91,15 +127,9 @@ JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const
   // its column is removed and the rest re-solved, so that the other joints
   // still follow the twist as well as they can (at most 6 rounds).
   for (int round = 0; round < 6; ++round) {
-    // σ_min² is the smallest eigenvalue of the symmetric J Jᵀ.
     const Jacobian6 JJt0 = J * J.transpose();
-    const Eigen::SelfAdjointEigenSolver<Jacobian6> eigen(JJt0, Eigen::EigenvaluesOnly);
-    command.sigma_min = std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));
-    command.damping = 0.0;
-    if (command.sigma_min < model.singular_zone) {
-      const double ratio = command.sigma_min / model.singular_zone;
-      command.damping = model.damping_max * model.damping_max * (1.0 - ratio * ratio);
-    }
+    command.sigma_min = SigmaMin(JJt0);
+    command.damping = Damping(model, command.sigma_min);
     const Jacobian6 JJt = JJt0 + command.damping * Jacobian6::Identity();
     command.qdot = J.transpose() * JJt.ldlt().solve(x);
     bool newly_held = false;

@@ -72,6 +72,17 @@ struct JointCommand {
 /// direction) to the joint speed limit.
 JointCommand ComputeJointVelocity(const Ur5eModel& model, const Joints& q, const Twist& V_C);
 
+/// The linear map ComputeJointVelocity() applies away from the limits:
+/// q̇ = M V_C, M = Jᵀ(JJᵀ + λ²I)⁻¹ T with T the camera twist in the world
+/// (CameraTwistInWorld) and λ² the same damping (the safety filter's model
+/// of the arm).
+Jacobian6 JointVelocityMap(const Ur5eModel& model, const Joints& q);
+
+/// The velocity of world point p_W carried by frame `frame` of LinkFrames()
+/// (moved by joints 1..frame): v = Σ_{i<frame} z_i × (p − o_i) q̇_i, as a
+/// 3x6 matrix of q̇ (columns of joints beyond `frame` zero).
+Eigen::Matrix<double, 3, 6> PointJacobian(const Ur5eModel& model, const Joints& q, int frame, const Eigen::Vector3d& p_W);
+
 /// q ← clamp(q + q̇·dt) to the position limits.
 void ApplyJointCommand(const Ur5eModel& model, const JointCommand& command, double dt, Joints* q);
 

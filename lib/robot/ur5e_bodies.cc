@@ -66,8 +66,9 @@ std::vector<RobotBody> Ur5eBodies(const Ur5eModel& model, const Ur5eBodyParams& 
   bodies.push_back(CapsuleOn("wrist_3", 5, Eigen::Vector3d::Zero(),
                              std::max(0.0, model.d[5] - wrist_3_radius) * z, wrist_3_radius));
   // On the flange (frame 6 = E).
-  const Eigen::Vector3d camera_center_E = model.X_EC * params.camera_center_C;
-  bodies.push_back(CapsuleOn("mount", 6, Eigen::Vector3d::Zero(), camera_center_E, params.mount_radius));
+  // The mount ends on the camera's back face (its cap inside the body).
+  const Eigen::Vector3d back_C = params.camera_center_C - Eigen::Vector3d(0, 0, params.camera_half_extents.z());
+  bodies.push_back(CapsuleOn("mount", 6, Eigen::Vector3d::Zero(), model.X_EC * back_C, params.mount_radius));
   RobotBody camera;
   camera.name = "camera";
   camera.frame = 6;

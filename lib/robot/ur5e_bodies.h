@@ -18,7 +18,7 @@
 ///   wrist_2    r 45 mm, along joint 5's axis over d5;
 ///   wrist_3    r 45 mm, along joint 6's axis, its cap ending on the flange.
 /// On the flange (Ur5eBodyParams): the mount, a capsule from the flange's
-/// centre to the camera body's centre; the camera, a box (a RealSense D435:
+/// centre to the middle of the camera body's back face; the camera, a box (a RealSense D435:
 /// 90 x 25 x 25 mm, its front face in the lens plane, centred on the optical
 /// axis); the tool, a capsule along the flange's z.
 

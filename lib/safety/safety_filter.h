@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// The safety filter: the commanded camera twist changed as little as
+/// possible so that every body of the arm (lib/robot/ur5e_bodies.h) keeps
+/// clear of what the robot has seen (lib/safety/voxel_map.h) and its joints
+/// of their limits. A velocity damper (Faverjon and Tournassoud; NEO,
+/// Haviland and Corke 2021) per body: with d the body's distance to its
+/// nearest obstacle voxel within the influence distance d_i,
+///   ḋ ≥ −ξ (d − d_s) / (d_i − d_s),
+/// ḋ = nᵀ v_c, v_c the velocity of the body's point nearest the voxel,
+/// n the unit direction from the voxel to it; v_c = J_c(q) q̇ with
+/// q̇ = M(q) V_C, the arm's damped least squares (lib/robot/ur5e.h,
+/// JointVelocityMap). Likewise per joint near a position limit. The twist
+/// V' minimises ‖V' − V_C‖² in the norm ‖v‖² + ρ²‖ω‖² (ρ: rotation_length)
+/// under these constraints (lib/safety/projection_qp.h); an infeasible set
+/// commands zero; the result is scaled, if need be, to the speed limits.
+///
+/// A voxel counts as an obstacle point at its centre, half a voxel nearer
+/// (the distance to its face). The space the robot has not seen is free,
+/// or (UnknownSpace::kBlindZoneOccupied) occupied where it lies in the
+/// camera's blind zone: inside its field of view nearer than its minimum
+/// depth.
+
+#include <limits>
+#include <vector>
+
+#include "lib/loop/safety.h"
+#include "lib/robot/ur5e_bodies.h"
+#include "lib/safety/projection_qp.h"
+#include "lib/safety/voxel_map.h"
+
+namespace unveil {
+
+enum class UnknownSpace { kFree, kBlindZoneOccupied };
+
+struct SafetyParams {
+  double margin{0.02};          ///< d_s: the clearance every body keeps (m)
+  double influence{0.10};       ///< d_i: where a body's constraint starts (m)
+  double approach_speed{0.5};   ///< ξ: the approach speed allowed at d_i (m/s)
+  double rotation_length{0.1};  ///< ρ: weighs a change of ω against one of v (m)
+  UnknownSpace unknown{UnknownSpace::kFree};
+  double blind_depth{0.1};       ///< m: the camera's minimum depth
+  double blind_half_fov_x{0.61};  ///< rad: half the field of view (a D435's colour: 70 x 43°)
+  double blind_half_fov_y{0.375};
+  double joint_margin{0.05};      ///< rad kept from a position limit
+  double joint_influence{0.3};    ///< rad: where a joint's constraint starts
+  double joint_speed{1.0};        ///< rad/s allowed toward a limit at joint_influence
+  double max_linear_speed{1.0};   ///< m/s: the limits the result is kept to
+  double max_angular_speed{3.0};  ///< rad/s
+  VoxelMapParams map;
+  /// Throws InputError naming the field.
+  void Validate() const;
+};
+
+class MapSafetyFilter final : public SafetyFilter {
+ public:
+  MapSafetyFilter(const Ur5eModel& model, std::vector<RobotBody> bodies, const SafetyParams& params);
+
+  void AddCloud(const ClassifiedCloud& cloud) override { map_.Insert(cloud); }
+  /// FilterAt(V_C, robot.joints()); a robot without joints gets V_C.
+  Twist Filter(const Twist& V_C, const Robot& robot) override;
+  void Record(StepRecord* record) const override;
+
+  Twist FilterAt(const Twist& V_C, const Joints& q);
+  /// The program's constraints at q, on V (not scaled): the bodies', then
+  /// the joints'; `map_clearance` gets the smallest body distance.
+  std::vector<LinearConstraint> Constraints(const Joints& q, double* map_clearance = nullptr) const;
+
+  const VoxelMap& map() const { return map_; }
+  VoxelMap* mutable_map() { return &map_; }
+  const SafetyStep& last() const { return last_; }
+  const SafetyParams& params() const { return params_; }
+
+ private:
+  Ur5eModel model_;
+  std::vector<RobotBody> bodies_;
+  SafetyParams params_;
+  VoxelMap map_;
+  SafetyStep last_;
+};
+
+}  // namespace unveil

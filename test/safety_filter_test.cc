@@ -1,0 +1,140 @@
+#include "lib/safety/safety_filter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "test/brute_force_qp.h"
+
+namespace unveil {
+namespace {
+
+Ur5eModel VineModel() {
+  Ur5eModel model;
+  model.X_EC = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.05, 0.02));  // data/scenes/vine.yaml's mount
+  return model;
+}
+
+Joints Looking() {  // the camera looking straight down, the arm above it
+  Joints q;
+  q << 0, -M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, 0;
+  return q;
+}
+
+// A map whose grid puts a voxel centre exactly at p_W.
+SafetyParams ParamsWithVoxelAt(const Eigen::Vector3d& p_W) {
+  SafetyParams params;
+  const double s = params.map.voxel_size;
+  params.map.min_W = p_W - Eigen::Vector3d::Constant(s * 100.5);
+  params.map.max_W = params.map.min_W + Eigen::Vector3d::Constant(s * 200);
+  return params;
+}
+
+void Occupy(MapSafetyFilter* filter, const Eigen::Vector3d& p_W) {
+  Points3 points(3, 1), none(3, 0);
+  points.col(0) = p_W;
+  filter->mutable_map()->InsertWorld(p_W + Eigen::Vector3d(0, 0, 0.5), none, points);
+}
+
+Twist Approach() {  // forward (toward the voxel), sideways and turning
+  Twist V;
+  V << 0.05, -0.03, 0.2, 0.1, -0.2, 0.3;
+  return V;
+}
+
+// Obstacles beyond the influence distance of every body: the twist comes
+// out exactly as it went in, with no constraint.
+TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {
+  const Ur5eModel model = VineModel();
+  const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
+  const Eigen::Vector3d far = X_WC * Eigen::Vector3d(0, 0, 0.5);
+  Ur5eBodyParams bodies;
+  MapSafetyFilter filter(model, Ur5eBodies(model, bodies), ParamsWithVoxelAt(far));
+  Occupy(&filter, far);
+  ASSERT_EQ(filter.map().occupied(), 1);
+  const Twist V = Approach();
+  EXPECT_EQ(filter.FilterAt(V, Looking()), V);
+  EXPECT_EQ(filter.last().constraints, 0);
+  EXPECT_FALSE(filter.last().changed);
+}
+
+// One voxel on the optical axis exactly at the margin from the camera's
+// front face (no tool): its constraint asks ḋ ≥ 0. The filter's twist is
+// the brute-force solution of the program, and it has lost exactly the
+// approaching component: V' = V − W⁻¹g (gᵀV)/(gᵀW⁻¹g), gᵀV' = 0.
+TEST(SafetyFilter, RemovesExactlyTheApproachAtTheMargin) {
+  const Ur5eModel model = VineModel();
+  const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
+  SafetyParams probe;
+  const double half_voxel = 0.5 * probe.map.voxel_size;
+  const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0, 0, probe.margin + half_voxel);
+  const SafetyParams params = ParamsWithVoxelAt(voxel);
+  Ur5eBodyParams no_tool;
+  no_tool.tool_length = 0.0;
+  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  MapSafetyFilter filter(model, bodies, params);
+  Occupy(&filter, voxel);
+  double clearance = 0.0;
+  const std::vector<LinearConstraint> constraints = filter.Constraints(Looking(), &clearance);
+  EXPECT_NEAR(clearance, params.margin, 1e-12);
+  // The camera's constraint: h = 0, and the approach violates it.
+  const auto camera = std::find_if(constraints.begin(), constraints.end(),
+                                   [](const LinearConstraint& c) { return std::abs(c.h) < 1e-12; });
+  ASSERT_NE(camera, constraints.end());
+  const Twist V = Approach();
+  ASSERT_LT(camera->g.dot(V), 0.0);
+  const Twist safe = filter.FilterAt(V, Looking());
+  // Brute force, in u = [v; ρω].
+  const double rho = params.rotation_length;
+  std::vector<LinearConstraint> scaled = constraints;
+  for (LinearConstraint& c : scaled) c.g.tail<3>() /= rho;
+  Eigen::VectorXd u0(6);
+  u0 << V.head<3>(), rho * V.tail<3>();
+  const std::optional<Eigen::VectorXd> u = BruteForce(u0, scaled);
+  ASSERT_TRUE(u.has_value());
+  Twist brute;
+  brute << u->head<3>(), u->tail<3>() / rho;
+  EXPECT_LT((safe - brute).norm(), 1e-9) << safe.transpose() << "\n" << brute.transpose();
+  // Exactly the approaching component removed.
+  Eigen::Matrix<double, 6, 1> w_inverse;
+  w_inverse << 1, 1, 1, 1 / (rho * rho), 1 / (rho * rho), 1 / (rho * rho);
+  const Eigen::VectorXd Wg = w_inverse.cwiseProduct(camera->g);
+  const Twist expected = V - Wg * (camera->g.dot(V) / camera->g.dot(Wg));
+  EXPECT_LT((safe - expected).norm(), 1e-9);
+  EXPECT_NEAR(camera->g.dot(safe), 0.0, 1e-12);
+  EXPECT_TRUE(filter.last().changed);
+  EXPECT_EQ(filter.last().active, 1);
+  // Moving away is left alone.
+  EXPECT_EQ(filter.FilterAt(-V, Looking()), -V);
+}
+
+// The velocity the constraint models is the body point's: nᵀ J_c M V
+// against the change of the nearest body's distance when the arm moves by
+// M V dt.
+TEST(SafetyFilter, ConstraintIsTheDistanceRate) {
+  const Ur5eModel model = VineModel();
+  const Joints q = Looking();
+  const Eigen::Isometry3d X_WC = CameraPose(model, q);
+  const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0.01, 0.02, 0.06);
+  Ur5eBodyParams no_tool;
+  no_tool.tool_length = 0.0;
+  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  MapSafetyFilter filter(model, bodies, ParamsWithVoxelAt(voxel));
+  Occupy(&filter, voxel);
+  double d0 = 0.0;
+  const std::vector<LinearConstraint> constraints = filter.Constraints(q, &d0);
+  ASSERT_FALSE(constraints.empty());
+  // The nearest body's constraint has the largest h (h falls with d).
+  const auto nearest = std::max_element(constraints.begin(), constraints.end(),
+                                        [](const LinearConstraint& a, const LinearConstraint& b) { return a.h < b.h; });
+  const Twist V = Approach();
+  const double dt = 1e-6;
+  const Joints q1 = q + JointVelocityMap(model, q) * V * dt;
+  double d1 = 0.0;
+  filter.Constraints(q1, &d1);
+  EXPECT_NEAR((d1 - d0) / dt, nearest->g.dot(V), 1e-4);
+}
+
+}  // namespace
+}  // namespace unveil
