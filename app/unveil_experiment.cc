@@ -29,6 +29,7 @@ struct Flags {
   std::optional<double> t_max, camera_rate, settle_threshold;
   std::optional<int> camera_stride;
   std::optional<std::string> camera_engine;
+  std::optional<std::string> safety, safety_unknown;
   unveil::CameraFlags camera;
   bool no_plots{false};
 };
@@ -52,6 +53,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
     UNVEIL_THROW_UNLESS(engine, "--camera-engine must be " << unveil::RayEngineChoices() << ", got '" << *flags.camera_engine << "'");
     config.scene.camera.engine = *engine;
   }
+  unveil::ApplySafetyFlags(flags.safety, flags.safety_unknown, &config);
   config.scene.camera.Validate();
   config.Validate();
 
@@ -103,6 +105,8 @@ int main(int argc, char** argv) {
                      " (sim/raycast_camera.h); overrides the scene's");
   app.add_option("--settle-threshold", flags.settle_threshold,
                  "settled when |twist| stays below (default " + unveil::FormatNumber(defaults.settle_threshold, 0) + ")");
+  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp());
+  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
   return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {
     return Run(flags, unveil::ExecutableDir());

@@ -15,6 +15,7 @@
 #include "app/cli.h"
 #include "lib/common/check.h"
 #include "sim/study/study_config.h"
+#include "sim/study/closed_loop.h"
 #include "sim/study/start_pose.h"
 #include "sim/study/study_request.h"
 
@@ -98,6 +99,8 @@ int main(int argc, char** argv) {
   app.add_option("--obstacle-points", flags.obstacle_points,
                  "what the controller sees of the occluders: centers (the paper) or surface "
                  "(points on their visible surfaces, as a depth camera)");
+  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp() + "; closed-loop protocols");
+  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_option("--surface-spacing", flags.surface_spacing,
                  "spacing of the surface points (m, default " + FormatNumber(paper.surface_spacing, 0) + ")");
   app.add_option("--dt", flags.dt, "control and integration period (s, default " + FormatNumber(paper.dt, 0) + ")");

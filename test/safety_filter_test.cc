@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -44,7 +45,7 @@ Twist Approach() {  // forward (toward the voxel), sideways and turning
 }
 
 // Obstacles beyond the influence distance of every body: the twist comes
-// out exactly as it went in, with no constraint.
+// out exactly as it went in, no constraint binding.
 TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {
   const Ur5eModel model = VineModel();
   const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
@@ -55,7 +56,8 @@ TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {
   ASSERT_EQ(filter.map().occupied(), 1);
   const Twist V = Approach();
   EXPECT_EQ(filter.FilterAt(V, Looking()), V);
-  EXPECT_EQ(filter.last().constraints, 0);
+  EXPECT_EQ(filter.last().map_clearance, std::numeric_limits<double>::infinity());  // no body near the map
+  EXPECT_EQ(filter.last().active, 0);  // (the arm's own pairs within reach bind nothing)
   EXPECT_FALSE(filter.last().changed);
 }
 

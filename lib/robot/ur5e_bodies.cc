@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 #include "lib/common/check.h"
 
@@ -106,6 +107,47 @@ double SignedDistance(const PlacedBody& a, const PlacedBody& b) {
   if (a.shape == BodyShape::kCapsule) return SignedDistance(a.capsule, b.box);
   if (b.shape == BodyShape::kCapsule) return SignedDistance(b.capsule, a.box);
   throw std::logic_error("SignedDistance: two boxes (the robot model has one)");
+}
+
+BodyWitness NearestPoints(const PlacedBody& a, const PlacedBody& b) {
+  if (a.shape == BodyShape::kBox && b.shape == BodyShape::kBox) {
+    throw std::logic_error("NearestPoints: two boxes (the robot model has one)");
+  }
+  if (a.shape == BodyShape::kBox) {  // solve it the other way round
+    BodyWitness w = NearestPoints(b, a);
+    std::swap(w.on_a, w.on_b);
+    w.n = -w.n;
+    return w;
+  }
+  const Capsule& ca = a.capsule;
+  Eigen::Vector3d axis_a, axis_b;  // the axis point of a, and b's nearest point to it (b's axis or box)
+  double radius_b = 0.0;
+  if (b.shape == BodyShape::kCapsule) {
+    double s = 0.0, t = 0.0;
+    ClosestPointsOfSegments(ca.a_W, ca.b_W, b.capsule.a_W, b.capsule.b_W, &s, &t);
+    axis_a = ca.a_W + s * (ca.b_W - ca.a_W);
+    axis_b = b.capsule.a_W + t * (b.capsule.b_W - b.capsule.a_W);
+    radius_b = b.capsule.radius;
+  } else {
+    double t = 0.0;
+    SegmentBoxSignedDistance(ca.a_W, ca.b_W, b.box, &t);
+    axis_a = ca.a_W + t * (ca.b_W - ca.a_W);
+    const Eigen::Vector3d p_B = b.box.X_WB.inverse() * axis_a;
+    axis_b = b.box.X_WB * p_B.cwiseMax(-b.box.half_extents).cwiseMin(b.box.half_extents);
+  }
+  BodyWitness w;
+  const Eigen::Vector3d apart = axis_a - axis_b;
+  const double length = apart.norm();
+  if (length > 1e-12) {
+    w.n = apart / length;
+  } else if (b.shape == BodyShape::kBox) {  // the axis inside the box: out through its centre's side
+    const Eigen::Vector3d out = axis_a - b.box.X_WB.translation();
+    w.n = out.norm() > 1e-12 ? Eigen::Vector3d(out.normalized()) : Eigen::Vector3d::UnitZ();
+  }
+  w.d = b.shape == BodyShape::kCapsule ? length - ca.radius - radius_b : SignedDistance(ca, b.box);
+  w.on_a = axis_a - ca.radius * w.n;
+  w.on_b = axis_b + radius_b * w.n;
+  return w;
 }
 
 std::vector<std::pair<int, int>> SelfCollisionPairs(const Ur5eModel& model, const std::vector<RobotBody>& bodies) {

@@ -80,6 +80,17 @@ std::vector<PlacedBody> PlaceBodies(const Ur5eModel& model, const std::vector<Ro
 /// Throws std::logic_error for two boxes (the model has one).
 double SignedDistance(const PlacedBody& a, const PlacedBody& b);
 
+/// Where two placed bodies come nearest: their signed distance, the point
+/// of each nearest the other (on its surface), and the unit direction from
+/// b's point to a's (the direction that separates them).
+struct BodyWitness {
+  double d{0.0};
+  Eigen::Vector3d on_a{Eigen::Vector3d::Zero()}, on_b{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d n{Eigen::Vector3d::UnitZ()};
+};
+/// Throws std::logic_error for two boxes.
+BodyWitness NearestPoints(const PlacedBody& a, const PlacedBody& b);
+
 /// The pairs of bodies whose contact is a self-collision: all pairs but
 /// those on the same or adjacent frames, those that touch (signed distance
 /// < 1 mm) with the arm stretched out at q = 0, where touching bodies are

@@ -60,6 +60,14 @@ void BoundsOf(const PlacedBody& body, double grow, Eigen::Vector3d* lo, Eigen::V
 
 }  // namespace
 
+const char* ToString(UnknownSpace unknown) { return unknown == UnknownSpace::kFree ? "free" : "blind"; }
+
+std::optional<UnknownSpace> ParseUnknownSpace(const std::string& name) {
+  if (name == "free") return UnknownSpace::kFree;
+  if (name == "blind") return UnknownSpace::kBlindZoneOccupied;
+  return std::nullopt;
+}
+
 void SafetyParams::Validate() const {
   UNVEIL_THROW_UNLESS(std::isfinite(margin) && margin >= 0.0, "safety: margin must be >= 0 m, got " << margin);
   UNVEIL_THROW_UNLESS(std::isfinite(influence) && influence > margin,
@@ -74,6 +82,9 @@ void SafetyParams::Validate() const {
                           blind_half_fov_y < M_PI / 2,
                       "safety: the blind zone's half angles must be in (0, 90°), got " << blind_half_fov_x << ", "
                                                                                       << blind_half_fov_y << " rad");
+  UNVEIL_THROW_UNLESS(std::isfinite(self_margin) && self_margin >= 0.0 && self_influence > self_margin,
+                      "safety: need 0 <= self_margin < self_influence, got " << self_margin << ", " << self_influence
+                                                                             << " m");
   UNVEIL_THROW_UNLESS(std::isfinite(joint_margin) && joint_margin >= 0.0 && joint_influence > joint_margin,
                       "safety: need 0 <= joint_margin < joint_influence, got " << joint_margin << ", "
                                                                                << joint_influence << " rad");
@@ -85,7 +96,11 @@ void SafetyParams::Validate() const {
 }
 
 MapSafetyFilter::MapSafetyFilter(const Ur5eModel& model, std::vector<RobotBody> bodies, const SafetyParams& params)
-    : model_(model), bodies_(std::move(bodies)), params_(params), map_((params.Validate(), params.map)) {}
+    : model_(model),
+      bodies_(std::move(bodies)),
+      self_pairs_(SelfCollisionPairs(model_, bodies_)),
+      params_(params),
+      map_((params.Validate(), params.map)) {}
 
 std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, double* map_clearance) const {
   std::vector<LinearConstraint> constraints;
@@ -134,6 +149,18 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
     c.g = (nearest.n.transpose() * PointJacobian(model_, q, bodies_[b].frame, nearest.on_body) * M).transpose();
     c.h = -p.approach_speed * (nearest.d - p.margin) / (p.influence - p.margin);
     constraints.push_back(std::move(c));
+  }
+  // The arm's pairs: ḋ = nᵀ (v_a − v_b), n from b's nearest point to a's.
+  for (const auto& [i, j] : self_pairs_) {
+    const PlacedBody& a = placed[static_cast<std::size_t>(i)];
+    const PlacedBody& b = placed[static_cast<std::size_t>(j)];
+    const BodyWitness w = NearestPoints(a, b);
+    if (!(w.d < p.self_influence)) continue;
+    const Eigen::Matrix<double, 3, 6> J_rel =
+        PointJacobian(model_, q, bodies_[static_cast<std::size_t>(i)].frame, w.on_a) -
+        PointJacobian(model_, q, bodies_[static_cast<std::size_t>(j)].frame, w.on_b);
+    constraints.push_back({(w.n.transpose() * J_rel * M).transpose(),
+                           -p.approach_speed * (w.d - p.self_margin) / (p.self_influence - p.self_margin)});
   }
   // The joints near a position limit: q̇_i = M_i V kept from running into it.
   for (int i = 0; i < 6; ++i) {

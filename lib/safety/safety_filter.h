@@ -10,7 +10,8 @@
 /// ḋ = nᵀ v_c, v_c the velocity of the body's point nearest the voxel,
 /// n the unit direction from the voxel to it; v_c = J_c(q) q̇ with
 /// q̇ = M(q) V_C, the arm's damped least squares (lib/robot/ur5e.h,
-/// JointVelocityMap). Likewise per joint near a position limit. The twist
+/// JointVelocityMap). Likewise per pair of the arm's bodies that may
+/// collide (ḋ = nᵀ(v_a − v_b)) and per joint near a position limit. The twist
 /// V' minimises ‖V' − V_C‖² in the norm ‖v‖² + ρ²‖ω‖² (ρ: rotation_length)
 /// under these constraints (lib/safety/projection_qp.h); an infeasible set
 /// commands zero; the result is scaled, if need be, to the speed limits.
@@ -22,6 +23,8 @@
 /// depth.
 
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "lib/loop/safety.h"
@@ -32,6 +35,9 @@
 namespace unveil {
 
 enum class UnknownSpace { kFree, kBlindZoneOccupied };
+/// "free", "blind" (the flags' and files' spelling).
+const char* ToString(UnknownSpace unknown);
+std::optional<UnknownSpace> ParseUnknownSpace(const std::string& name);
 
 struct SafetyParams {
   double margin{0.02};          ///< d_s: the clearance every body keeps (m)
@@ -42,6 +48,10 @@ struct SafetyParams {
   double blind_depth{0.1};       ///< m: the camera's minimum depth
   double blind_half_fov_x{0.61};  ///< rad: half the field of view (a D435's colour: 70 x 43°)
   double blind_half_fov_y{0.375};
+  /// The arm against itself (the pairs of SelfCollisionPairs()): the same
+  /// damper on the distance of each pair, with its own margin and reach.
+  double self_margin{0.005};      ///< m
+  double self_influence{0.05};    ///< m
   double joint_margin{0.05};      ///< rad kept from a position limit
   double joint_influence{0.3};    ///< rad: where a joint's constraint starts
   double joint_speed{1.0};        ///< rad/s allowed toward a limit at joint_influence
@@ -62,8 +72,9 @@ class MapSafetyFilter final : public SafetyFilter {
   void Record(StepRecord* record) const override;
 
   Twist FilterAt(const Twist& V_C, const Joints& q);
-  /// The program's constraints at q, on V (not scaled): the bodies', then
-  /// the joints'; `map_clearance` gets the smallest body distance.
+  /// The program's constraints at q, on V (not scaled): the bodies', the
+  /// self-collision pairs', then the joints'; `map_clearance` gets the
+  /// smallest body distance to the map.
   std::vector<LinearConstraint> Constraints(const Joints& q, double* map_clearance = nullptr) const;
 
   const VoxelMap& map() const { return map_; }
@@ -74,6 +85,7 @@ class MapSafetyFilter final : public SafetyFilter {
  private:
   Ur5eModel model_;
   std::vector<RobotBody> bodies_;
+  std::vector<std::pair<int, int>> self_pairs_;
   SafetyParams params_;
   VoxelMap map_;
   SafetyStep last_;

@@ -20,6 +20,7 @@ void ClosedLoopConfig::Validate() const {
   TaskParams().Validate();  // as run: the scene's ROI radius
   segmentation.Validate();
   faults.Validate();
+  if (safety) safety->Validate();
 }
 
 UnveilTaskParams ClosedLoopConfig::TaskParams() const {
@@ -41,6 +42,39 @@ ServoLoopConfig ClosedLoopConfig::LoopConfig() const {
   loop.latency_max = latency_max;
   loop.latency_seed = faults.seed;
   return loop;
+}
+
+void ApplySafetyFlags(const std::optional<std::string>& safety, const std::optional<std::string>& unknown,
+                      ClosedLoopConfig* config) {
+  bool on = kSafetyByDefault;
+  if (safety) {
+    UNVEIL_THROW_UNLESS(*safety == "on" || *safety == "off", "--safety must be on or off, got '" << *safety << "'");
+    on = *safety == "on";
+  }
+  if (unknown) {
+    UNVEIL_THROW_UNLESS(on, "--safety-unknown needs --safety on");
+    UNVEIL_THROW_UNLESS(ParseUnknownSpace(*unknown),
+                        "--safety-unknown must be free or blind, got '" << *unknown << "'");
+  }
+  if (!on) {
+    config->safety.reset();
+    return;
+  }
+  SafetyParams params;
+  if (unknown) params.unknown = *ParseUnknownSpace(*unknown);
+  config->safety = params;
+}
+
+std::string SafetyFlagHelp() {
+  return std::string("on|off: the safety filter between the controller and the arm (lib/safety/safety_filter.h; "
+                     "default ") +
+         (kSafetyByDefault ? "on" : "off") + ")";
+}
+
+std::string SafetyUnknownFlagHelp() {
+  return std::string("free|blind: the safety filter's unseen space, free or occupied in the camera's blind zone "
+                     "(default ") +
+         ToString(SafetyParams().unknown) + ")";
 }
 
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
@@ -71,8 +105,19 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
     with_arm = std::make_unique<ManipulabilityViewScorer>(views.get(), &arm, needs.manipulability_weight);
     task.setViewScorer(with_arm.get());
   }
+  std::unique_ptr<MapSafetyFilter> safety;
+  if (config.safety) {
+    SafetyParams p = *config.safety;
+    p.max_linear_speed = params.max_linear_speed;
+    p.max_angular_speed = params.max_angular_speed;
+    const RaycastCameraParams& c = config.scene.camera;
+    p.blind_depth = c.min_depth;
+    p.blind_half_fov_x = std::atan2(0.5 * c.width, c.intrinsics.fx);
+    p.blind_half_fov_y = std::atan2(0.5 * c.height, c.intrinsics.fy);
+    safety = std::make_unique<MapSafetyFilter>(arm.model(), Ur5eBodies(arm.model(), config.scene.bodies), p);
+  }
   ClosedLoopResult result;
-  result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step);
+  result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step, safety.get());
   result.body_names = MovingBodyNames(arm.bodies());
   result.first = camera.first();
   result.last = camera.last();

@@ -15,6 +15,7 @@
 #include "lib/controller/unveil_task.h"
 #include "lib/loop/servo_loop.h"
 #include "lib/perception/segmentation.h"
+#include "lib/safety/safety_filter.h"
 #include "sim/camera_sensor.h"
 #include "sim/perception_faults.h"
 #include "sim/scene_file.h"
@@ -44,6 +45,11 @@ struct ClosedLoopConfig {
   /// The collision accounting (StepRecord::contact, RunMetrics::collisions):
   /// the arm's bodies (the scene's tool) against the scene, every step.
   bool account_collisions{true};
+  /// The safety filter between the controller and the arm
+  /// (lib/safety/safety_filter.h: its map from the camera's clouds, its
+  /// bodies the scene's); none: off. Its speed limits are the task's, its
+  /// blind zone the camera's (minimum depth, field of view).
+  std::optional<SafetyParams> safety;
   void Validate() const;
   /// The task's parameters as run: the scene's ROI radius, the control period.
   UnveilTaskParams TaskParams() const;
@@ -58,6 +64,16 @@ struct ClosedLoopResult {
   /// (empty without it).
   std::vector<std::string> body_names;
 };
+
+/// The safety flags of the closed-loop programs: --safety on|off (default
+/// kSafetyByDefault) and --safety-unknown free|blind (SafetyParams'
+/// default); throws InputError naming the flag.
+inline constexpr bool kSafetyByDefault = false;
+void ApplySafetyFlags(const std::optional<std::string>& safety, const std::optional<std::string>& unknown,
+                      ClosedLoopConfig* config);
+/// Their help text.
+std::string SafetyFlagHelp();
+std::string SafetyUnknownFlagHelp();
 
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step = {});

@@ -26,6 +26,10 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* r, const std::vector
   r->frame_time_s = loop.frame_time_s;
   r->frame_time_max_s = loop.frame_time_max_s;
   r->joint_limit_steps = loop.metrics.joint_limit_steps;
+  r->safety_changed_steps = loop.metrics.safety_changed_steps;
+  r->safety_infeasible_steps = loop.metrics.safety_infeasible_steps;
+  r->safety_map_time_s = loop.safety_map_time_s;
+  r->safety_filter_time_s = loop.safety_filter_time_s;
   if (const auto& c = loop.metrics.collisions) {
     r->collisions = c->Summary();
     r->body_clearance = c->min_clearance;
@@ -81,6 +85,8 @@ StudyTiming TimingOf(const std::vector<SceneResult>& results, double wall_time_s
     timing.controller_time_s += r.controller_time_s;
     timing.frame_time_s += r.frame_time_s;
     timing.frame_time_max_s = std::max(timing.frame_time_max_s, r.frame_time_max_s);
+    timing.safety_map_time_s += r.safety_map_time_s;
+    timing.safety_filter_time_s += r.safety_filter_time_s;
   }
   return timing;
 }
@@ -112,6 +118,8 @@ const FieldTable<SceneResult>& SceneResultFields() {
     FieldTable<SceneResult> t = table;
     for (Field<R>& f : OptionalPartFields(CollisionSummaryFields(), &R::collisions)) t.push_back(std::move(f));
     t.push_back(MemberField("joint_limit_steps", "", &R::joint_limit_steps));
+    t.push_back(MemberField("safety_changed_steps", "", &R::safety_changed_steps));
+    t.push_back(MemberField("safety_infeasible_steps", "", &R::safety_infeasible_steps));
     return t;
   }();
   return with_collisions;
@@ -133,8 +141,14 @@ StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTimin
   long long saturated = 0, steps = 0, frames = 0;
   double unveil_time_sum = 0.0;
   int accounted = 0;  // scenes with the collision accounting
+  long long filtered_steps = 0, filtered_frames = 0, changed_steps = 0;  // scenes with the safety filter
   for (const SceneResult& r : results) {
     frames += r.frames;
+    if (r.safety_changed_steps) {
+      filtered_steps += r.steps;
+      filtered_frames += r.frames;
+      changed_steps += *r.safety_changed_steps;
+    }
     if (r.time_to_unveil) {
       ++summary.scenes_unveiled;
       unveil_time_sum += *r.time_to_unveil;
@@ -184,6 +198,15 @@ StudySummary Summarize(const std::vector<SceneResult>& results, const StudyTimin
   if (summary.scenes_unveiled > 0) summary.time_to_unveil_mean_s = unveil_time_sum / summary.scenes_unveiled;
   if (steps > 0) summary.compute_step_mean_ms = 1e3 * timing.controller_time_s / static_cast<double>(steps);
   if (frames > 0) summary.compute_frame_mean_ms = 1e3 * timing.frame_time_s / static_cast<double>(frames);
+  if (filtered_steps > 0) {
+    summary.safety_map_time_s = timing.safety_map_time_s;
+    summary.safety_filter_time_s = timing.safety_filter_time_s;
+    summary.compute_safety_step_mean_ms = 1e3 * timing.safety_filter_time_s / static_cast<double>(filtered_steps);
+    if (filtered_frames > 0) {
+      summary.compute_map_update_mean_ms = 1e3 * timing.safety_map_time_s / static_cast<double>(filtered_frames);
+    }
+    summary.safety_changed_step_fraction = static_cast<double>(changed_steps) / static_cast<double>(filtered_steps);
+  }
   summary.initial_visible_mean /= count;
   summary.final_visible_mean /= count;
   summary.path_length_mean /= count;
@@ -242,6 +265,11 @@ const FieldTable<StudySummary>& StudySummaryFields() {
       MemberField("compute_step_mean_ms", "ms", &S::compute_step_mean_ms),
       MemberField("compute_frame_mean_ms", "ms", &S::compute_frame_mean_ms),
       MemberField("compute_frame_max_ms", "ms", &S::compute_frame_max_ms),
+      MemberField("safety_changed_step_fraction", "", &S::safety_changed_step_fraction),
+      MemberField("safety_map_time_s", "s", &S::safety_map_time_s),
+      MemberField("safety_filter_time_s", "s", &S::safety_filter_time_s),
+      MemberField("compute_safety_step_mean_ms", "ms", &S::compute_safety_step_mean_ms),
+      MemberField("compute_map_update_mean_ms", "ms", &S::compute_map_update_mean_ms),
   };
   return table;
 }

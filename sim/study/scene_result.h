@@ -46,6 +46,9 @@ struct SceneResult {
   /// limit (none without an arm).
   std::optional<CollisionSummary> collisions;
   std::optional<long long> joint_limit_steps;
+  /// With the safety filter: the steps where it changed the twist, and
+  /// where it found no safe twist (zero commanded).
+  std::optional<long long> safety_changed_steps, safety_infeasible_steps;
   /// Per moving body, its name and smallest clearances (not in scenes.csv:
   /// the study's body_clearance.csv).
   std::vector<std::string> body_names;
@@ -55,6 +58,8 @@ struct SceneResult {
   double controller_time_s{0.0};
   double frame_time_s{0.0};
   double frame_time_max_s{0.0};
+  /// The safety filter's compute (wall clock, s; not in scenes.csv).
+  double safety_map_time_s{0.0}, safety_filter_time_s{0.0};
 };
 
 /// Fills the loop's figures of a scene: steps, settled, duration, the final
@@ -68,8 +73,9 @@ void FillFromLoop(const ServoLoopResult& loop, SceneResult* result,
 /// (rad), max_linear_speed (m/s), max_angular_speed (rad/s),
 /// saturated_steps, steps, path_length (m), max_roll_change (rad),
 /// nearest_obstacle (m), time_to_unveil (s; empty if never), frames, and the
-/// collision accounting's CollisionSummaryFields() and joint_limit_steps
-/// (each empty where the run has none).
+/// collision accounting's CollisionSummaryFields(), joint_limit_steps,
+/// safety_changed_steps and safety_infeasible_steps (each empty where the
+/// run has none).
 const FieldTable<SceneResult>& SceneResultFields();
 
 /// A row of body_clearance.csv: one body's smallest clearances in one scene.
@@ -120,6 +126,12 @@ struct StudySummary {
   double compute_step_mean_ms{0.0};   ///< controller_time_s per control step (ms)
   double compute_frame_mean_ms{0.0};  ///< frame_time_s per cloud (ms)
   double compute_frame_max_ms{0.0};   ///< the longest per-cloud decision (ms)
+  /// The safety filter's: per control step, and its map's update per cloud
+  /// (ms); missing without the filter.
+  std::optional<double> compute_safety_step_mean_ms, compute_map_update_mean_ms;
+  std::optional<double> safety_map_time_s, safety_filter_time_s;  ///< their totals (s)
+  /// The share of control steps the filter changed (missing without it).
+  std::optional<double> safety_changed_step_fraction;
 };
 
 /// The machine's figures of a study: its wall time and the controller's.
@@ -128,6 +140,7 @@ struct StudyTiming {
   double controller_time_s{0.0};
   double frame_time_s{0.0};
   double frame_time_max_s{0.0};
+  double safety_map_time_s{0.0}, safety_filter_time_s{0.0};
 };
 /// The scenes' controller times added up (the longest decision: their largest).
 StudyTiming TimingOf(const std::vector<SceneResult>& results, double wall_time_s);

@@ -170,6 +170,8 @@ MergedStudy MergeStudyParts(const std::vector<std::string>& dirs) {
     merged.timing.controller_time_s += number("controller_time_s");
     merged.timing.frame_time_s += number("frame_time_s");
     merged.timing.frame_time_max_s = std::max(merged.timing.frame_time_max_s, 1e-3 * number("compute_frame_max_ms"));
+    merged.timing.safety_map_time_s += number("safety_map_time_s");
+    merged.timing.safety_filter_time_s += number("safety_filter_time_s");
     std::vector<SceneResult> part = ReadScenesCsv(dir + "/scenes.csv");
     ReadBodyClearanceCsv(dir + "/body_clearance.csv", &part);
     for (SceneResult& r : part) merged.results.push_back(std::move(r));

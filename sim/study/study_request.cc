@@ -254,6 +254,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
+  ApplySafetyFlags(flags.safety, flags.safety_unknown, &config.loop);
   // The base scene (each run jitters its leaves; the task's ROI radius is its).
   config.loop.scene = LoadSceneFile(config.scene_path, flags.quiet ? LoadProgress() : StderrProgress("unveil-study"));
   config.Validate();
@@ -299,6 +300,9 @@ StudySummary RunMerge(const StudyRequest& flags) {
 
 StudySummary RunProtocol(const StudyRequest& flags) {
   if (IsVineProtocol(flags.protocol)) return RunVine(flags);
+  UNVEIL_THROW_UNLESS(!flags.safety && !flags.safety_unknown,
+                      "--safety is for the closed-loop protocols (vine, plant, scene): --protocol "
+                          << flags.protocol << " has a free camera and no arm");
   RefuseStartFlagsUnless(false, flags, flags.protocol);
   UNVEIL_THROW_UNLESS(!flags.perception || *flags.perception == "direct",
                       "--perception camera is for --protocol vine; the paper's protocols take 'direct', got '"
@@ -365,6 +369,10 @@ void RunCompare(const StudyRequest& flags) {
       cell.protocol = protocol;
       cell.controller = controller;
       cell.perception = IsVineProtocol(protocol) ? "camera" : "direct";
+      if (!IsVineProtocol(protocol)) {  // a free camera, no arm: no filter
+        cell.safety.reset();
+        cell.safety_unknown.reset();
+      }
       cell.out = flags.out + "/" + protocol + "_" + controller;
       cell.quiet = true;
       cell.scenes = flags.scenes.value_or(kComparisonScenes);  // the same in every cell (the protocols' defaults differ)
