@@ -39,14 +39,25 @@
 //     and segmented; the free camera's, no manipulability term) and nbv's
 //     current view and 16 candidates (rendered), from the scene (a new task
 //     each iteration, so that nbv decides every time).
+//   safety/map_update_256x144, safety/map_update_1280x720: one cloud (the
+//     start pose's, in the world) into the safety filter's voxel map (1 cm,
+//     already holding it: the steady state of a servo that sees the same
+//     scene); safety/map_update_octomap_256x144, the same cloud into an
+//     OctoMap (1 cm, insertPointCloud with its ray casts), for comparison.
+//   safety/filter: one filtered twist at the mid-run pose's joints, the map
+//     holding the start and mid-run clouds; its baseline safety/arm_step,
+//     the arm's own per-cycle work (ComputeJointVelocity) at the same joints.
 #include <map>
 #include <vector>
+
+#include <octomap/OcTree.h>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>
 
 #include "lib/controller/occlusion_field_fast.h"
 #include "lib/loop/servo_loop.h"
+#include "lib/safety/safety_filter.h"
 #include "sim/camera_sensor.h"
 #include "sim/study/closed_loop.h"
 #include "sim/study/plant_scenes.h"
@@ -284,7 +295,91 @@ void Decision(benchmark::State& state, const std::string& kind) {
   }
 }
 
+// The experiment's joints at t = 2 s.
+const unveil::Joints& MidRunJoints() {
+  static const unveil::Joints q = [] {
+    unveil::ClosedLoopConfig config = Experiment();
+    config.t_max = 2.0;
+    unveil::Joints last = config.scene.start_joints;
+    unveil::RunClosedLoop(config, [&](const unveil::StepRecord& s) { last = s.arm->q; });
+    return last;
+  }();
+  return q;
+}
+
+unveil::ClassifiedCloud StartCloud(int stride) {
+  const Cloud& cloud = VineClouds(stride).front();
+  return unveil::ClassifiedCloud(0.0, StartPose(), cloud.ooi, cloud.obstacles);
+}
+
+void MapUpdate(benchmark::State& state, int stride) {
+  const unveil::ClassifiedCloud cloud = StartCloud(stride);
+  unveil::VoxelMap map;
+  map.Insert(cloud);
+  for (auto _ : state) map.Insert(cloud);
+  state.counters["points"] = static_cast<double>(cloud.ooi_C.cols() + cloud.obstacle_C.cols());
+  state.counters["occupied"] = static_cast<double>(map.occupied());
+}
+
+void MapUpdateOctomap(benchmark::State& state, int stride) {
+  const unveil::ClassifiedCloud cloud = StartCloud(stride);
+  octomap::Pointcloud points;
+  for (const unveil::Points3* part : {&cloud.ooi_C, &cloud.obstacle_C}) {
+    for (Eigen::Index k = 0; k < part->cols(); ++k) {
+      const Eigen::Vector3d p = cloud.X_WC * part->col(k);
+      points.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    }
+  }
+  const Eigen::Vector3d o = cloud.X_WC.translation();
+  const octomap::point3d origin(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
+  octomap::OcTree tree(unveil::VoxelMapParams().voxel_size);
+  tree.insertPointCloud(points, origin, unveil::VoxelMapParams().max_range);
+  for (auto _ : state) tree.insertPointCloud(points, origin, unveil::VoxelMapParams().max_range);
+  state.counters["points"] = static_cast<double>(points.size());
+}
+
+unveil::MapSafetyFilter& MidRunFilter() {
+  static unveil::MapSafetyFilter filter = [] {
+    const unveil::Ur5eModel model = unveil::RobotOf(Experiment().scene);
+    unveil::MapSafetyFilter f(model, unveil::Ur5eBodies(model, Experiment().scene.bodies), unveil::SafetyParams());
+    f.AddCloud(StartCloud(5));
+    const Cloud& mid = VineClouds(5).back();
+    f.AddCloud(unveil::ClassifiedCloud(0.0, MidRunPose(), mid.ooi, mid.obstacles));
+    return f;
+  }();
+  return filter;
+}
+
+unveil::Twist TowardTheRoi() {
+  unveil::Twist V = unveil::Twist::Zero();
+  V.head<3>() = 0.1 * (MidRunPose().inverse() * Experiment().scene.roi_center_W).normalized();
+  V[5] = 0.2;
+  return V;
+}
+
+void SafetyFilterStep(benchmark::State& state) {
+  unveil::MapSafetyFilter& filter = MidRunFilter();
+  const unveil::Twist V = TowardTheRoi();
+  for (auto _ : state) benchmark::DoNotOptimize(filter.FilterAt(V, MidRunJoints()).data());
+  state.counters["constraints"] = filter.last().constraints;
+  state.counters["map_clearance"] = filter.last().map_clearance;
+}
+
+void ArmStep(benchmark::State& state) {
+  const unveil::Ur5eModel model = unveil::RobotOf(Experiment().scene);
+  const unveil::Twist V = TowardTheRoi();
+  for (auto _ : state) benchmark::DoNotOptimize(unveil::ComputeJointVelocity(model, MidRunJoints(), V).qdot.data());
+}
+
 }  // namespace
+
+BENCHMARK_CAPTURE(MapUpdate, map_update_256x144, 5)->Name("safety/map_update_256x144")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(MapUpdate, map_update_1280x720, 1)->Name("safety/map_update_1280x720")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(MapUpdateOctomap, map_update_octomap_256x144, 5)
+    ->Name("safety/map_update_octomap_256x144")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(SafetyFilterStep)->Name("safety/filter")->Unit(benchmark::kMicrosecond);
+BENCHMARK(ArmStep)->Name("safety/arm_step")->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_CAPTURE(Decision, paper_256x144, "paper")
     ->Name("decision/paper_256x144")

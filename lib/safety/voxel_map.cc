@@ -88,8 +88,9 @@ void VoxelMap::Insert(const ClassifiedCloud& cloud) {
 }
 
 void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W, const Points3& obstacle_W) {
-  ++insertion_;
-  if (insertion_ == 0) {  // the stamps wrapped: clear them so that none is mistaken for this insertion's
+  // Stamps: 1..127 this insertion's hits, with the top bit its misses.
+  insertion_ = static_cast<std::uint8_t>(insertion_ + 1);
+  if (insertion_ >= 0x80) {  // wrapped: clear them so that none is mistaken for this insertion's
     std::fill(stamp_.begin(), stamp_.end(), 0);
     insertion_ = 1;
   }
@@ -121,11 +122,19 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   };
   collect(ooi_W, true);
   collect(obstacle_W, false);
-  // Rays first: they free what they cross, but not this insertion's hits.
+  // Rays first: they free what they cross, once per insertion (as
+  // OctoMap's update), but not this insertion's hits. A voxel at the lower
+  // clamp stays there: the common case, one byte read.
+  const std::uint8_t missed = static_cast<std::uint8_t>(insertion_ | 0x80);  // (hits' stamps are < 0x80)
   for (const auto& [index, end_g] : ends) {
-    Walk(origin_g, end_g, index >= 0, [&](const Eigen::Vector3i& cell) {
-      const long long i = Index(cell);
-      if (stamp_[static_cast<std::size_t>(i)] != insertion_) Update(i, cell, -kMiss);
+    int merged = 0;
+    Walk(end_g, origin_g, index >= 0, [&](long long i, const Eigen::Vector3i& cell) {
+      std::uint8_t& stamp = stamp_[static_cast<std::size_t>(i)];
+      if (stamp == missed) return ++merged < kMergedSteps;  // another ray's path from here on
+      merged = 0;
+      if (stamp == insertion_) return true;
+      stamp = missed;
+      if (log_odds_[static_cast<std::size_t>(i)] != kMin) Update(i, cell, -kMiss);
       return true;
     });
   }

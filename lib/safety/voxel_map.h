@@ -6,14 +6,22 @@
 /// clamped log-odds of occupancy (a hit +kHit, a ray passing through
 /// −kMiss), whether it was ever observed, and whether an OOI point fell in
 /// it. A cloud's points occupy their voxels; a ray is cast (3-D DDA,
-/// Amanatides and Woo) from the camera to each distinct end voxel and frees
-/// the voxels it crosses, except those hit in the same cloud.
+/// Amanatides and Woo) from each distinct end voxel back toward the camera
+/// and frees the voxels it crosses, once per cloud (as OctoMap updates a
+/// scan), except those hit in the same cloud. A ray stops after
+/// kMergedSteps successive voxels that another ray of the cloud has freed
+/// (voxblox's "max consecutive ray collisions"): from there on toward the
+/// camera their paths are the same to within a voxel (the rays meet at the
+/// camera), so that the near part, which all rays share, is walked once.
+/// (Stopping at the first such voxel left 41 % of a test's voxels on the
+/// rays unfreed, after 2 voxels 19 %, after 3 7 %, after 4 none.)
 ///
 /// Dense rather than an octree: the workspace of a UR5e at 1 cm is 5·10^6
 /// voxels (15 MB), and a voxel is one array access; unveil-bench compares
 /// it with OctoMap (safety/map_update_256x144).
 
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -43,6 +51,7 @@ class VoxelMap {
   static constexpr int kMiss = 1;     ///< (OctoMap's 0.4 miss)
   static constexpr int kMin = -8, kMax = 12;  ///< the clamp
   static constexpr int kBlock = 8;    ///< voxels per side of the blocks that count occupied voxels
+  static constexpr int kMergedSteps = 4;  ///< a ray stops after this many voxels freed by others
 
   explicit VoxelMap(const VoxelMapParams& params = {});
 
@@ -73,7 +82,9 @@ class VoxelMap {
   long long observed() const { return observed_; }
   const VoxelMapParams& params() const { return params_; }
   Eigen::Vector3d Center(long long index) const;
-  long long Index(const Eigen::Vector3i& cell) const { return (cell.z() * dims_.y() + cell.y()) * dims_.x() + cell.x(); }
+  long long Index(const Eigen::Vector3i& cell) const {
+    return (static_cast<long long>(cell.z()) * dims_.y() + cell.y()) * dims_.x() + cell.x();
+  }
   VoxelState StateAt(long long index) const;
 
  private:
@@ -86,10 +97,10 @@ class VoxelMap {
     return (static_cast<long long>(b.z()) * blocks_.y() + b.y()) * blocks_.x() + b.x();
   }
   void Update(long long index, const Eigen::Vector3i& cell, int delta);
-  // Visits the cells of the segment a→b (grid coordinates), the last one
-  // excluded when `skip_last`; f(cell) returns false to stop.
+  // Visits the cells of the segment a→b (grid coordinates), the first one
+  // excluded when `skip_first`; f(index, cell) returns false to stop.
   template <typename F>
-  void Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_last, F&& f) const;
+  void Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_first, F&& f) const;
 
   VoxelMapParams params_;
   Eigen::Vector3i dims_, blocks_;
@@ -141,12 +152,16 @@ void VoxelMap::ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d
 }
 
 template <typename F>
-void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_last, F&& f) const {
+void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_first, F&& f) const {
+  // Amanatides and Woo: from a's cell, step along the axis whose next cell
+  // boundary the segment meets first; the walk crosses 1 + Σ|Δcell| cells.
   Eigen::Vector3i cell = a_g.array().floor().cast<int>();
   const Eigen::Vector3i last = b_g.array().floor().cast<int>();
+  if (!InGrid(cell)) return;
   const Eigen::Vector3d d = b_g - a_g;
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_max, t_delta;
+  int step[3];
+  long long stride[3] = {1, dims_.x(), static_cast<long long>(dims_.x()) * dims_.y()};
+  double t_max[3], t_delta[3];
   for (int k = 0; k < 3; ++k) {
     if (d[k] > 0) {
       step[k] = 1;
@@ -156,24 +171,22 @@ void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool
       step[k] = -1;
       t_max[k] = (a_g[k] - cell[k]) / -d[k];
       t_delta[k] = -1.0 / d[k];
+      stride[k] = -stride[k];
     } else {
       step[k] = 0;
       t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
     }
   }
-  // At most the cells a straight walk of |d|₁ + 3 can cross.
-  const int limit = static_cast<int>(d.cwiseAbs().sum()) + 4;
-  for (int n = 0; n < limit; ++n) {
-    const bool at_end = cell == last;
-    if (at_end && skip_last) return;
-    if (!InGrid(cell) || !f(cell)) return;
-    if (at_end) return;
-    int k = 0;
-    if (t_max[1] < t_max[k]) k = 1;
-    if (t_max[2] < t_max[k]) k = 2;
-    if (t_max[k] > 1.0) return;  // past the end point
+  const int steps = std::abs(last.x() - cell.x()) + std::abs(last.y() - cell.y()) + std::abs(last.z() - cell.z());
+  long long index = Index(cell);
+  if (!skip_first && !f(index, cell)) return;
+  for (int n = 0; n < steps; ++n) {
+    const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     cell[k] += step[k];
+    if (cell[k] < 0 || cell[k] >= dims_[k]) return;
+    index += stride[k];
     t_max[k] += t_delta[k];
+    if (!f(index, cell)) return;
   }
 }
 
@@ -181,10 +194,7 @@ template <typename F>
 void VoxelMap::Traverse(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, F&& f) const {
   const Eigen::Vector3d a = (from_W - params_.min_W) / params_.voxel_size;
   const Eigen::Vector3d b = (to_W - params_.min_W) / params_.voxel_size;
-  Walk(a, b, false, [&](const Eigen::Vector3i& cell) {
-    const long long i = Index(cell);
-    return f(i, StateAt(i));
-  });
+  Walk(a, b, false, [&](long long i, const Eigen::Vector3i&) { return f(i, StateAt(i)); });
 }
 
 }  // namespace unveil
