@@ -9,6 +9,8 @@
 
 #include "lib/loop/contact.h"
 #include "lib/loop/step_record.h"
+#include "lib/safety/safety_filter.h"
+#include "sim/camera_sensor.h"
 #include "sim/scene_file.h"
 #include "sim/study/closed_loop.h"
 #include "sim/ur5e_robot.h"
@@ -100,6 +102,76 @@ TEST(CollisionAccounting, CameraDrivenThroughALeafIntoAPost) {
   EXPECT_NEAR(-m.Clearance(ObjectClass::kRigid), drive.travel.back() - drive.travel[first_post - 1], 0.002);
   EXPECT_NEAR(drive.rigid[0], 0.14 - 0.04, 1e-5);
   EXPECT_EQ(m.Clearance(ObjectClass::kOoi), std::numeric_limits<double>::infinity());
+}
+
+// The same drive with the safety filter between the command and the arm,
+// its map built from what the simulated camera sees (15 frames a second,
+// the red segmentation): the leaf and the post, now 25 and 32 cm below the
+// camera (beyond its 10 cm minimum depth), are seen; the camera slows and
+// stops short of the leaf with the margin kept by every body, and nothing
+// is touched. With the blind-zone policy nothing is touched either (the
+// camera stops sooner: where no ray returned, as beside the leaf here,
+// the space in front of the lens stays unknown).
+TEST(CollisionAccounting, NoContactWithTheSafetyFilter) {
+  SceneDescription scene = LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+  const Ur5eModel model = RobotOf(scene);
+  Joints q0;
+  q0 << 0, -M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, 0;
+  const Eigen::Isometry3d X_WC = CameraPose(model, q0);
+  SceneGeometry geometry;
+  Primitive leaf;
+  leaf.shape = PrimitiveShape::kDisc;
+  leaf.X_WP = X_WC * Eigen::Translation3d(0, -0.05, 0.25);
+  leaf.size = Eigen::Vector3d(0.06, 0.06, 0);
+  leaf.color_rgb = Eigen::Vector3d(0.2, 0.55, 0.15);
+  geometry.primitives.push_back(leaf);
+  Primitive post;
+  post.shape = PrimitiveShape::kBox;
+  post.X_WP = X_WC * Eigen::Translation3d(0, -0.05, 0.37);
+  post.size = Eigen::Vector3d(0.1, 0.1, 0.05);
+  geometry.primitives.push_back(post);
+  Primitive target;  // something for the camera's segmentation to call the OOI
+  target.shape = PrimitiveShape::kSphere;
+  target.X_WP = X_WC * Eigen::Translation3d(0.12, 0.0, 0.4);
+  target.size = Eigen::Vector3d(0.01, 0, 0);
+  target.color_rgb = Eigen::Vector3d(0.8, 0.05, 0.05);
+  target.ooi = true;
+  geometry.primitives.push_back(target);
+  for (const UnknownSpace unknown : {UnknownSpace::kFree, UnknownSpace::kBlindZoneOccupied}) {
+    SafetyParams params;
+    params.unknown = unknown;
+    MapSafetyFilter filter(model, Ur5eBodies(model, scene.bodies), params);
+    CameraSensor camera(geometry, scene.camera, SimulatedCameraSegmentation());
+    SimulatedUr5e arm(model, q0);
+    arm.MonitorCollisions(std::make_shared<const SceneCollision>(geometry), scene.bodies);
+    Twist forward = Twist::Zero();
+    forward[2] = 0.1;
+    CollisionMetrics metrics;
+    double least_map = std::numeric_limits<double>::infinity();
+    for (int k = 0; k * kDt < 4.0; ++k) {
+      if (k % 33 == 0) filter.AddCloud(*camera.Observe(arm.X_WC(), k * kDt));  // 15 Hz
+      arm.SetVelocity(filter.Filter(forward, arm));
+      StepRecord record;
+      record.t = k * kDt;
+      arm.Record(&record);
+      metrics.Add(*record.contact, record.t);
+      least_map = std::min(least_map, filter.last().map_clearance);
+      arm.Advance(kDt);
+    }
+    SCOPED_TRACE(ToString(unknown));
+    EXPECT_GT(filter.map().occupied(), 100);
+    EXPECT_EQ(metrics.collision_steps, 0);
+    EXPECT_EQ(metrics.contact_steps[static_cast<std::size_t>(ObjectClass::kLeaf)], 0);
+    EXPECT_GT(metrics.Clearance(ObjectClass::kLeaf), 0.5 * params.margin);
+    // The damper keeps the map's margin to within what a 2 ms step and a
+    // switching nearest voxel (and, in the blind zone, unknown voxels that
+    // enter the margin as it moves) let through.
+    EXPECT_GT(least_map, 0.5 * params.margin);
+    if (unknown == UnknownSpace::kFree) {
+      // It went most of the way: within the influence distance of the leaf.
+      EXPECT_LT(metrics.Clearance(ObjectClass::kLeaf), params.influence);
+    }
+  }
 }
 
 // A closed-loop run on the vine scene: every step's record carries the
