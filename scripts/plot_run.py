@@ -4,8 +4,11 @@
     /usr/bin/python3 plot_run.py DIR
 
 reads DIR/run.csv and DIR/run.json and writes DIR/path.png (the camera path
-in 3D), DIR/visible.png (visible OOI points over time) and DIR/roi.png (the
-distance to the ROI centre and the orientation error theta over time).
+in 3D), DIR/visible.png (visible OOI points over time), DIR/roi.png (the
+distance to the ROI centre and the orientation error theta over time) and,
+where the run has them, DIR/clearance.png (the arm's smallest clearance to
+each object class over time, with the safety filter's map clearance and
+margin) and DIR/robot.png (the arm's collision bodies at the start).
 DIR/initial.png and DIR/final.png are written by unveil-experiment itself.
 """
 import csv
@@ -78,8 +81,89 @@ def main(argv):
     fig.tight_layout()
     fig.savefig(out / "roi.png")
     plt.close(fig)
-    print(f"plot_run.py: wrote {out}/path.png, visible.png, roi.png")
+    wrote = ["path.png", "visible.png", "roi.png"]
+    classes = [c for c in ("leaf", "rigid", "fruit", "ooi", "env", "self") if rows[0].get("clearance_" + c, "") != ""]
+    if classes:
+        fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=120)
+        for c in classes:
+            ax.plot(t, col("clearance_" + c), label=c)
+        if rows[0].get("safety_map_clearance", "") != "":
+            mapped = [float(r["safety_map_clearance"]) for r in rows]
+            ax.plot(t, [m if m != float("inf") else float("nan") for m in mapped], color="black", linestyle="--",
+                    linewidth=0.8, label="map (filter)")
+            ax.axhline(run["parameters"]["safety"]["margin"], color="gray", linestyle=":", label="margin")
+        ax.axhline(0.0, color="red", linewidth=0.6)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("smallest clearance (m)")
+        ax.set_ylim(bottom=min(-0.01, min(min(col("clearance_" + c)) for c in classes)), top=0.5)
+        ax.set_title("Clearance of the arm and camera to each object class", fontsize=10)
+        ax.legend(fontsize=7, ncol=2)
+        fig.tight_layout()
+        fig.savefig(out / "clearance.png")
+        plt.close(fig)
+        wrote.append("clearance.png")
+    if "robot_bodies" in run:
+        wrote.append(plot_robot(run, out / "robot.png"))
+    print(f"plot_run.py: wrote {out}/" + ", ".join(wrote))
     return 0
+
+
+def plot_robot(run, path):
+    """The collision bodies (capsules as their outlines, the camera box as its
+    edges) over the arm's joint chain, seen from two sides."""
+    import numpy as np
+
+    fig = plt.figure(figsize=(9, 4.5), dpi=120)
+    origins = np.array(run["link_origins"])
+    for k, (elev, azim) in enumerate(((20, -60), (10, 30))):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d")
+        ax.plot(origins[:, 0], origins[:, 1], origins[:, 2], "k.-", linewidth=1, label="DH frames")
+        for body in run["robot_bodies"]:
+            if body["shape"] == "capsule":
+                a, b, r = np.array(body["a"]), np.array(body["b"]), body["radius"]
+                axis = b - a
+                n = np.linalg.norm(axis)
+                u = axis / n if n > 1e-9 else np.array([0.0, 0.0, 1.0])
+                p = np.cross(u, [1.0, 0.0, 0.0])
+                if np.linalg.norm(p) < 1e-6:
+                    p = np.cross(u, [0.0, 1.0, 0.0])
+                p /= np.linalg.norm(p)
+                q = np.cross(u, p)
+                th = np.linspace(0, 2 * np.pi, 24)
+                for end in (a, b):
+                    ring = end[:, None] + r * (np.outer(p, np.cos(th)) + np.outer(q, np.sin(th)))
+                    ax.plot(ring[0], ring[1], ring[2], linewidth=0.7)
+                for ang in (0, np.pi / 2, np.pi, 3 * np.pi / 2):
+                    off = r * (p * np.cos(ang) + q * np.sin(ang))
+                    line = np.array([a + off - r * u, b + off + r * u]).T
+                    ax.plot(line[0], line[1], line[2], linewidth=0.5, color="gray")
+                ax.text(*((a + b) / 2), body["name"], fontsize=6)
+            else:
+                c, axes, h = np.array(body["center"]), np.array(body["axes"]), np.array(body["half_extents"])
+                corners = [c + sx * h[0] * axes[0] + sy * h[1] * axes[1] + sz * h[2] * axes[2]
+                           for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+                for i in range(8):
+                    for j in range(i + 1, 8):
+                        if bin(i ^ j).count("1") == 1:
+                            e = np.array([corners[i], corners[j]]).T
+                            ax.plot(e[0], e[1], e[2], color="red", linewidth=0.8)
+                ax.text(*c, body["name"], fontsize=6)
+        pts = np.vstack([origins] + [np.array([b.get("a", b.get("center")), b.get("b", b.get("center"))])
+                                      for b in run["robot_bodies"]])
+        mid, span = (pts.max(0) + pts.min(0)) / 2, (pts.max(0) - pts.min(0)).max() / 2 + 0.1
+        ax.set_xlim(mid[0] - span, mid[0] + span)
+        ax.set_ylim(mid[1] - span, mid[1] + span)
+        ax.set_zlim(mid[2] - span, mid[2] + span)
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_xlabel("x (m)", fontsize=7)
+        ax.set_ylabel("y (m)", fontsize=7)
+        ax.set_zlabel("z (m)", fontsize=7)
+        ax.tick_params(labelsize=6)
+    fig.suptitle("The UR5e's collision bodies at the start joints (capsules; the camera a box)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path.name
 
 
 if __name__ == "__main__":

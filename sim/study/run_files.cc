@@ -215,6 +215,32 @@ void RunRecordWriter::Finish(const ClosedLoopConfig& config, const ClosedLoopRes
     }
     setup["body_clearance"] = bodies;
   }
+  // The arm's collision bodies at the start joints, and its joint origins
+  // (plot_run.py's robot.png draws them).
+  const Ur5eModel model = RobotOf(config.scene);
+  const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::ordered_json placed_json = nlohmann::ordered_json::array();
+  const std::vector<RobotBody> bodies = Ur5eBodies(model, config.scene.bodies);
+  const std::vector<PlacedBody> placed = PlaceBodies(model, bodies, config.scene.start_joints);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    nlohmann::ordered_json body = {{"name", bodies[b].name}};
+    if (placed[b].shape == BodyShape::kCapsule) {
+      body["shape"] = "capsule";
+      body["a"] = vec(placed[b].capsule.a_W);
+      body["b"] = vec(placed[b].capsule.b_W);
+      body["radius"] = placed[b].capsule.radius;
+    } else {
+      body["shape"] = "box";
+      body["center"] = vec(placed[b].box.X_WB.translation());
+      for (int k = 0; k < 3; ++k) body["axes"].push_back(vec(placed[b].box.X_WB.linear().col(k)));
+      body["half_extents"] = vec(placed[b].box.half_extents);
+    }
+    placed_json.push_back(body);
+  }
+  nlohmann::ordered_json joints_json = nlohmann::ordered_json::array();
+  for (const Eigen::Isometry3d& X : LinkFrames(model, config.scene.start_joints)) joints_json.push_back(vec(X.translation()));
+  setup["robot_bodies"] = placed_json;
+  setup["link_origins"] = joints_json;
   Finish(std::move(setup), ClosedLoopParametersJson(config), SummarizeRun(r), r.first, r.last);
 }
 
