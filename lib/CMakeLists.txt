@@ -1,5 +1,5 @@
 # libunveil: the controller, the servo loop and its seams, the UR5e model and
-# its collision bodies, the one record
+# its collision bodies, the safety filter and its map, the one record
 # writer, parameter files.
 add_library(unveil
   controller/region_reaching.cc

@@ -6,16 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include "test/geometry_fixtures.h"
+
 namespace unveil {
 namespace {
-
-Eigen::Isometry3d RandomPose(std::mt19937* rng) {
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(uni(*rng), uni(*rng), uni(*rng));
-  return X;
-}
 
 // Two parallel capsules side by side, two crossing at right angles one
 // above the other, two end to end on one line, two overlapping: the gap is

@@ -7,15 +7,10 @@
 #include <gtest/gtest.h>
 
 #include "test/brute_force_qp.h"
+#include "test/geometry_fixtures.h"
 
 namespace unveil {
 namespace {
-
-Ur5eModel VineModel() {
-  Ur5eModel model;
-  model.X_EC = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.05, 0.02));  // data/scenes/vine.yaml's mount
-  return model;
-}
 
 Joints Looking() {  // the camera looking straight down, the arm above it
   Joints q;
@@ -47,7 +42,7 @@ Twist Approach() {  // forward (toward the voxel), sideways and turning
 // Obstacles beyond the influence distance of every body: the twist comes
 // out exactly as it went in, no constraint binding.
 TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {
-  const Ur5eModel model = VineModel();
+  const Ur5eModel model = ModelWithVineMount();
   const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
   const Eigen::Vector3d far = X_WC * Eigen::Vector3d(0, 0, 0.5);
   Ur5eBodyParams bodies;
@@ -66,7 +61,7 @@ TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {
 // the brute-force solution of the program, and it has lost exactly the
 // approaching component: V' = V − W⁻¹g (gᵀV)/(gᵀW⁻¹g), gᵀV' = 0.
 TEST(SafetyFilter, RemovesExactlyTheApproachAtTheMargin) {
-  const Ur5eModel model = VineModel();
+  const Ur5eModel model = ModelWithVineMount();
   const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
   SafetyParams probe;
   const double half_voxel = 0.5 * probe.map.voxel_size;
@@ -115,7 +110,7 @@ TEST(SafetyFilter, RemovesExactlyTheApproachAtTheMargin) {
 // against the change of the nearest body's distance when the arm moves by
 // M V dt.
 TEST(SafetyFilter, ConstraintIsTheDistanceRate) {
-  const Ur5eModel model = VineModel();
+  const Ur5eModel model = ModelWithVineMount();
   const Joints q = Looking();
   const Eigen::Isometry3d X_WC = CameraPose(model, q);
   const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0.01, 0.02, 0.06);

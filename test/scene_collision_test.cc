@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/geometry_fixtures.h"
+
 namespace unveil {
 namespace {
 
@@ -26,14 +28,6 @@ PlacedBody CapsuleBody(const Eigen::Vector3d& a, const Eigen::Vector3d& b, doubl
   body.shape = BodyShape::kCapsule;
   body.capsule = {a, b, r};
   return body;
-}
-
-Eigen::Isometry3d RandomPose(std::mt19937* rng) {
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(uni(*rng), uni(*rng), uni(*rng));
-  return X;
 }
 
 // FCL's capsule-capsule and capsule-box clearances against the closed forms

@@ -7,15 +7,10 @@
 #include <gtest/gtest.h>
 
 #include "lib/common/check.h"
+#include "test/geometry_fixtures.h"
 
 namespace unveil {
 namespace {
-
-Ur5eModel ModelWithVineMount() {
-  Ur5eModel model;
-  model.X_EC = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.05, 0.02));  // data/scenes/vine.yaml's mount
-  return model;
-}
 
 int Index(const std::vector<RobotBody>& bodies, const std::string& name) {
   const auto it = std::find_if(bodies.begin(), bodies.end(), [&](const RobotBody& b) { return b.name == name; });
