@@ -106,6 +106,9 @@ unveil_require(STB_FOUND "stb (stb.pc)" libstb-dev)
 # Collision queries of the simulated robot against the scene (sim/collision).
 find_package(fcl 0.7 QUIET CONFIG)
 unveil_require(fcl_FOUND "FCL 0.7" libfcl-dev)
+# OctoMap: the benchmark that compares the safety filter's own map with it.
+find_package(octomap 1.9 QUIET CONFIG)
+unveil_require(octomap_FOUND "OctoMap 1.9" liboctomap-dev)
 message(STATUS "unveil: ViSP ${VISP_VERSION}, OpenCV ${OpenCV_VERSION}, PCL ${PCL_VERSION}, "
                "Bullet, LCM ${LCM_VERSION}, Eigen ${Eigen3_VERSION}")
 

@@ -23,7 +23,7 @@ packages=(
   liblcm-dev liblcm-bin libglib2.0-dev liblcm-java default-jdk-headless libjchart2d-java
   libgtest-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libassimp-dev libembree-dev libstb-dev libfcl-dev
+  libassimp-dev libembree-dev libstb-dev libfcl-dev liboctomap-dev
   python3 python3-matplotlib python3-numpy python3-pil python3-venv
   munge slurmctld slurmd slurm-client  # (test/slurm_array_test.sh starts its own daemons)
 )

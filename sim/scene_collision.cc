@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -45,20 +46,68 @@ fcl::Transform3d CapsulePose(const Capsule& c) {
   return X;
 }
 
+// A primitive whose signed distance to a capsule has a closed form
+// (lib/robot/convex_distance.h): a sphere, a capsule (segments) or a box.
+struct ClosedForm {
+  bool box{false};
+  Capsule capsule;  // a sphere: a capsule of no length
+  Box solid;
+};
+
+std::optional<ClosedForm> ClosedFormOf(const Primitive& p) {
+  ClosedForm c;
+  switch (p.shape) {
+    case PrimitiveShape::kSphere:
+      c.capsule = {p.X_WP.translation(), p.X_WP.translation(), p.size.x()};
+      return c;
+    case PrimitiveShape::kCapsule:
+      c.capsule = {p.X_WP * Eigen::Vector3d(0, 0, -p.size.z()), p.X_WP * Eigen::Vector3d(0, 0, p.size.z()),
+                   p.size.x()};
+      return c;
+    case PrimitiveShape::kBox:
+      c.box = true;
+      c.solid = {p.X_WP, p.size};
+      return c;
+    default:
+      return std::nullopt;
+  }
+}
+
 }  // namespace
 
 struct SceneCollision::Impl {
-  // Each class's objects, their geometry kept alive here, in a broad phase.
+  // Each class's objects, their geometry kept alive here, in a broad phase;
+  // a primitive's geometry's user data points to its closed form, if any.
   struct Group {
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
     std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager;
   };
   std::array<Group, kObjectClassCount> groups;
+  std::vector<std::unique_ptr<ClosedForm>> closed_forms;
 };
+
+namespace {
+
+// The penetration of `body` into the scene object `o` in contact: the
+// closed form for a robot capsule against a sphere, capsule or box (FCL's
+// EPA gave depths of 0.7 m against a 4 cm thick table), else FCL's contact.
+double Penetration(const PlacedBody& body, const fcl::CollisionGeometryd* o, double fcl_depth) {
+  const auto* c = static_cast<const ClosedForm*>(o->getUserData());
+  if (c == nullptr || body.shape != BodyShape::kCapsule) return fcl_depth;
+  return std::max(0.0, -(c->box ? SignedDistance(body.capsule, c->solid) : SignedDistance(body.capsule, c->capsule)));
+}
+
+}  // namespace
 
 SceneCollision::SceneCollision(const SceneGeometry& geometry) : impl_(std::make_unique<Impl>()) {
   for (const Primitive& p : geometry.primitives) {
-    auto object = std::make_unique<fcl::CollisionObjectd>(ShapeOf(p), fcl::Transform3d(p.X_WP.matrix()));
+    const Geometry shape = ShapeOf(p);
+    shape->setUserData(nullptr);
+    if (const std::optional<ClosedForm> closed = ClosedFormOf(p)) {
+      impl_->closed_forms.push_back(std::make_unique<ClosedForm>(*closed));
+      shape->setUserData(impl_->closed_forms.back().get());
+    }
+    auto object = std::make_unique<fcl::CollisionObjectd>(shape, fcl::Transform3d(p.X_WP.matrix()));
     impl_->groups[static_cast<std::size_t>(ClassOf(p))].objects.push_back(std::move(object));
   }
   for (const auto& mesh : geometry.meshes) {
@@ -125,7 +174,9 @@ std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody
       group.manager->collide(&query, &contact, fcl::DefaultCollisionFunction<double>);
       double depth = 0.0;
       for (std::size_t i = 0; i < contact.result.numContacts(); ++i) {
-        depth = std::max(depth, contact.result.getContact(i).penetration_depth);
+        const fcl::Contactd& k = contact.result.getContact(i);
+        const fcl::CollisionGeometryd* scene_object = k.o1 == shape.get() ? k.o2 : k.o1;
+        depth = std::max(depth, Penetration(body, scene_object, k.penetration_depth));
       }
       d = -depth;
     }

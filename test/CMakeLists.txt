@@ -184,8 +184,7 @@ if(UNVEIL_BUILD_BENCHMARKS)
   target_link_libraries(unveil-perception-benchmark PRIVATE unveil_sim benchmark::benchmark unveil_warnings)
   # The benchmarks with fixed case names: build/bin/unveil-bench.
   add_executable(unveil-bench bench.cc)
-  find_package(octomap REQUIRED)  # (FCL's dependency) safety/map_update_octomap_256x144
-  target_link_libraries(unveil-bench PRIVATE unveil_study benchmark::benchmark octomap unveil_warnings)
+  target_link_libraries(unveil-bench PRIVATE unveil_study benchmark::benchmark octomap unveil_warnings)  # octomap: safety/map_update_octomap_256x144
   target_compile_definitions(unveil-bench PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_executable(unveil-lcm-benchmark lcm_latency_benchmark.cc)
   target_link_libraries(unveil-lcm-benchmark PRIVATE unveil_study unveil_servo benchmark::benchmark unveil_warnings)

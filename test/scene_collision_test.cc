@@ -85,6 +85,19 @@ TEST(SceneCollision, PenetrationDepth) {
   EXPECT_NEAR(collision.Clearance(CapsuleBody(above, above, 0.05))[kRigid], 0.002, 1e-6);
 }
 
+// A forearm-sized capsule lying inside a table (2 x 2 m, 4 cm thick) at
+// its mid-plane: the penetration is the slab's half thickness plus the
+// radius (the closed form: FCL's EPA gives far more on such a box).
+TEST(SceneCollision, PenetrationIntoAThinWideBox) {
+  SceneGeometry scene;
+  scene.primitives.push_back(Shape(PrimitiveShape::kBox, Eigen::Isometry3d(Eigen::Translation3d(0.6, 0, -0.02)),
+                                   {1.0, 1.0, 0.02}));
+  scene.primitives.back().object_class = ObjectClass::kEnv;
+  const SceneCollision collision(scene);
+  const PlacedBody forearm = CapsuleBody({0.3, 0.1, -0.02}, {0.65, -0.1, -0.02}, 0.05);
+  EXPECT_NEAR(collision.Clearance(forearm)[kEnv], -(0.02 + 0.05), 1e-9);
+}
+
 // A disc leaf (a flat ellipse, semi-axes 5 and 3 cm) under a capsule lying
 // across it 2 cm above its centre: 2 cm less the capsule's radius and the
 // disc's half thickness; its rim seen from beyond the semi-axis a.
