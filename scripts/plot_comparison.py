@@ -4,7 +4,9 @@
     python3 plot_comparison.py DIR
 
 reads DIR/comparison.csv and writes DIR/comparison.png: per protocol, each
-controller's success rate, mean camera path and largest roll change.
+controller's success rate, mean time to unveil, mean camera path, largest
+roll change, and the share of its runs with a collision (the arm's
+protocols; docs/collisions.md).
 """
 import csv
 import math
@@ -33,7 +35,8 @@ def main(argv):
     panels = [("success_rate", "success rate (%)", 100.0),
               ("time_to_unveil_mean_s", "mean time to unveil (s)", 1.0),
               ("path_length_mean", "mean camera path (m)", 1.0),
-              ("max_roll_change", "largest roll change (deg)", 180.0 / math.pi)]
+              ("max_roll_change", "largest roll change (deg)", 180.0 / math.pi),
+              ("collision_run_share", "runs with a collision (%)", 100.0)]
     fig, axes = plt.subplots(1, len(panels), figsize=(4.0 * len(panels), 3.4))
     width = 0.8 / max(1, len(controllers))
     for ax, (column, label, scale) in zip(axes, panels):
@@ -43,7 +46,7 @@ def main(argv):
                 match = [r for r in rows if r["protocol"] == protocol and r["controller"] == controller]
                 # A cell not run (mts, nbv on the paper's protocols) or a
                 # missing value (no scene unveiled): no bar.
-                cell = match[0][column] if match else ""
+                cell = match[0].get(column, "") if match else ""
                 values.append(float(cell) * scale if cell != "" else math.nan)
             xs = [i + (k - (len(controllers) - 1) / 2) * width for i in range(len(protocols))]
             ax.bar(xs, values, width, label=controller)
