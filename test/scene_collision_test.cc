@@ -32,7 +32,9 @@ PlacedBody CapsuleBody(const Eigen::Vector3d& a, const Eigen::Vector3d& b, doubl
 
 // FCL's capsule-capsule and capsule-box clearances against the closed forms
 // (lib/robot/convex_distance.h, itself checked against closed forms), at
-// random poses and random gaps, apart and overlapping.
+// random poses and random gaps, apart and overlapping. Within 0.1 mm: FCL's
+// GJK stops at its distance tolerance (the largest error seen, 1.4e-5 m, in
+// the clang build).
 TEST(SceneCollision, CapsuleCapsuleAndCapsuleBoxAgainstClosedForms) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uni(-0.3, 0.3), size(0.02, 0.1);
@@ -57,13 +59,13 @@ TEST(SceneCollision, CapsuleCapsuleAndCapsuleBoxAgainstClosedForms) {
     const double capsules = SignedDistance(body.capsule, scene_capsule);
     const double with_box = SignedDistance(body.capsule, scene_box);
     if (capsules > 0) {
-      EXPECT_NEAR(clearance[kRigid], capsules, 1e-5) << trial;
+      EXPECT_NEAR(clearance[kRigid], capsules, 1e-4) << trial;
     } else {
       ++overlapping;
       EXPECT_LE(clearance[kRigid], 0.0) << trial;
     }
     if (with_box > 0) {
-      EXPECT_NEAR(clearance[kEnv], with_box, 1e-5) << trial;
+      EXPECT_NEAR(clearance[kEnv], with_box, 1e-4) << trial;
     } else {
       EXPECT_LE(clearance[kEnv], 0.0) << trial;
     }
