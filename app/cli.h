@@ -80,8 +80,8 @@ inline void ApplyControllerFlag(const std::optional<std::string>& spec, UnveilTa
 /// For the executables without a simulated scene: a controller that scores
 /// views of a scene cannot run.
 inline void RequireScoredViews(const UnveilTaskParams& params, const char* where) {
-  UNVEIL_THROW_UNLESS(!FindController(params.controller)->NeedsScene(),
-                      "--controller " << params.controller << " renders its views from a simulated scene: not in "
+  UNVEIL_THROW_UNLESS(!FindController(params.controller)->NeedsScene(params.own.at(params.controller)),
+                      "--controller " << ControllerSpecOf(params.controller, params.own.at(params.controller)) << " renders its views from a simulated scene: not in "
                                       << where << " (use unveil-experiment or unveil-study --protocol vine)");
 }
 

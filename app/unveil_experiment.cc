@@ -53,7 +53,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
     UNVEIL_THROW_UNLESS(engine, "--camera-engine must be " << unveil::RayEngineChoices() << ", got '" << *flags.camera_engine << "'");
     config.scene.camera.engine = *engine;
   }
-  unveil::ApplySafetyFlags(flags.safety, flags.safety_unknown, &config);
+  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown);
   config.scene.camera.Validate();
   config.Validate();
 

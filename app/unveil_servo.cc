@@ -6,7 +6,8 @@
 /// with UNVEIL_TWIST (zero, with the reason in the status, when its input is
 /// stale, invalid or missing) and publishes UNVEIL_SERVO_STATUS at
 /// --status-rate and at once on a change of state or reason. The ROI comes
-/// from the scene file.
+/// from the scene file; with --safety on, the arm's base, camera mount and
+/// tool too, and the safety filter guards each twist (lib/servo/servo_node.h).
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>
@@ -24,12 +25,14 @@
 #include "lib/lcm/log_event.h"
 #include "lib/servo/servo_node.h"
 #include "lib/loop/roi_file.h"
+#include "lib/robot/robot_cell.h"
+#include "lib/safety/safety_flags.h"
 
 namespace {
 
 struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
-  std::optional<std::string> params, log, controller;
+  std::optional<std::string> params, log, controller, safety, safety_unknown;
   double t_max{0.0};
   double status_rate{1.0 / unveil::ServoNodeConfig().status_period};
 };
@@ -52,6 +55,8 @@ int Run(const Flags& flags) {
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::RequireScoredViews(config.task, "unveil-servo");
   config.SetRoi(roi);
+  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown);
+  if (config.safety) config.cell = unveil::LoadRobotCellFile(flags.scene);
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
                       "--status-rate must be in [10, 1000] Hz, got " << flags.status_rate);
   config.status_period = 1.0 / flags.status_rate;
@@ -88,9 +93,14 @@ int Run(const Flags& flags) {
   }
   const auto& c = servo.counters();
   std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds, %lld statuses; refused %lld clouds, "
-              "%lld states; ignored %lld clouds out of order; %lld robot clock resets%s\n",
+              "%lld states; ignored %lld clouds out of order; %lld robot clock resets%s%s\n",
               c.twists, c.states, c.clouds, c.statuses, c.bad_clouds, c.bad_states, c.out_of_order_clouds,
               c.clock_resets,
+              servo.safety() ? ("; safety filter changed " + std::to_string(c.safety_changed) + " twists (" +
+                                std::to_string(c.safety_infeasible) + " to zero), " +
+                                std::to_string(c.cell_mismatches) + " states off the cell's kinematics")
+                                   .c_str()
+                             : "",
               c.last_error.empty() ? "" : (" (last: " + c.last_error + ")").c_str());
   return 0;
 }
@@ -100,9 +110,14 @@ int Run(const Flags& flags) {
 int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
-  app.add_option("--scene", flags.scene, "scene (or experiment) file: its roi: {center, radius} in the world (nothing else of it is read)")->required();
+  app.add_option("--scene", flags.scene,
+                 "scene (or experiment) file: its roi: {center, radius} in the world, and with --safety on its "
+                 "robot: {base, tool} and camera: {mount} (nothing else of it is read)")
+      ->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   unveil::AddControllerFlag(app, &flags.controller);
+  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp() + "; its map from the clouds the servo takes");
+  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
   app.add_option("--log", flags.log,
                  "record every message the servo handled and published to this LCM log (complete, in "

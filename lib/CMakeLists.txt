@@ -12,6 +12,7 @@ add_library(unveil
   controller/paper.cc
   controller/mts.cc
   controller/nbv.cc
+  controller/map_view_scorer.cc
   controller/task_params_file.cc
   common/yaml_fields.cc
   common/yaml_reader.cc
@@ -27,9 +28,11 @@ add_library(unveil
   robot/ur5e.cc
   robot/convex_distance.cc
   robot/ur5e_bodies.cc
+  robot/robot_cell.cc
   safety/projection_qp.cc
   safety/voxel_map.cc
   safety/safety_filter.cc
+  safety/safety_flags.cc
 )
 target_include_directories(unveil PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})

@@ -13,6 +13,7 @@
 #include "lib/common/check.h"
 #include "lib/common/yaml_reader.h"
 #include "lib/loop/roi_file.h"
+#include "lib/robot/robot_cell.h"
 #include "sim/mesh_file.h"
 
 namespace unveil {
@@ -21,26 +22,6 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 using Reader = YamlReader;
-
-Eigen::Isometry3d PoseOf(const YamlReader& reader, const YAML::Node& map, const std::string& where);
-
-Eigen::Isometry3d Pose(const YamlReader& reader, const YAML::Node& map, const std::string& where) {
-  reader.Map(map, where);
-  reader.OnlyKeys(map, {"position", "rpy"}, where);
-  return PoseOf(reader, map, where);
-}
-// The position and rpy of a map that may hold other fields too.
-Eigen::Isometry3d PoseOf(const YamlReader& reader, const YAML::Node& map, const std::string& where) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (map["position"].IsDefined()) {
-    X.translation() = reader.Vector<3>(map["position"], where + ": position");
-    UNVEIL_THROW_UNLESS(X.translation().cwiseAbs().maxCoeff() <= 1000.0,
-                        reader.At(map["position"]) << ": " << where << ": position must be within 1 km, got "
-                                            << X.translation().transpose());
-  }
-  if (map["rpy"].IsDefined()) X.linear() = RotationFromRpyDegrees(reader.Vector<3>(map["rpy"], where + ": rpy"));
-  return X;
-}
 
 PrimitiveShape ShapeOf(const Reader& reader, const YAML::Node& node, const std::string& where) {
   const std::string s = node.IsScalar() ? node.Scalar() : "";
@@ -76,7 +57,7 @@ Primitive ReadPrimitive(const Reader& reader, const YAML::Node& node, int index)
   reader.OnlyKeys(node, {"name", "shape", "position", "rpy", "radius", "half_extents", "half_length",
                          "semi_axes", "color", "ooi", "class"}, where);
   p.shape = ShapeOf(reader, reader.Required(node, "shape", where), where);
-  p.X_WP = PoseOf(reader, node, where);
+  p.X_WP = reader.Pose(node, where, /*only_pose=*/false);
   switch (p.shape) {
     case PrimitiveShape::kSphere:
       p.size = Eigen::Vector3d(reader.Number(reader.Required(node, "radius", where), where + ": radius"), 0, 0);
@@ -156,7 +137,7 @@ std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::N
                   where);
   std::string file = reader.Text(reader.Required(node, "file", where), where + ": file");
   if (!file.empty() && file[0] != '/') file = FolderOf(reader.path) + "/" + file;
-  options.X_WM = PoseOf(reader, node, where);
+  options.X_WM = reader.Pose(node, where, /*only_pose=*/false);
   options.scale = reader.Number(node, "scale", where, options.scale);
   UNVEIL_THROW_UNLESS(options.scale > 0.0, reader.At(node["scale"]) << ": " << where << ": scale must be > 0, got "
                                                                     << options.scale);
@@ -198,13 +179,6 @@ std::shared_ptr<const TriangleMesh> ReadMesh(const Reader& reader, const YAML::N
 
 }  // namespace
 
-Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
-  return (Eigen::AngleAxisd(rpy_deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& progress) {
   Reader reader{path};
   const std::uintmax_t bytes = LongFileBytes(path, progress);
@@ -221,19 +195,10 @@ SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& prog
 
   const YAML::Node robot = reader.Required(root, "robot", "scene");
   reader.OnlyKeys(robot, {"base", "start_joints", "tool"}, "robot");
-  if (robot["base"].IsDefined()) scene.X_WB = Pose(reader, robot["base"], "robot: base");
-  if (robot["tool"].IsDefined()) {
-    const YAML::Node tool = robot["tool"];
-    reader.Map(tool, "robot: tool");
-    reader.OnlyKeys(tool, {"radius", "length"}, "robot: tool");
-    scene.bodies.tool_radius = reader.Number(tool, "radius", "robot: tool", scene.bodies.tool_radius);
-    scene.bodies.tool_length = reader.Number(tool, "length", "robot: tool", scene.bodies.tool_length);
-    try {
-      ValidateBodyParams(scene.bodies);
-    } catch (const InputError& e) {
-      RethrowWithContext(e, reader.At(tool) + ": ");
-    }
-  }
+  const RobotCell cell = ReadRobotCell(reader, root);  // the base, the tool, the camera's mount
+  scene.X_WB = cell.model.X_WB;
+  scene.X_EC = cell.model.X_EC;
+  scene.bodies = cell.bodies;
   const Eigen::Matrix<double, 6, 1> q_deg =
       reader.Vector<6>(reader.Required(robot, "start_joints", "robot"), "robot: start_joints");
   scene.start_joints = q_deg * kDeg;
@@ -247,7 +212,6 @@ SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& prog
   const YAML::Node camera = reader.Required(root, "camera", "scene");
   reader.OnlyKeys(camera, {"mount", "width", "height", "fx", "fy", "cx", "cy", "stride", "depth_noise",
                            "color_noise", "seed", "min_depth", "max_depth", "engine"}, "camera");
-  if (camera["mount"].IsDefined()) scene.X_EC = Pose(reader, camera["mount"], "camera: mount");
   RaycastCameraParams& c = scene.camera;
   c.width = reader.Integer(camera, "width", "camera", c.width, 1, 8192);
   c.height = reader.Integer(camera, "height", "camera", c.height, 1, 8192);

@@ -77,7 +77,4 @@ SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& prog
 /// The robot model of a scene: the UR5e with the scene's base and mount.
 Ur5eModel RobotOf(const SceneDescription& scene);
 
-/// R = Rz(yaw) Ry(pitch) Rx(roll), angles in degrees.
-Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
-
 }  // namespace unveil

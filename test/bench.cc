@@ -33,12 +33,14 @@
 //   loop/vine_256x144: control cycles of the experiment, each with a new
 //     frame (render, segment, control, arm): the servo loop over 10 steps
 //     with the camera at every step; counter time_per_cycle (s).
-//   decision/paper_256x144, decision/mts_256x144, decision/nbv_256x144: one
-//     per-cloud decision of the controller (setPointsAt) at the start pose,
-//     with its cloud at stride 5: paper's v_c2; mts's nine views (rendered
-//     and segmented; the free camera's, no manipulability term) and nbv's
-//     current view and 16 candidates (rendered), from the scene (a new task
-//     each iteration, so that nbv decides every time).
+//   decision/paper_256x144, decision/mts_256x144, decision/nbv_256x144,
+//     decision/nbv_oracle_256x144: one per-cloud decision of the controller
+//     (setPointsAt) at the start pose, with its cloud at stride 5: paper's
+//     v_c2; mts's nine views (rendered and segmented; the free camera's, no
+//     manipulability term); nbv's cloud into its voxel map and its current
+//     view and 16 candidates scored on it; nbv-oracle's current view and 16
+//     candidates rendered from the scene (a new task each iteration, made
+//     outside the timing, so that nbv decides every time).
 //   safety/map_update_256x144, safety/map_update_1280x720: one cloud (the
 //     start pose's, in the world) into the safety filter's voxel map (1 cm,
 //     already holding it: the steady state of a servo that sees the same
@@ -56,6 +58,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "lib/controller/occlusion_field_fast.h"
+#include "lib/controller/registry.h"
 #include "lib/loop/servo_loop.h"
 #include "lib/safety/safety_filter.h"
 #include "sim/camera_sensor.h"
@@ -283,10 +286,12 @@ void Decision(benchmark::State& state, const std::string& kind) {
                                              config.faults);
   const unveil::ViewScorer& views = kind == "mts" ? segmented : truth;
   unveil::UnveilTaskParams params = config.TaskParams();
-  params.controller = kind;
+  unveil::ApplyControllerSpec(kind, &params.controller, &params.own);
   const Eigen::Isometry3d X_WC = StartPose();
   for (auto _ : state) {
+    state.PauseTiming();  // (nbv's map is made with the task: not the decision's)
     unveil::UnveilTask task(params);
+    state.ResumeTiming();
     task.setViewScorer(&views);
     task.setRoiCenter(X_WC.inverse() * config.scene.roi_center_W);
     task.setCameraPose(X_WC);
@@ -391,6 +396,10 @@ BENCHMARK_CAPTURE(Decision, mts_256x144, "mts")
     ->UseRealTime();
 BENCHMARK_CAPTURE(Decision, nbv_256x144, "nbv")
     ->Name("decision/nbv_256x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(Decision, nbv_oracle_256x144, "nbv-oracle")
+    ->Name("decision/nbv_oracle_256x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(Vc2Reference, vine_256x144, 5)->Name("vc2/reference/vine_256x144")->Unit(benchmark::kMillisecond);

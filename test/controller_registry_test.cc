@@ -101,7 +101,7 @@ TEST(ControllerRegistry, TheTestsControllerIsListedByName) {
   const ControllerEntry* entry = FindController("sidestep");
   ASSERT_NE(entry, nullptr);
   EXPECT_EQ(&Controllers().back(), entry);
-  EXPECT_FALSE(entry->NeedsScene());
+  EXPECT_FALSE(entry->NeedsScene(entry->defaults));
   EXPECT_NE(ControllerHelp().find("sidestep (a test's own controller)"), std::string::npos);
   EXPECT_NE(ControllerNames().find("sidestep"), std::string::npos);
   UnveilTaskParams params;

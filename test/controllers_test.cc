@@ -55,9 +55,11 @@ TEST(Controllers, TheRegistryNamesEachOnce) {
   EXPECT_FALSE(Plus(params).memory);
   EXPECT_FALSE(Plus(params).trim);
   EXPECT_TRUE(Plus(params).search);
-  EXPECT_TRUE(FindController("nbv")->NeedsScene());
-  EXPECT_TRUE(FindController("mts")->NeedsScene());
-  EXPECT_FALSE(FindController("unveil+")->NeedsScene());
+  EXPECT_FALSE(FindController("nbv")->NeedsScene(FindController("nbv")->defaults));  // it scores its map
+  ApplyControllerSpec("nbv-oracle", &params.controller, &params.own);
+  EXPECT_TRUE(FindController("nbv")->NeedsScene(params.own.at("nbv")));
+  EXPECT_TRUE(FindController("mts")->NeedsScene(FindController("mts")->defaults));
+  EXPECT_FALSE(FindController("unveil+")->NeedsScene(FindController("unveil+")->defaults));
 }
 
 // reach: v_c1 alone; the cloud's points are counted, nothing else.
@@ -341,11 +343,13 @@ class TowardsScorer final : public ViewScorer {
   Eigen::Vector3d target_W_;
 };
 
-// nbv: a decision scores the current view and every candidate, and the
-// camera translates to the best at nbv_speed; once there, the next cloud
-// decides again; when no candidate beats the current view, it stops.
+// nbv (here the oracle's, on the scorer it is given): a decision scores
+// the current view and every candidate, and the camera translates to the
+// best at nbv_speed; once there, the next cloud decides again; when no
+// candidate beats the current view, it stops.
 TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
   UnveilTaskParams params = Unfiltered("nbv");
+  Nbv(params).oracle = true;
   UnveilTask task(params);
   EXPECT_THROW(task.setPointsAt(Eigen::Isometry3d::Identity(), Points3(3, 0), Points3(3, 0)), InputError);
   const Eigen::Vector3d p_r(0.0, 0.0, 0.5);  // centred and in the ROI: v_c1 = 0

@@ -11,6 +11,7 @@
 #include "test/temp_path.h"
 
 #include "lib/common/check.h"
+#include "lib/common/yaml_reader.h"
 
 namespace unveil {
 namespace {

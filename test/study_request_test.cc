@@ -78,15 +78,15 @@ TEST(StudyRequest, TheComparisonGridSkipsWhatCannotRun) {
   request.quiet = true;
   request.scenes = 1;
   request.t_max = 0.2;
-  request.controllers = "reach,nbv";
+  request.controllers = "reach,nbv-oracle";
   request.protocols = "paper,vine";
   RunComparisonRequest(request);
   const std::vector<std::string> rows = Lines(request.out + "/comparison.csv");
-  ASSERT_EQ(rows.size(), 4u) << "header + paper/reach, vine/reach, vine/nbv";
+  ASSERT_EQ(rows.size(), 4u) << "header + paper/reach, vine/reach, vine/nbv-oracle";
   EXPECT_EQ(rows[1].rfind("paper,reach,", 0), 0u) << rows[1];
   EXPECT_EQ(rows[2].rfind("vine,reach,", 0), 0u) << rows[2];
-  EXPECT_EQ(rows[3].rfind("vine,nbv,", 0), 0u) << rows[3];
-  EXPECT_FALSE(std::filesystem::exists(request.out + "/paper_nbv"));
+  EXPECT_EQ(rows[3].rfind("vine,nbv-oracle,", 0), 0u) << rows[3];
+  EXPECT_FALSE(std::filesystem::exists(request.out + "/paper_nbv-oracle"));
   std::filesystem::remove_all(request.out);
 }
 

@@ -16,7 +16,7 @@ expect_study_error("--start-distance, --start-angle, --start-direction and --sta
 expect_study_error("--start-distance must be 2 numbers separated by commas, got '0.5'" --protocol scene --start-distance 0.5)
 expect_study_error("--start-[*]: start angle must be in [[]0, 90[]] deg, got 120" --protocol plant-vine --start-angle 120)
 expect_study_error("--controller unveil[+]-wings: unveil[+] has no part 'wings'" --controller unveil+-wings)
-expect_study_error("--controller nbv renders its views from a simulated scene" --protocol calibrated --controller nbv)
+expect_study_error("--controller nbv-oracle renders its views from a simulated scene" --protocol calibrated --controller nbv-oracle)
 expect_study_error("unveil[+]-memory-wings: unveil[+] has no part 'wings'" --compare --controllers unveil+-memory-wings)
 expect_study_error("--perception camera is for --protocol vine" --perception camera)
 expect_study_error("--fov is not used by --protocol vine" --protocol vine --fov 70x43)

@@ -1,5 +1,6 @@
 #include "lib/common/yaml_reader.h"
 
+#include <cmath>
 #include <map>
 
 namespace unveil {
@@ -39,6 +40,28 @@ YAML::Node LoadYamlFile(const std::string& path, const std::string& what) {
     UNVEIL_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg);
   }
   return {};
+}
+
+Eigen::Isometry3d YamlReader::Pose(const YAML::Node& map, const std::string& where, bool only_pose) const {
+  Map(map, where);
+  if (only_pose) OnlyKeys(map, {"position", "rpy"}, where);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (map["position"].IsDefined()) {
+    X.translation() = Vector<3>(map["position"], where + ": position");
+    UNVEIL_THROW_UNLESS(X.translation().cwiseAbs().maxCoeff() <= 1000.0,
+                        At(map["position"]) << ": " << where << ": position must be within 1 km, got "
+                                            << X.translation().transpose());
+  }
+  if (map["rpy"].IsDefined()) X.linear() = RotationFromRpyDegrees(Vector<3>(map["rpy"], where + ": rpy"));
+  return X;
+}
+
+Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
+  constexpr double kDeg = M_PI / 180.0;
+  return (Eigen::AngleAxisd(rpy_deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
 }
 
 }  // namespace unveil

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
 
 #include "lib/common/check.h"
@@ -88,6 +89,13 @@ struct YamlReader {
       UNVEIL_THROW_UNLESS(known, At(entry.first) << ": " << where << ": unknown field '" << key << "'");
     }
   }
+  /// The pose of `map`'s position (m, within 1 km) and rpy (degrees; see
+  /// RotationFromRpyDegrees), each identity when absent; with
+  /// `only_pose`, other fields are an error.
+  Eigen::Isometry3d Pose(const YAML::Node& map, const std::string& where, bool only_pose = true) const;
 };
+
+/// rpy is roll, pitch, yaw about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
 
 }  // namespace unveil

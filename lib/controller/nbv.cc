@@ -6,14 +6,17 @@
 #include <optional>
 
 #include "lib/common/check.h"
+#include "lib/controller/map_view_scorer.h"
 #include "lib/controller/registry.h"
 #include "lib/controller/view_scorer.h"
+#include "lib/safety/voxel_map.h"
 
 namespace unveil {
 
 std::vector<YamlField> NbvParams::Fields() {
   return {{"nbv_candidates", &candidates}, {"nbv_cone", &cone},       {"nbv_speed", &speed},
-          {"nbv_gain", &gain},             {"nbv_reached", &reached}, {"nbv_min_improvement", &min_improvement}};
+          {"nbv_gain", &gain},             {"nbv_reached", &reached}, {"nbv_min_improvement", &min_improvement},
+          {"nbv_map_radius", &map_radius}, {"nbv_map_rays", &map_rays}, {"nbv_oracle", &oracle}};
 }
 
 void NbvParams::Validate() const {
@@ -27,6 +30,8 @@ void NbvParams::Validate() const {
   positive("nbv_reached", reached);
   UNVEIL_THROW_UNLESS(std::isfinite(min_improvement) && min_improvement >= 0.0,
                       "nbv_min_improvement must be >= 0, got " << min_improvement);
+  positive("nbv_map_radius", map_radius);
+  UNVEIL_THROW_UNLESS(map_rays >= 1 && map_rays <= 1000, "nbv_map_rays must be in [1, 1000], got " << map_rays);
 }
 
 std::vector<Eigen::Isometry3d> NbvCandidates(const Eigen::Isometry3d& X_WC, const Eigen::Vector3d& center_W,
@@ -63,24 +68,41 @@ namespace {
 
 class Nbv final : public Controller {
  public:
-  explicit Nbv(const NbvParams& params) : params_(params) {}
+  explicit Nbv(const NbvParams& params) : params_(params) {
+    if (!params_.oracle) map_ = std::make_unique<VoxelMap>();
+  }
 
   void Reset() override {
     goal_W_.reset();
     converged_ = moving_ = false;
+    if (map_ && map_->observed() > 0) map_->Clear();
+    frustum_ = MapViewParams();
+    frustum_seen_ = false;
   }
 
   CloudTerm OnCloud(const CloudView& cloud) override {
-    UNVEIL_THROW_UNLESS(cloud.scorer != nullptr, "the nbv controller needs views to score (a simulated scene)");
     moving_ = false;
     const Eigen::Isometry3d& X_WC = cloud.X_WC;
+    std::unique_ptr<MapViewScorer> on_map;
+    const ViewScorer* scorer = cloud.scorer;
+    if (params_.oracle) {
+      UNVEIL_THROW_UNLESS(scorer != nullptr, "nbv-oracle needs views to score (a simulated scene)");
+    } else {
+      Map(cloud);
+      MapViewParams view = frustum_;
+      view.columns = params_.map_rays;
+      view.radius = params_.map_radius;
+      if (cloud.roi_center_W) view.center_W = *cloud.roi_center_W;
+      on_map = std::make_unique<MapViewScorer>(*map_, view);
+      scorer = on_map.get();
+    }
     const bool reached = goal_W_ && (*goal_W_ - X_WC.translation()).norm() <= params_.reached;
     if (cloud.roi_center_W && !converged_ && (!goal_W_ || reached)) {  // a decision
-      const double current = cloud.scorer->Score(X_WC);
+      const double current = scorer->Score(X_WC);
       double best = -std::numeric_limits<double>::infinity();
       Eigen::Vector3d best_W = X_WC.translation();
       for (const Eigen::Isometry3d& pose : NbvCandidates(X_WC, *cloud.roi_center_W, params_.candidates, params_.cone)) {
-        const double score = cloud.scorer->Score(pose);
+        const double score = scorer->Score(pose);
         if (score > best) {
           best = score;
           best_W = pose.translation();
@@ -116,10 +138,29 @@ class Nbv final : public Controller {
   }
 
  private:
+  // Inserts the cloud into the map, and widens the
+  // frustum to its points.
+  void Map(const CloudView& cloud) {
+    map_->InsertWorld(cloud.X_WC.translation(), cloud.X_WC * cloud.ooi_C, cloud.X_WC * cloud.obstacle_C);
+    for (const Points3* points : {&cloud.ooi_C, &cloud.obstacle_C}) {
+      for (Eigen::Index k = 0; k < points->cols(); ++k) {
+        const Eigen::Vector3d p = points->col(k);
+        if (!p.allFinite() || !(p.z() > 1e-6)) continue;
+        if (!frustum_seen_) frustum_.tan_half_x = frustum_.tan_half_y = 0.0;
+        frustum_seen_ = true;
+        frustum_.tan_half_x = std::max(frustum_.tan_half_x, std::abs(p.x() / p.z()));
+        frustum_.tan_half_y = std::max(frustum_.tan_half_y, std::abs(p.y() / p.z()));
+      }
+    }
+  }
+
   NbvParams params_;
   std::optional<Eigen::Vector3d> goal_W_;  // where the camera goes
   bool converged_{false};                  // no candidate improved
   bool moving_{false};
+  std::unique_ptr<VoxelMap> map_;  // what it has seen (not with the oracle)
+  MapViewParams frustum_;          // its rays' frustum
+  bool frustum_seen_{false};       // a cloud has shown it
 };
 
 }  // namespace
@@ -127,10 +168,13 @@ class Nbv final : public Controller {
 ControllerEntry NbvEntry() {
   ControllerEntry e;
   e.name = "nbv";
-  e.help = "local next-best-view: moves to the best of sampled nearby views";
+  e.help = "local next-best-view: moves to the nearby view that reveals most on its voxel map";
   e.defaults = ControllerParams::Of(NbvParams());
   e.make = [](const ControllerParams& own) { return std::make_unique<Nbv>(own.As<NbvParams>()); };
-  e.views = [](const ControllerParams&) { return ViewNeeds{ViewNeeds::Source::kTruth, 0.0}; };
+  e.variants = {{"oracle", "nbv_oracle", "nbv scoring its views on renderings of the true scene: an upper bound"}};
+  e.views = [](const ControllerParams& own) {
+    return own.As<NbvParams>().oracle ? ViewNeeds{ViewNeeds::Source::kTruth, 0.0} : ViewNeeds{};
+  };
   return e;
 }
 

@@ -10,8 +10,19 @@
 /// camera translates to, v = min(speed, gain·‖e‖)·e/‖e‖ (e = goal − camera
 /// centre), while v_c1 keeps the ROI centred; within `reached` of the goal
 /// the next cloud makes the next decision. Once no candidate improves, the
-/// planner stops (it has converged). Its views are scored on the simulated
-/// scene's ground truth (an oracle).
+/// planner stops (it has converged).
+///
+/// Its views are scored on its own voxel map (lib/safety/voxel_map.h) of
+/// the clouds it is given, by the unknown and OOI voxels each would reveal
+/// within `map_radius` of the ROI centre (MapViewScorer): what a robot has,
+/// so that it runs in unveil-servo and unveil-replay. The map is its own
+/// rather than the safety filter's, so that it runs with the filter off
+/// (with the filter on, both maps take the same clouds). The frustum it
+/// casts rays through is the one its clouds show: the largest |x/z| and
+/// |y/z| of any point it was given (MapViewParams' until a cloud has
+/// points). `nbv-oracle` (oracle on) scores the same candidates on
+/// renderings of the simulated scene's ground truth instead: an upper bound
+/// that no robot has.
 
 #include <vector>
 
@@ -29,7 +40,10 @@ struct NbvParams {
   double speed{0.1};             ///< m/s
   double gain{2.0};              ///< 1/s
   double reached{0.005};         ///< m
-  double min_improvement{1.0};   ///< score (OOI pixels)
+  double min_improvement{1.0};   ///< score (voxels on the map; OOI pixels for the oracle)
+  double map_radius{0.12};       ///< m: the region about the ROI centre whose voxels a view's score counts
+  int map_rays{32};              ///< rays across a view scored on the map
+  bool oracle{false};            ///< score on renderings of the true scene (nbv-oracle), not on the map
 
   /// The task file's fields (nbv_candidates, nbv_cone, ...).
   std::vector<YamlField> Fields();

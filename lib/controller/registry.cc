@@ -37,6 +37,18 @@ std::mutex& RegistryMutex() {
   return mutex;
 }
 
+// Sets the boolean field `field` of `name`'s parameters `own` to `value`.
+void SetFlag(ControllerParams* own, const std::string& name, const std::string& field, bool value) {
+  for (const YamlField& f : own->Fields()) {
+    if (field != f.name) continue;
+    bool* const* flag = std::get_if<bool*>(&f.target);
+    if (flag == nullptr) throw std::logic_error("ApplyControllerSpec: part field '" + field + "' is not a flag");
+    **flag = value;
+    return;
+  }
+  throw std::logic_error("ApplyControllerSpec: " + name + " has no field '" + field + "'");
+}
+
 }  // namespace
 
 OcclusionFieldResult CountPoints(const Points3& p_ooi_C, const Points3& p_obstacle_C, int usable_ooi) {
@@ -50,8 +62,8 @@ OcclusionFieldResult CountPoints(const Points3& p_ooi_C, const Points3& p_obstac
   return field;
 }
 
-bool ControllerEntry::NeedsScene() const {
-  return views && views(defaults).source != ViewNeeds::Source::kNone;
+bool ControllerEntry::NeedsScene(const ControllerParams& own) const {
+  return views && views(own).source != ViewNeeds::Source::kNone;
 }
 
 void RegisterController(ControllerEntry entry) {
@@ -76,6 +88,20 @@ void RegisterController(ControllerEntry entry) {
 
 const std::deque<ControllerEntry>& Controllers() { return Entries(); }
 
+std::string ControllerSpecOf(const std::string& name, const ControllerParams& own) {
+  std::string spec = name;
+  const ControllerEntry* entry = FindController(name);
+  if (entry == nullptr || entry->variants.empty()) return spec;
+  ControllerParams copy = own;
+  for (const ControllerEntry::Variant& v : entry->variants) {
+    for (const YamlField& f : copy.Fields()) {
+      bool* const* flag = std::get_if<bool*>(&f.target);
+      if (v.field == f.name && flag != nullptr && **flag) spec += "-" + v.name;
+    }
+  }
+  return spec;
+}
+
 const ControllerEntry* FindController(const std::string& name) {
   for (const ControllerEntry& e : Entries()) {
     if (e.name == name) return &e;
@@ -94,8 +120,14 @@ std::string ControllerHelp() {
   const std::deque<ControllerEntry>& entries = Entries();
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const ControllerEntry& e = entries[i];
-    help << (i == 0 ? "" : "; ") << e.name << " (" << e.help << (e.NeedsScene() ? "; simulated scenes only" : "")
-         << ")";
+    help << (i == 0 ? "" : "; ") << e.name << " (" << e.help
+         << (e.NeedsScene(e.defaults) ? "; simulated scenes only" : "") << ")";
+    for (const ControllerEntry::Variant& v : e.variants) {
+      ControllerParams own = e.defaults;
+      SetFlag(&own, e.name, v.field, true);
+      help << "; " << e.name << "-" << v.name << " (" << v.help << (e.NeedsScene(own) ? "; simulated scenes only" : "")
+           << ")";
+    }
   }
   for (const ControllerEntry& e : entries) {
     if (e.parts.empty()) continue;
@@ -145,23 +177,20 @@ void ApplyControllerSpec(const std::string& spec, std::string* name, ControllerP
   while (at != std::string::npos) {
     const std::size_t next = spec.find('-', at + 1);
     const std::string part = spec.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
-    const char* field = nullptr;
+    const std::string* field = nullptr;
+    bool value = false;
     std::string known;
     for (const auto& [p, f] : entry->parts) {
       known += (known.empty() ? "" : ", ") + p;
-      if (p == part) field = f.c_str();
+      if (p == part) field = &f;
+    }
+    for (const ControllerEntry::Variant& v : entry->variants) {
+      known += (known.empty() ? "" : ", ") + v.name;
+      if (v.name == part) field = &v.field, value = true;
     }
     UNVEIL_THROW_UNLESS(field != nullptr, flag << " " << spec << ": " << base << " has no part '" << part << "'"
                                                           << (known.empty() ? "" : " (" + known + ")"));
-    bool done = false;
-    for (const YamlField& f : (*params)[base].Fields()) {
-      if (std::strcmp(f.name, field) != 0) continue;
-      bool* const* flag = std::get_if<bool*>(&f.target);
-      if (flag == nullptr) throw std::logic_error("ApplyControllerSpec: part field '" + std::string(field) + "' is not a flag");
-      **flag = false;
-      done = true;
-    }
-    if (!done) throw std::logic_error("ApplyControllerSpec: " + base + " has no field '" + field + "'");
+    SetFlag(&(*params)[base], base, *field, value);
     at = next;
   }
   *name = base;

@@ -43,17 +43,27 @@ struct ControllerEntry {
   ControllerParams defaults;
   /// Ablations: NAME-PART turns PART's boolean field (second) off.
   std::vector<std::pair<std::string, std::string>> parts;
+  /// Variants: NAME-VARIANT turns VARIANT's boolean field (second) on, with
+  /// its help phrase (third): nbv-oracle.
+  struct Variant {
+    std::string name, field, help;
+  };
+  std::vector<Variant> variants;
   std::function<std::unique_ptr<Controller>(const ControllerParams& own)> make;
   /// The views it scores, for its parameters; none when not given.
   std::function<ViewNeeds(const ControllerParams& own)> views;
-  /// True when it scores views, which only a simulated scene renders.
-  bool NeedsScene() const;
+  /// True when, with parameters `own`, it scores views that only a
+  /// simulated scene renders.
+  bool NeedsScene(const ControllerParams& own) const;
 };
 
 /// Adds `entry` (after the built-in ones). Throws std::logic_error for a
 /// name already registered, a name with '-', no factory, or a parameter
 /// field whose name another controller's already has.
 void RegisterController(ControllerEntry entry);
+/// `name` with its variants that `own` turns on (nbv-oracle), as
+/// --controller takes it back: for messages and records.
+std::string ControllerSpecOf(const std::string& name, const ControllerParams& own);
 /// Every controller, the built-in ones first (reach, paper, mts, nbv, unveil+).
 const std::deque<ControllerEntry>& Controllers();
 /// The entry named `name`, or nullptr.
@@ -88,9 +98,9 @@ class ControllerParamSet {
 };
 
 /// A controller spec as --controller takes it: NAME, or NAME-PART[-PART...]
-/// (those parts off: unveil+-memory-trim). Sets `*name` and turns the
-/// parts' fields off in `*params`; throws InputError naming `flag` and the
-/// spec for an unknown name or part.
+/// (those parts off: unveil+-memory-trim; a variant's name turns its field
+/// on: nbv-oracle). Sets `*name` and the parts' fields in `*params`; throws
+/// InputError naming `flag` and the spec for an unknown name or part.
 void ApplyControllerSpec(const std::string& spec, std::string* name, ControllerParamSet* params,
                          const std::string& flag = "--controller");
 

@@ -26,11 +26,17 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
   params_.Validate();
   dims_ = ((params_.max_W - params_.min_W) / params_.voxel_size).array().ceil().cast<int>();
   blocks_ = (dims_.array() + kBlock - 1) / kBlock;
+  Clear();
+}
+
+void VoxelMap::Clear() {
   const std::size_t n = static_cast<std::size_t>(dims_.cast<long long>().prod());
   log_odds_.assign(n, 0);
   flags_.assign(n, 0);
   stamp_.assign(n, 0);
   block_occupied_.assign(static_cast<std::size_t>(blocks_.cast<long long>().prod()), 0);
+  insertion_ = 0;
+  occupied_ = observed_ = 0;
 }
 
 Eigen::Vector3i VoxelMap::Cell(const Eigen::Vector3d& p_W) const {
@@ -61,8 +67,7 @@ VoxelState VoxelMap::State(const Eigen::Vector3d& p_W) const {
 bool VoxelMap::Ooi(const Eigen::Vector3d& p_W) const {
   const Eigen::Vector3i c = Cell(p_W);
   if (!InGrid(c)) return false;
-  const std::size_t i = static_cast<std::size_t>(Index(c));
-  return log_odds_[i] > 0 && (flags_[i] & 2) != 0;
+  return OoiAt(Index(c));
 }
 
 void VoxelMap::Update(long long index, const Eigen::Vector3i& cell, int delta) {

@@ -55,6 +55,8 @@ class VoxelMap {
 
   explicit VoxelMap(const VoxelMapParams& params = {});
 
+  /// Forgets everything: every voxel unknown again.
+  void Clear();
   /// Inserts a cloud (its points in the camera frame, X_WC its pose).
   void Insert(const ClassifiedCloud& cloud);
   /// The same for world-frame points seen from `origin_W`.
@@ -86,6 +88,11 @@ class VoxelMap {
     return (static_cast<long long>(cell.z()) * dims_.y() + cell.y()) * dims_.x() + cell.x();
   }
   VoxelState StateAt(long long index) const;
+  /// An OOI point fell in voxel `index` (and it is occupied).
+  bool OoiAt(long long index) const {
+    const std::size_t i = static_cast<std::size_t>(index);
+    return log_odds_[i] > 0 && (flags_[i] & 2) != 0;
+  }
 
  private:
   Eigen::Vector3i Cell(const Eigen::Vector3d& p_W) const;

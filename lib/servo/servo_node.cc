@@ -1,6 +1,7 @@
 #include "lib/servo/servo_node.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "lib/common/check.h"
@@ -8,6 +9,7 @@
 #include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/twist_translator.h"
+#include "lib/safety/safety_flags.h"
 
 namespace unveil {
 
@@ -28,6 +30,7 @@ nlohmann::ordered_json ServoNodeConfig::ParametersJson() const {
   t.push_back(MemberField("status_period", "s", &C::status_period));
   nlohmann::ordered_json json = TaskParamsJson(task);
   json.update(ToNestedJsonObject(*this, t));
+  json["safety"] = SafetyParamsJson(safety);
   return json;
 }
 
@@ -35,9 +38,15 @@ ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder reco
     : bus_(bus), recorder_(std::move(recorder)), config_(config), task_(config.task),
       control_(config.roi_center_W, config.settle_threshold, config.settle_hold, config.task.control_period),
       params_json_(config.ParametersJson().dump()) {
-  UNVEIL_THROW_UNLESS(!FindController(config.task.controller)->NeedsScene(),
-                      "--controller " << config.task.controller
+  UNVEIL_THROW_UNLESS(!FindController(config.task.controller)->NeedsScene(config.task.own.at(config.task.controller)),
+                      "--controller " << ControllerSpecOf(config.task.controller, config.task.own.at(config.task.controller))
                                       << " scores views of a simulated scene: the servo has none");
+  if (config.safety) {
+    SafetyParams p = *config.safety;
+    p.max_linear_speed = config.task.max_linear_speed;
+    p.max_angular_speed = config.task.max_angular_speed;
+    safety_ = std::make_unique<MapSafetyFilter>(config.cell.model, Ur5eBodies(config.cell.model, config.cell.bodies), p);
+  }
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
   PublishParams(0);
@@ -87,6 +96,7 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
   ++counters_.clouds;
   try {
     ControlStep::TakeCloud(*cloud, &task_);
+    if (safety_) safety_->AddCloud(*cloud);
   } catch (const InputError& e) {  // never through LCM's callback
     ++counters_.bad_clouds;
     counters_.last_error = std::string(kCloudChannel) + ": " + e.what();
@@ -123,7 +133,7 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   } else if (quiet_since == cycle) {
     quiet_since_utime_ = state->utime;
   }
-  Publish(kTwistChannel, ToTwistMessage(task_.twist(), state->utime));
+  Publish(kTwistChannel, ToTwistMessage(Guarded(*state), state->utime));
   ++counters_.twists;
   const ServoState previous_state = status_.state;
   const TaskStatus previous_reason = status_.diagnostics.status;
@@ -142,6 +152,25 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
       static_cast<double>(state->utime - params_utime_) >= config_.params_period * 1e6 - 0.5) {
     PublishParams(state->utime);
   }
+}
+
+Twist ServoNode::Guarded(const RobotState& state) {
+  if (!safety_) return task_.twist();
+  const Eigen::Isometry3d X_WC = CameraPose(config_.cell.model, state.q);
+  const double offset = (X_WC.translation() - state.X_WC.translation()).norm();
+  const double angle = Eigen::AngleAxisd(X_WC.linear().transpose() * state.X_WC.linear()).angle();
+  if (!(offset <= config_.cell_tolerance && angle <= config_.cell_tolerance_angle)) {
+    ++counters_.cell_mismatches;
+    char what[160];
+    std::snprintf(what, sizeof(what), ": the camera pose is %.3f m and %.1f deg from the cell's kinematics at q",
+                  offset, angle * 180.0 / M_PI);
+    counters_.last_error = std::string(kRobotStateChannel) + what + " (robot: base, camera: mount); zero commanded";
+    return Twist::Zero();
+  }
+  const Twist safe = safety_->FilterAt(task_.twist(), state.q);
+  counters_.safety_changed += safety_->last().changed ? 1 : 0;
+  counters_.safety_infeasible += safety_->last().feasible ? 0 : 1;
+  return safe;
 }
 
 }  // namespace unveil

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@
 #include "lib/lcm/translators.h"
 #include "lib/loop/control_step.h"
 #include "lib/loop/roi_file.h"
+#include "lib/robot/robot_cell.h"
+#include "lib/safety/safety_filter.h"
 #include "lib/servo/lcm_cloud_sensor.h"
 
 namespace unveil {
@@ -42,6 +45,20 @@ struct ServoNodeConfig {
   /// add 500 messages/s to a bus whose subscribers queue 30 messages each.
   double status_period{0.02};
   double params_period{1.0};  ///< s between parameter messages (and one at start)
+  /// The safety filter between the controller and the arm, or none
+  /// (lib/safety/safety_filter.h): its map is built from the clouds the
+  /// servo takes, its arm is `cell`'s, at the joints of each robot state.
+  /// Its speed limits are the task's; its blind zone a D435's
+  /// (SafetyParams' defaults: a cloud does not carry its camera's
+  /// intrinsics).
+  std::optional<SafetyParams> safety;
+  RobotCell cell;
+  /// With the filter: how far a robot state's camera pose may lie from
+  /// the cell's forward kinematics at its joints (m, rad) before the
+  /// servo refuses the state (zero twist): the filter would guard an arm
+  /// that is not the one moving.
+  double cell_tolerance{0.01};
+  double cell_tolerance_angle{0.035};
   /// The ROI of a scene or experiment file: its centre, and the task's radius.
   void SetRoi(const RoiDescription& roi);
   /// Every parameter, as published on UNVEIL_SERVO_PARAMS and recorded in run.json.
@@ -57,6 +74,10 @@ struct ServoNodeCounters {
   /// Robot states whose utime went back (a restarted robot or simulator):
   /// the clouds' order starts again from the next cloud.
   long long clock_resets{0};
+  /// With the safety filter: the twists it changed, those it set to zero
+  /// (its constraints excluded each other), and the robot states refused
+  /// because their camera pose disagreed with the cell's kinematics.
+  long long safety_changed{0}, safety_infeasible{0}, cell_mismatches{0};
   std::string last_error;
 };
 
@@ -74,6 +95,8 @@ class ServoNode {
   const ServoNodeCounters& counters() const { return counters_; }
   const UnveilTask& task() const { return task_; }
   const ServoStatus& status() const { return status_; }
+  /// The safety filter, when there is one.
+  const MapSafetyFilter* safety() const { return safety_.get(); }
 
  private:
   void OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel);
@@ -82,6 +105,9 @@ class ServoNode {
   template <typename Message>
   void Publish(const char* channel, const Message& message);
   void PublishParams(std::int64_t utime);
+  // The twist to command at `state`: the controller's, through the safety
+  // filter when there is one.
+  Twist Guarded(const RobotState& state);
 
   lcm::LCM* bus_;
   Recorder recorder_;
@@ -100,6 +126,7 @@ class ServoNode {
   std::optional<std::int64_t> cloud_utime_;  // of the last cloud taken (none after a clock reset)
   std::optional<std::int64_t> state_utime_;  // of the last robot state taken
   std::string params_json_;        // ParametersJson(), dumped once
+  std::unique_ptr<MapSafetyFilter> safety_;
 };
 
 }  // namespace unveil

@@ -44,39 +44,6 @@ ServoLoopConfig ClosedLoopConfig::LoopConfig() const {
   return loop;
 }
 
-void ApplySafetyFlags(const std::optional<std::string>& safety, const std::optional<std::string>& unknown,
-                      ClosedLoopConfig* config) {
-  bool on = kSafetyByDefault;
-  if (safety) {
-    UNVEIL_THROW_UNLESS(*safety == "on" || *safety == "off", "--safety must be on or off, got '" << *safety << "'");
-    on = *safety == "on";
-  }
-  if (unknown) {
-    UNVEIL_THROW_UNLESS(on, "--safety-unknown needs --safety on");
-    UNVEIL_THROW_UNLESS(ParseUnknownSpace(*unknown),
-                        "--safety-unknown must be free or blind, got '" << *unknown << "'");
-  }
-  if (!on) {
-    config->safety.reset();
-    return;
-  }
-  SafetyParams params;
-  if (unknown) params.unknown = *ParseUnknownSpace(*unknown);
-  config->safety = params;
-}
-
-std::string SafetyFlagHelp() {
-  return std::string("on|off: the safety filter between the controller and the arm (lib/safety/safety_filter.h; "
-                     "default ") +
-         (kSafetyByDefault ? "on" : "off") + ")";
-}
-
-std::string SafetyUnknownFlagHelp() {
-  return std::string("free|blind: the safety filter's unseen space, free or occupied in the camera's blind zone "
-                     "(default ") +
-         ToString(SafetyParams().unknown) + ")";
-}
-
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step) {
   config.Validate();

@@ -16,6 +16,7 @@
 #include "lib/loop/servo_loop.h"
 #include "lib/perception/segmentation.h"
 #include "lib/safety/safety_filter.h"
+#include "lib/safety/safety_flags.h"
 #include "sim/camera_sensor.h"
 #include "sim/perception_faults.h"
 #include "sim/scene_file.h"
@@ -64,16 +65,6 @@ struct ClosedLoopResult {
   /// (empty without it).
   std::vector<std::string> body_names;
 };
-
-/// The safety flags of the closed-loop programs: --safety on|off (default
-/// kSafetyByDefault) and --safety-unknown free|blind (SafetyParams'
-/// default); throws InputError naming the flag.
-inline constexpr bool kSafetyByDefault = false;
-void ApplySafetyFlags(const std::optional<std::string>& safety, const std::optional<std::string>& unknown,
-                      ClosedLoopConfig* config);
-/// Their help text.
-std::string SafetyFlagHelp();
-std::string SafetyUnknownFlagHelp();
 
 ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
                                const std::function<void(const StepRecord&)>& on_step = {});

@@ -160,25 +160,11 @@ FieldTable<ClosedLoopConfig> ClosedLoopParameterFields() {
   return t;
 }
 
-// The safety filter's parameters (those the closed loop does not take from
-// the task and the camera).
-FieldTable<SafetyParams> SafetyParameterFields() {
-  using P = SafetyParams;
-  FieldTable<P> t;
-  t.push_back({"unknown", "", 0, [](const P& p) -> FieldValue { return std::string(ToString(p.unknown)); }});
-  t.push_back(MemberField("margin", "m", &P::margin));
-  t.push_back(MemberField("influence", "m", &P::influence));
-  t.push_back(MemberField("approach_speed", "m/s", &P::approach_speed));
-  t.push_back(MemberField("rotation_length", "m", &P::rotation_length));
-  t.push_back({"voxel_size", "m", 0, [](const P& p) -> FieldValue { return p.map.voxel_size; }});
-  return t;
-}
-
 }  // namespace
 
 nlohmann::ordered_json ClosedLoopParametersJson(const ClosedLoopConfig& config) {
   nlohmann::ordered_json p = ToNestedJsonObject(config, ClosedLoopParameterFields());
-  p["safety"] = config.safety ? ToJsonObject(*config.safety, SafetyParameterFields()) : nlohmann::ordered_json("off");
+  p["safety"] = SafetyParamsJson(config.safety);
   p.update(TaskParamsJson(config.TaskParams()));
   return p;
 }

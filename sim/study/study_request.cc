@@ -93,8 +93,8 @@ StudyConfig MakeConfig(const StudyRequest& flags) {
     if (flags.protocol == "paper") config.obstacle_radius = config.task.occlusion.d_c;
   }
   if (flags.controller) ApplyControllerSpec(*flags.controller, &config.task.controller, &config.task.own);
-  UNVEIL_THROW_UNLESS(!FindController(config.task.controller)->NeedsScene(),
-                      "--controller " << config.task.controller << " renders its views from a simulated scene: not in "
+  UNVEIL_THROW_UNLESS(!FindController(config.task.controller)->NeedsScene(config.task.own.at(config.task.controller)),
+                      "--controller " << ControllerSpecOf(config.task.controller, config.task.own.at(config.task.controller)) << " renders its views from a simulated scene: not in "
                                       << "--protocol paper or calibrated (use unveil-experiment or unveil-study --protocol vine)");
   if (flags.scenes) config.scenes = *flags.scenes;
   if (flags.seed) config.seed = static_cast<std::uint64_t>(*flags.seed);
@@ -254,7 +254,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
-  ApplySafetyFlags(flags.safety, flags.safety_unknown, &config.loop);
+  config.loop.safety = SafetyFromFlags(flags.safety, flags.safety_unknown);
   // The base scene (each run jitters its leaves; the task's ROI radius is its).
   config.loop.scene = LoadSceneFile(config.scene_path, flags.quiet ? LoadProgress() : StderrProgress("unveil-study"));
   config.Validate();
@@ -359,7 +359,7 @@ void RunCompare(const StudyRequest& flags) {
     for (const std::string& controller : controllers) {
       UnveilTaskParams check;
       ApplyControllerSpec(controller, &check.controller, &check.own);
-      if (FindController(check.controller)->NeedsScene() && !IsVineProtocol(protocol)) {
+      if (FindController(check.controller)->NeedsScene(check.own.at(check.controller)) && !IsVineProtocol(protocol)) {
         std::fprintf(stderr, "unveil-study: --compare: %s on %s skipped (it renders its views from a simulated "
                              "scene; the paper's protocols have none)\n", controller.c_str(), protocol.c_str());
         continue;
@@ -418,7 +418,10 @@ std::string PerProtocol(const std::function<double(const StudyProtocol&)>& value
 
 std::string EveryController() {
   std::string names;
-  for (const ControllerEntry& e : Controllers()) names += (names.empty() ? "" : ",") + e.name;
+  for (const ControllerEntry& e : Controllers()) {
+    names += (names.empty() ? "" : ",") + e.name;
+    for (const ControllerEntry::Variant& v : e.variants) names += "," + e.name + "-" + v.name;
+  }
   return names;
 }
 

@@ -37,7 +37,8 @@ std::string StudyProtocolNames();
 /// "paper 100, calibrated 100, vine 10, ...": one default of every protocol,
 /// for the help text (`value` picks it).
 std::string PerProtocol(const std::function<double(const StudyProtocol&)>& value);
-/// Every registered controller, comma-separated (--controllers' default).
+/// Every registered controller and its variants (nbv-oracle), comma-separated
+/// (--controllers' default).
 std::string EveryController();
 
 /// The scenes of each cell of --compare unless --scenes is given.
