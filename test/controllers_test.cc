@@ -385,6 +385,38 @@ TEST(Controllers, NbvGoesToTheBestViewAndStopsWhenNoneImproves) {
   EXPECT_EQ(scorer.calls, 2 * (1 + Nbv(params).candidates));  // converged: no more decisions
 }
 
+// nbv stalled (the camera held short of its goal: v_c1 at the ROI's radius
+// against the move, an arm at a limit): three clouds running without the
+// goal getting nearer make the next decision from where it is.
+TEST(Controllers, NbvDecidesAgainWhenItStalls) {
+  UnveilTaskParams params = Unfiltered("nbv");
+  Nbv(params).oracle = true;
+  UnveilTask task(params);
+  const Eigen::Vector3d p_r(0.0, 0.0, 0.5);
+  const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  const auto candidates = NbvCandidates(X_WC, p_r, Nbv(params).candidates, Nbv(params).cone);
+  TowardsScorer scorer(candidates[5].translation() + Eigen::Vector3d(0.0, 0.0, -0.01));
+  task.setViewScorer(&scorer);
+  task.setRoiCenter(p_r);
+  task.setCameraPose(X_WC);
+  task.computeControlLaw();
+  const int decision = 1 + Nbv(params).candidates;
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  ASSERT_EQ(scorer.calls, decision);
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, decision);  // two clouds without progress: still going
+  task.setPointsAt(X_WC, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, 2 * decision);  // the third: it decides again
+  // Progress resets the count: a cloud nearer the goal by more than 2 mm.
+  Eigen::Isometry3d nearer = X_WC;
+  nearer.translation() = 0.5 * candidates[5].translation();
+  task.setPointsAt(nearer, Points3(3, 0), Points3(3, 0));
+  task.setPointsAt(nearer, Points3(3, 0), Points3(3, 0));
+  task.setPointsAt(nearer, Points3(3, 0), Points3(3, 0));
+  EXPECT_EQ(scorer.calls, 2 * decision);
+}
+
 // (c) With the roll hold on, v_c2's own rotation about the optical axis is
 // the hold's alone (here 0: the roll is within its tolerance); the rest of
 // the twist is the same as with the hold off.

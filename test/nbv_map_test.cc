@@ -41,12 +41,11 @@ TEST(MapViewScorer, CountsTheUnknownAndOoiVoxelsOnAKnownRay) {
   VoxelMap map;  // 1 cm voxels from (-1, -1, -0.2): centres at 0.005 + k cm
   const Eigen::Isometry3d X_WC = LookingAlongX({0.005, 0.005, 0.505});
   MapViewParams view;
-  view.columns = 1;  // one ray, along the camera's axis
+  view.rays = 1;  // one ray, toward the region's centre
   view.tan_half_x = view.tan_half_y = 0.01;
   view.center_W = Eigen::Vector3d(0.505, 0.005, 0.505);
   view.radius = 0.095;
   MapViewScorer scorer(map, view);
-  ASSERT_EQ(scorer.rows(), 1);
   MapViewGain gain = scorer.Gain(X_WC);
   EXPECT_EQ(gain.unknown, 19);
   EXPECT_EQ(gain.ooi, 0);
@@ -92,7 +91,7 @@ TEST(NbvOnAMap, GoesToTheCandidateRevealingTheMostUnknownVoxels) {
   VoxelMap map;
   map.InsertWorld(X_WC.translation(), Points3(3, 0), X_WC * obstacle_C);
   MapViewParams view;
-  view.columns = params.map_rays;
+  view.rays = params.map_rays;
   view.tan_half_x = view.tan_half_y = 0.75;
   view.center_W = X_WC * roi_C;
   view.radius = params.map_radius;

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <algorithm>
 #include <optional>
+#include <vector>
 
 #include "lib/common/check.h"
 #include "lib/controller/map_view_scorer.h"
@@ -14,9 +16,18 @@
 namespace unveil {
 
 std::vector<YamlField> NbvParams::Fields() {
-  return {{"nbv_candidates", &candidates}, {"nbv_cone", &cone},       {"nbv_speed", &speed},
-          {"nbv_gain", &gain},             {"nbv_reached", &reached}, {"nbv_min_improvement", &min_improvement},
-          {"nbv_map_radius", &map_radius}, {"nbv_map_rays", &map_rays}, {"nbv_oracle", &oracle}};
+  return {{"nbv_candidates", &candidates},
+          {"nbv_cone", &cone},
+          {"nbv_speed", &speed},
+          {"nbv_gain", &gain},
+          {"nbv_reached", &reached},
+          {"nbv_min_improvement", &min_improvement},
+          {"nbv_map_radius", &map_radius},
+          {"nbv_map_ooi_radius", &map_ooi_radius},
+          {"nbv_map_ooi_weight", &map_ooi_weight},
+          {"nbv_map_min_improvement", &map_min_improvement},
+          {"nbv_map_rays", &map_rays},
+          {"nbv_oracle", &oracle}};
 }
 
 void NbvParams::Validate() const {
@@ -31,6 +42,11 @@ void NbvParams::Validate() const {
   UNVEIL_THROW_UNLESS(std::isfinite(min_improvement) && min_improvement >= 0.0,
                       "nbv_min_improvement must be >= 0, got " << min_improvement);
   positive("nbv_map_radius", map_radius);
+  positive("nbv_map_ooi_radius", map_ooi_radius);
+  UNVEIL_THROW_UNLESS(std::isfinite(map_ooi_weight) && map_ooi_weight >= 0.0,
+                      "nbv_map_ooi_weight must be >= 0, got " << map_ooi_weight);
+  UNVEIL_THROW_UNLESS(std::isfinite(map_min_improvement) && map_min_improvement >= 0.0,
+                      "nbv_map_min_improvement must be >= 0, got " << map_min_improvement);
   UNVEIL_THROW_UNLESS(map_rays >= 1 && map_rays <= 1000, "nbv_map_rays must be in [1, 1000], got " << map_rays);
 }
 
@@ -75,6 +91,8 @@ class Nbv final : public Controller {
   void Reset() override {
     goal_W_.reset();
     converged_ = moving_ = false;
+    last_error_ = 0.0;
+    stall_clouds_ = 0;
     if (map_ && map_->observed() > 0) map_->Clear();
     frustum_ = MapViewParams();
     frustum_seen_ = false;
@@ -90,14 +108,24 @@ class Nbv final : public Controller {
     } else {
       Map(cloud);
       MapViewParams view = frustum_;
-      view.columns = params_.map_rays;
-      view.radius = params_.map_radius;
-      if (cloud.roi_center_W) view.center_W = *cloud.roi_center_W;
+      view.rays = params_.map_rays;
+      view.ooi_weight = params_.map_ooi_weight;
+      if (cloud.roi_center_W) Region(*cloud.roi_center_W, &view);
       on_map = std::make_unique<MapViewScorer>(*map_, view);
       scorer = on_map.get();
     }
-    const bool reached = goal_W_ && (*goal_W_ - X_WC.translation()).norm() <= params_.reached;
-    if (cloud.roi_center_W && !converged_ && (!goal_W_ || reached)) {  // a decision
+    bool reached = false, stalled = false;
+    if (goal_W_) {
+      // Stalled: the goal got no nearer by 5 % (or 2 mm) from one cloud to
+      // the next, kStallClouds times running (v_c1 holding the camera at
+      // the ROI's radius against the move, or the arm at a limit).
+      const double error = (*goal_W_ - X_WC.translation()).norm();
+      reached = error <= params_.reached;
+      stall_clouds_ = last_error_ - error < std::min(0.05 * last_error_, 0.002) ? stall_clouds_ + 1 : 0;
+      stalled = stall_clouds_ >= kStallClouds;
+      last_error_ = error;
+    }
+    if (cloud.roi_center_W && !converged_ && (!goal_W_ || reached || stalled)) {  // a decision
       const double current = scorer->Score(X_WC);
       double best = -std::numeric_limits<double>::infinity();
       Eigen::Vector3d best_W = X_WC.translation();
@@ -108,8 +136,10 @@ class Nbv final : public Controller {
           best_W = pose.translation();
         }
       }
-      if (best > current + params_.min_improvement) {
+      if (best > current + (params_.oracle ? params_.min_improvement : params_.map_min_improvement)) {
         goal_W_ = best_W;
+        last_error_ = (best_W - X_WC.translation()).norm();
+        stall_clouds_ = 0;
       } else {
         goal_W_.reset();
         converged_ = true;
@@ -154,8 +184,33 @@ class Nbv final : public Controller {
     }
   }
 
+  // The gain region: about the OOI seen near the ROI centre (the
+  // component-wise median of its voxels within map_radius: a false blob or
+  // two does not move it), or, before any, about the ROI centre.
+  void Region(const Eigen::Vector3d& roi_center_W, MapViewParams* view) const {
+    const Eigen::Vector3d reach = Eigen::Vector3d::Constant(params_.map_radius);
+    std::vector<Eigen::Vector3d> ooi;
+    map_->ForEachOccupied(roi_center_W - reach, roi_center_W + reach, [&](const Eigen::Vector3d& p_W, bool is_ooi) {
+      if (is_ooi && (p_W - roi_center_W).norm() <= params_.map_radius) ooi.push_back(p_W);
+    });
+    view->center_W = roi_center_W;
+    view->radius = params_.map_radius;
+    if (ooi.empty()) return;
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> c(ooi.size());
+      for (std::size_t i = 0; i < ooi.size(); ++i) c[i] = ooi[i][k];
+      std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2), c.end());
+      view->center_W[k] = c[c.size() / 2];
+    }
+    view->radius = params_.map_ooi_radius;
+  }
+
+  static constexpr int kStallClouds = 3;
+
   NbvParams params_;
   std::optional<Eigen::Vector3d> goal_W_;  // where the camera goes
+  double last_error_{0.0};                 // its distance at the last cloud (m)
+  int stall_clouds_{0};                    // clouds running without progress toward it
   bool converged_{false};                  // no candidate improved
   bool moving_{false};
   std::unique_ptr<VoxelMap> map_;  // what it has seen (not with the oracle)

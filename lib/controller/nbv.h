@@ -14,12 +14,14 @@
 ///
 /// Its views are scored on its own voxel map (lib/safety/voxel_map.h) of
 /// the clouds it is given, by the unknown and OOI voxels each would reveal
-/// within `map_radius` of the ROI centre (MapViewScorer): what a robot has,
-/// so that it runs in unveil-servo and unveil-replay. The map is its own
-/// rather than the safety filter's, so that it runs with the filter off
-/// (with the filter on, both maps take the same clouds). The frustum it
-/// casts rays through is the one its clouds show: the largest |x/z| and
-/// |y/z| of any point it was given (MapViewParams' until a cloud has
+/// in a region (MapViewScorer): within `map_ooi_radius` of the centroid of
+/// the OOI voxels on the map within `map_radius` of the ROI centre, or,
+/// before it has seen any, within `map_radius` of the ROI centre: what a
+/// robot has, so that it runs in unveil-servo and unveil-replay. The map
+/// is its own rather than the safety filter's, so that it runs with the
+/// filter off (with the filter on, both maps take the same clouds). A view
+/// casts its rays within the frustum its clouds show: the largest |x/z|
+/// and |y/z| of any point it was given (MapViewParams' until a cloud has
 /// points). `nbv-oracle` (oracle on) scores the same candidates on
 /// renderings of the simulated scene's ground truth instead: an upper bound
 /// that no robot has.
@@ -40,9 +42,12 @@ struct NbvParams {
   double speed{0.1};             ///< m/s
   double gain{2.0};              ///< 1/s
   double reached{0.005};         ///< m
-  double min_improvement{1.0};   ///< score (voxels on the map; OOI pixels for the oracle)
-  double map_radius{0.12};       ///< m: the region about the ROI centre whose voxels a view's score counts
-  int map_rays{32};              ///< rays across a view scored on the map
+  double min_improvement{1.0};   ///< nbv-oracle's: OOI pixels a candidate must beat the current view by
+  double map_radius{0.12};       ///< m: the region about the ROI centre whose voxels a view's score counts ...
+  double map_ooi_radius{0.05};   ///< m: ... or, once OOI voxels are on the map in it, the one about their centroid
+  double map_ooi_weight{30.0};   ///< an OOI voxel's worth in a view's score on the map, in unknown voxels
+  double map_min_improvement{30.0};  ///< the score on the map a candidate must beat the current view by
+  int map_rays{32};              ///< rays across the region, each way, for a view scored on the map
   bool oracle{false};            ///< score on renderings of the true scene (nbv-oracle), not on the map
 
   /// The task file's fields (nbv_candidates, nbv_cone, ...).
