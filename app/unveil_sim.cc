@@ -65,6 +65,17 @@ int Run(const Flags& flags) {
   std::printf("  commands received      %lld (%lld refused, %lld stale), arm stopped for %lld of %lld steps\n",
               sim.counters().twists, sim.counters().bad_twists, sim.counters().stale_twists,
               sim.counters().stopped_steps, sim.counters().states);
+  if (r.collisions) {
+    const unveil::CollisionSummary& c = *r.collisions;
+    std::printf("  collisions             %lld steps (%.2f s) against a rigid part, the fruit, the OOI, the table or "
+                "itself; %lld steps (%.2f s) touching a leaf; deepest %.4f m\n",
+                c.collision_steps, c.collision_time_s, c.leaf_contact_steps, c.leaf_contact_time_s, c.max_penetration);
+    std::printf("  smallest clearance     ");
+    for (int k = 0; k < unveil::kObjectClassCount; ++k) {
+      std::printf("%s %.3f m, ", unveil::ObjectClassNames()[static_cast<std::size_t>(k)].c_str(), c.clearance[static_cast<std::size_t>(k)]);
+    }
+    std::printf("itself %.3f m\n", c.clearance_self);
+  }
   std::printf("  real time              %.1f s wall for %.1f s simulated (x%.2f), %lld steps over a period late, "
               "at most %.1f ms behind\n",
               r.wall_time_s, r.time, r.time / r.wall_time_s, r.late_steps, r.max_lag_s * 1e3);

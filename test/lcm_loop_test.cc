@@ -20,6 +20,7 @@
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/servo/servo_node.h"
 #include "sim/lcm/sim_node.h"
+#include "sim/lcm/sim_process.h"
 #include "test/bad_messages.h"
 
 namespace unveil {
@@ -63,6 +64,31 @@ TEST_F(LcmLoop, UnveilsThroughMessages) {
   EXPECT_EQ(sim_->counters().twists, 3000);
   EXPECT_EQ(servo_->counters().clouds, sim_->counters().frames);
   EXPECT_EQ(sim_->counters().stopped_steps, 0);  // the first command arrives before the first step
+}
+
+// unveil-sim's process counts what the arm touches, as every closed loop
+// does: over the first second of the vine run nothing is hit, and the
+// nearest the moving bodies come to the table is the shoulder's underside,
+// 162.5 − 75 = 87.5 mm above the base plane whatever the joints.
+TEST_F(LcmLoop, TheSimulatorsProcessCountsCollisions) {
+  SimProcessOptions options;
+  options.t_max = 1.0;
+  options.speed = 100.0;
+  const SimProcessResult r = RunSimProcess(&bus_, sim_.get(), sim_config_, options, [] { return false; });
+  ASSERT_TRUE(r.collisions);
+  EXPECT_EQ(r.collisions->collision_steps, 0);
+  EXPECT_EQ(r.collisions->leaf_contact_steps, 0);
+  EXPECT_NEAR(r.collisions->clearance[static_cast<std::size_t>(ObjectClass::kEnv)], 0.0875, 1e-4);
+  EXPECT_GT(r.collisions->clearance[static_cast<std::size_t>(ObjectClass::kLeaf)], 0.1);
+  ASSERT_TRUE(r.joint_limit_steps);
+  EXPECT_EQ(*r.joint_limit_steps, 0);
+
+  SimNodeConfig unaccounted = sim_config_;
+  unaccounted.account_collisions = false;
+  servo_.reset();
+  sim_ = std::make_unique<SimNode>(&bus_, unaccounted);
+  servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
+  EXPECT_FALSE(RunSimProcess(&bus_, sim_.get(), unaccounted, options, [] { return false; }).collisions);
 }
 
 // The servo publishes what it runs with at start and every second; its

@@ -6,11 +6,14 @@
 /// the cap of half-angle `cone` about the camera's direction from it, each
 /// looking at the ROI centre with the least roll from the camera's, are
 /// scored (ViewScorer) with the current pose; the best, if it beats the
-/// current view by more than `min_improvement`, becomes the goal, which the
-/// camera translates to, v = min(speed, gain·‖e‖)·e/‖e‖ (e = goal − camera
-/// centre), while v_c1 keeps the ROI centred; within `reached` of the goal
-/// the next cloud makes the next decision. Once no candidate improves, the
-/// planner stops (it has converged).
+/// current view by more than `map_min_improvement` (`min_improvement` for
+/// the oracle), becomes the goal, which the camera translates to,
+/// v = min(speed, gain·‖e‖)·e/‖e‖ (e = goal − camera centre), while v_c1
+/// keeps the ROI centred. The next cloud makes the next decision within
+/// `reached` of the goal, or once the camera has stalled short of it (three
+/// clouds running without the goal getting nearer by 5 %, or 2 mm: v_c1
+/// holding it at the ROI's radius, an arm at a limit). Once no candidate
+/// improves, the planner stops (it has converged).
 ///
 /// Its views are scored on its own voxel map (lib/safety/voxel_map.h) of
 /// the clouds it is given, by the unknown and OOI voxels each would reveal

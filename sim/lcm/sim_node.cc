@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "lib/common/check.h"
 #include "lib/common/ticks.h"
@@ -19,6 +20,9 @@ SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
   config.Validate();
   timeout_steps_ = WholePeriods(config.command_timeout, 1.0 / config.control_rate);
   delay_steps_ = PeriodsToCover(config.cloud_delay, 1.0 / config.control_rate);
+  if (config.account_collisions) {
+    arm_.MonitorCollisions(std::make_shared<const SceneCollision>(config.scene.geometry), config.scene.bodies);
+  }
   subscription_ = bus_->subscribe(kTwistChannel, &SimNode::OnTwist, this);
 }
 

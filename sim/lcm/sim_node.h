@@ -55,6 +55,10 @@ struct SimNodeConfig {
   double cloud_delay{0.0};       ///< s between a frame's capture and its publication
   unsigned fault_seed{1};
   bool async_camera{false};      ///< render on a worker thread (see above)
+  /// Count what the arm and camera touch (lib/loop/contact.h): each
+  /// state's bodies against the scene and the arm itself, as every closed
+  /// loop does (unveil-sim's summary and run.json).
+  bool account_collisions{true};
   /// Throws InputError naming the first invalid field.
   void Validate() const;
 };

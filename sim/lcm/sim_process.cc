@@ -71,6 +71,8 @@ void FinishRecord(const SimNode& sim, const SimNodeConfig& config, const SimProc
                                     settled ? result.quiet_since : std::min(options.t_max, result.time),
                                     sim.counters().frames,
                                     sim.counters().states, result.wall_time_s);
+  summary.collisions = result.collisions;
+  summary.joint_limit_steps = result.joint_limit_steps;
   summary.late_steps = result.late_steps;
   summary.max_lag_s = result.max_lag_s;
   const FieldTable<SimProcessOptions> fields = {
@@ -112,6 +114,7 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   double settled_at = -1.0;  // when the servo first said "settled"
   double quiet_since = -1.0; // ... and since when, by its settle detector (s)
   const long long steps = PeriodsToCover(options.t_max, 1.0 / config.control_rate);
+  RunMetrics metrics;  // the collision accounting and the joint limits
   while (!stop_requested() && sim->step() < steps) {
     StepRecord row;
     Joints q;
@@ -130,12 +133,11 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
       return !(options.stop_when_settled && settled);
     });
     if (handled < 0) break;
-    if (writer) {
-      row.twist = sim->executed_twist();  // what the arm executed at this step
-      sim->arm().Record(&row);
-      row.arm->q = q;  // the joints at the step, before it moved
-      writer->Row(row);
-    }
+    row.twist = sim->executed_twist();  // what the arm executed at this step
+    sim->arm().Record(&row);            // (and what it touched there)
+    row.arm->q = q;                     // the joints at the step, before it moved
+    metrics.Add(row);
+    if (writer) writer->Row(row);
     if (static_cast<int>(sim->time()) != last_second) {
       last_second = static_cast<int>(sim->time());
       if (each_second) each_second();
@@ -154,6 +156,8 @@ SimProcessResult RunSimProcess(lcm::LCM* bus, SimNode* sim, const SimNodeConfig&
   result.quiet_since = quiet_since;
   result.have_servo_params = monitor.params.has_value();
   result.final_pose = ComputeFinalPose(sim->X_WC(), config.scene.roi_center_W);
+  if (metrics.collisions) result.collisions = metrics.collisions->Summary();
+  result.joint_limit_steps = metrics.joint_limit_steps;
   if (writer) FinishRecord(*sim, config, options, result, monitor.params, writer.get());
   return result;
 }

@@ -40,6 +40,10 @@ struct SimProcessResult {
   double quiet_since{-1.0}; ///< ... and since when its twist was quiet, by its settle detector (s)
   bool have_servo_params{false};
   FinalPose final_pose;
+  /// What the arm touched, step by step (SimNodeConfig::account_collisions),
+  /// and the steps it held a joint at a limit.
+  std::optional<CollisionSummary> collisions;
+  std::optional<long long> joint_limit_steps;
 };
 
 /// Runs `sim` on `bus` until t_max, `stop_requested()` or settled; calls
