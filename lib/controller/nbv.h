@@ -17,8 +17,9 @@
 ///
 /// Its views are scored on its own voxel map (lib/safety/voxel_map.h) of
 /// the clouds it is given, by the unknown and OOI voxels each would reveal
-/// in a region (MapViewScorer): within `map_ooi_radius` of the centroid of
-/// the OOI voxels on the map within `map_radius` of the ROI centre, or,
+/// in a region (MapViewScorer): within `map_ooi_radius` of the component-
+/// wise median of the OOI voxels on the map within `map_radius` of the ROI
+/// centre, or,
 /// before it has seen any, within `map_radius` of the ROI centre: what a
 /// robot has, so that it runs in unveil-servo and unveil-replay. The map
 /// is its own rather than the safety filter's, so that it runs with the
@@ -47,7 +48,7 @@ struct NbvParams {
   double reached{0.005};         ///< m
   double min_improvement{1.0};   ///< nbv-oracle's: OOI pixels a candidate must beat the current view by
   double map_radius{0.12};       ///< m: the region about the ROI centre whose voxels a view's score counts ...
-  double map_ooi_radius{0.05};   ///< m: ... or, once OOI voxels are on the map in it, the one about their centroid
+  double map_ooi_radius{0.05};   ///< m: ... or, once OOI voxels are on the map in it, the one about their median
   double map_ooi_weight{30.0};   ///< an OOI voxel's worth in a view's score on the map, in unknown voxels
   double map_min_improvement{30.0};  ///< the score on the map a candidate must beat the current view by
   int map_rays{32};              ///< rays across the region, each way, for a view scored on the map
