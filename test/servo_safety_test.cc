@@ -4,6 +4,7 @@
 // of the same cloud and joints; a state whose camera pose is not the cell's
 // forward kinematics at its joints gets zero.
 
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -113,6 +114,26 @@ TEST_F(ServoSafety, AStateOffTheCellsKinematicsGetsZero) {
   EXPECT_EQ(servo.counters().cell_mismatches, 1);
   EXPECT_NE(servo.counters().last_error.find("0.050 m and 0.0 deg from the cell's kinematics"), std::string::npos)
       << servo.counters().last_error;
+}
+
+// Stale input commands zero with the filter too: inside the leaf's margin
+// the filter backs the arm away while the cloud is fresh, but not on a map
+// as old as a cloud the task no longer trusts.
+TEST_F(ServoSafety, StaleInputStaysZero) {
+  ServoNode servo(&bus_, config_);
+  Send(kCloudChannel, ToCloudMessage(LeafAhead(X_WC_)));
+  RobotState state = StateAt(X_WC_);
+  Send(kRobotStateChannel, ToRobotStateMessage(state));
+  ASSERT_EQ(sink_.twists.size(), 1u);
+  EXPECT_LT(FromTwistMessage(sink_.twists.back())->z(), 0.0);  // fresh: it backs away
+  const double period = config_.task.control_period;
+  const int stale_after = static_cast<int>(std::ceil(config_.task.input_timeout / period)) + 2;
+  for (int i = 0; i < stale_after; ++i) {
+    state.utime += static_cast<std::int64_t>(period * 1e6);
+    Send(kRobotStateChannel, ToRobotStateMessage(state));
+  }
+  EXPECT_EQ(servo.task().status(), TaskStatus::kNoCloud);
+  EXPECT_EQ(*FromTwistMessage(sink_.twists.back()), Twist::Zero());
 }
 
 TEST_F(ServoSafety, WithoutTheFilterTheControllersTwistGoesOut) {

@@ -155,7 +155,9 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
 }
 
 Twist ServoNode::Guarded(const RobotState& state) {
-  if (!safety_) return task_.twist();
+  // A stop for a reason (stale or invalid input) stays zero: the filter
+  // would move an arm inside its margin away, on a map that may be old.
+  if (!safety_ || task_.status() != TaskStatus::kOk) return task_.twist();
   const Eigen::Isometry3d X_WC = CameraPose(config_.cell.model, state.q);
   const double offset = (X_WC.translation() - state.X_WC.translation()).norm();
   const double angle = Eigen::AngleAxisd(X_WC.linear().transpose() * state.X_WC.linear()).angle();

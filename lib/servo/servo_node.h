@@ -106,7 +106,7 @@ class ServoNode {
   void Publish(const char* channel, const Message& message);
   void PublishParams(std::int64_t utime);
   // The twist to command at `state`: the controller's, through the safety
-  // filter when there is one.
+  // filter when there is one (but for a stop for a reason: zero).
   Twist Guarded(const RobotState& state);
 
   lcm::LCM* bus_;
