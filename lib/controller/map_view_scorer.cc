@@ -15,7 +15,8 @@ MapViewGain MapViewScorer::Gain(const Eigen::Isometry3d& X_WC) const {
   const Eigen::Vector3d to_center = params_.center_W - origin;
   const double r2 = params_.radius * params_.radius;
   const double c2 = to_center.squaredNorm() - r2;
-  if (!(c2 > 0.0)) return MapViewGain();
+  // (A pose or a region off the map reveals nothing on it.)
+  if (!(c2 > 0.0) || !map_.Inside(origin) || !map_.Inside(params_.center_W)) return MapViewGain();
   // The cone about the centre's direction a that holds the sphere: its
   // half width in the plane at unit distance, tan(asin(r/|c|)) = r/√(|c|² − r²).
   const Eigen::Vector3d a = to_center.normalized();

@@ -17,7 +17,7 @@
 ///     what it would see of the OOI.
 /// The score is unknown + ooi_weight·ooi (in voxels), so that a view is
 /// worth what it shows of the OOI plus what it would find out around it. A pose
-/// inside the region scores 0.
+/// inside the region, or a pose or region centre off the map, scores 0.
 
 #include <Eigen/Geometry>
 

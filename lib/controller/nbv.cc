@@ -110,7 +110,13 @@ class Nbv final : public Controller {
       MapViewParams view = frustum_;
       view.rays = params_.map_rays;
       view.ooi_weight = params_.map_ooi_weight;
-      if (cloud.roi_center_W) Region(*cloud.roi_center_W, &view);
+      if (cloud.roi_center_W) {  // (a ROI off the map: every view scores 0)
+        if (map_->Inside(*cloud.roi_center_W)) {
+          Region(*cloud.roi_center_W, &view);
+        } else {
+          view.center_W = *cloud.roi_center_W;
+        }
+      }
       on_map = std::make_unique<MapViewScorer>(*map_, view);
       scorer = on_map.get();
     }

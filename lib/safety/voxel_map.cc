@@ -40,7 +40,12 @@ void VoxelMap::Clear() {
 }
 
 Eigen::Vector3i VoxelMap::Cell(const Eigen::Vector3d& p_W) const {
-  return ((p_W - params_.min_W) / params_.voxel_size).array().floor().cast<int>();
+  // Clamped to one cell beyond the grid before the cast: a far or
+  // non-finite point is outside, not an integer overflow.
+  const Eigen::Vector3d g = ((p_W - params_.min_W) / params_.voxel_size).array().floor();
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k) c[k] = g[k] >= -1.0 ? (g[k] <= dims_[k] ? static_cast<int>(g[k]) : dims_[k]) : -1;
+  return c;
 }
 
 Eigen::Vector3d VoxelMap::Center(long long index) const {
