@@ -30,22 +30,15 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
 }
 
 void VoxelMap::Clear() {
-  const std::size_t n = static_cast<std::size_t>(dims_.cast<long long>().prod());
-  log_odds_.assign(n, 0);
-  flags_.assign(n, 0);
-  stamp_.assign(n, 0);
+  voxels_.assign(static_cast<std::size_t>(dims_.cast<long long>().prod()), Voxel{0, 0, 0});
   block_occupied_.assign(static_cast<std::size_t>(blocks_.cast<long long>().prod()), 0);
   insertion_ = 0;
   occupied_ = observed_ = 0;
 }
 
 Eigen::Vector3i VoxelMap::Cell(const Eigen::Vector3d& p_W) const {
-  // Clamped to one cell beyond the grid before the cast: a far or
-  // non-finite point is outside, not an integer overflow.
-  const Eigen::Vector3d g = ((p_W - params_.min_W) / params_.voxel_size).array().floor();
-  Eigen::Vector3i c;
-  for (int k = 0; k < 3; ++k) c[k] = g[k] >= -1.0 ? (g[k] <= dims_[k] ? static_cast<int>(g[k]) : dims_[k]) : -1;
-  return c;
+  const Eigen::Vector3d g = (p_W - params_.min_W) / params_.voxel_size;
+  return {GridCoord(g.x(), dims_.x()), GridCoord(g.y(), dims_.y()), GridCoord(g.z(), dims_.z())};
 }
 
 Eigen::Vector3d VoxelMap::Center(long long index) const {
@@ -57,9 +50,9 @@ Eigen::Vector3d VoxelMap::Center(long long index) const {
 }
 
 VoxelState VoxelMap::StateAt(long long index) const {
-  const std::size_t i = static_cast<std::size_t>(index);
-  if ((flags_[i] & 1) == 0) return VoxelState::kUnknown;
-  return log_odds_[i] > 0 ? VoxelState::kOccupied : VoxelState::kFree;
+  const Voxel& v = voxels_[static_cast<std::size_t>(index)];
+  if ((v.flags & kObservedFlag) == 0) return VoxelState::kUnknown;
+  return v.log_odds > 0 ? VoxelState::kOccupied : VoxelState::kFree;
 }
 
 bool VoxelMap::Inside(const Eigen::Vector3d& p_W) const { return InGrid(Cell(p_W)); }
@@ -75,21 +68,21 @@ bool VoxelMap::Ooi(const Eigen::Vector3d& p_W) const {
   return OoiAt(Index(c));
 }
 
-void VoxelMap::Update(long long index, const Eigen::Vector3i& cell, int delta) {
-  const std::size_t i = static_cast<std::size_t>(index);
-  if ((flags_[i] & 1) == 0) {
-    flags_[i] |= 1;
+void VoxelMap::Update(long long index, int delta) {
+  Voxel& v = voxels_[static_cast<std::size_t>(index)];
+  if ((v.flags & kObservedFlag) == 0) {
+    v.flags |= kObservedFlag;
     ++observed_;
   }
-  const bool was = log_odds_[i] > 0;
-  log_odds_[i] = static_cast<std::int8_t>(std::clamp(log_odds_[i] + delta, kMin, kMax));
-  const bool is = log_odds_[i] > 0;
+  const bool was = v.log_odds > 0;
+  v.log_odds = static_cast<std::int8_t>(std::clamp(v.log_odds + delta, kMin, kMax));
+  const bool is = v.log_odds > 0;
   if (was != is) {
     const int change = is ? 1 : -1;
     occupied_ += change;
-    block_occupied_[static_cast<std::size_t>(BlockIndex(cell))] =
-        static_cast<std::uint16_t>(block_occupied_[static_cast<std::size_t>(BlockIndex(cell))] + change);
-    if (!is) flags_[i] &= static_cast<std::uint8_t>(~2u);  // freed: no longer the OOI
+    std::uint16_t& count = block_occupied_[static_cast<std::size_t>(BlockOf(index))];
+    count = static_cast<std::uint16_t>(count + change);
+    if (!is) v.flags &= static_cast<std::uint8_t>(~kOoiFlag);  // freed: no longer the OOI
   }
 }
 
@@ -101,7 +94,7 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   // Stamps: 1..127 this insertion's hits, with the top bit its misses.
   insertion_ = static_cast<std::uint8_t>(insertion_ + 1);
   if (insertion_ >= 0x80) {  // wrapped: clear them so that none is mistaken for this insertion's
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (Voxel& v : voxels_) v.stamp = 0;
     insertion_ = 1;
   }
   const double range2 = params_.max_range * params_.max_range;
@@ -125,8 +118,9 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
       if (!InGrid(c)) continue;
       const long long i = Index(c);
       if (ooi) ooi_cells.push_back(i);
-      if (stamp_[static_cast<std::size_t>(i)] == insertion_) continue;
-      stamp_[static_cast<std::size_t>(i)] = insertion_;
+      std::uint8_t& stamp = voxels_[static_cast<std::size_t>(i)].stamp;
+      if (stamp == insertion_) continue;
+      stamp = insertion_;
       ends.emplace_back(i, (p - params_.min_W) / params_.voxel_size);
     }
   };
@@ -138,22 +132,22 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   const std::uint8_t missed = static_cast<std::uint8_t>(insertion_ | 0x80);  // (hits' stamps are < 0x80)
   for (const auto& [index, end_g] : ends) {
     int merged = 0;
-    Walk(end_g, origin_g, index >= 0, [&](long long i, const Eigen::Vector3i& cell) {
-      std::uint8_t& stamp = stamp_[static_cast<std::size_t>(i)];
-      if (stamp == missed) return ++merged < kMergedSteps;  // another ray's path from here on
+    Walk(end_g, origin_g, index >= 0, [&](long long i) {
+      Voxel& v = voxels_[static_cast<std::size_t>(i)];
+      if (v.stamp == missed) return ++merged < kMergedSteps;  // another ray's path from here on
       merged = 0;
-      if (stamp == insertion_) return true;
-      stamp = missed;
-      if (log_odds_[static_cast<std::size_t>(i)] != kMin) Update(i, cell, -kMiss);
+      if (v.stamp == insertion_) return true;
+      v.stamp = missed;
+      if (v.log_odds != kMin) Update(i, -kMiss);
       return true;
     });
   }
   for (const auto& [index, end_g] : ends) {
-    if (index < 0) continue;
-    Update(index, end_g.array().floor().cast<int>(), kHit);
+    if (index >= 0) Update(index, kHit);
   }
   for (const long long i : ooi_cells) {
-    if (log_odds_[static_cast<std::size_t>(i)] > 0) flags_[static_cast<std::size_t>(i)] |= 2;
+    Voxel& v = voxels_[static_cast<std::size_t>(i)];
+    if (v.log_odds > 0) v.flags |= kOoiFlag;
   }
 }
 

@@ -17,9 +17,13 @@
 /// rays unfreed, after 2 voxels 19 %, after 3 7 %, after 4 none.)
 ///
 /// Dense rather than an octree: the workspace of a UR5e at 1 cm is 5·10^6
-/// voxels (15 MB), and a voxel is one array access; unveil-bench compares
-/// it with OctoMap (safety/map_update_256x144).
+/// voxels (17 MB), and a voxel is one array access; unveil-bench compares
+/// it with OctoMap (safety/map_update_256x144). A voxel's three bytes lie
+/// together. (Stored in bricks of 8 x 8 x 8 voxels, or with a ray's reads
+/// in bit planes that fit the L2 cache, the update was no faster: it is
+/// bound by the walk's own steps, not by memory.)
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -50,7 +54,8 @@ class VoxelMap {
   static constexpr int kHit = 3;      ///< log-odds units (0.28 each: OctoMap's 0.85 hit)
   static constexpr int kMiss = 1;     ///< (OctoMap's 0.4 miss)
   static constexpr int kMin = -8, kMax = 12;  ///< the clamp
-  static constexpr int kBlock = 8;    ///< voxels per side of the blocks that count occupied voxels
+  static constexpr int kBlockBits = 3;
+  static constexpr int kBlock = 1 << kBlockBits;  ///< voxels per side of the blocks that count occupied voxels
   static constexpr int kMergedSteps = 4;  ///< a ray stops after this many voxels freed by others
 
   explicit VoxelMap(const VoxelMapParams& params = {});
@@ -87,33 +92,45 @@ class VoxelMap {
   long long Index(const Eigen::Vector3i& cell) const {
     return (static_cast<long long>(cell.z()) * dims_.y() + cell.y()) * dims_.x() + cell.x();
   }
+  long long BlockOf(long long index) const {
+    const long long x = index % dims_.x(), yz = index / dims_.x();
+    const long long y = yz % dims_.y(), z = yz / dims_.y();
+    return ((z >> kBlockBits) * blocks_.y() + (y >> kBlockBits)) * blocks_.x() + (x >> kBlockBits);
+  }
   VoxelState StateAt(long long index) const;
   /// An OOI point fell in voxel `index` (and it is occupied).
   bool OoiAt(long long index) const {
-    const std::size_t i = static_cast<std::size_t>(index);
-    return log_odds_[i] > 0 && (flags_[i] & 2) != 0;
+    const Voxel& v = voxels_[static_cast<std::size_t>(index)];
+    return v.log_odds > 0 && (v.flags & kOoiFlag) != 0;
   }
 
  private:
+  static constexpr std::uint8_t kObservedFlag = 1, kOoiFlag = 2;
+  struct Voxel {
+    std::int8_t log_odds;
+    std::uint8_t flags;  // kObservedFlag, kOoiFlag
+    std::uint8_t stamp;  // the insertion that last hit (or, top bit set, crossed) the voxel, mod 128
+  };
+
   Eigen::Vector3i Cell(const Eigen::Vector3d& p_W) const;
+  // floor(g) clamped to [-1, n] before the cast: a far or non-finite
+  // coordinate is outside, not an integer overflow.
+  static int GridCoord(double g, int n) {
+    const double f = std::floor(g);
+    return f >= -1.0 ? (f <= n ? static_cast<int>(f) : n) : -1;
+  }
   bool InGrid(const Eigen::Vector3i& c) const {
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   }
-  long long BlockIndex(const Eigen::Vector3i& cell) const {
-    const Eigen::Vector3i b = cell / kBlock;
-    return (static_cast<long long>(b.z()) * blocks_.y() + b.y()) * blocks_.x() + b.x();
-  }
-  void Update(long long index, const Eigen::Vector3i& cell, int delta);
+  void Update(long long index, int delta);
   // Visits the cells of the segment a→b (grid coordinates), the first one
-  // excluded when `skip_first`; f(index, cell) returns false to stop.
+  // excluded when `skip_first`; f(index) returns false to stop.
   template <typename F>
   void Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_first, F&& f) const;
 
   VoxelMapParams params_;
   Eigen::Vector3i dims_, blocks_;
-  std::vector<std::int8_t> log_odds_;
-  std::vector<std::uint8_t> flags_;  // bit 0 observed, bit 1 OOI
-  std::vector<std::uint8_t> stamp_;  // the insertion that last hit the voxel (mod 256)
+  std::vector<Voxel> voxels_;
   std::vector<std::uint16_t> block_occupied_;
   std::uint8_t insertion_{0};
   long long occupied_{0}, observed_{0};
@@ -136,7 +153,8 @@ void VoxelMap::ForEachOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3
           for (int y = c0.y(); y <= c1.y(); ++y) {
             for (int x = c0.x(); x <= c1.x(); ++x) {
               const long long i = Index({x, y, z});
-              if (log_odds_[static_cast<std::size_t>(i)] > 0) f(Center(i), (flags_[static_cast<std::size_t>(i)] & 2) != 0);
+              const Voxel& v = voxels_[static_cast<std::size_t>(i)];
+              if (v.log_odds > 0) f(Center(i), (v.flags & kOoiFlag) != 0);
             }
           }
         }
@@ -152,7 +170,7 @@ void VoxelMap::ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d
     for (int y = lo.y(); y <= hi.y(); ++y) {
       for (int x = lo.x(); x <= hi.x(); ++x) {
         const long long i = Index({x, y, z});
-        if ((flags_[static_cast<std::size_t>(i)] & 1) == 0) f(Center(i));
+        if ((voxels_[static_cast<std::size_t>(i)].flags & kObservedFlag) == 0) f(Center(i));
       }
     }
   }
@@ -162,13 +180,18 @@ template <typename F>
 void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool skip_first, F&& f) const {
   // Amanatides and Woo: from a's cell, step along the axis whose next cell
   // boundary the segment meets first; the walk crosses 1 + Σ|Δcell| cells.
-  Eigen::Vector3i cell = a_g.array().floor().cast<int>();
-  const Eigen::Vector3i last = b_g.array().floor().cast<int>();
-  if (!InGrid(cell)) return;
+  // The cell is three scalars and the axis is chosen by selects (the map
+  // update 15 % faster than with an indexed cell; arithmetic blends were
+  // slower than selects). b clamped to one cell beyond the grid still
+  // bounds the steps: the walk leaves the grid before it would reach b.
+  int x = GridCoord(a_g.x(), dims_.x()), y = GridCoord(a_g.y(), dims_.y()), z = GridCoord(a_g.z(), dims_.z());
+  if (!InGrid({x, y, z})) return;
+  const int steps = std::abs(GridCoord(b_g.x(), dims_.x()) - x) + std::abs(GridCoord(b_g.y(), dims_.y()) - y) +
+                    std::abs(GridCoord(b_g.z(), dims_.z()) - z);
   const Eigen::Vector3d d = b_g - a_g;
   int step[3];
-  long long stride[3] = {1, dims_.x(), static_cast<long long>(dims_.x()) * dims_.y()};
   double t_max[3], t_delta[3];
+  const int cell[3] = {x, y, z};
   for (int k = 0; k < 3; ++k) {
     if (d[k] > 0) {
       step[k] = 1;
@@ -178,22 +201,31 @@ void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool
       step[k] = -1;
       t_max[k] = (a_g[k] - cell[k]) / -d[k];
       t_delta[k] = -1.0 / d[k];
-      stride[k] = -stride[k];
     } else {
       step[k] = 0;
       t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
     }
   }
-  const int steps = std::abs(last.x() - cell.x()) + std::abs(last.y() - cell.y()) + std::abs(last.z() - cell.z());
-  long long index = Index(cell);
-  if (!skip_first && !f(index, cell)) return;
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const unsigned nx = static_cast<unsigned>(dims_.x()), ny = static_cast<unsigned>(dims_.y()),
+                 nz = static_cast<unsigned>(dims_.z());
+  long long index = Index({x, y, z});
+  const long long sx = step[0], sy = step[1] * static_cast<long long>(dims_.x()),
+                  sz = step[2] * static_cast<long long>(dims_.x()) * dims_.y();
+  if (!skip_first && !f(index)) return;
   for (int n = 0; n < steps; ++n) {
-    const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    cell[k] += step[k];
-    if (cell[k] < 0 || cell[k] >= dims_[k]) return;
-    index += stride[k];
-    t_max[k] += t_delta[k];
-    if (!f(index, cell)) return;
+    const bool kx = (tx < ty) & (tx < tz);
+    const bool ky = !kx & (ty < tz);
+    const bool kz = !(kx | ky);
+    x += kx ? step[0] : 0;
+    y += ky ? step[1] : 0;
+    z += kz ? step[2] : 0;
+    tx += kx ? t_delta[0] : 0.0;
+    ty += ky ? t_delta[1] : 0.0;
+    tz += kz ? t_delta[2] : 0.0;
+    if ((static_cast<unsigned>(x) >= nx) | (static_cast<unsigned>(y) >= ny) | (static_cast<unsigned>(z) >= nz)) return;
+    index += kx ? sx : (ky ? sy : sz);
+    if (!f(index)) return;
   }
 }
 
@@ -201,7 +233,7 @@ template <typename F>
 void VoxelMap::Traverse(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, F&& f) const {
   const Eigen::Vector3d a = (from_W - params_.min_W) / params_.voxel_size;
   const Eigen::Vector3d b = (to_W - params_.min_W) / params_.voxel_size;
-  Walk(a, b, false, [&](long long i, const Eigen::Vector3i&) { return f(i, StateAt(i)); });
+  Walk(a, b, false, [&](long long i) { return f(i, StateAt(i)); });
 }
 
 }  // namespace unveil
