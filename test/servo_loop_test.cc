@@ -10,6 +10,7 @@
 
 #include "lib/common/check.h"
 #include "lib/loop/run_metrics.h"
+#include "lib/loop/safety.h"
 #include "lib/loop/step_record.h"
 
 namespace unveil {
@@ -19,12 +20,16 @@ namespace {
 class LineRobot final : public Robot {
  public:
   Eigen::Isometry3d X_WC() const override { return X_WC_; }
-  void SetVelocity(const Twist& V_C) override { V_C_ = V_C; }
+  void SetVelocity(const Twist& V_C) override {
+    V_C_ = V_C;
+    commanded.push_back(V_C);
+  }
   void Advance(double dt) override {
     X_WC_.translation().x() += V_C_[0] * dt;
     ++advances;
   }
   int advances{0};
+  std::vector<Twist> commanded;  // each step's
 
  private:
   Eigen::Isometry3d X_WC_{Eigen::Isometry3d::Identity()};
@@ -61,7 +66,8 @@ class ProportionalController final : public ServoController {
   vpColVector computeControlLaw() override {
     twist_.setZero();
     twist_[0] = 2.0 * p_r_C_.x();
-    diagnostics_.status = TaskStatus::kOk;
+    diagnostics_.status = cycles < stopped_cycles ? TaskStatus::kNoCloud : TaskStatus::kOk;
+    if (diagnostics_.status != TaskStatus::kOk) twist_.setZero();
     ++cycles;
     vpColVector V(6);
     for (int i = 0; i < 6; ++i) V[i] = twist_[i];
@@ -72,6 +78,7 @@ class ProportionalController final : public ServoController {
   const Twist& v_c2() const override { return zero_; }
   const UnveilDiagnostics& diagnostics() const override { return diagnostics_; }
   int clouds{0}, cycles{0};
+  int stopped_cycles{0};  // the first cycles stop for a reason (kNoCloud), commanding zero
   std::vector<int> cloud_cycles;
 
  private:
@@ -198,6 +205,40 @@ TEST(ServoLoop, LatencyDelaysEachCloud) {
   EXPECT_GT(*std::max_element(delays.begin(), delays.end()), *std::min_element(delays.begin(), delays.end()));
   EXPECT_EQ(arrivals(0.03, 0.07, 1, &captured), late);
   EXPECT_NE(arrivals(0.03, 0.07, 2, &captured), late);
+}
+
+// A filter that always backs the camera away along -x, as from an obstacle
+// inside its margin.
+class BackingAwayFilter final : public SafetyFilter {
+ public:
+  void AddCloud(const ClassifiedCloud&) override {}
+  Twist Filter(const Twist&, const Robot&) override {
+    ++calls;
+    return Away();
+  }
+  static Twist Away() { return (Twist() << -0.05, 0, 0, 0, 0, 0).finished(); }
+  int calls{0};
+};
+
+// The safety seam: each step's twist is the filter's, except where the
+// controller stops for a reason (its input stale or invalid), which stays
+// zero and is not filtered (as unveil-servo does: test/servo_safety_test.cc).
+TEST(ServoLoop, TheFilterGuardsEveryStepButAStopForAReason) {
+  ServoLoopConfig config = Config();
+  config.stop_when_settled = false;
+  config.t_max = 0.5;
+  LineRobot robot;
+  CountingSensor sensor(1000);
+  ProportionalController controller;
+  controller.stopped_cycles = 20;
+  BackingAwayFilter filter;
+  RunServoLoop(config, &robot, &sensor, &controller, nullptr, &filter);
+  ASSERT_EQ(robot.commanded.size(), 51u);
+  for (std::size_t k = 0; k < robot.commanded.size(); ++k) {
+    const Twist expected = k < 20 ? Twist::Zero() : BackingAwayFilter::Away();
+    EXPECT_EQ(robot.commanded[k], expected) << k;
+  }
+  EXPECT_EQ(filter.calls, 31);
 }
 
 TEST(ServoLoop, ConfigValidation) {

@@ -109,7 +109,10 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
     const bool judged = config.stop_when_settled && step != max_steps;
     const bool settled = control.Command(step, record.X_WC, controller, &record, judged);
     result.controller_time_s += seconds_since(start);
-    if (safety) {
+    // A stop for a reason (the controller's input stale or invalid) stays
+    // zero, as in unveil-servo: the filter does not move the arm on a map
+    // as old as a cloud the controller no longer trusts.
+    if (safety && controller->diagnostics().status == TaskStatus::kOk) {
       const auto filter_start = Clock::now();
       const Twist safe = safety->Filter(controller->twist(), *robot);
       result.safety_filter_time_s += seconds_since(filter_start);
