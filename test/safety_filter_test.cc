@@ -39,6 +39,36 @@ Twist Approach() {  // forward (toward the voxel), sideways and turning
   return V;
 }
 
+// The blind-zone policy counts the unknown space in front of the lens where
+// the last cloud was taken: a cloud that returned nothing (every pixel
+// nearer than the minimum depth, say) taken at the camera's pose puts
+// unknown voxels at its lens; the same cloud taken 8 cm farther along the
+// optical axis puts them 8-18 cm ahead of it, and nothing is near the
+// camera. With the free policy neither counts.
+TEST(SafetyFilter, TheBlindZoneIsTheLastCapturesOwn) {
+  const Ur5eModel model = ModelWithVineMount();
+  const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
+  Ur5eBodyParams bodies;
+  const auto clearance_after = [&](UnknownSpace unknown, const Eigen::Isometry3d& capture) {
+    SafetyParams params;
+    params.unknown = unknown;
+    params.map.min_W = X_WC.translation() - Eigen::Vector3d::Constant(0.5);
+    params.map.max_W = X_WC.translation() + Eigen::Vector3d::Constant(0.5);
+    MapSafetyFilter filter(model, Ur5eBodies(model, bodies), params);
+    filter.FilterAt(Approach(), Looking());
+    EXPECT_EQ(filter.last().map_clearance, std::numeric_limits<double>::infinity());  // no cloud yet
+    filter.AddCloud(ClassifiedCloud(0.0, capture, Points3(3, 0), Points3(3, 0)));
+    filter.FilterAt(Approach(), Looking());
+    return filter.last().map_clearance;
+  };
+  const Eigen::Isometry3d ahead = X_WC * Eigen::Translation3d(0, 0, 0.08);
+  EXPECT_LE(clearance_after(UnknownSpace::kBlindZoneOccupied, X_WC), 0.015);
+  const double from_ahead = clearance_after(UnknownSpace::kBlindZoneOccupied, ahead);
+  EXPECT_GT(from_ahead, 0.06) << "the zone starts 8 cm ahead";
+  EXPECT_LT(from_ahead, 0.09);
+  EXPECT_EQ(clearance_after(UnknownSpace::kFree, X_WC), std::numeric_limits<double>::infinity());
+}
+
 // Obstacles beyond the influence distance of every body: the twist comes
 // out exactly as it went in, no constraint binding.
 TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {

@@ -108,10 +108,10 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
   const Jacobian6 M = JointVelocityMap(model_, q);
   const std::vector<PlacedBody> placed = PlaceBodies(model_, bodies_, q);
   const double half_voxel = 0.5 * map_.params().voxel_size;
-  // The blind zone's unknown voxels, if they count.
+  // The unknown voxels in the last capture's blind zone, if they count.
   std::vector<Eigen::Vector3d> blind;
-  if (p.unknown == UnknownSpace::kBlindZoneOccupied && p.blind_depth > 0.0) {
-    const Eigen::Isometry3d X_WC = CameraPose(model_, q);
+  if (p.unknown == UnknownSpace::kBlindZoneOccupied && p.blind_depth > 0.0 && capture_X_WC_) {
+    const Eigen::Isometry3d& X_WC = *capture_X_WC_;
     const double tx = std::tan(p.blind_half_fov_x), ty = std::tan(p.blind_half_fov_y), z = p.blind_depth;
     Eigen::Vector3d lo = X_WC.translation(), hi = lo;
     for (const double sx : {-1.0, 1.0}) {
