@@ -23,8 +23,9 @@
 /// of view nearer than its minimum depth, where anything would have given
 /// no depth. (The zone is the capture's, not the camera's now: a cloud
 /// 30-70 ms late, the lens moved sideways since, would otherwise put the
-/// unknown space beside the old rays at the lens; with the current pose
-/// unveil+ succeeded on 61 % of the vine-noisy scenes.)
+/// unknown space beside the old rays at the lens: with the current pose
+/// unveil+ succeeded on 61 % of the held-out vine-noisy scenes, with the
+/// capture's on 98 %; docs/collisions.md.)
 
 #include <limits>
 #include <optional>
@@ -48,7 +49,10 @@ struct SafetyParams {
   double influence{0.10};       ///< d_i: where a body's constraint starts (m)
   double approach_speed{0.5};   ///< ξ: the approach speed allowed at d_i (m/s)
   double rotation_length{0.1};  ///< ρ: weighs a change of ω against one of v (m)
-  UnknownSpace unknown{UnknownSpace::kFree};
+  /// The unseen space: blind (the default: no collision run of unveil+ on
+  /// the held-out vine and vine-dense scenes, against 7 and 9 with free;
+  /// docs/collisions.md).
+  UnknownSpace unknown{UnknownSpace::kBlindZoneOccupied};
   double blind_depth{0.1};       ///< m: the camera's minimum depth
   double blind_half_fov_x{0.61};  ///< rad: half the field of view (a D435's colour: 70 x 43°)
   double blind_half_fov_y{0.375};
