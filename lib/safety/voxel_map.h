@@ -181,8 +181,8 @@ void VoxelMap::Walk(const Eigen::Vector3d& a_g, const Eigen::Vector3d& b_g, bool
   // Amanatides and Woo: from a's cell, step along the axis whose next cell
   // boundary the segment meets first; the walk crosses 1 + Σ|Δcell| cells.
   // The cell is three scalars and the axis is chosen by selects (the map
-  // update 15 % faster than with an indexed cell; arithmetic blends were
-  // slower than selects). b clamped to one cell beyond the grid still
+  // update 12-14 % faster than with an indexed cell; arithmetic blends
+  // were slower than selects). b clamped to one cell beyond the grid still
   // bounds the steps: the walk leaves the grid before it would reach b.
   int x = GridCoord(a_g.x(), dims_.x()), y = GridCoord(a_g.y(), dims_.y()), z = GridCoord(a_g.z(), dims_.z());
   if (!InGrid({x, y, z})) return;
