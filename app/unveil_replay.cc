@@ -4,7 +4,9 @@
 ///
 /// PATH: a .pcd file, or a folder of .pcd files or of RGB-D frames
 /// (NAME_color.png, NAME_depth.png, NAME_intrinsics.yaml), in name order;
-/// or an LCM log of a run (.lcm, with --scene for the ROI).
+/// or an LCM log of a run (.lcm, with --scene for the ROI; with --safety on
+/// the safety filter too, its arm the --scene file's, placed at each robot
+/// state's joints).
 /// As fast as possible, or with --realtime at the pace of the recording (an
 /// LCM log's timestamps; files: --frame-rate).
 
@@ -28,6 +30,8 @@
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/replay/replay.h"
 #include "lib/loop/roi_file.h"
+#include "lib/robot/robot_cell.h"
+#include "lib/safety/safety_flags.h"
 
 namespace {
 
@@ -36,7 +40,7 @@ struct Flags {
   std::optional<std::string> roi, scene;
   std::optional<double> roi_radius, voxel, depth_edge, min_depth, max_depth, frame_rate;
   std::optional<int> stride;
-  std::optional<std::string> params, segmentation, write_clouds, controller;
+  std::optional<std::string> params, segmentation, write_clouds, controller, safety, safety_unknown;
   bool skip_bad{false};
   bool quiet{false};
   bool realtime{false};
@@ -61,6 +65,9 @@ Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
 }
 
 unveil::ReplayConfig MakeConfig(const Flags& flags) {
+  // The filter places the arm at each robot state's joints: only a log has them.
+  UNVEIL_THROW_UNLESS(!unveil::SafetyFromFlags(flags.safety, flags.safety_unknown),
+                      "--safety on needs an LCM log (.lcm): the filter places the arm at its robot states' joints");
   unveil::ReplayConfig config;
   config.input = flags.input;
   UNVEIL_THROW_UNLESS(flags.roi.has_value(), "--roi is required for PCD files and RGB-D frames");
@@ -106,6 +113,8 @@ int RunLog(const Flags& flags) {
   unveil::RequireScoredViews(config.task, "unveil-replay");
   roi.radius = flags.roi_radius.value_or(roi.radius);
   config.SetRoi(roi);
+  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown);
+  if (config.safety) config.cell = unveil::LoadRobotCellFile(*flags.scene);
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
   unveil::LogReplayOptions options;
@@ -175,6 +184,10 @@ int main(int argc, char** argv) {
   app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, " + number(d.frame_rate) + ")");
   app.add_option("--write-clouds", flags.write_clouds,
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
+  app.add_option("--safety", flags.safety,
+                 unveil::SafetyFlagHelp() + "; an LCM log only: its map from the log's clouds, the arm (--scene's "
+                                            "robot and camera maps) at its robot states' joints");
+  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
   app.add_flag("--realtime", flags.realtime,
                "at the pace of the recording: an LCM log's timestamps, files at --frame-rate "

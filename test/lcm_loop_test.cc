@@ -18,6 +18,8 @@
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
 #include "lib/replay/lcm_log_replay.h"
+#include "lib/robot/robot_cell.h"
+#include "lib/safety/safety_filter.h"
 #include "lib/servo/servo_node.h"
 #include "sim/lcm/sim_node.h"
 #include "sim/lcm/sim_process.h"
@@ -423,6 +425,30 @@ TEST_F(LcmLoop, ReplayOfACompleteLogIsExact) {
   EXPECT_EQ(s.max_difference, 0.0);  // bit for bit
   const std::string text = csv.str();
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), s.clouds + 1);
+  std::remove(path.c_str());
+}
+
+// A run with the safety filter in the servo replays, with the same filter
+// (unveil-replay --safety on), to exactly the twists it published; without
+// it, to others: the filter acted on the run.
+TEST_F(LcmLoop, ReplayOfAFilteredRunIsExact) {
+  servo_config_.cell = LoadRobotCellFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+  servo_config_.safety = SafetyParams();
+  servo_ = std::make_unique<ServoNode>(&bus_, servo_config_);
+  const std::string path = TempPath("unveil_loop_safety_test", ".lcm");
+  RecordRun(&bus_, path, 1000, [this](int n) { Run(n); });  // 2 s
+  ASSERT_GT(servo_->counters().safety_changed, 0);
+  EXPECT_EQ(servo_->counters().cell_mismatches, 0);
+  std::ostringstream csv, unfiltered_csv;
+  const LogReplaySummary s = ReplayLcmLog(path, servo_config_, &csv);
+  EXPECT_EQ(s.twists_compared, 1000);
+  EXPECT_EQ(s.twists_differing, 0);
+  EXPECT_EQ(s.max_difference, 0.0);
+  ServoNodeConfig unfiltered = servo_config_;
+  unfiltered.safety.reset();
+  const LogReplaySummary u = ReplayLcmLog(path, unfiltered, &unfiltered_csv);
+  EXPECT_EQ(u.twists_compared, 1000);
+  EXPECT_GT(u.twists_differing, 0);
   std::remove(path.c_str());
 }
 

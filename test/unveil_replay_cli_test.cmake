@@ -7,6 +7,8 @@ file(MAKE_DIRECTORY ${OUT})
 expect_error(${REPLAY} "--roi must be X,Y,Z in metres, got '1,2'" --input ${SAMPLES}/pcd --roi 1,2 ${common})
 expect_error(${REPLAY} "--roi-radius must be > 0, got -1" --input ${SAMPLES}/pcd --roi 0,0,0.4 --roi-radius -1 --out ${OUT}/t.csv)
 expect_error(${REPLAY} "--stride must be >= 1, got 0" --input ${SAMPLES}/frames --roi 0,0,0.4 --stride 0 ${common})
+expect_error(${REPLAY} "--safety on needs an LCM log \\(.lcm\\)" --input ${SAMPLES}/pcd --roi 0,0,0.4 --safety on ${common})
+expect_error(${REPLAY} "--safety must be on or off, got 'yes'" --input ${SAMPLES}/pcd --roi 0,0,0.4 --safety yes ${common})
 expect_error(${REPLAY} "nowhere: no such file or folder" --input ${OUT}/nowhere --roi 0,0,0.4 ${common})
 file(WRITE ${OUT}/junk/x.pcd "not a cloud")
 # A PNG cut short: libpng's own complaint must not add a line.
