@@ -66,7 +66,8 @@ class ProportionalController final : public ServoController {
   vpColVector computeControlLaw() override {
     twist_.setZero();
     twist_[0] = 2.0 * p_r_C_.x();
-    diagnostics_.status = cycles < stopped_cycles ? TaskStatus::kNoCloud : TaskStatus::kOk;
+    const bool stopped = cycles >= stopped_from && cycles < stopped_to;
+    diagnostics_.status = stopped ? TaskStatus::kNoCloud : TaskStatus::kOk;
     if (diagnostics_.status != TaskStatus::kOk) twist_.setZero();
     ++cycles;
     vpColVector V(6);
@@ -78,7 +79,7 @@ class ProportionalController final : public ServoController {
   const Twist& v_c2() const override { return zero_; }
   const UnveilDiagnostics& diagnostics() const override { return diagnostics_; }
   int clouds{0}, cycles{0};
-  int stopped_cycles{0};  // the first cycles stop for a reason (kNoCloud), commanding zero
+  int stopped_from{0}, stopped_to{0};  // these cycles stop for a reason (kNoCloud), commanding zero
   std::vector<int> cloud_cycles;
 
  private:
@@ -212,6 +213,7 @@ TEST(ServoLoop, LatencyDelaysEachCloud) {
 class BackingAwayFilter final : public SafetyFilter {
  public:
   void AddCloud(const ClassifiedCloud&) override {}
+  void Record(StepRecord* record) const override { record->safety = SafetyStep{Away()}; }
   Twist Filter(const Twist&, const Robot&) override {
     ++calls;
     return Away();
@@ -230,15 +232,20 @@ TEST(ServoLoop, TheFilterGuardsEveryStepButAStopForAReason) {
   LineRobot robot;
   CountingSensor sensor(1000);
   ProportionalController controller;
-  controller.stopped_cycles = 20;
+  controller.stopped_from = 20;  // after 20 filtered steps, 10 stopped ones, then filtered again
+  controller.stopped_to = 30;
   BackingAwayFilter filter;
-  RunServoLoop(config, &robot, &sensor, &controller, nullptr, &filter);
+  std::vector<bool> filtered;  // each step's record carries the filter's figures
+  RunServoLoop(config, &robot, &sensor, &controller, [&](const StepRecord& s) { filtered.push_back(s.safety.has_value()); },
+               &filter);
   ASSERT_EQ(robot.commanded.size(), 51u);
+  ASSERT_EQ(filtered.size(), 51u);
   for (std::size_t k = 0; k < robot.commanded.size(); ++k) {
-    const Twist expected = k < 20 ? Twist::Zero() : BackingAwayFilter::Away();
-    EXPECT_EQ(robot.commanded[k], expected) << k;
+    const bool stopped = k >= 20 && k < 30;
+    EXPECT_EQ(robot.commanded[k], stopped ? Twist::Zero() : BackingAwayFilter::Away()) << k;
+    EXPECT_EQ(filtered[k], !stopped) << k;  // a stopped step has no filter figures, not the last step's
   }
-  EXPECT_EQ(filter.calls, 31);
+  EXPECT_EQ(filter.calls, 41);
 }
 
 TEST(ServoLoop, ConfigValidation) {

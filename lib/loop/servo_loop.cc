@@ -120,6 +120,7 @@ ServoLoopResult RunServoLoop(const ServoLoopConfig& config, Robot* robot, Sensor
       safety->Record(&record);
     } else {
       robot->SetVelocity(controller->twist());
+      record.safety.reset();  // not filtered: the step has no filter figures (not the last step's)
     }
     robot->Record(&record);
     sensor->Record(&record);
