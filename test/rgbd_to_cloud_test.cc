@@ -125,6 +125,30 @@ TEST(RgbdToCloud, DepthEdgeFilterDropsBothSidesOfAnEdge) {
   EXPECT_THROW(options.Validate(), InputError);
 }
 
+// A wire one pixel wide before a far background (a ridge: both neighbours
+// of an axis farther) stays whole, and so does a wide object but its edge
+// column, there a flying pixel pushed back 1 % (under the ratio); the
+// background beside each goes.
+TEST(RgbdToCloud, DepthEdgeFilterKeepsARidgeOnePixelWide) {
+  cv::Mat bgr(6, 10, CV_8UC3, cv::Scalar(0, 0, 0)), depth(6, 10, CV_32FC1, cv::Scalar(1.0f));
+  depth(cv::Rect(2, 0, 1, 6)).setTo(0.5f);    // the wire: column 2
+  depth(cv::Rect(5, 0, 5, 6)).setTo(0.5f);    // a wide object: columns 5-9
+  depth(cv::Rect(5, 0, 1, 6)).setTo(0.505f);  // its edge, flying
+  CloudOptions options;
+  options.cleaning.edge_ratio = 0.03;
+  CloudStats stats;
+  const auto cloud = RgbdToCloud(bgr, depth, cv::Mat(), SmallCamera(), options, &stats);
+  EXPECT_EQ(stats.depth_edge, 24);  // columns 1, 3, 4 and 5
+  ASSERT_EQ(cloud->size(), 36u);
+  int wire = 0, wide = 0;
+  for (const auto& p : cloud->points) {
+    EXPECT_NE(p.z, 0.505f);
+    if (p.z == 0.5f) ++(p.x < 0.5 ? wire : wide);  // x = z (u - 1.5) / 2: 0.125 m in column 2
+  }
+  EXPECT_EQ(wire, 6);
+  EXPECT_EQ(wide, 24);
+}
+
 // The speckle filter: a 2x2 island of returns 0.3 m in front of a plane
 // (flying pixels left in a hole, say) is dropped at an area of 5, kept at 4;
 // the plane, one region of close depths, stays whole; at the stride the

@@ -7,13 +7,15 @@
 /// OOI, exactly where v_c2 acts. Two tests, both at the cloud's stride, both
 /// off by default (the simulator's clean renders need neither):
 ///  - a local range test: a pixel is dropped when a 4-neighbour with a
-///    return differs from its depth z by more than edge_ratio·z. Both sides
-///    of every depth edge go, and the flying pixels between them. (An object
-///    two pixels wide is all edge: at the simulator's stride 5 the 8 mm
-///    stalk is, and the test erases most of it; at stride 2 about half stays.
-///    A one-sided test, dropping only a mixed return between a nearer and a
-///    farther neighbour, kept the stalk but left most flying pixels on the
-///    rays in test/depth_artefacts_test.cc, so it is not offered);
+///    return is nearer by more than edge_ratio·z (the far side of a depth
+///    edge, and the flying pixels on it), or when along one axis one
+///    neighbour is farther by more than that and the other is not (the near
+///    side, and flying pixels pushed back less than the ratio). A pixel whose
+///    two neighbours of an axis are both farther is a ridge, an object one
+///    pixel wide (a wire, a thin stalk), and stays, so that the safety
+///    filter's map holds the wire a far stride sees that thin. An object two
+///    pixels wide is all edge: at the simulator's stride 5 the 8 mm stalk
+///    is, and the test erases most of it; at stride 2 about half stays;
 ///  - a speckle filter: the pixels left are grouped into regions of
 ///    4-neighbours whose depths differ by at most speckle_max_step; regions
 ///    of fewer than speckle_max_area pixels are dropped (flying pixels the

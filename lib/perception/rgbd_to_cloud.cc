@@ -111,13 +111,26 @@ void KeepDepthsOf(const cv::Mat& depth, const CameraIntrinsics& k, const CloudOp
   const float z_max = static_cast<float>(options.max_depth);
   const float edge_ratio = static_cast<float>(options.cleaning.edge_ratio);
   auto depth_at = [&](int v, int u) { return static_cast<float>(depth.ptr<T>(v)[u]) * scale; };
+  // A pixel is at a depth edge when a 4-neighbour is nearer by more than
+  // edge_ratio·z (the far side of an edge, and the flying pixels on it), or
+  // when along one axis one neighbour is farther by more than that and the
+  // other is not (the near side of an edge, and flying pixels pushed back
+  // less than the ratio). A pixel with both neighbours of an axis farther is
+  // a ridge, an object one pixel wide (a wire, a thin stalk), and stays.
   auto at_depth_edge = [&](int v, int u, float z) {
-    const int dv[4] = {-s, s, 0, 0}, du[4] = {0, 0, -s, s};
-    for (int i = 0; i < 4; ++i) {
-      const int vv = v + dv[i], uu = u + du[i];
-      if (vv < 0 || vv >= depth.rows || uu < 0 || uu >= depth.cols) continue;
-      const float n = depth_at(vv, uu);
-      if (n > 0.0f && std::isfinite(n) && std::abs(n - z) > edge_ratio * z) return true;
+    const float jump = edge_ratio * z;
+    for (int axis = 0; axis < 2; ++axis) {
+      bool farther[2] = {false, false};
+      for (int side = 0; side < 2; ++side) {
+        const int step = side == 0 ? -s : s;
+        const int vv = axis == 0 ? v + step : v, uu = axis == 0 ? u : u + step;
+        if (vv < 0 || vv >= depth.rows || uu < 0 || uu >= depth.cols) continue;
+        const float n = depth_at(vv, uu);
+        if (!(n > 0.0f) || !std::isfinite(n)) continue;
+        if (z - n > jump) return true;
+        farther[side] = n - z > jump;
+      }
+      if (farther[0] != farther[1]) return true;
     }
     return false;
   };
