@@ -49,6 +49,13 @@
 //   safety/filter: one filtered twist at the mid-run pose's joints, the map
 //     holding the start and mid-run clouds; its baseline safety/arm_step,
 //     the arm's own per-cycle work (ComputeJointVelocity) at the same joints.
+//   collision/plant_clearance: one step of the collision accounting (every
+//     moving body's signed clearance to each class, sim/scene_collision.h)
+//     on the plant scene above, the arm where its closed loop put it after
+//     2 s; its baseline collision/vine_clearance, the same on the vine
+//     scene's primitives. Counter nearest_m, the smallest clearance.
+#include <algorithm>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -62,6 +69,7 @@
 #include "lib/loop/servo_loop.h"
 #include "lib/safety/safety_filter.h"
 #include "sim/camera_sensor.h"
+#include "sim/scene_collision.h"
 #include "sim/study/closed_loop.h"
 #include "sim/study/plant_scenes.h"
 #include "sim/scene_world.h"
@@ -376,6 +384,30 @@ void ArmStep(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(unveil::ComputeJointVelocity(model, MidRunJoints(), V).qdot.data());
 }
 
+// The collision accounting of one step: every moving body's clearance to
+// each class of the scene, with the arm where a run put it after 2 s. The
+// vine scene's primitives are the baseline for the plant's meshes.
+void Clearance(benchmark::State& state, bool plant) {
+  unveil::ClosedLoopConfig config = Experiment();
+  if (plant) config.scene = PlantBenchScene();
+  config.t_max = 2.0;
+  unveil::Joints q = config.scene.start_joints;
+  unveil::RunClosedLoop(config, [&](const unveil::StepRecord& s) { q = s.arm->q; });
+  const unveil::Ur5eModel model = unveil::RobotOf(config.scene);
+  const unveil::SceneCollision scene(config.scene.geometry);
+  const std::vector<unveil::RobotBody> bodies = unveil::Ur5eBodies(model, config.scene.bodies);
+  const std::vector<unveil::PlacedBody> placed = unveil::PlaceBodies(model, bodies, q);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (bodies[b].fixed()) continue;
+      const auto clearance = scene.Clearance(placed[b]);
+      nearest = std::min(nearest, *std::min_element(clearance.begin(), clearance.end()));
+    }
+  }
+  state.counters["nearest_m"] = nearest;
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(MapUpdate, map_update_256x144, 5)->Name("safety/map_update_256x144")->Unit(benchmark::kMillisecond);
@@ -385,6 +417,8 @@ BENCHMARK_CAPTURE(MapUpdateOctomap, map_update_octomap_256x144, 5)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(SafetyFilterStep)->Name("safety/filter")->Unit(benchmark::kMicrosecond);
 BENCHMARK(ArmStep)->Name("safety/arm_step")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Clearance, vine, false)->Name("collision/vine_clearance")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Clearance, plant, true)->Name("collision/plant_clearance")->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_CAPTURE(Decision, paper_256x144, "paper")
     ->Name("decision/paper_256x144")
