@@ -194,11 +194,12 @@ SceneDescription LoadSceneFile(const std::string& path, const LoadProgress& prog
   scene.roi_radius = roi.radius;
 
   const YAML::Node robot = reader.Required(root, "robot", "scene");
-  reader.OnlyKeys(robot, {"base", "start_joints", "tool"}, "robot");
+  reader.OnlyKeys(robot, {"base", "start_joints", "tool", "safety_planes"}, "robot");
   const RobotCell cell = ReadRobotCell(reader, root);  // the base, the tool, the camera's mount
   scene.X_WB = cell.model.X_WB;
   scene.X_EC = cell.model.X_EC;
   scene.bodies = cell.bodies;
+  scene.safety_planes = cell.planes;
   const Eigen::Matrix<double, 6, 1> q_deg =
       reader.Vector<6>(reader.Required(robot, "start_joints", "robot"), "robot: start_joints");
   scene.start_joints = q_deg * kDeg;

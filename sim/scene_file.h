@@ -55,6 +55,7 @@ struct SceneDescription {
   Joints start_joints{Joints::Zero()};                    ///< rad
   Eigen::Isometry3d X_EC{Eigen::Isometry3d::Identity()};  ///< camera mount
   Ur5eBodyParams bodies;  ///< the tool on the flange (the collision model)
+  std::vector<SafetyPlane> safety_planes;  ///< the cell's known surfaces (RobotCell::planes)
   RaycastCameraParams camera;
 };
 

@@ -136,6 +136,68 @@ TEST(SafetyFilter, RemovesExactlyTheApproachAtTheMargin) {
   EXPECT_EQ(filter.FilterAt(-V, Looking()), -V);
 }
 
+// A safety plane (a wall, known without being seen) beyond the arm's reach
+// direction, the nearest body at the margin: its constraint asks ḋ ≥ 0; the
+// filter's twist is the brute-force program's and does not approach the
+// wall (the bodies behind it bind too); the constraint is the rate of that body's
+// distance; moving away is left alone, and the wall 1 m farther adds no
+// constraint.
+TEST(SafetyFilter, KeepsTheMarginToASafetyPlane) {
+  const Ur5eModel model = ModelWithVineMount();
+  const Joints q = Looking();
+  const Eigen::Isometry3d X_WC = CameraPose(model, q);
+  Ur5eBodyParams no_tool;
+  no_tool.tool_length = 0.0;
+  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  const SafetyParams params;
+  SafetyPlane wall;
+  wall.normal_W = -Eigen::Vector3d(X_WC.translation().x(), X_WC.translation().y(), 0.0).normalized();
+  wall.point_W = X_WC.translation();
+  const std::vector<PlacedBody> placed = PlaceBodies(model, bodies, q);
+  double nearest = std::numeric_limits<double>::infinity();
+  std::size_t which = 0;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const double d = NearestToPlane(placed[b], wall).d;
+    if (!bodies[b].fixed() && d < nearest) {
+      nearest = d;
+      which = b;
+    }
+  }
+  wall.point_W += wall.normal_W * (nearest - params.margin);
+  ASSERT_NEAR(NearestToPlane(placed[which], wall).d, params.margin, 1e-12);
+  MapSafetyFilter filter(model, bodies, params, {wall});
+  const std::vector<LinearConstraint> constraints = filter.Constraints(q);
+  const auto at_margin = std::find_if(constraints.begin(), constraints.end(),
+                                      [](const LinearConstraint& c) { return std::abs(c.h) < 1e-12; });
+  ASSERT_NE(at_margin, constraints.end());
+  Twist V;  // toward the wall, turning
+  V << X_WC.linear().transpose() * (-0.1 * wall.normal_W), 0.1, -0.2, 0.3;
+  ASSERT_LT(at_margin->g.dot(V), 0.0);
+  const Twist safe = filter.FilterAt(V, q);
+  const double rho = params.rotation_length;
+  std::vector<LinearConstraint> scaled = constraints;
+  for (LinearConstraint& c : scaled) c.g.tail<3>() /= rho;
+  Eigen::VectorXd u0(6);
+  u0 << V.head<3>(), rho * V.tail<3>();
+  const std::optional<Eigen::VectorXd> u = BruteForce(u0, scaled);
+  ASSERT_TRUE(u.has_value());
+  Twist brute;
+  brute << u->head<3>(), u->tail<3>() / rho;
+  EXPECT_LT((safe - brute).norm(), 1e-9) << safe.transpose() << "\n" << brute.transpose();
+  EXPECT_GE(at_margin->g.dot(safe), -1e-12);  // no nearer the wall
+  EXPECT_TRUE(filter.last().changed);
+  EXPECT_EQ(filter.FilterAt(-V, q), -V);
+  // The constraint is the rate of the nearest body's distance.
+  const double dt = 1e-6;
+  const Joints q1 = q + JointVelocityMap(model, q) * V * dt;
+  const double d1 = NearestToPlane(PlaceBodies(model, bodies, q1)[which], wall).d;
+  EXPECT_NEAR((d1 - params.margin) / dt, at_margin->g.dot(V), 1e-4);
+  wall.point_W -= wall.normal_W;
+  MapSafetyFilter far(model, bodies, params, {wall});
+  EXPECT_EQ(far.Constraints(q).size(), MapSafetyFilter(model, bodies, params).Constraints(q).size());
+  EXPECT_EQ(far.FilterAt(V, q), V);
+}
+
 // The velocity the constraint models is the body point's: nᵀ J_c M V
 // against the change of the nearest body's distance when the arm moves by
 // M V dt.

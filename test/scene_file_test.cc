@@ -110,5 +110,28 @@ TEST_F(BadScene, ErrorsNameFileLineAndField) {
             path_ + ":5: 'radius' is given twice (first on line 5)");
 }
 
+// The cell's safety planes: read with a unit normal, and a bad one named.
+TEST_F(BadScene, SafetyPlanesAreRead) {
+  const std::string robot_start = "roi: {center: [0, 0, 0], radius: 0.5}\nrobot: {start_joints: [0, -90, 90, -90, -90, 0], ";
+  const std::string rest = "}\ncamera: {stride: 5}\nprimitives:\n  - {name: s, shape: sphere, radius: 0.1, ooi: true}\n";
+  std::ofstream(path_) << robot_start << "safety_planes: [{point: [0, 0, -0.01], normal: [0, 0, 2]}, "
+                       << "{point: [1.4, 0, 0], normal: [-1, 0, 0]}]" << rest;
+  const SceneDescription s = LoadSceneFile(path_);
+  ASSERT_EQ(s.safety_planes.size(), 2u);
+  EXPECT_EQ(s.safety_planes[0].point_W, Eigen::Vector3d(0, 0, -0.01));
+  EXPECT_EQ(s.safety_planes[0].normal_W, Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(s.safety_planes[1].normal_W, -Eigen::Vector3d::UnitX());
+  EXPECT_EQ(ErrorOf(robot_start + "safety_planes: [{point: [0, 0, 0], normal: [0, 0, 0]}]" + rest),
+            path_ + ":2: robot: safety_planes[0]: normal must not be zero, got [0 0 0]");
+  EXPECT_EQ(ErrorOf(robot_start + "safety_planes: [{point: [0, 0], normal: [0, 0, 1]}]" + rest),
+            path_ + ":2: robot: safety_planes[0]: point: expected a list of 3 numbers");
+  EXPECT_EQ(ErrorOf(robot_start + "safety_planes: [{normal: [0, 0, 1]}]" + rest),
+            path_ + ":2: robot: safety_planes[0]: missing field 'point'");
+  EXPECT_EQ(ErrorOf(robot_start + "safety_planes: [{point: [0, 0, 0], normal: [0, 0, 1], side: up}]" + rest),
+            path_ + ":2: robot: safety_planes[0]: unknown field 'side'");
+  EXPECT_EQ(ErrorOf(robot_start + "safety_planes: {point: [0, 0, 0]}" + rest),
+            path_ + ":2: robot: safety_planes: expected a list of {point, normal}");
+}
+
 }  // namespace
 }  // namespace unveil

@@ -67,6 +67,42 @@ TEST(Ur5eBodies, ToolAndParams) {
   }
 }
 
+// A body's distance to a plane against closed forms: a capsule's lower end
+// less its radius, a tilted box's lowest corner; through the plane, the
+// deepest point and a negative distance.
+TEST(Ur5eBodies, NearestToPlane) {
+  SafetyPlane table;  // z = 0.1, solid below
+  table.point_W = Eigen::Vector3d(0.3, -0.2, 0.1);
+  PlacedBody capsule;
+  capsule.capsule = {Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0.2, 0.1, 0.25), 0.05};
+  PlaneWitness w = NearestToPlane(capsule, table);
+  EXPECT_NEAR(w.d, 0.25 - 0.1 - 0.05, 1e-15);
+  EXPECT_TRUE(w.on_body.isApprox(Eigen::Vector3d(0.2, 0.1, 0.2)));
+  capsule.capsule.b_W.z() = 0.5;  // level: the middle of the segment
+  w = NearestToPlane(capsule, table);
+  EXPECT_NEAR(w.d, 0.35, 1e-15);
+  EXPECT_TRUE(w.on_body.isApprox(Eigen::Vector3d(0.1, 0.05, 0.45)));
+  capsule.capsule.a_W.z() = 0.08;  // through it by 7 cm
+  w = NearestToPlane(capsule, table);
+  EXPECT_NEAR(w.d, -0.07, 1e-15);
+  EXPECT_TRUE(w.on_body.isApprox(Eigen::Vector3d(0, 0, 0.03)));
+  // A cube of half side 0.1 turned 45° about x: its lowest edge is 0.1·√2
+  // below its centre; against a wall x = 1 (solid beyond), its face.
+  PlacedBody box;
+  box.shape = BodyShape::kBox;
+  box.box.X_WB = Eigen::Translation3d(0.5, 0, 0.6) * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX());
+  box.box.half_extents = Eigen::Vector3d::Constant(0.1);
+  w = NearestToPlane(box, table);
+  EXPECT_NEAR(w.d, 0.5 - 0.1 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(w.on_body.z(), 0.6 - 0.1 * std::sqrt(2.0), 1e-12);
+  SafetyPlane wall;
+  wall.point_W = Eigen::Vector3d(1, 0, 0);
+  wall.normal_W = -Eigen::Vector3d::UnitX();
+  w = NearestToPlane(box, wall);
+  EXPECT_NEAR(w.d, 0.4, 1e-12);
+  EXPECT_NEAR(w.on_body.x(), 0.6, 1e-12);
+}
+
 // The upright arm is 3 cm or more from itself; folding the elbow all the way
 // (q3 = 180°) brings the wrist down onto the upper arm: a self-collision in
 // one of the counted pairs. No pair is on adjacent frames, and the base and

@@ -1,5 +1,6 @@
 #include "lib/robot/ur5e_bodies.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -107,6 +108,29 @@ double SignedDistance(const PlacedBody& a, const PlacedBody& b) {
   if (a.shape == BodyShape::kCapsule) return SignedDistance(a.capsule, b.box);
   if (b.shape == BodyShape::kCapsule) return SignedDistance(b.capsule, a.box);
   throw std::logic_error("SignedDistance: two boxes (the robot model has one)");
+}
+
+PlaneWitness NearestToPlane(const PlacedBody& body, const SafetyPlane& plane) {
+  const Eigen::Vector3d& n = plane.normal_W;
+  PlaneWitness w;
+  if (body.shape == BodyShape::kCapsule) {
+    const Capsule& c = body.capsule;
+    const double height_a = n.dot(c.a_W - plane.point_W), height_b = n.dot(c.b_W - plane.point_W);
+    const Eigen::Vector3d low =
+        height_a < height_b ? c.a_W : height_b < height_a ? c.b_W : Eigen::Vector3d(0.5 * (c.a_W + c.b_W));
+    w.d = std::min(height_a, height_b) - c.radius;
+    w.on_body = low - c.radius * n;
+    return w;
+  }
+  const Box& b = body.box;
+  w.on_body = b.X_WB.translation();
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d axis = b.X_WB.linear().col(i);
+    const double along = n.dot(axis);
+    if (along != 0.0) w.on_body -= (along > 0.0 ? 1.0 : -1.0) * b.half_extents[i] * axis;
+  }
+  w.d = n.dot(w.on_body - plane.point_W);
+  return w;
 }
 
 BodyWitness NearestPoints(const PlacedBody& a, const PlacedBody& b) {

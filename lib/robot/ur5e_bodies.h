@@ -91,6 +91,26 @@ struct BodyWitness {
 /// Throws std::logic_error for two boxes.
 BodyWitness NearestPoints(const PlacedBody& a, const PlacedBody& b);
 
+/// A plane of the cell that the arm keeps to one side of (a table's top, a
+/// wall: UR's "safety planes"), in the world: the half-space
+/// normal_Wᵀ(x − point_W) < 0 is solid.
+struct SafetyPlane {
+  Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d normal_W{Eigen::Vector3d::UnitZ()};  ///< unit, out of the solid
+};
+
+/// Where a placed body comes nearest a plane: its signed distance (< 0:
+/// through it) and the body's point nearest it (deepest when through); the
+/// separating direction is the plane's normal. A capsule's point is on the
+/// cap of its lower end (the middle of its segment when both ends are as
+/// low); a box's, its lowest corner (the middle of its lowest edge or face
+/// when the plane is parallel to them).
+struct PlaneWitness {
+  double d{0.0};
+  Eigen::Vector3d on_body{Eigen::Vector3d::Zero()};
+};
+PlaneWitness NearestToPlane(const PlacedBody& body, const SafetyPlane& plane);
+
 /// The pairs of bodies whose contact is a self-collision: all pairs but
 /// those on the same or adjacent frames, those that touch (signed distance
 /// < 1 mm) with the arm stretched out at q = 0, where touching bodies are

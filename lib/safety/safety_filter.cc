@@ -95,10 +95,12 @@ void SafetyParams::Validate() const {
   map.Validate();
 }
 
-MapSafetyFilter::MapSafetyFilter(const Ur5eModel& model, std::vector<RobotBody> bodies, const SafetyParams& params)
+MapSafetyFilter::MapSafetyFilter(const Ur5eModel& model, std::vector<RobotBody> bodies, const SafetyParams& params,
+                                 std::vector<SafetyPlane> planes)
     : model_(model),
       bodies_(std::move(bodies)),
       self_pairs_(SelfCollisionPairs(model_, bodies_)),
+      planes_(std::move(planes)),
       params_(params),
       map_((params.Validate(), params.map)) {}
 
@@ -161,6 +163,17 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
         PointJacobian(model_, q, bodies_[static_cast<std::size_t>(j)].frame, w.on_b);
     constraints.push_back({(w.n.transpose() * J_rel * M).transpose(),
                            -p.approach_speed * (w.d - p.self_margin) / (p.self_influence - p.self_margin)});
+  }
+  // The planes: ḋ = nᵀ v_c of the body's point nearest each.
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_[b].fixed()) continue;
+    for (const SafetyPlane& plane : planes_) {
+      const PlaneWitness w = NearestToPlane(placed[b], plane);
+      if (!(w.d < p.influence)) continue;
+      constraints.push_back(
+          {(plane.normal_W.transpose() * PointJacobian(model_, q, bodies_[b].frame, w.on_body) * M).transpose(),
+           -p.approach_speed * (w.d - p.margin) / (p.influence - p.margin)});
+    }
   }
   // The joints near a position limit: q̇_i = M_i V kept from running into it.
   for (int i = 0; i < 6; ++i) {

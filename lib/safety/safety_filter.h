@@ -11,7 +11,10 @@
 /// n the unit direction from the voxel to it; v_c = J_c(q) q̇ with
 /// q̇ = M(q) V_C, the arm's damped least squares (lib/robot/ur5e.h,
 /// JointVelocityMap). Likewise per pair of the arm's bodies that may
-/// collide (ḋ = nᵀ(v_a − v_b)) and per joint near a position limit. The twist
+/// collide (ḋ = nᵀ(v_a − v_b)), per body and safety plane of the cell (a
+/// table's top, known without being seen: ḋ = nᵀ v_c, n the plane's normal,
+/// with the map's margin and influence) and per joint near a position
+/// limit. The twist
 /// V' minimises ‖V' − V_C‖² in the norm ‖v‖² + ρ²‖ω‖² (ρ: rotation_length)
 /// under these constraints (lib/safety/projection_qp.h); an infeasible set
 /// commands zero; the result is scaled, if need be, to the speed limits.
@@ -24,8 +27,8 @@
 /// no depth. (The zone is the capture's, not the camera's now: a cloud
 /// 30-70 ms late, the lens moved sideways since, would otherwise put the
 /// unknown space beside the old rays at the lens: with the current pose
-/// unveil+ succeeded on 61 % of the held-out vine-noisy scenes, with the
-/// capture's on 98 %; docs/collisions.md.)
+/// unveil+ succeeded on 90 % of the held-out vine-noisy scenes, with the
+/// capture's on 100 %; docs/collisions.md.)
 
 #include <limits>
 #include <optional>
@@ -72,7 +75,8 @@ struct SafetyParams {
 
 class MapSafetyFilter final : public SafetyFilter {
  public:
-  MapSafetyFilter(const Ur5eModel& model, std::vector<RobotBody> bodies, const SafetyParams& params);
+  MapSafetyFilter(const Ur5eModel& model, std::vector<RobotBody> bodies, const SafetyParams& params,
+                  std::vector<SafetyPlane> planes = {});
 
   void AddCloud(const ClassifiedCloud& cloud) override {
     map_.Insert(cloud);
@@ -83,9 +87,9 @@ class MapSafetyFilter final : public SafetyFilter {
   void Record(StepRecord* record) const override;
 
   Twist FilterAt(const Twist& V_C, const Joints& q);
-  /// The program's constraints at q, on V (not scaled): the bodies', the
-  /// self-collision pairs', then the joints'; `map_clearance` gets the
-  /// smallest body distance to the map.
+  /// The program's constraints at q, on V (not scaled): the bodies' to the
+  /// map, the self-collision pairs', the bodies' to the planes, then the
+  /// joints'; `map_clearance` gets the smallest body distance to the map.
   std::vector<LinearConstraint> Constraints(const Joints& q, double* map_clearance = nullptr) const;
 
   const VoxelMap& map() const { return map_; }
@@ -97,6 +101,7 @@ class MapSafetyFilter final : public SafetyFilter {
   Ur5eModel model_;
   std::vector<RobotBody> bodies_;
   std::vector<std::pair<int, int>> self_pairs_;
+  std::vector<SafetyPlane> planes_;
   SafetyParams params_;
   VoxelMap map_;
   std::optional<Eigen::Isometry3d> capture_X_WC_;  // the last cloud's camera pose

@@ -45,7 +45,8 @@ ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder reco
     SafetyParams p = *config.safety;
     p.max_linear_speed = config.task.max_linear_speed;
     p.max_angular_speed = config.task.max_angular_speed;
-    safety_ = std::make_unique<MapSafetyFilter>(config.cell.model, Ur5eBodies(config.cell.model, config.cell.bodies), p);
+    safety_ = std::make_unique<MapSafetyFilter>(config.cell.model, Ur5eBodies(config.cell.model, config.cell.bodies), p,
+                                                config.cell.planes);
   }
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));

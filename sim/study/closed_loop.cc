@@ -81,7 +81,8 @@ ClosedLoopResult RunClosedLoop(const ClosedLoopConfig& config,
     p.blind_depth = c.min_depth;
     p.blind_half_fov_x = std::atan2(0.5 * c.width, c.intrinsics.fx);
     p.blind_half_fov_y = std::atan2(0.5 * c.height, c.intrinsics.fy);
-    safety = std::make_unique<MapSafetyFilter>(arm.model(), Ur5eBodies(arm.model(), config.scene.bodies), p);
+    safety = std::make_unique<MapSafetyFilter>(arm.model(), Ur5eBodies(arm.model(), config.scene.bodies), p,
+                                               config.scene.safety_planes);
   }
   ClosedLoopResult result;
   result.loop = RunServoLoop(config.LoopConfig(), &arm, &camera, &task, on_step, safety.get());
