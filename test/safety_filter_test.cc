@@ -33,6 +33,19 @@ void Occupy(MapSafetyFilter* filter, const Eigen::Vector3d& p_W) {
   filter->mutable_map()->InsertWorld(p_W + Eigen::Vector3d(0, 0, 0.5), none, points);
 }
 
+// The program's brute-force solution for the twist V (in u = [v; ρω], where
+// the filter's norm is Euclidean), or none if no face is feasible.
+std::optional<Twist> BruteForceTwist(const Twist& V, std::vector<LinearConstraint> constraints, double rho) {
+  for (LinearConstraint& c : constraints) c.g.tail<3>() /= rho;
+  Eigen::VectorXd u0(6);
+  u0 << V.head<3>(), rho * V.tail<3>();
+  const std::optional<Eigen::VectorXd> u = BruteForce(u0, constraints);
+  if (!u) return std::nullopt;
+  Twist brute;
+  brute << u->head<3>(), u->tail<3>() / rho;
+  return brute;
+}
+
 Twist Approach() {  // forward (toward the voxel), sideways and turning
   Twist V;
   V << 0.05, -0.03, 0.2, 0.1, -0.2, 0.3;
@@ -112,17 +125,10 @@ TEST(SafetyFilter, RemovesExactlyTheApproachAtTheMargin) {
   const Twist V = Approach();
   ASSERT_LT(camera->g.dot(V), 0.0);
   const Twist safe = filter.FilterAt(V, Looking());
-  // Brute force, in u = [v; ρω].
   const double rho = params.rotation_length;
-  std::vector<LinearConstraint> scaled = constraints;
-  for (LinearConstraint& c : scaled) c.g.tail<3>() /= rho;
-  Eigen::VectorXd u0(6);
-  u0 << V.head<3>(), rho * V.tail<3>();
-  const std::optional<Eigen::VectorXd> u = BruteForce(u0, scaled);
-  ASSERT_TRUE(u.has_value());
-  Twist brute;
-  brute << u->head<3>(), u->tail<3>() / rho;
-  EXPECT_LT((safe - brute).norm(), 1e-9) << safe.transpose() << "\n" << brute.transpose();
+  const std::optional<Twist> brute = BruteForceTwist(V, constraints, rho);
+  ASSERT_TRUE(brute.has_value());
+  EXPECT_LT((safe - *brute).norm(), 1e-9) << safe.transpose() << "\n" << brute->transpose();
   // Exactly the approaching component removed.
   Eigen::Matrix<double, 6, 1> w_inverse;
   w_inverse << 1, 1, 1, 1 / (rho * rho), 1 / (rho * rho), 1 / (rho * rho);
@@ -175,15 +181,9 @@ TEST(SafetyFilter, KeepsTheMarginToASafetyPlane) {
   ASSERT_LT(at_margin->g.dot(V), 0.0);
   const Twist safe = filter.FilterAt(V, q);
   const double rho = params.rotation_length;
-  std::vector<LinearConstraint> scaled = constraints;
-  for (LinearConstraint& c : scaled) c.g.tail<3>() /= rho;
-  Eigen::VectorXd u0(6);
-  u0 << V.head<3>(), rho * V.tail<3>();
-  const std::optional<Eigen::VectorXd> u = BruteForce(u0, scaled);
-  ASSERT_TRUE(u.has_value());
-  Twist brute;
-  brute << u->head<3>(), u->tail<3>() / rho;
-  EXPECT_LT((safe - brute).norm(), 1e-9) << safe.transpose() << "\n" << brute.transpose();
+  const std::optional<Twist> brute = BruteForceTwist(V, constraints, rho);
+  ASSERT_TRUE(brute.has_value());
+  EXPECT_LT((safe - *brute).norm(), 1e-9) << safe.transpose() << "\n" << brute->transpose();
   EXPECT_GE(at_margin->g.dot(safe), -1e-12);  // no nearer the wall
   EXPECT_TRUE(filter.last().changed);
   EXPECT_EQ(filter.FilterAt(-V, q), -V);
