@@ -53,7 +53,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
     UNVEIL_THROW_UNLESS(engine, "--camera-engine must be " << unveil::RayEngineChoices() << ", got '" << *flags.camera_engine << "'");
     config.scene.camera.engine = *engine;
   }
-  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown);
+  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, unveil::kSimulationSafetyByDefault);
   config.scene.camera.Validate();
   config.Validate();
 
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
                      " (sim/raycast_camera.h); overrides the scene's");
   app.add_option("--settle-threshold", flags.settle_threshold,
                  "settled when |twist| stays below (default " + unveil::FormatNumber(defaults.settle_threshold, 0) + ")");
-  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp());
+  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp(unveil::kSimulationSafetyByDefault));
   app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
   return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {

@@ -4,9 +4,9 @@
 ///
 /// PATH: a .pcd file, or a folder of .pcd files or of RGB-D frames
 /// (NAME_color.png, NAME_depth.png, NAME_intrinsics.yaml), in name order;
-/// or an LCM log of a run (.lcm, with --scene for the ROI; with --safety on
-/// the safety filter too, its arm the --scene file's, placed at each robot
-/// state's joints).
+/// or an LCM log of a run (.lcm, with --scene for the ROI; the safety filter
+/// too, on by default as in unveil-servo, its arm the --scene file's, placed
+/// at each robot state's joints).
 /// As fast as possible, or with --realtime at the pace of the recording (an
 /// LCM log's timestamps; files: --frame-rate).
 
@@ -30,7 +30,6 @@
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/replay/replay.h"
 #include "lib/loop/roi_file.h"
-#include "lib/robot/robot_cell.h"
 #include "lib/safety/safety_flags.h"
 
 namespace {
@@ -66,7 +65,7 @@ Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
 
 unveil::ReplayConfig MakeConfig(const Flags& flags) {
   // The filter places the arm at each robot state's joints: only a log has them.
-  UNVEIL_THROW_UNLESS(!unveil::SafetyFromFlags(flags.safety, flags.safety_unknown),
+  UNVEIL_THROW_UNLESS(!unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, false),
                       "--safety on needs an LCM log (.lcm): the filter places the arm at its robot states' joints");
   unveil::ReplayConfig config;
   config.input = flags.input;
@@ -113,8 +112,8 @@ int RunLog(const Flags& flags) {
   unveil::RequireScoredViews(config.task, "unveil-replay");
   roi.radius = flags.roi_radius.value_or(roi.radius);
   config.SetRoi(roi);
-  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown);
-  if (config.safety) config.cell = unveil::LoadRobotCellFile(*flags.scene);
+  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, unveil::kServoSafetyByDefault);
+  if (config.safety) config.cell = unveil::LoadSafetyCell(*flags.scene);
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
   unveil::LogReplayOptions options;
@@ -185,8 +184,10 @@ int main(int argc, char** argv) {
   app.add_option("--write-clouds", flags.write_clouds,
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   app.add_option("--safety", flags.safety,
-                 unveil::SafetyFlagHelp() + "; an LCM log only: its map from the log's clouds, the arm (--scene's "
-                                            "robot and camera maps) at its robot states' joints");
+                 unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault,
+                                        " for an LCM log, as unveil-servo's; off for files, which hold no joints") +
+                     "; its map from the log's clouds, the arm (--scene's robot and camera maps) at its robot "
+                     "states' joints");
   app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
   app.add_flag("--realtime", flags.realtime,

@@ -6,8 +6,9 @@
 /// with UNVEIL_TWIST (zero, with the reason in the status, when its input is
 /// stale, invalid or missing) and publishes UNVEIL_SERVO_STATUS at
 /// --status-rate and at once on a change of state or reason. The ROI comes
-/// from the scene file; with --safety on, the arm's base, camera mount and
-/// tool too, and the safety filter guards each twist (lib/servo/servo_node.h).
+/// from the scene file; so do the arm's base, camera mount, tool and safety
+/// planes, for the safety filter that guards each twist (on by default;
+/// lib/servo/servo_node.h).
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>
@@ -25,7 +26,6 @@
 #include "lib/lcm/log_event.h"
 #include "lib/servo/servo_node.h"
 #include "lib/loop/roi_file.h"
-#include "lib/robot/robot_cell.h"
 #include "lib/safety/safety_flags.h"
 
 namespace {
@@ -55,8 +55,8 @@ int Run(const Flags& flags) {
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::RequireScoredViews(config.task, "unveil-servo");
   config.SetRoi(roi);
-  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown);
-  if (config.safety) config.cell = unveil::LoadRobotCellFile(flags.scene);
+  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, unveil::kServoSafetyByDefault);
+  if (config.safety) config.cell = unveil::LoadSafetyCell(flags.scene);
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
                       "--status-rate must be in [10, 1000] Hz, got " << flags.status_rate);
   config.status_period = 1.0 / flags.status_rate;
@@ -111,12 +111,12 @@ int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
   app.add_option("--scene", flags.scene,
-                 "scene (or experiment) file: its roi: {center, radius} in the world, and with --safety on its "
-                 "robot: {base, tool} and camera: {mount} (nothing else of it is read)")
+                 "scene (or experiment) file: its roi: {center, radius} in the world, and for the safety filter its "
+                 "robot: {base, tool, safety_planes} and camera: {mount} (nothing else of it is read)")
       ->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   unveil::AddControllerFlag(app, &flags.controller);
-  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp() + "; its map from the clouds the servo takes");
+  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault) + "; its map from the clouds the servo takes");
   app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
   app.add_option("--log", flags.log,

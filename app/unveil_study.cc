@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   app.add_option("--obstacle-points", flags.obstacle_points,
                  "what the controller sees of the occluders: centers (the paper) or surface "
                  "(points on their visible surfaces, as a depth camera)");
-  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp() + "; closed-loop protocols");
+  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp(unveil::kSimulationSafetyByDefault) + "; closed-loop protocols");
   app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_option("--surface-spacing", flags.surface_spacing,
                  "spacing of the surface points (m, default " + FormatNumber(paper.surface_spacing, 0) + ")");

@@ -2,12 +2,13 @@
 
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
+#include "lib/common/yaml_reader.h"
 
 namespace unveil {
 
 std::optional<SafetyParams> SafetyFromFlags(const std::optional<std::string>& safety,
-                                            const std::optional<std::string>& unknown) {
-  bool on = kSafetyByDefault;
+                                            const std::optional<std::string>& unknown, bool on_by_default) {
+  bool on = on_by_default;
   if (safety) {
     UNVEIL_THROW_UNLESS(*safety == "on" || *safety == "off", "--safety must be on or off, got '" << *safety << "'");
     on = *safety == "on";
@@ -23,16 +24,24 @@ std::optional<SafetyParams> SafetyFromFlags(const std::optional<std::string>& sa
   return params;
 }
 
-std::string SafetyFlagHelp() {
+std::string SafetyFlagHelp(bool on_by_default, const std::string& qualifier) {
   return std::string("on|off: the safety filter between the controller and the arm (lib/safety/safety_filter.h; "
                      "default ") +
-         (kSafetyByDefault ? "on" : "off") + ")";
+         (on_by_default ? "on" : "off") + qualifier + ")";
 }
 
 std::string SafetyUnknownFlagHelp() {
   return std::string("free|blind: the safety filter's unseen space, free or occupied in the camera's blind zone "
                      "(default ") +
          ToString(SafetyParams().unknown) + ")";
+}
+
+RobotCell LoadSafetyCell(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path, "file");
+  UNVEIL_THROW_UNLESS(!root.IsMap() || root["robot"].IsDefined(),
+                      path << ": no robot map: the safety filter needs the arm's base and its camera's mount "
+                              "(robot: {base}, camera: {mount}; lib/robot/robot_cell.h), or --safety off");
+  return ReadRobotCell(YamlReader{path}, root);
 }
 
 namespace {

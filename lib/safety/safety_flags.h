@@ -1,28 +1,41 @@
 #pragma once
 /// @file
 /// The safety filter as the programs offer it: the flags --safety on|off
-/// (default kSafetyByDefault) and --safety-unknown free|blind (SafetyParams'
-/// default), their help text, and the filter's parameters as a run's record
-/// writes them. unveil-experiment, unveil-study and unveil-servo all read
-/// them from here.
+/// (each program's default below) and --safety-unknown free|blind
+/// (SafetyParams' default), their help text, and the filter's parameters as
+/// a run's record writes them. unveil-experiment, unveil-study, unveil-servo
+/// and unveil-replay all read them from here.
 
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "lib/robot/robot_cell.h"
 #include "lib/safety/safety_filter.h"
 
 namespace unveil {
 
-inline constexpr bool kSafetyByDefault = false;
+/// Whether the filter is on when --safety is not given. On where the servo
+/// drives an arm: unveil-servo, and unveil-replay on an LCM log, so that a
+/// log replays to the twists the servo published with its own default. Off
+/// in the simulated experiment and the studies, whose figures are the
+/// controllers' own (docs/collisions.md measures them with the filter).
+inline constexpr bool kServoSafetyByDefault = true;
+inline constexpr bool kSimulationSafetyByDefault = false;
 
-/// The filter's parameters the flags ask for, or none with it off; throws
-/// InputError naming the flag.
+/// The filter's parameters the flags ask for, or none with it off (on_by_default
+/// where --safety is not given); throws InputError naming the flag.
 std::optional<SafetyParams> SafetyFromFlags(const std::optional<std::string>& safety,
-                                            const std::optional<std::string>& unknown);
-std::string SafetyFlagHelp();
+                                            const std::optional<std::string>& unknown, bool on_by_default);
+/// "on|off: ... (default on|off<qualifier>)".
+std::string SafetyFlagHelp(bool on_by_default, const std::string& qualifier = "");
 std::string SafetyUnknownFlagHelp();
+
+/// The arm the filter guards, from a scene or cell file (LoadRobotCellFile);
+/// a file without a robot map (an ROI file) gets an InputError that says
+/// the filter needs one and that --safety off runs without it.
+RobotCell LoadSafetyCell(const std::string& path);
 
 /// The parameters a run record shows (those the programs do not take from
 /// the task and the camera), or "off".

@@ -254,7 +254,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
-  config.loop.safety = SafetyFromFlags(flags.safety, flags.safety_unknown);
+  config.loop.safety = SafetyFromFlags(flags.safety, flags.safety_unknown, kSimulationSafetyByDefault);
   // The base scene (each run jitters its leaves; the task's ROI radius is its).
   config.loop.scene = LoadSceneFile(config.scene_path, flags.quiet ? LoadProgress() : StderrProgress("unveil-study"));
   config.Validate();
