@@ -7,6 +7,7 @@ roi: {center: [0.600, -0.050, 0.300], radius: 0.5}   # around the cluster
 robot:
   base: {position: [0, 0, 0], rpy: [0, 0, 0]}
   start_joints: [-103.419, -95.370, 96.100, -25.386, -155.383, 157.350]  # camera at (0.05, 0.35, 0.42) looking at the cluster
+  safety_planes: [{point: [0, 0, 0], normal: [0, 0, 1]}]   # the table's top, which no view of the vine shows
 camera:                       # a RealSense D435 colour stream, rendered every 5th pixel: 256x144
   mount: {position: [0, 0.05, 0.02], rpy: [0, 0, 0]}   # in the flange frame, looking along its z
   width: 1280
