@@ -6,9 +6,9 @@
 /// with UNVEIL_TWIST (zero, with the reason in the status, when its input is
 /// stale, invalid or missing) and publishes UNVEIL_SERVO_STATUS at
 /// --status-rate and at once on a change of state or reason. The ROI comes
-/// from the scene file; so do the arm's base, camera mount, tool and safety
-/// planes, for the safety filter that guards each twist (on by default;
-/// lib/servo/servo_node.h).
+/// from the scene file; with --safety on, so do the arm's base, camera mount,
+/// tool and safety planes, for the safety filter that guards each twist
+/// (lib/servo/servo_node.h).
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
   app.add_option("--scene", flags.scene,
-                 "scene (or experiment) file: its roi: {center, radius} in the world, and for the safety filter its "
+                 "scene (or experiment) file: its roi: {center, radius} in the world, and with --safety on its "
                  "robot: {base, tool, safety_planes} and camera: {mount} (nothing else of it is read)")
       ->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
