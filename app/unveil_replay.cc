@@ -5,8 +5,8 @@
 /// PATH: a .pcd file, or a folder of .pcd files or of RGB-D frames
 /// (NAME_color.png, NAME_depth.png, NAME_intrinsics.yaml), in name order;
 /// or an LCM log of a run (.lcm, with --scene for the ROI; the safety filter
-/// too with --safety on, its default unveil-servo's, its arm the --scene
-/// file's, placed at each robot state's joints).
+/// too, on by default as in unveil-servo, its arm the --scene file's, placed
+/// at each robot state's joints).
 /// As fast as possible, or with --realtime at the pace of the recording (an
 /// LCM log's timestamps; files: --frame-rate).
 
@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   app.add_option("--safety", flags.safety,
                  unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault,
-                                        " for an LCM log, as unveil-servo's; files, which hold no joints, have none") +
+                                        " for an LCM log, as unveil-servo's; off for files, which hold no joints") +
                      "; its map from the log's clouds, the arm (--scene's robot and camera maps) at its robot "
                      "states' joints");
   app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());

@@ -2,13 +2,14 @@
 ///
 ///   unveil-servo --scene data/scenes/vine.yaml [--params FILE] [--lcm-url URL]
 ///
-/// Subscribes UNVEIL_CLOUD and UNVEIL_ROBOT_STATE, answers each robot state
-/// with UNVEIL_TWIST (zero, with the reason in the status, when its input is
-/// stale, invalid or missing) and publishes UNVEIL_SERVO_STATUS at
+/// Subscribes UNVEIL_CLOUD and UNVEIL_ROBOT_STATE, answers the newest robot
+/// state with UNVEIL_TWIST (zero, with the reason in the status, when its
+/// input is stale, invalid or missing; states that queued up while it was
+/// busy are run through the task but not answered) and publishes UNVEIL_SERVO_STATUS at
 /// --status-rate and at once on a change of state or reason. The ROI comes
-/// from the scene file; with --safety on, so do the arm's base, camera mount,
-/// tool and safety planes, for the safety filter that guards each twist
-/// (lib/servo/servo_node.h).
+/// from the scene file; so do the arm's base, camera mount, tool and safety
+/// planes, for the safety filter that guards each twist (on by default;
+/// lib/servo/servo_node.h).
 /// One line per second on stderr; stops on SIGINT/SIGTERM.
 
 #include <chrono>
@@ -78,7 +79,7 @@ int Run(const Flags& flags) {
   const auto start = std::chrono::steady_clock::now();
   auto next_line = start;
   while (!unveil::g_stop) {
-    bus->handleTimeout(50);
+    servo.Spin(50);
     const auto now = std::chrono::steady_clock::now();
     if (flags.t_max > 0 && std::chrono::duration<double>(now - start).count() > flags.t_max) break;
     if (now >= next_line) {
@@ -92,10 +93,11 @@ int Run(const Flags& flags) {
     }
   }
   const auto& c = servo.counters();
-  std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds, %lld statuses; refused %lld clouds, "
-              "%lld states; ignored %lld clouds out of order; %lld robot clock resets%s%s\n",
-              c.twists, c.states, c.clouds, c.statuses, c.bad_clouds, c.bad_states, c.out_of_order_clouds,
-              c.clock_resets,
+  std::printf("unveil-servo: %lld twists for %lld robot states, %lld clouds, %lld statuses; %lld states superseded "
+              "by a newer one before their answer; refused %lld clouds, %lld states; ignored %lld clouds out of "
+              "order; %lld robot clock resets%s%s\n",
+              c.twists, c.states, c.clouds, c.statuses, c.superseded_states, c.bad_clouds, c.bad_states,
+              c.out_of_order_clouds, c.clock_resets,
               servo.safety() ? ("; safety filter changed " + std::to_string(c.safety_changed) + " twists (" +
                                 std::to_string(c.safety_infeasible) + " to zero), " +
                                 std::to_string(c.cell_mismatches) + " states off the cell's kinematics")
@@ -111,7 +113,7 @@ int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"unveil-servo: the unveiling servo as an LCM process"};
   app.add_option("--scene", flags.scene,
-                 "scene (or experiment) file: its roi: {center, radius} in the world, and with --safety on its "
+                 "scene (or experiment) file: its roi: {center, radius} in the world, and for the safety filter its "
                  "robot: {base, tool, safety_planes} and camera: {mount} (nothing else of it is read)")
       ->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");

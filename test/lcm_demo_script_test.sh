@@ -32,4 +32,6 @@ fi
 # run.json records the parameters the servo published (UNVEIL_SERVO_PARAMS), not defaults.
 grep -q '"controller": "paper"' "$out/run.json" && grep -q '"settle_threshold": ' "$out/run.json" &&
   grep -q '"d_0": 0.01' "$out/run.json" || { echo "FAIL: run.json lacks the servo's parameters"; exit 1; }
+# The servo's safety filter is on by default: its parameters, not "off".
+grep -q '"unknown": "blind"' "$out/run.json" || { echo "FAIL: run.json shows the servo's safety filter off"; exit 1; }
 echo "1 passed, 0 failed"

@@ -108,7 +108,7 @@ void BM_CloudToTwist_Udpm(benchmark::State& s) {
   unveil::ServoNode servo(&servo_bus, config);
   std::atomic<bool> stop{false};
   std::thread servo_thread([&]() {
-    while (!stop) servo_bus.handleTimeout(10);
+    while (!stop) servo.Spin(10);
   });
   TwistInbox inbox;
   camera_bus.subscribe(unveil::kTwistChannel, &TwistInbox::Handle, &inbox);

@@ -8,8 +8,9 @@
 #   moving no faster than 180 deg/s.
 # - Stale commands stop it: the servo is frozen (SIGSTOP) until the
 #   simulator's per-second line says the arm stopped, then resumed (SIGCONT),
-#   and the arm moves again; the twists it then computes from its backlog of
-#   old states are refused as stale, not executed.
+#   and the arm moves again; of the backlog of old states queued for it, the
+#   servo answers only the newest, and a twist for a state older than the
+#   command timeout is refused as stale, not executed.
 # - The simulator's summary says how late it ran (steps over a period late,
 #   the most a step was behind); run.json has both.
 # Each wait is for an event, with a bound only against a hang.

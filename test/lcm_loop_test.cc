@@ -452,6 +452,48 @@ TEST_F(LcmLoop, ReplayOfAFilteredRunIsExact) {
   std::remove(path.c_str());
 }
 
+// A servo that falls behind (here: the simulator runs three steps between
+// two drains of the bus) answers only the newest state of each batch; its
+// own log (--log) replays to exactly the twists it published, with the
+// safety filter's map of each batch, and to none for the states it did
+// not answer.
+TEST_F(LcmLoop, ReplayOfABehindServosOwnLogIsExact) {
+  servo_config_.cell = LoadRobotCellFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+  servo_config_.safety = SafetyParams();
+  const std::string path = TempPath("unveil_loop_behind_test", ".lcm");
+  {
+    lcm::LogFile log(path, "w");
+    ASSERT_TRUE(log.good());
+    long long event_utime = 0;
+    servo_ = std::make_unique<ServoNode>(&bus_, servo_config_,
+                                         [&log, &event_utime](const std::string& channel, const void* data, int size) {
+                                           WriteLogEvent(&log, channel, data, size, ++event_utime);
+                                         });
+    for (int i = 0; i < 1500; ++i) {  // 3 s
+      sim_->Publish();
+      if (i % 3 == 2) Drain();
+      sim_->Advance();
+    }
+  }
+  const ServoNodeCounters& c = servo_->counters();
+  EXPECT_EQ(c.states, 1500);
+  EXPECT_EQ(c.twists, 500);
+  EXPECT_EQ(c.superseded_states, 1000);
+  EXPECT_GT(c.safety_changed, 0);
+  EXPECT_GE(sim_->last_frame().n_ooi, 3 * std::max(1, sim_->first_frame().n_ooi));  // it still unveils
+  std::ostringstream csv;
+  const LogReplaySummary s = ReplayLcmLog(path, servo_config_, &csv);
+  EXPECT_EQ(s.states, 1500);
+  EXPECT_EQ(s.clouds, c.clouds);
+  EXPECT_EQ(s.twists_replayed, 500);
+  EXPECT_EQ(s.twists_compared, 500);
+  EXPECT_EQ(s.twists_differing, 0);
+  EXPECT_EQ(s.max_difference, 0.0);
+  std::printf("behind by 3 states: %lld twists for %lld states, stalk points %d -> %d\n", c.twists, c.states,
+              sim_->first_frame().n_ooi, sim_->last_frame().n_ooi);
+  std::remove(path.c_str());
+}
+
 // --realtime: the events come at the pace of their recorded timestamps, with
 // the same results as the replay as fast as possible.
 TEST_F(LcmLoop, RealtimeReplayFollowsTheRecordedClockWithTheSameResults) {

@@ -72,6 +72,9 @@ whole_run() {
   [ "$over" -eq 0 ] || { echo "FAIL: $over executed twists over the limits"; return 1; }
   number "$received" && [ "$received" -ge 1 ] || { echo "FAIL: no command reached the simulator"; return 1; }
   grep -q "twists for" "$work/servo1.out" || { echo "FAIL: the servo did not stop cleanly on SIGINT"; return 1; }
+  # The safety filter is on by default, and the arm the servo guards is the one moving.
+  grep -q "; safety filter changed [0-9]* twists ([0-9]* to zero), 0 states off the cell's kinematics" "$work/servo1.out" ||
+    { echo "FAIL: the servo's safety filter was not on by default, or the cell did not match the arm"; return 1; }
   handled=$(sed -n 's/.* \([0-9]*\) twists for.*/\1/p' "$work/servo1.out")
   seen=$(sed -n 's/.* twists for \([0-9]*\) robot states, \([0-9]*\) clouds.*/\2 \1/p' "$work/servo1.out")
   states=$(sed -n 's/.*arm stopped for [0-9]* of \([0-9]*\) steps.*/\1/p' "$work/sim1.out")

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -134,6 +135,58 @@ TEST_F(ServoSafety, StaleInputStaysZero) {
   }
   EXPECT_EQ(servo.task().status(), TaskStatus::kNoCloud);
   EXPECT_EQ(*FromTwistMessage(sink_.twists.back()), Twist::Zero());
+}
+
+// A servo that is behind (messages queued while it worked) runs the task on
+// every state but answers only the newest, after the whole queue, with the
+// map of every cloud in it: a leaf seen between two states stops the
+// camera's advance in the one twist that goes out.
+TEST_F(ServoSafety, ABehindServoAnswersTheNewestStateWithTheWholeQueuesMap) {
+  std::vector<std::string> order;  // the servo's record: what it handled and published
+  ServoNode servo(&bus_, config_, [&order](const std::string& channel, const void*, int) { order.push_back(channel); });
+  StampedCloud clear = LeafAhead(X_WC_);
+  clear.points.obstacle_C = Points3(3, 0);
+  Send(kCloudChannel, ToCloudMessage(clear));
+  EXPECT_TRUE(sink_.twists.empty());  // no state to answer yet
+  RobotState a = StateAt(X_WC_), b = StateAt(X_WC_);
+  a.utime = 2000;
+  b.utime = 4000;
+  StampedCloud leaf = LeafAhead(X_WC_);
+  leaf.utime = 3000;
+  const std::vector<char> a_bytes = Encode(ToRobotStateMessage(a)), b_bytes = Encode(ToRobotStateMessage(b)),
+                          leaf_bytes = Encode(ToCloudMessage(leaf));
+  order.clear();
+  bus_.publish(kRobotStateChannel, a_bytes.data(), static_cast<unsigned>(a_bytes.size()));
+  bus_.publish(kCloudChannel, leaf_bytes.data(), static_cast<unsigned>(leaf_bytes.size()));
+  bus_.publish(kRobotStateChannel, b_bytes.data(), static_cast<unsigned>(b_bytes.size()));
+  while (bus_.handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(sink_.twists.size(), 1u);
+  EXPECT_EQ(sink_.twists[0].utime, 4000);
+  EXPECT_EQ(servo.counters().states, 2);
+  EXPECT_EQ(servo.counters().superseded_states, 1);
+  EXPECT_EQ(servo.counters().twists, 1);
+  ASSERT_GE(order.size(), 4u);
+  EXPECT_EQ(std::vector<std::string>(order.begin(), order.begin() + 4),
+            (std::vector<std::string>{kRobotStateChannel, kCloudChannel, kRobotStateChannel, kTwistChannel}));
+  // A filter of its own with both clouds: the same twist.
+  SafetyParams params = *config_.safety;
+  params.max_linear_speed = config_.task.max_linear_speed;
+  params.max_angular_speed = config_.task.max_angular_speed;
+  MapSafetyFilter own(config_.cell.model, Ur5eBodies(config_.cell.model, config_.cell.bodies), params);
+  own.AddCloud(ClassifiedCloud(0.001, clear.X_WC, clear.points.ooi_C, clear.points.obstacle_C));
+  own.AddCloud(ClassifiedCloud(0.003, leaf.X_WC, leaf.points.ooi_C, leaf.points.obstacle_C));
+  const Twist expected = own.FilterAt(servo.task().twist(), kQ);
+  const Twist published = *FromTwistMessage(sink_.twists[0]);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(published[i], expected[i], 1e-12) << i;
+  EXPECT_LT(published[2], 0.0);  // the leaf is in its map: it backs away
+  // Nothing queued behind a state: it is answered at once.
+  RobotState c = StateAt(X_WC_);
+  c.utime = 6000;
+  Send(kRobotStateChannel, ToRobotStateMessage(c));
+  ASSERT_EQ(sink_.twists.size(), 2u);
+  EXPECT_EQ(sink_.twists[1].utime, 6000);
+  EXPECT_EQ(servo.counters().superseded_states, 1);
 }
 
 TEST_F(ServoSafety, WithoutTheFilterTheControllersTwistGoesOut) {

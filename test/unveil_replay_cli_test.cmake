@@ -9,12 +9,12 @@ expect_error(${REPLAY} "--roi-radius must be > 0, got -1" --input ${SAMPLES}/pcd
 expect_error(${REPLAY} "--stride must be >= 1, got 0" --input ${SAMPLES}/frames --roi 0,0,0.4 --stride 0 ${common})
 expect_error(${REPLAY} "--safety on needs an LCM log \\(.lcm\\)" --input ${SAMPLES}/pcd --roi 0,0,0.4 --safety on ${common})
 expect_error(${REPLAY} "--safety must be on or off, got 'yes'" --input ${SAMPLES}/pcd --roi 0,0,0.4 --safety yes ${common})
-# The filter on an LCM log needs the arm: an ROI file, with no arm in it, is
-# refused, and read without the filter.
+# An LCM log has the filter on by default (unveil-servo's default): an ROI
+# file, with no arm in it, is refused unless --safety off says so.
 file(WRITE ${OUT}/roi_only.yaml "roi: {center: [0.6, -0.05, 0.3], radius: 0.5}\n")
 expect_error(${REPLAY} "roi_only.yaml: no robot map: the safety filter needs the arm's base and its camera's mount .*, or --safety off"
-             --input ${OUT}/none.lcm --scene ${OUT}/roi_only.yaml --safety on --out ${OUT}/t.csv)
-expect_error(${REPLAY} "none.lcm" --input ${OUT}/none.lcm --scene ${OUT}/roi_only.yaml --out ${OUT}/t.csv)
+             --input ${OUT}/none.lcm --scene ${OUT}/roi_only.yaml --out ${OUT}/t.csv)
+expect_error(${REPLAY} "none.lcm" --input ${OUT}/none.lcm --scene ${OUT}/roi_only.yaml --safety off --out ${OUT}/t.csv)
 expect_error(${REPLAY} "nowhere: no such file or folder" --input ${OUT}/nowhere --roi 0,0,0.4 ${common})
 file(WRITE ${OUT}/junk/x.pcd "not a cloud")
 # A PNG cut short: libpng's own complaint must not add a line.

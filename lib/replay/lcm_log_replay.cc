@@ -1,11 +1,13 @@
 #include "lib/replay/lcm_log_replay.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <ostream>
 #include <thread>
+#include <vector>
 
 #include "lib/common/check.h"
 #include "lib/lcm/channels.h"
@@ -34,6 +36,8 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
   ServoNode servo(&bus, config);
   TwistSink sink;
   bus.subscribe(kTwistChannel, &TwistSink::Handle, &sink);
+  while (bus.handleTimeout(0) > 0) {  // (the servo's first parameters)
+  }
 
   LogReplaySummary summary;
   std::map<std::int64_t, twist_t> logged;  // the run's twists, by utime
@@ -43,14 +47,61 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
   auto flush_row = [&]() {
     if (have_row) writer.Write(row);
   };
+  // The servo answers a robot state when nothing waits behind it on its
+  // bus; its log has the twist right after the input it had handled then.
+  // So the input between two logged twists goes to the replayed servo in
+  // one batch, which it handles as the run's servo did: the states in it
+  // run through the task, the newest is answered with the map of the whole
+  // batch. A log without twists (no servo ran) has every state answered.
+  const bool has_twists = [&path]() {
+    lcm::LogFile scan(path, "r");
+    while (const lcm::LogEvent* event = scan.readNextEvent()) {
+      if (event->channel == kTwistChannel) return true;
+    }
+    return false;
+  }();
+  struct Input {
+    bool is_cloud;
+    std::int64_t timestamp;
+    std::vector<char> data;
+  };
+  std::vector<Input> batch;
   const auto wall_start = std::chrono::steady_clock::now();
   std::int64_t first_timestamp = -1;
+  auto hand_over = [&]() {
+    if (batch.empty()) return;
+    if (options.realtime) {
+      std::this_thread::sleep_until(wall_start +
+                                    std::chrono::microseconds(batch.back().timestamp - first_timestamp));
+    }
+    // Re-publish the recorded bytes as they were, all queued before the servo handles the first.
+    for (const Input& input : batch) {
+      bus.publish(input.is_cloud ? kCloudChannel : kRobotStateChannel, input.data.data(),
+                  static_cast<unsigned>(input.data.size()));
+    }
+    for (const Input& input : batch) {
+      if (input.is_cloud) {
+        flush_row();
+        row = StepRecord();
+        row.new_frame = true;
+        row.frame = static_cast<int>(summary.clouds);
+        row.file = path;
+        have_row = true;
+        ++summary.clouds;
+      } else {
+        ++summary.states;
+      }
+      bus.handleTimeout(0);  // (memq: this input; the servo's answer is queued after the batch's last)
+      if (have_row) RecordController(servo.task(), &row);
+    }
+    while (bus.handleTimeout(0) > 0) {  // the answer, to the sink
+    }
+    batch.clear();
+  };
   while (const lcm::LogEvent* event = log.readNextEvent()) {
     if (first_timestamp < 0) first_timestamp = event->timestamp;
-    if (options.realtime) {
-      std::this_thread::sleep_until(wall_start + std::chrono::microseconds(event->timestamp - first_timestamp));
-    }
     if (event->channel == kTwistChannel) {
+      hand_over();
       twist_t m;
       if (event->datalen >= 0 && DecodeMessage(event->data, static_cast<std::size_t>(event->datalen), &m, nullptr)) {
         logged[m.utime] = m;
@@ -58,24 +109,12 @@ LogReplaySummary ReplayLcmLog(const std::string& path, const ServoNodeConfig& co
       continue;
     }
     if (event->channel != kCloudChannel && event->channel != kRobotStateChannel) continue;
-    const bool is_cloud = event->channel == kCloudChannel;
-    if (is_cloud) {
-      flush_row();
-      row = StepRecord();
-      row.new_frame = true;
-      row.frame = static_cast<int>(summary.clouds);
-      row.file = path;
-      have_row = true;
-      ++summary.clouds;
-    } else {
-      ++summary.states;
-    }
-    // Re-publish the recorded bytes as they were, and let the servo handle them.
-    bus.publish(event->channel, event->data, static_cast<unsigned>(event->datalen));
-    while (bus.handleTimeout(0) > 0) {
-    }
-    if (have_row) RecordController(servo.task(), &row);
+    const char* bytes = static_cast<const char*>(event->data);
+    batch.push_back({event->channel == kCloudChannel, event->timestamp,
+                     std::vector<char>(bytes, bytes + std::max(0, event->datalen))});
+    if (!has_twists) hand_over();
   }
+  hand_over();
   flush_row();
   summary.bad_events = servo.counters().bad_clouds + servo.counters().bad_states;
   summary.twists_replayed = static_cast<long long>(sink.twists.size());

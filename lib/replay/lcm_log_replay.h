@@ -1,8 +1,11 @@
 #pragma once
 /// @file
-/// Offline replay of an LCM log of a run (lcm-logger): the recorded clouds
-/// and robot states go, in log order, through a ServoNode on an in-process
-/// bus, as fast as possible or (realtime) paced by the log's timestamps; the
+/// Offline replay of an LCM log of a run (the servo's own --log, or
+/// lcm-logger's): the recorded clouds and robot states go, in log order,
+/// through a ServoNode on an in-process bus, in the batches the run's servo
+/// handled before each twist it published (so it answers the same states
+/// with the same map), as fast as possible or (realtime) paced by the log's
+/// timestamps; the
 /// twists it computes are compared with the twists the run published (the
 /// log's UNVEIL_TWIST, matched by utime), and one CSV row per cloud is
 /// written in the format of ReplayCsvHeader().

@@ -16,15 +16,12 @@
 
 namespace unveil {
 
-/// Whether the filter is on when --safety is not given: the servo's
-/// (unveil-servo, and unveil-replay on an LCM log, so that a log replays to
-/// the twists the servo published with its own default), and the simulated
-/// experiment's and studies' (their figures are the controllers' own;
-/// docs/collisions.md measures them with the filter). The servo's is off: with
-/// the filter it answers each robot state more slowly, and under load (a
-/// sanitizer build beside a busy machine) it falls behind the arm's 500 Hz
-/// (docs/collisions.md, "Where it runs").
-inline constexpr bool kServoSafetyByDefault = false;
+/// Whether the filter is on when --safety is not given. On where the servo
+/// drives an arm: unveil-servo, and unveil-replay on an LCM log, so that a
+/// log replays to the twists the servo published with its own default. Off
+/// in the simulated experiment and the studies, whose figures are the
+/// controllers' own (docs/collisions.md measures them with the filter).
+inline constexpr bool kServoSafetyByDefault = true;
 inline constexpr bool kSimulationSafetyByDefault = false;
 
 /// The filter's parameters the flags ask for, or none with it off (on_by_default

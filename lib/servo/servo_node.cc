@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <limits>
 
+#include <poll.h>
+
 #include "lib/common/check.h"
 #include "lib/lcm/channels.h"
 #include "lib/common/field_table.h"
@@ -102,6 +104,8 @@ void ServoNode::OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& cha
     ++counters_.bad_clouds;
     counters_.last_error = std::string(kCloudChannel) + ": " + e.what();
   }
+  // A state that waited behind this cloud goes out with its map.
+  if (pending_ && !MoreQueued()) Answer();
 }
 
 void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
@@ -134,31 +138,59 @@ void ServoNode::OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string
   } else if (quiet_since == cycle) {
     quiet_since_utime_ = state->utime;
   }
-  Publish(kTwistChannel, ToTwistMessage(Guarded(*state), state->utime));
-  ++counters_.twists;
-  const ServoState previous_state = status_.state;
-  const TaskStatus previous_reason = status_.diagnostics.status;
   status_ = MakeServoStatus(task_, control_.p_r_C().norm(), settled, ever_ok_, state->utime, quiet_since_utime_);
-  const bool changed =
-      status_.state != previous_state || status_.diagnostics.status != previous_reason;
+  if (pending_) ++counters_.superseded_states;
+  pending_ = Pending{*state, task_.twist(), task_.status() == TaskStatus::kOk};
+  if (!MoreQueued()) Answer();
+}
+
+bool ServoNode::MoreQueued() const {
+  // (memq and udpm: the descriptor is readable while a message is queued.)
+  pollfd fd{bus_->getFileno(), POLLIN, 0};
+  return fd.fd >= 0 && poll(&fd, 1, 0) > 0;
+}
+
+int ServoNode::Spin(int timeout_ms) {
+  int handled = 0;
+  int r = bus_->handleTimeout(timeout_ms);
+  while (r > 0) {
+    ++handled;
+    r = bus_->handleTimeout(0);
+  }
+  Answer();
+  return r < 0 ? r : handled;
+}
+
+bool ServoNode::Answer() {
+  if (!pending_) return false;
+  const Pending pending = std::move(*pending_);
+  pending_.reset();
+  const std::int64_t utime = pending.state.utime;
+  Publish(kTwistChannel, ToTwistMessage(Guarded(pending), utime));
+  ++counters_.twists;
+  // status_ is this state's: the pending state is always the newest.
+  const bool changed = status_.state != answered_status_.state ||
+                       status_.diagnostics.status != answered_status_.diagnostics.status;
+  answered_status_ = status_;
   // (A clock that went back, a restarted robot, starts the period again.)
-  const bool due = status_utime_ < 0 || state->utime < status_utime_ ||
-                   static_cast<double>(state->utime - status_utime_) >= config_.status_period * 1e6 - 0.5;
+  const bool due = status_utime_ < 0 || utime < status_utime_ ||
+                   static_cast<double>(utime - status_utime_) >= config_.status_period * 1e6 - 0.5;
   if (changed || due) {
     Publish(kServoStatusChannel, ToStatusMessage(status_));
     ++counters_.statuses;
-    status_utime_ = state->utime;
+    status_utime_ = utime;
   }
-  if (state->utime < params_utime_ ||
-      static_cast<double>(state->utime - params_utime_) >= config_.params_period * 1e6 - 0.5) {
-    PublishParams(state->utime);
+  if (utime < params_utime_ || static_cast<double>(utime - params_utime_) >= config_.params_period * 1e6 - 0.5) {
+    PublishParams(utime);
   }
+  return true;
 }
 
-Twist ServoNode::Guarded(const RobotState& state) {
+Twist ServoNode::Guarded(const Pending& pending) {
   // A stop for a reason (stale or invalid input) stays zero: the filter
   // would move an arm inside its margin away, on a map that may be old.
-  if (!safety_ || task_.status() != TaskStatus::kOk) return task_.twist();
+  if (!safety_ || !pending.ok) return pending.twist;
+  const RobotState& state = pending.state;
   const Eigen::Isometry3d X_WC = CameraPose(config_.cell.model, state.q);
   const double offset = (X_WC.translation() - state.X_WC.translation()).norm();
   const double angle = Eigen::AngleAxisd(X_WC.linear().transpose() * state.X_WC.linear()).angle();
@@ -170,7 +202,7 @@ Twist ServoNode::Guarded(const RobotState& state) {
     counters_.last_error = std::string(kRobotStateChannel) + what + " (robot: base, camera: mount); zero commanded";
     return Twist::Zero();
   }
-  const Twist safe = safety_->FilterAt(task_.twist(), state.q);
+  const Twist safe = safety_->FilterAt(pending.twist, state.q);
   counters_.safety_changed += safety_->last().changed ? 1 : 0;
   counters_.safety_infeasible += safety_->last().feasible ? 0 : 1;
   return safe;

@@ -1,8 +1,13 @@
 #pragma once
 /// @file
 /// The servo as an LCM node: it takes the classified cloud (UNVEIL_CLOUD)
-/// and the robot state (UNVEIL_ROBOT_STATE), runs the unveiling task, and
-/// answers each robot state with a twist (UNVEIL_TWIST); its status
+/// and the robot state (UNVEIL_ROBOT_STATE), runs the unveiling task on
+/// every state, and answers the newest with a twist (UNVEIL_TWIST): a
+/// state is answered when no message waits behind it on the bus (or at
+/// Answer()); one that a newer state superseded while the servo was busy
+/// is counted and never answered, so a servo that falls behind (a map
+/// update, a loaded machine) answers the arm's present, not its backlog.
+/// Its status
 /// (UNVEIL_SERVO_STATUS) goes out at status_period and on every change of
 /// state or reason; its parameters (UNVEIL_SERVO_PARAMS) at start and every
 /// second, so that a run's record says what the servo ran with. The settle
@@ -71,6 +76,9 @@ struct ServoNodeCounters {
   /// Clouds not newer than the last one taken (late, repeated: their utime,
   /// the exposure's, went back), ignored: the servo keeps the newer view.
   long long out_of_order_clouds{0};
+  /// Robot states that a newer one superseded before they were answered
+  /// (the task ran on them; no twist went out).
+  long long superseded_states{0};
   /// Robot states whose utime went back (a restarted robot or simulator):
   /// the clouds' order starts again from the next cloud.
   long long clock_resets{0};
@@ -85,7 +93,8 @@ class ServoNode {
  public:
   /// Sees every message the node handled (its input, as received) and
   /// published (its twists and statuses), in order: a complete record of the
-  /// run for exact offline replay, which a logger on a lossy bus is not.
+  /// run for exact offline replay, which a logger on a lossy bus is not (a
+  /// twist follows the input the servo had handled when it answered).
   using Recorder = std::function<void(const std::string& channel, const void* data, int size)>;
 
   ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder recorder = {});
@@ -98,6 +107,17 @@ class ServoNode {
   /// The safety filter, when there is one.
   const MapSafetyFilter* safety() const { return safety_.get(); }
 
+  /// Answers the newest robot state not yet answered, if there is one:
+  /// its twist (through the safety filter), its status when due or
+  /// changed, the parameters when due. True if a twist went out. A state
+  /// is answered by itself when nothing waits behind it on the bus; a
+  /// loop that drains its bus calls this after the drain (Spin()).
+  bool Answer();
+  /// Handles what comes within `timeout_ms` and everything queued behind
+  /// it, then Answer(): the servo's main loop step. Returns the messages
+  /// handled, or < 0 when the bus failed.
+  int Spin(int timeout_ms);
+
  private:
   void OnCloud(const lcm::ReceiveBuffer* buffer, const std::string& channel);
   void OnRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel);
@@ -105,9 +125,17 @@ class ServoNode {
   template <typename Message>
   void Publish(const char* channel, const Message& message);
   void PublishParams(std::int64_t utime);
-  // The twist to command at `state`: the controller's, through the safety
-  // filter when there is one (but for a stop for a reason: zero).
-  Twist Guarded(const RobotState& state);
+  // A robot state the task ran on, with what it commanded then, not yet answered.
+  struct Pending {
+    RobotState state;
+    Twist twist;
+    bool ok{false};  // the task's status was kOk
+  };
+  // The twist to command: the controller's, through the safety filter when
+  // there is one (but for a stop for a reason: zero).
+  Twist Guarded(const Pending& pending);
+  // A message waits on the bus (a newer state may be among them).
+  bool MoreQueued() const;
 
   lcm::LCM* bus_;
   Recorder recorder_;
@@ -115,7 +143,9 @@ class ServoNode {
   ServoNodeConfig config_;
   LcmCloudSensor clouds_;  // the sensor: clouds as they arrive
   UnveilTask task_;
-  ServoStatus status_;
+  ServoStatus status_;           // at the last state the task ran on
+  ServoStatus answered_status_;  // at the last state answered
+  std::optional<Pending> pending_;
   ServoNodeCounters counters_;
   bool ever_ok_{false};
   ControlStep control_;  // the loop's control step
