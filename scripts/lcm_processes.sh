@@ -3,6 +3,10 @@
 #   unveil_start VAR CMD...   starts CMD in the background, its PID in VAR
 #   unveil_stop PID NAME [S]  stops it with SIGINT, or fails in S seconds
 #   unveil_wait PID NAME S    waits at most S seconds for it to end by itself
+#   unveil_until_line FILE PATTERN SKIP S
+#                             waits for a line matching PATTERN after the
+#                             first SKIP lines of FILE (false after S seconds)
+#   unveil_sim_lines FILE     how many of unveil-sim's per-second lines FILE has
 #
 # Why: a background job of a non-interactive bash may start with SIGINT
 # ignored (bash's rule for asynchronous commands without job control), and a
@@ -93,3 +97,19 @@ _unveil_await() {
   wait "$1" 2>/dev/null
   return 1
 }
+
+# unveil_until_line FILE PATTERN SKIP SECONDS: waits for a line matching
+# PATTERN after the first SKIP lines of FILE; one line and false after
+# SECONDS (a bound against a hang, not a timing margin).
+unveil_until_line() {
+  local i
+  for ((i = 0; i < $4 * 10; i++)); do
+    tail -n +"$(($3 + 1))" "$1" 2>/dev/null | grep -q "$2" && return 0
+    sleep 0.1
+  done
+  echo "FAIL: no line matching '$2' in $1 after $4 s" >&2
+  return 1
+}
+
+# unveil_sim_lines FILE: the number of unveil-sim's per-second lines in FILE.
+unveil_sim_lines() { grep -c "unveil-sim: t" "$1" 2>/dev/null || true; }

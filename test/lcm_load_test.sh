@@ -36,33 +36,21 @@ for ((i = 0; i < cores; i++)); do
 done
 echo "CPU hog: $cores busy loops"
 
-# until_line FILE PATTERN SKIP SECONDS: waits for a line matching PATTERN
-# after the first SKIP lines of FILE (false after SECONDS: a hang).
-until_line() {
-  local i
-  for ((i = 0; i < $4 * 10; i++)); do
-    tail -n +"$(($3 + 1))" "$1" 2>/dev/null | grep -q "$2" && return 0
-    sleep 0.1
-  done
-  echo "FAIL: no line matching '$2' in $1 after $4 s" >&2
-  return 1
-}
-lines() { grep -c "unveil-sim: t" "$1" 2>/dev/null || true; }
 
 unveil_start servo "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" --t-max 200 \
   > "$work/servo.out" 2> "$work/servo.err"
 sleep 0.5
 unveil_start sim "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 10 --out "$work/run" \
   > "$work/sim.out" 2> "$work/sim.err"
-until_line "$work/sim.err" "moving" 0 120
+unveil_until_line "$work/sim.err" "moving" 0 120
 kill -STOP "$servo"
-frozen=$(lines "$work/sim.err")
+frozen=$(unveil_sim_lines "$work/sim.err")
 echo "servo frozen after $frozen simulated seconds"
-until_line "$work/sim.err" "stopped" "$frozen" 120
+unveil_until_line "$work/sim.err" "stopped" "$frozen" 120
 kill -CONT "$servo"
-resumed=$(lines "$work/sim.err")
+resumed=$(unveil_sim_lines "$work/sim.err")
 echo "servo resumed after $resumed simulated seconds"
-until_line "$work/sim.err" "moving" "$resumed" 120
+unveil_until_line "$work/sim.err" "moving" "$resumed" 120
 unveil_wait "$sim" unveil-sim 200 || { echo "FAIL: unveil-sim failed"; cat "$work/sim.err"; exit 1; }
 sim=
 unveil_stop "$servo" unveil-servo || exit 1

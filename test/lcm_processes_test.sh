@@ -112,16 +112,20 @@ whole_run() {
 }
 whole_run || exit 1
 
-# 2. kill -9 of the servo mid-run, then a new servo.
+# 2. kill -9 of the servo mid-run, then a new servo. Each step waits for the
+# simulator's per-second line that shows the one before took effect.
 unveil_start servo "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo2.out" 2> "$work/servo2.err"
 sleep 0.5
-unveil_start sim "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 6 > "$work/sim2.out" 2> "$work/sim2.err"
-sleep 2
+unveil_start sim "$bin/unveil-sim" --scene "$scene" --lcm-url "$url" --t-max 12 > "$work/sim2.out" 2> "$work/sim2.err"
+unveil_until_line "$work/sim2.err" "moving" 0 120 || exit 1
 kill -9 "$servo"
-sleep 1.5
+killed=$(unveil_sim_lines "$work/sim2.err")
+unveil_until_line "$work/sim2.err" "stopped" "$killed" 120 || { echo "FAIL: the arm never stopped after kill -9"; exit 1; }
 kill -0 "$sim" || { echo "FAIL: the simulator died with the servo"; exit 1; }
 unveil_start servo "$bin/unveil-servo" --scene "$scene" --lcm-url "$url" > "$work/servo3.out" 2> "$work/servo3.err"
-sleep 1
+restarted=$(unveil_sim_lines "$work/sim2.err")
+unveil_until_line "$work/sim2.err" "moving" "$restarted" 120 ||
+  { echo "FAIL: the arm did not move again with a new servo"; exit 1; }
 # 3. Bad messages (another type, truncated, NaN) on every channel, to the live processes.
 "$bad_messages" "$url"
 unveil_wait "$sim" unveil-sim 60 || { echo "FAIL: unveil-sim failed"; cat "$work/sim2.err"; exit 1; }
@@ -129,10 +133,6 @@ sim=
 unveil_stop "$servo" unveil-servo || exit 1
 servo=
 cat "$work/sim2.err" "$work/sim2.out" "$work/servo3.out"
-# The per-second lines: moving, then stopped (servo killed), then moving again.
-grep -q "stopped" "$work/sim2.err" || { echo "FAIL: the arm never stopped after kill -9"; exit 1; }
-last=$(grep "unveil-sim: t" "$work/sim2.err" | tail -1)
-echo "$last" | grep -q "moving" || { echo "FAIL: the arm did not move again with a new servo: $last"; exit 1; }
 grep -q "(3 refused, " "$work/sim2.out" || { echo "FAIL: the simulator did not refuse the 3 bad twists"; exit 1; }
 grep -q "refused 3 clouds, 3 states" "$work/servo3.out" ||
   { echo "FAIL: the servo did not refuse the 3 bad clouds and 3 bad states"; exit 1; }

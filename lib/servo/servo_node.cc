@@ -30,6 +30,7 @@ nlohmann::ordered_json ServoNodeConfig::ParametersJson() const {
   t.push_back(MemberField("settle_threshold", "", &C::settle_threshold));
   t.push_back(MemberField("settle_hold", "s", &C::settle_hold));
   t.push_back(MemberField("status_period", "s", &C::status_period));
+  t.push_back(MemberField("state_queue", "", &C::state_queue));
   nlohmann::ordered_json json = TaskParamsJson(task);
   json.update(ToNestedJsonObject(*this, t));
   json["safety"] = SafetyParamsJson(safety);
@@ -52,6 +53,8 @@ ServoNode::ServoNode(lcm::LCM* bus, const ServoNodeConfig& config, Recorder reco
   }
   subscriptions_.push_back(bus_->subscribe(kCloudChannel, &ServoNode::OnCloud, this));
   subscriptions_.push_back(bus_->subscribe(kRobotStateChannel, &ServoNode::OnRobotState, this));
+  UNVEIL_THROW_UNLESS(config.state_queue >= 1, "state_queue must be >= 1, got " << config.state_queue);
+  subscriptions_.back()->setQueueCapacity(config.state_queue);
   PublishParams(0);
 }
 

@@ -50,6 +50,11 @@ struct ServoNodeConfig {
   /// add 500 messages/s to a bus whose subscribers queue 30 messages each.
   double status_period{0.02};
   double params_period{1.0};  ///< s between parameter messages (and one at start)
+  /// Robot states the bus keeps for the servo while it is busy (a map
+  /// update, a loaded machine), before it drops any: 1 s at 500 Hz. LCM's
+  /// default, 30, is 60 ms of states; the servo runs the task on each queued
+  /// state and answers only the newest, so a longer queue costs little.
+  int state_queue{500};
   /// The safety filter between the controller and the arm, or none
   /// (lib/safety/safety_filter.h): its map is built from the clouds the
   /// servo takes, its arm is `cell`'s, at the joints of each robot state.
