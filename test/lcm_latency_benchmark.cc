@@ -5,7 +5,8 @@
 // servo node handles its bus on its own thread, as in unveil-servo, and the
 // 392 KB cloud goes through LCM's fragmentation and the kernel).
 // Baseline, measured in the same run: UnveilTask::setPoints on the same
-// points alone (the v_c2 computation, which dominates).
+// points alone (the v_c2 computation, which dominates). BM_CloudToTwist_Filtered:
+// the same with the safety filter (unveil-servo's default).
 //   build/bin/unveil-lcm-benchmark
 // Goal: under 10 ms. The counters give each channel's message size.
 
@@ -23,6 +24,7 @@
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
 #include "lib/lcm/twist_translator.h"
+#include "lib/robot/robot_cell.h"
 #include "lib/servo/servo_node.h"
 #include "sim/study/closed_loop.h"
 
@@ -67,10 +69,16 @@ struct TwistInbox {
   }
 };
 
-void BM_CloudToTwist(benchmark::State& s) {
+// `filtered`: with the safety filter, unveil-servo's default (its map
+// updated with each cloud, the twist filtered at the state's joints).
+void CloudToTwist(benchmark::State& s, bool filtered) {
   lcm::LCM bus("memq://");
   unveil::ServoNodeConfig config;
   config.roi_center_W = Data().scene.roi_center_W;
+  if (filtered) {
+    config.safety = unveil::SafetyParams();
+    config.cell = unveil::LoadRobotCellFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
+  }
   unveil::ServoNode servo(&bus, config);
   TwistInbox inbox;
   bus.subscribe(unveil::kTwistChannel, &TwistInbox::Handle, &inbox);
@@ -88,8 +96,11 @@ void BM_CloudToTwist(benchmark::State& s) {
   s.counters["twist_bytes"] = unveil::ToTwistMessage(unveil::Twist::Zero(), 0).getEncodedSize();
   s.counters["status_bytes"] = unveil::ToStatusMessage(unveil::ServoStatus()).getEncodedSize();
   s.counters["points"] = cloud.num_points;
+  if (filtered) s.counters["filter_changed"] = static_cast<double>(servo.counters().safety_changed);
+  if (filtered && servo.counters().cell_mismatches > 0) s.SkipWithError("the state is off the cell's kinematics");
 }
-BENCHMARK(BM_CloudToTwist)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(CloudToTwist, unfiltered, false)->Name("BM_CloudToTwist")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(CloudToTwist, filtered, true)->Name("BM_CloudToTwist_Filtered")->Unit(benchmark::kMillisecond);
 
 void BM_CloudToTwist_Udpm(benchmark::State& s) {
   // A port of this process's own (UNVEIL_LCM_URL overrides it), so that no
