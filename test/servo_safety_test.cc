@@ -56,12 +56,24 @@ class ServoSafety : public ::testing::Test {
     sub_ = bus_.subscribe(kTwistChannel, &TwistSink::Take, &sink_);
   }
   void TearDown() override { bus_.unsubscribe(sub_); }
+  // Queues a message on the bus; Send() queues it and lets the nodes handle it.
   template <typename Message>
-  void Send(const char* channel, const Message& message) {
+  void Queue(const char* channel, const Message& message) {
     const std::vector<char> bytes = Encode(message);
     bus_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size()));
+  }
+  template <typename Message>
+  void Send(const char* channel, const Message& message) {
+    Queue(channel, message);
     while (bus_.handleTimeout(0) > 0) {
     }
+  }
+  // A filter of its own, as the servo builds it (the task's speed limits).
+  MapSafetyFilter OwnFilter() const {
+    SafetyParams params = *config_.safety;
+    params.max_linear_speed = config_.task.max_linear_speed;
+    params.max_angular_speed = config_.task.max_angular_speed;
+    return MapSafetyFilter(config_.cell.model, Ur5eBodies(config_.cell.model, config_.cell.bodies), params);
   }
   RobotState StateAt(const Eigen::Isometry3d& X_WC) const {
     RobotState state;
@@ -90,10 +102,7 @@ TEST_F(ServoSafety, ItsTwistIsTheFiltersOfTheCloudsItTook) {
   ASSERT_GT(wanted[2], 0.05);  // reach moves the camera forward, into the leaf
 
   // A filter of its own, on the same cloud, at the same joints.
-  SafetyParams params = *config_.safety;
-  params.max_linear_speed = config_.task.max_linear_speed;
-  params.max_angular_speed = config_.task.max_angular_speed;
-  MapSafetyFilter own(config_.cell.model, Ur5eBodies(config_.cell.model, config_.cell.bodies), params);
+  MapSafetyFilter own = OwnFilter();
   own.AddCloud(ClassifiedCloud(0.001, cloud.X_WC, cloud.points.ooi_C, cloud.points.obstacle_C));
   const Twist expected = own.FilterAt(wanted, kQ);
   EXPECT_TRUE(own.last().changed);
@@ -153,14 +162,10 @@ TEST_F(ServoSafety, ABehindServoAnswersTheNewestStateWithTheWholeQueuesMap) {
   b.utime = 4000;
   StampedCloud leaf = LeafAhead(X_WC_);
   leaf.utime = 3000;
-  const std::vector<char> a_bytes = Encode(ToRobotStateMessage(a)), b_bytes = Encode(ToRobotStateMessage(b)),
-                          leaf_bytes = Encode(ToCloudMessage(leaf));
   order.clear();
-  bus_.publish(kRobotStateChannel, a_bytes.data(), static_cast<unsigned>(a_bytes.size()));
-  bus_.publish(kCloudChannel, leaf_bytes.data(), static_cast<unsigned>(leaf_bytes.size()));
-  bus_.publish(kRobotStateChannel, b_bytes.data(), static_cast<unsigned>(b_bytes.size()));
-  while (bus_.handleTimeout(0) > 0) {
-  }
+  Queue(kRobotStateChannel, ToRobotStateMessage(a));
+  Queue(kCloudChannel, ToCloudMessage(leaf));
+  Send(kRobotStateChannel, ToRobotStateMessage(b));
   ASSERT_EQ(sink_.twists.size(), 1u);
   EXPECT_EQ(sink_.twists[0].utime, 4000);
   EXPECT_EQ(servo.counters().states, 2);
@@ -170,10 +175,7 @@ TEST_F(ServoSafety, ABehindServoAnswersTheNewestStateWithTheWholeQueuesMap) {
   EXPECT_EQ(std::vector<std::string>(order.begin(), order.begin() + 4),
             (std::vector<std::string>{kRobotStateChannel, kCloudChannel, kRobotStateChannel, kTwistChannel}));
   // A filter of its own with both clouds: the same twist.
-  SafetyParams params = *config_.safety;
-  params.max_linear_speed = config_.task.max_linear_speed;
-  params.max_angular_speed = config_.task.max_angular_speed;
-  MapSafetyFilter own(config_.cell.model, Ur5eBodies(config_.cell.model, config_.cell.bodies), params);
+  MapSafetyFilter own = OwnFilter();
   own.AddCloud(ClassifiedCloud(0.001, clear.X_WC, clear.points.ooi_C, clear.points.obstacle_C));
   own.AddCloud(ClassifiedCloud(0.003, leaf.X_WC, leaf.points.ooi_C, leaf.points.obstacle_C));
   const Twist expected = own.FilterAt(servo.task().twist(), kQ);
