@@ -23,6 +23,7 @@ add_library(unveil_sim
   perception_faults.cc
   scene_file.cc
   scene_collision.cc
+  triangle_tree.cc
 )
 target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads
                       PRIVATE yaml-cpp assimp::assimp embree PkgConfig::STB fcl unveil_warnings)

@@ -2,21 +2,20 @@
 
 #include <algorithm>
 #include <limits>
-#include <map>
 #include <optional>
 #include <vector>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/broadphase/default_broadphase_callbacks.h>
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/ellipsoid.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+
+#include "sim/triangle_tree.h"
 
 namespace unveil {
 namespace {
@@ -76,11 +75,14 @@ std::optional<ClosedForm> ClosedFormOf(const Primitive& p) {
 }  // namespace
 
 struct SceneCollision::Impl {
-  // Each class's objects, their geometry kept alive here, in a broad phase;
-  // a primitive's geometry's user data points to its closed form, if any.
+  // Each class's primitives, their geometry kept alive here, in FCL's
+  // broad phase (a primitive's geometry's user data points to its closed
+  // form, if any); its meshes' triangles in one tree.
   struct Group {
     std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
     std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager;
+    std::unique_ptr<TriangleTree> tree;
+    int meshes{0};
   };
   std::array<Group, kObjectClassCount> groups;
   std::vector<std::unique_ptr<ClosedForm>> closed_forms;
@@ -110,25 +112,22 @@ SceneCollision::SceneCollision(const SceneGeometry& geometry) : impl_(std::make_
     auto object = std::make_unique<fcl::CollisionObjectd>(shape, fcl::Transform3d(p.X_WP.matrix()));
     impl_->groups[static_cast<std::size_t>(ClassOf(p))].objects.push_back(std::move(object));
   }
+  // Each class's triangles, of every mesh, in one tree; a mesh counts once
+  // in each class it has triangles of.
+  std::array<std::vector<Triangle>, kObjectClassCount> triangles;
   for (const auto& mesh : geometry.meshes) {
-    // One hierarchy per class of the mesh's materials.
-    std::map<int, std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
+    std::array<bool, kObjectClassCount> has{};
     for (std::size_t t = 0; t < mesh->triangles.size(); ++t) {
-      const int c = static_cast<int>(ClassOf(mesh->materials[mesh->material[t]]));
-      auto& model = models[c];
-      if (!model) {
-        model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-        model->beginModel();
-      }
+      const auto c = static_cast<std::size_t>(ClassOf(mesh->materials[mesh->material[t]]));
       const auto& tri = mesh->triangles[t];
-      model->addTriangle(mesh->vertices_W[tri[0]].cast<double>(), mesh->vertices_W[tri[1]].cast<double>(),
-                         mesh->vertices_W[tri[2]].cast<double>());
+      triangles[c].push_back({mesh->vertices_W[tri[0]].cast<double>(), mesh->vertices_W[tri[1]].cast<double>(),
+                              mesh->vertices_W[tri[2]].cast<double>()});
+      has[c] = true;
     }
-    for (auto& [c, model] : models) {
-      model->endModel();
-      impl_->groups[static_cast<std::size_t>(c)].objects.push_back(
-          std::make_unique<fcl::CollisionObjectd>(model, fcl::Transform3d::Identity()));
-    }
+    for (std::size_t c = 0; c < has.size(); ++c) impl_->groups[c].meshes += has[c] ? 1 : 0;
+  }
+  for (std::size_t c = 0; c < triangles.size(); ++c) {
+    if (!triangles[c].empty()) impl_->groups[c].tree = std::make_unique<TriangleTree>(std::move(triangles[c]));
   }
   for (Impl::Group& group : impl_->groups) {
     group.manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
@@ -143,7 +142,8 @@ SceneCollision::SceneCollision(const SceneGeometry& geometry) : impl_(std::make_
 SceneCollision::~SceneCollision() = default;
 
 int SceneCollision::objects(ObjectClass object_class) const {
-  return static_cast<int>(impl_->groups[static_cast<std::size_t>(object_class)].objects.size());
+  const Impl::Group& group = impl_->groups[static_cast<std::size_t>(object_class)];
+  return static_cast<int>(group.objects.size()) + group.meshes;
 }
 
 std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody& body) const {
@@ -162,6 +162,7 @@ std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody
   clearance.fill(std::numeric_limits<double>::infinity());
   for (int c = 0; c < kObjectClassCount; ++c) {
     const Impl::Group& group = impl_->groups[static_cast<std::size_t>(c)];
+    if (group.tree) clearance[static_cast<std::size_t>(c)] = group.tree->SignedDistance(body);
     if (group.objects.empty()) continue;
     fcl::DefaultDistanceData<double> distance;
     group.manager->distance(&query, &distance, fcl::DefaultDistanceFunction<double>);
@@ -180,7 +181,7 @@ std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody
       }
       d = -depth;
     }
-    clearance[static_cast<std::size_t>(c)] = d;
+    clearance[static_cast<std::size_t>(c)] = std::min(clearance[static_cast<std::size_t>(c)], d);
   }
   return clearance;
 }

@@ -1,14 +1,21 @@
 #pragma once
 /// @file
-/// The scene's solids for the collision accounting, queried with FCL 0.7
-/// (the collision library MoveIt uses): the signed clearance of a robot body
-/// (lib/robot/ur5e_bodies.h) to the nearest object of each class
-/// (lib/loop/contact.h). Primitives are FCL's shapes, a disc a flat
-/// ellipsoid (kDiscHalfThickness thick each side); a mesh's triangles go into
-/// one bounding-volume hierarchy per class, a leaf's cut-out quad as the
-/// whole quad (its contacts are an upper bound). The distance when apart is
-/// FCL's (GJK); when overlapping, minus the deepest contact's penetration
-/// (EPA).
+/// The scene's solids for the collision accounting: the signed clearance of
+/// a robot body (lib/robot/ur5e_bodies.h) to the nearest object of each
+/// class (lib/loop/contact.h).
+///
+/// Primitives are queried with FCL 0.7 (the collision library MoveIt uses),
+/// a disc as a flat ellipsoid (kDiscHalfThickness thick each side): the
+/// distance when apart is FCL's (GJK); when overlapping, minus the deepest
+/// contact's penetration (EPA; the closed form for a robot capsule against
+/// a sphere, capsule or box).
+///
+/// A class's mesh triangles, of every mesh, go into one TriangleTree
+/// (sim/triangle_tree.h): the exact closed forms of a capsule or a box to a
+/// triangle. A triangle is a sheet, so a mesh counts as its surface: a body
+/// wholly inside a closed mesh and touching none of its triangles reads the
+/// distance to them. A leaf's cut-out quad counts as the whole quad (its
+/// contacts are an upper bound).
 
 #include <array>
 #include <memory>
