@@ -186,4 +186,22 @@ std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody
   return clearance;
 }
 
+ContactStep ContactAt(const SceneCollision& scene, const Ur5eModel& model, const std::vector<RobotBody>& bodies,
+                      const std::vector<std::pair<int, int>>& self_pairs, const Joints& q) {
+  const std::vector<PlacedBody> placed = PlaceBodies(model, bodies, q);
+  std::vector<BodyClearance> all(bodies.size());
+  for (const auto& [i, j] : self_pairs) {
+    const double d = SignedDistance(placed[static_cast<std::size_t>(i)], placed[static_cast<std::size_t>(j)]);
+    all[static_cast<std::size_t>(i)].to_self = std::min(all[static_cast<std::size_t>(i)].to_self, d);
+    all[static_cast<std::size_t>(j)].to_self = std::min(all[static_cast<std::size_t>(j)].to_self, d);
+  }
+  ContactStep contact;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies[b].fixed()) continue;  // the base stands where it was put
+    all[b].to_class = scene.Clearance(placed[b]);
+    contact.bodies.push_back(all[b]);
+  }
+  return contact;
+}
+
 }  // namespace unveil

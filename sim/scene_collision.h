@@ -19,8 +19,11 @@
 
 #include <array>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "lib/loop/contact.h"
+#include "lib/robot/ur5e.h"
 #include "lib/robot/ur5e_bodies.h"
 #include "sim/scene_geometry.h"
 
@@ -48,5 +51,12 @@ class SceneCollision {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The robot's clearances at joints q: each moving body of `bodies` (all
+/// but the fixed ones, in order) to each class of `scene`, and to the other
+/// bodies of `self_pairs` (SelfCollisionPairs()). What the collision
+/// accounting records each step, and what a drawn start must keep clear.
+ContactStep ContactAt(const SceneCollision& scene, const Ur5eModel& model, const std::vector<RobotBody>& bodies,
+                      const std::vector<std::pair<int, int>>& self_pairs, const Joints& q);
 
 }  // namespace unveil

@@ -37,20 +37,7 @@ void SimulatedUr5e::Record(StepRecord* record) const {
   arm.at_position_limit = command_.at_position_limit;
   record->arm = arm;
   if (!scene_) return;
-  const std::vector<PlacedBody> placed = PlaceBodies(model_, bodies_, q_);
-  std::vector<BodyClearance> all(bodies_.size());
-  for (const auto& [i, j] : self_pairs_) {
-    const double d = SignedDistance(placed[static_cast<std::size_t>(i)], placed[static_cast<std::size_t>(j)]);
-    all[static_cast<std::size_t>(i)].to_self = std::min(all[static_cast<std::size_t>(i)].to_self, d);
-    all[static_cast<std::size_t>(j)].to_self = std::min(all[static_cast<std::size_t>(j)].to_self, d);
-  }
-  ContactStep contact;
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    if (bodies_[b].fixed()) continue;  // the base stands where it was put
-    all[b].to_class = scene_->Clearance(placed[b]);
-    contact.bodies.push_back(all[b]);
-  }
-  record->contact = std::move(contact);
+  record->contact = ContactAt(*scene_, model_, bodies_, self_pairs_, q_);
 }
 
 void SimulatedUr5e::MonitorCollisions(std::shared_ptr<const SceneCollision> scene, const Ur5eBodyParams& params) {

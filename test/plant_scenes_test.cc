@@ -1,13 +1,16 @@
 // The plant protocols' scenes: seeded, the plant's OOI at the ROI's centre,
 // the start camera in its range, aimed at the centre, the OOI at most
-// visible_max visible from it; and a range no pose meets refused by name.
+// visible_max visible from it, the arm clear of the plant and of itself;
+// and a range no pose meets refused by name.
 #include "sim/study/plant_scenes.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
-#include "sim/raycast_camera.h"
 #include "lib/robot/ur5e.h"
+#include "lib/robot/ur5e_bodies.h"
+#include "sim/raycast_camera.h"
+#include "sim/scene_collision.h"
 #include "test/error_message.h"
 
 namespace unveil {
@@ -39,6 +42,14 @@ TEST_P(PlantScenes, StartInRangeAimedAtTheOoiAndHidingIt) {
     const int all = cv::countNonZero(alone.Render(X_WC).ooi_mask);
     EXPECT_GT(all, 0) << "seed " << seed;
     EXPECT_LE(seen, options.start.visible_max * all) << "seed " << seed;
+    // The arm touches neither the plant (a leaf included) nor itself. (Seed
+    // 1's first draw of either species has the tool 6.5 cm into the forearm.)
+    const Ur5eModel robot = RobotOf(scene);
+    const std::vector<RobotBody> bodies = Ur5eBodies(robot, scene.bodies);
+    const ContactStep contact =
+        ContactAt(SceneCollision(scene.geometry), robot, bodies, SelfCollisionPairs(robot, bodies), scene.start_joints);
+    EXPECT_FALSE(contact.Collision()) << "seed " << seed << ": self " << contact.SelfClearance();
+    EXPECT_GT(contact.Clearance(ObjectClass::kLeaf), 0.0) << "seed " << seed;
     // The same seed: the same scene.
     const SceneDescription again = PlantScene(Base(), options, seed);
     EXPECT_EQ(again.start_joints, scene.start_joints);

@@ -5,9 +5,11 @@
 #include <opencv2/core.hpp>
 
 #include "lib/common/check.h"
-#include "sim/raycast_camera.h"
-#include "sim/sphere_scenes.h"
 #include "lib/robot/ur5e.h"
+#include "lib/robot/ur5e_bodies.h"
+#include "sim/raycast_camera.h"
+#include "sim/scene_collision.h"
+#include "sim/sphere_scenes.h"
 
 namespace unveil {
 
@@ -58,6 +60,9 @@ DrawnStart DrawStartPose(const SceneDescription& scene, const StartPoseRange& ra
   const Eigen::Vector3d axis = range.direction.value_or(X_WC_start.translation() - centre).normalized();
   RaycastCamera camera(scene.geometry, scene.camera);
   RaycastCamera alone(OoiPart(scene.geometry), scene.camera);
+  const SceneCollision solids(scene.geometry);
+  const std::vector<RobotBody> bodies = Ur5eBodies(robot, scene.bodies);
+  const std::vector<std::pair<int, int>> self_pairs = SelfCollisionPairs(robot, bodies);
   SceneRandom random(seed * 0xD1B54A32D192ED03ULL + 17);
   for (int k = 1; k <= range.tries; ++k) {
     const Eigen::Vector3d d = InCone(axis, range.angle_max_deg * M_PI / 180.0, &random);
@@ -65,6 +70,11 @@ DrawnStart DrawStartPose(const SceneDescription& scene, const StartPoseRange& ra
     const Eigen::Isometry3d X_WC = LookAt(centre + distance * d, centre, X_WC_start.linear());
     const auto q = SolveCameraPose(robot, X_WC, scene.start_joints);
     if (!q) continue;
+    // The arm clear of itself and of everything, leaves too: a run starts
+    // where an operator would put the arm, and the accounting counts only
+    // what the controller did.
+    const ContactStep contact = ContactAt(solids, robot, bodies, self_pairs, *q);
+    if (contact.Collision() || contact.Clearance(ObjectClass::kLeaf) <= 0.0) continue;
     const RenderedFrame seen = camera.Render(X_WC), unoccluded = alone.Render(X_WC);
     const int ooi = cv::countNonZero(seen.ooi_mask), all = cv::countNonZero(unoccluded.ooi_mask);
     // Not inside the plant: the centre pixel's surface no nearer than 5 cm.
@@ -77,8 +87,8 @@ DrawnStart DrawStartPose(const SceneDescription& scene, const StartPoseRange& ra
   UNVEIL_THROW_UNLESS(false, scene.path << ": no start pose of " << range.tries << " drawn (seed " << seed
                                         << ", distance [" << range.distance_min << ", " << range.distance_max
                                         << "] m, within " << range.angle_max_deg
-                                        << " deg) is reachable with the OOI at most " << range.visible_max
-                                        << " visible");
+                                        << " deg) is reachable, clear of the plant and of the arm itself, with the OOI at most "
+                                        << range.visible_max << " visible");
   return {};
 }
 

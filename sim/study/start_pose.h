@@ -7,10 +7,12 @@
 /// turned from the scene's start camera by the least rotation that aims it
 /// there (the start's roll kept); the UR5e's joints for it by inverse
 /// kinematics from the scene's start joints. A pose is drawn again (up to
-/// `tries` times) while the arm cannot reach it, the surface at the image's
-/// centre is nearer than 5 cm (the camera inside the plant), the OOI is out
-/// of view, or it shows more than visible_max of its unoccluded pixels: the
-/// start view has the target partly or wholly hidden, as the study asks.
+/// `tries` times) while the arm cannot reach it, a body of the arm
+/// (sim/scene_collision.h's ContactAt) touches the scene, a leaf included,
+/// or the arm itself, the surface at the image's centre is nearer than 5 cm
+/// (the camera inside the plant), the OOI is out of view, or it shows more
+/// than visible_max of its unoccluded pixels: the start view has the target
+/// partly or wholly hidden, as the study asks.
 
 #include <cstdint>
 #include <optional>
@@ -38,7 +40,8 @@ struct DrawnStart {
 };
 
 /// Run `seed`'s start. Throws InputError naming the scene when no pose of
-/// `tries` meets the range (unreachable, or the OOI never hidden enough).
+/// `tries` meets the range (unreachable, in contact, or the OOI never
+/// hidden enough).
 DrawnStart DrawStartPose(const SceneDescription& scene, const StartPoseRange& range, std::uint64_t seed);
 
 }  // namespace unveil
