@@ -59,8 +59,8 @@ double SignedDistanceToBox(const Box& box, const Eigen::Vector3d& p_W);
 double SegmentBoxSignedDistance(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, const Box& box,
                                 double* t = nullptr);
 
-/// The point of the triangle nearest to p (Ericson, 5.1.5; a degenerate
-/// triangle as its longest edge).
+/// The point of the triangle nearest to p (Ericson, 5.1.5; of a degenerate
+/// triangle, the nearest point of its three edges).
 Eigen::Vector3d ClosestPointOnTriangle(const Triangle& triangle, const Eigen::Vector3d& p_W);
 
 /// The distance between segment a–b and the triangle: 0 where the segment
