@@ -147,6 +147,16 @@ int SceneCollision::objects(ObjectClass object_class) const {
 }
 
 std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody& body) const {
+  std::array<double, kObjectClassCount> clearance;
+  clearance.fill(std::numeric_limits<double>::infinity());
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    const Impl::Group& group = impl_->groups[static_cast<std::size_t>(c)];
+    if (group.tree) clearance[static_cast<std::size_t>(c)] = group.tree->SignedDistance(body);
+  }
+  // The primitives through FCL; a scene of meshes alone builds no FCL query.
+  const bool primitives = std::any_of(impl_->groups.begin(), impl_->groups.end(),
+                                      [](const Impl::Group& g) { return !g.objects.empty(); });
+  if (!primitives) return clearance;
   Geometry shape;
   fcl::Transform3d X;
   if (body.shape == BodyShape::kCapsule) {
@@ -158,11 +168,8 @@ std::array<double, kObjectClassCount> SceneCollision::Clearance(const PlacedBody
   }
   fcl::CollisionObjectd query(shape, X);
   query.computeAABB();
-  std::array<double, kObjectClassCount> clearance;
-  clearance.fill(std::numeric_limits<double>::infinity());
   for (int c = 0; c < kObjectClassCount; ++c) {
     const Impl::Group& group = impl_->groups[static_cast<std::size_t>(c)];
-    if (group.tree) clearance[static_cast<std::size_t>(c)] = group.tree->SignedDistance(body);
     if (group.objects.empty()) continue;
     fcl::DefaultDistanceData<double> distance;
     group.manager->distance(&query, &distance, fcl::DefaultDistanceFunction<double>);
