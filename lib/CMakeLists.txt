@@ -39,6 +39,11 @@ target_include_directories(unveil SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(unveil PUBLIC Eigen3::Eigen ${VISP_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp
                       PRIVATE unveil_warnings)
 
+# Calibration of the real cell: the camera's mount on the flange
+# (unveil-handeye).
+add_library(unveil_calibration calibration/hand_eye.cc)
+target_link_libraries(unveil_calibration PUBLIC unveil PRIVATE unveil_warnings)
+
 # LCM translators: messages <-> library structs (no transport inside).
 add_library(unveil_lcm
   lcm/twist_translator.cc

@@ -1,0 +1,140 @@
+#include "lib/calibration/hand_eye.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "lib/common/check.h"
+
+namespace unveil {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Isometry3d Pose(const Eigen::Vector3d& t, const Eigen::Vector3d& rotation_vector) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (rotation_vector.norm() > 0.0) {
+    X.linear() = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();
+  }
+  X.translation() = t;
+  return X;
+}
+
+// A D435 on a bracket: 4 cm above the flange's axis, 6 cm out, turned.
+Eigen::Isometry3d TrueMount() { return Pose({0.04, -0.01, 0.06}, {0.05, -0.08, 1.6}); }
+
+// A target on the table, and n flange poses 0.35-0.45 m above it whose
+// camera looks at it, tilted by up to `tilt` about random axes.
+struct Bench {
+  Eigen::Isometry3d X_FC, X_BT;
+  std::vector<HandEyePair> pairs;
+};
+
+Bench Draw(int n, double tilt, double noise_m, double noise_rad, unsigned seed,
+           const Eigen::Isometry3d& X_FC = TrueMount()) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Bench s;
+  s.X_FC = X_FC;
+  s.X_BT = Pose({0.5, 0.1, 0.0}, {0.0, 0.0, 0.3});
+  for (int i = 0; i < n; ++i) {
+    // The camera: above the target, looking down (its z toward −z of the
+    // base), tilted, then placed 0.35-0.45 m from the target along its axis.
+    const Eigen::Vector3d tilt_axis(u(rng), u(rng), u(rng));
+    Eigen::Isometry3d X_BC = Pose(Eigen::Vector3d::Zero(), tilt * u(rng) * tilt_axis.normalized());
+    X_BC.linear() = X_BC.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const double distance = 0.4 + 0.05 * u(rng);
+    X_BC.translation() = s.X_BT.translation() - distance * X_BC.linear().col(2) +
+                         Eigen::Vector3d(0.02 * u(rng), 0.02 * u(rng), 0.0);
+    HandEyePair p;
+    p.X_BF = X_BC * s.X_FC.inverse();
+    p.X_CT = X_BC.inverse() * s.X_BT;
+    // The detector's error.
+    const Eigen::Isometry3d error =
+        Pose(noise_m * Eigen::Vector3d(g(rng), g(rng), g(rng)), noise_rad * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    p.X_CT = p.X_CT * error;
+    s.pairs.push_back(p);
+  }
+  return s;
+}
+
+double TranslationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm();
+}
+double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
+}
+
+TEST(HandEye, RecoversAnExactMount) {
+  const Bench s = Draw(8, 25 * kDeg, 0.0, 0.0, 1);
+  const HandEyeResult r = CalibrateHandEye(s.pairs);
+  EXPECT_LT(TranslationError(r.X_FC, s.X_FC), 1e-6);
+  EXPECT_LT(RotationError(r.X_FC, s.X_FC), 1e-6);
+  EXPECT_LT(TranslationError(r.residuals.X_BT, s.X_BT), 1e-6);
+  EXPECT_LT(r.residuals.translation_max, 1e-6);
+  EXPECT_LT(r.residuals.rotation_max, 1e-6);
+}
+
+// 15 poses, the target's pose in the camera off by 0.25 mm and 0.025°
+// (one sigma per axis, about what a 10 cm AprilTag at 0.4 m gives at
+// 0.1 px of corner noise): the mount to < 1 mm and < 0.1°, over ten draws.
+// (At 0.5 mm and 0.05° the error is 0.4-1.5 mm: more poses, or wider
+// tilts, are what a noisier target needs.)
+TEST(HandEye, FifteenNoisyPosesGiveTheMountToAMillimetreAndATenthOfADegree) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Bench s = Draw(15, 40 * kDeg, 0.00025, 0.025 * kDeg, seed);
+    const HandEyeResult r = CalibrateHandEye(s.pairs);
+    EXPECT_LT(TranslationError(r.X_FC, s.X_FC), 0.001) << "seed " << seed;
+    EXPECT_LT(RotationError(r.X_FC, s.X_FC), 0.1 * kDeg) << "seed " << seed;
+    // The residuals measure the detector's error, not zero.
+    EXPECT_GT(r.residuals.translation_rms, 5e-5) << "seed " << seed;
+    EXPECT_LT(r.residuals.translation_rms, 0.001) << "seed " << seed;
+  }
+}
+
+// A camera whose mount is 5 mm and 1° off the one a file gives: the
+// calibration tells the difference, to the same millimetre and tenth of a
+// degree, and the file's mount places the target less consistently.
+TEST(HandEye, APerturbedMountIsTold) {
+  const Eigen::Isometry3d nominal = TrueMount();
+  const Eigen::Isometry3d perturbation = Pose({0.005, 0.0, 0.0}, {0.0, 1.0 * kDeg, 0.0});
+  const Bench s = Draw(15, 40 * kDeg, 0.00025, 0.025 * kDeg, 3, nominal * perturbation);
+  const HandEyeResult r = CalibrateHandEye(s.pairs);
+  const Eigen::Isometry3d found = nominal.inverse() * r.X_FC;  // the perturbation, as calibrated
+  EXPECT_LT(TranslationError(found, perturbation), 0.001);
+  EXPECT_LT(RotationError(found, perturbation), 0.1 * kDeg);
+  EXPECT_GT(TranslationError(r.X_FC, nominal), 0.004);
+  EXPECT_GT(RotationError(r.X_FC, nominal), 0.9 * kDeg);
+  const HandEyeResiduals of_the_file = MountResiduals(s.pairs, nominal);
+  EXPECT_GT(of_the_file.translation_rms, 2.0 * r.residuals.translation_rms);
+  EXPECT_GT(of_the_file.rotation_rms, 2.0 * r.residuals.rotation_rms);
+}
+
+TEST(HandEye, RefusesTooFewPairsAndMotionsAboutOneAxis) {
+  const Bench s = Draw(2, 25 * kDeg, 0.0, 0.0, 1);
+  EXPECT_THROW(CalibrateHandEye(s.pairs), InputError);
+  // Every pose the first one turned about the base's z: the mount's offset
+  // along that axis cannot be told.
+  Bench one_axis = Draw(1, 0.0, 0.0, 0.0, 1);
+  const HandEyePair first = one_axis.pairs.front();
+  for (int i = 1; i < 6; ++i) {
+    const Eigen::Isometry3d turn = Pose(Eigen::Vector3d::Zero(), {0.0, 0.0, 0.2 * i});
+    HandEyePair p;
+    p.X_BF = turn * first.X_BF;
+    p.X_CT = (p.X_BF * one_axis.X_FC).inverse() * one_axis.X_BT;
+    one_axis.pairs.push_back(p);
+  }
+  try {
+    CalibrateHandEye(one_axis.pairs);
+    ADD_FAILURE() << "motions about one axis were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("one axis"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HandEye, ResidualsNeedAPair) { EXPECT_THROW(MountResiduals({}, TrueMount()), InputError); }
+
+}  // namespace
+}  // namespace unveil
