@@ -27,17 +27,17 @@ Eigen::Isometry3d TrueMount() { return Pose({0.04, -0.01, 0.06}, {0.05, -0.08, 1
 // A target on the table, and n flange poses 0.35-0.45 m above it whose
 // camera looks at it, tilted by up to `tilt` about random axes.
 struct Bench {
-  Eigen::Isometry3d X_FC, X_BT;
+  Eigen::Isometry3d X_EC, X_BT;
   std::vector<HandEyePair> pairs;
 };
 
 Bench Draw(int n, double tilt, double noise_m, double noise_rad, unsigned seed,
-           const Eigen::Isometry3d& X_FC = TrueMount()) {
+           const Eigen::Isometry3d& X_EC = TrueMount()) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::normal_distribution<double> g(0.0, 1.0);
   Bench s;
-  s.X_FC = X_FC;
+  s.X_EC = X_EC;
   s.X_BT = Pose({0.5, 0.1, 0.0}, {0.0, 0.0, 0.3});
   for (int i = 0; i < n; ++i) {
     // The camera: above the target, looking down (its z toward −z of the
@@ -49,7 +49,7 @@ Bench Draw(int n, double tilt, double noise_m, double noise_rad, unsigned seed,
     X_BC.translation() = s.X_BT.translation() - distance * X_BC.linear().col(2) +
                          Eigen::Vector3d(0.02 * u(rng), 0.02 * u(rng), 0.0);
     HandEyePair p;
-    p.X_BF = X_BC * s.X_FC.inverse();
+    p.X_BE = X_BC * s.X_EC.inverse();
     p.X_CT = X_BC.inverse() * s.X_BT;
     // The detector's error.
     const Eigen::Isometry3d error =
@@ -70,8 +70,8 @@ double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 TEST(HandEye, RecoversAnExactMount) {
   const Bench s = Draw(8, 25 * kDeg, 0.0, 0.0, 1);
   const HandEyeResult r = CalibrateHandEye(s.pairs);
-  EXPECT_LT(TranslationError(r.X_FC, s.X_FC), 1e-6);
-  EXPECT_LT(RotationError(r.X_FC, s.X_FC), 1e-6);
+  EXPECT_LT(TranslationError(r.X_EC, s.X_EC), 1e-6);
+  EXPECT_LT(RotationError(r.X_EC, s.X_EC), 1e-6);
   EXPECT_LT(TranslationError(r.residuals.X_BT, s.X_BT), 1e-6);
   EXPECT_LT(r.residuals.translation_max, 1e-6);
   EXPECT_LT(r.residuals.rotation_max, 1e-6);
@@ -86,8 +86,8 @@ TEST(HandEye, FifteenNoisyPosesGiveTheMountToAMillimetreAndATenthOfADegree) {
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const Bench s = Draw(15, 40 * kDeg, 0.00025, 0.025 * kDeg, seed);
     const HandEyeResult r = CalibrateHandEye(s.pairs);
-    EXPECT_LT(TranslationError(r.X_FC, s.X_FC), 0.001) << "seed " << seed;
-    EXPECT_LT(RotationError(r.X_FC, s.X_FC), 0.1 * kDeg) << "seed " << seed;
+    EXPECT_LT(TranslationError(r.X_EC, s.X_EC), 0.001) << "seed " << seed;
+    EXPECT_LT(RotationError(r.X_EC, s.X_EC), 0.1 * kDeg) << "seed " << seed;
     // The residuals measure the detector's error, not zero.
     EXPECT_GT(r.residuals.translation_rms, 5e-5) << "seed " << seed;
     EXPECT_LT(r.residuals.translation_rms, 0.001) << "seed " << seed;
@@ -102,11 +102,11 @@ TEST(HandEye, APerturbedMountIsTold) {
   const Eigen::Isometry3d perturbation = Pose({0.005, 0.0, 0.0}, {0.0, 1.0 * kDeg, 0.0});
   const Bench s = Draw(15, 40 * kDeg, 0.00025, 0.025 * kDeg, 3, nominal * perturbation);
   const HandEyeResult r = CalibrateHandEye(s.pairs);
-  const Eigen::Isometry3d found = nominal.inverse() * r.X_FC;  // the perturbation, as calibrated
+  const Eigen::Isometry3d found = nominal.inverse() * r.X_EC;  // the perturbation, as calibrated
   EXPECT_LT(TranslationError(found, perturbation), 0.001);
   EXPECT_LT(RotationError(found, perturbation), 0.1 * kDeg);
-  EXPECT_GT(TranslationError(r.X_FC, nominal), 0.004);
-  EXPECT_GT(RotationError(r.X_FC, nominal), 0.9 * kDeg);
+  EXPECT_GT(TranslationError(r.X_EC, nominal), 0.004);
+  EXPECT_GT(RotationError(r.X_EC, nominal), 0.9 * kDeg);
   const HandEyeResiduals of_the_file = MountResiduals(s.pairs, nominal);
   EXPECT_GT(of_the_file.translation_rms, 2.0 * r.residuals.translation_rms);
   EXPECT_GT(of_the_file.rotation_rms, 2.0 * r.residuals.rotation_rms);
@@ -122,8 +122,8 @@ TEST(HandEye, RefusesTooFewPairsAndMotionsAboutOneAxis) {
   for (int i = 1; i < 6; ++i) {
     const Eigen::Isometry3d turn = Pose(Eigen::Vector3d::Zero(), {0.0, 0.0, 0.2 * i});
     HandEyePair p;
-    p.X_BF = turn * first.X_BF;
-    p.X_CT = (p.X_BF * one_axis.X_FC).inverse() * one_axis.X_BT;
+    p.X_BE = turn * first.X_BE;
+    p.X_CT = (p.X_BE * one_axis.X_EC).inverse() * one_axis.X_BT;
     one_axis.pairs.push_back(p);
   }
   try {

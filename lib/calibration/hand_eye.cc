@@ -45,15 +45,15 @@ Eigen::Isometry3d Exp(const Eigen::Matrix<double, 6, 1>& xi) {
   return X;
 }
 
-// The pairs' residuals for mount X_FC and target X_BT: per pair, the
-// translation of E = X_BTᵀ X_BF X_FC X_CT and its rotation vector times
+// The pairs' residuals for mount X_EC and target X_BT: per pair, the
+// translation of E = X_BTᵀ X_BE X_EC X_CT and its rotation vector times
 // `lever` (a rotation counts as the displacement it makes at that distance).
-Eigen::VectorXd Residuals(const std::vector<HandEyePair>& pairs, const Eigen::Isometry3d& X_FC,
+Eigen::VectorXd Residuals(const std::vector<HandEyePair>& pairs, const Eigen::Isometry3d& X_EC,
                           const Eigen::Isometry3d& X_BT, double lever) {
   Eigen::VectorXd r(6 * static_cast<Eigen::Index>(pairs.size()));
   const Eigen::Isometry3d X_TB = X_BT.inverse();
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const Eigen::Isometry3d E = X_TB * pairs[i].X_BF * X_FC * pairs[i].X_CT;
+    const Eigen::Isometry3d E = X_TB * pairs[i].X_BE * X_EC * pairs[i].X_CT;
     const Eigen::AngleAxisd a(E.rotation());
     r.segment<3>(6 * static_cast<Eigen::Index>(i)) = E.translation();
     r.segment<3>(6 * static_cast<Eigen::Index>(i) + 3) = lever * a.angle() * a.axis();
@@ -61,31 +61,31 @@ Eigen::VectorXd Residuals(const std::vector<HandEyePair>& pairs, const Eigen::Is
   return r;
 }
 
-// Gauss-Newton on (X_FC, X_BT) from ViSP's solution: the least squares of
+// Gauss-Newton on (X_EC, X_BT) from ViSP's solution: the least squares of
 // every pair's disagreement on where the target is, which weighs each
 // pose's measurement as it was taken (ViSP's solution solves the motions
 // between poses, AX = XB, and gives more weight to the poses that take
 // part in more of them).
-void Refine(const std::vector<HandEyePair>& pairs, Eigen::Isometry3d* X_FC, Eigen::Isometry3d* X_BT) {
+void Refine(const std::vector<HandEyePair>& pairs, Eigen::Isometry3d* X_EC, Eigen::Isometry3d* X_BT) {
   double lever = 0.0;
   for (const HandEyePair& p : pairs) lever += p.X_CT.translation().norm();
   lever = std::max(lever / static_cast<double>(pairs.size()), 0.01);
   const double h = 1e-7;
   for (int iteration = 0; iteration < 30; ++iteration) {
-    const Eigen::VectorXd r = Residuals(pairs, *X_FC, *X_BT, lever);
+    const Eigen::VectorXd r = Residuals(pairs, *X_EC, *X_BT, lever);
     Eigen::MatrixXd J(r.size(), 12);
     for (int k = 0; k < 12; ++k) {
       Eigen::Matrix<double, 6, 1> xi = Eigen::Matrix<double, 6, 1>::Zero();
       xi[k % 6] = h;
-      const Eigen::VectorXd r_k = k < 6 ? Residuals(pairs, *X_FC * Exp(xi), *X_BT, lever)
-                                        : Residuals(pairs, *X_FC, *X_BT * Exp(xi), lever);
+      const Eigen::VectorXd r_k = k < 6 ? Residuals(pairs, *X_EC * Exp(xi), *X_BT, lever)
+                                        : Residuals(pairs, *X_EC, *X_BT * Exp(xi), lever);
       J.col(k) = (r_k - r) / h;
     }
     const Eigen::Matrix<double, 12, 1> step = J.colPivHouseholderQr().solve(-r);
     if (!step.allFinite()) return;
-    const Eigen::Isometry3d X_FC_next = *X_FC * Exp(step.head<6>()), X_BT_next = *X_BT * Exp(step.tail<6>());
-    if (Residuals(pairs, X_FC_next, X_BT_next, lever).squaredNorm() > r.squaredNorm()) return;
-    *X_FC = X_FC_next;
+    const Eigen::Isometry3d X_EC_next = *X_EC * Exp(step.head<6>()), X_BT_next = *X_BT * Exp(step.tail<6>());
+    if (Residuals(pairs, X_EC_next, X_BT_next, lever).squaredNorm() > r.squaredNorm()) return;
+    *X_EC = X_EC_next;
     *X_BT = X_BT_next;
     if (step.norm() < 1e-12) return;
   }
@@ -125,11 +125,11 @@ double AxisAngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 }  // namespace
 
-HandEyeResiduals MountResiduals(const std::vector<HandEyePair>& pairs, const Eigen::Isometry3d& X_FC) {
+HandEyeResiduals MountResiduals(const std::vector<HandEyePair>& pairs, const Eigen::Isometry3d& X_EC) {
   UNVEIL_THROW_UNLESS(!pairs.empty(), "hand-eye: no pairs to judge a mount by");
   std::vector<Eigen::Isometry3d> X_BT;
   X_BT.reserve(pairs.size());
-  for (const HandEyePair& p : pairs) X_BT.push_back(p.X_BF * X_FC * p.X_CT);
+  for (const HandEyePair& p : pairs) X_BT.push_back(p.X_BE * X_EC * p.X_CT);
   // The mean: translations averaged; rotations as unit quaternions on the
   // first one's hemisphere, averaged and normalised (the chordal mean, to
   // second order in the spread).
@@ -171,7 +171,7 @@ HandEyeResult CalibrateHandEye(const std::vector<HandEyePair>& pairs) {
   std::vector<Eigen::Vector3d> axes;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     for (std::size_t j = i + 1; j < pairs.size(); ++j) {
-      const Eigen::AngleAxisd motion(pairs[i].X_BF.rotation().transpose() * pairs[j].X_BF.rotation());
+      const Eigen::AngleAxisd motion(pairs[i].X_BE.rotation().transpose() * pairs[j].X_BE.rotation());
       if (motion.angle() > min_turn) axes.push_back(motion.axis());
     }
   }
@@ -186,10 +186,10 @@ HandEyeResult CalibrateHandEye(const std::vector<HandEyePair>& pairs) {
                           << "°, at least 5° needed): tilt the flange about two different axes");
   std::vector<vpHomogeneousMatrix> cMo, rMe;
   for (const HandEyePair& p : pairs) {
-    UNVEIL_THROW_UNLESS(p.X_BF.matrix().allFinite() && p.X_CT.matrix().allFinite(),
+    UNVEIL_THROW_UNLESS(p.X_BE.matrix().allFinite() && p.X_CT.matrix().allFinite(),
                         "hand-eye: a pair holds a non-finite pose");
     cMo.push_back(ToVisp(p.X_CT));
-    rMe.push_back(ToVisp(p.X_BF));
+    rMe.push_back(ToVisp(p.X_BE));
   }
   vpHomogeneousMatrix eMc;
   int status = -1;
@@ -201,11 +201,11 @@ HandEyeResult CalibrateHandEye(const std::vector<HandEyePair>& pairs) {
                                                                                           << pairs.size()
                                                                                           << " pairs");
   HandEyeResult result;
-  result.X_FC = FromVisp(eMc);
-  UNVEIL_THROW_UNLESS(result.X_FC.matrix().allFinite(), "hand-eye: the solved mount is not finite");
-  Eigen::Isometry3d X_BT = MountResiduals(pairs, result.X_FC).X_BT;
-  Refine(pairs, &result.X_FC, &X_BT);
-  result.residuals = MountResiduals(pairs, result.X_FC);
+  result.X_EC = FromVisp(eMc);
+  UNVEIL_THROW_UNLESS(result.X_EC.matrix().allFinite(), "hand-eye: the solved mount is not finite");
+  Eigen::Isometry3d X_BT = MountResiduals(pairs, result.X_EC).X_BT;
+  Refine(pairs, &result.X_EC, &X_BT);
+  result.residuals = MountResiduals(pairs, result.X_EC);
   return result;
 }
 

@@ -1,14 +1,14 @@
 #pragma once
 /// @file
-/// Eye-in-hand calibration: the camera's mount on the flange, X_FC, from
-/// pairs of the flange's pose in the arm's base, X_BF (the robot's
+/// Eye-in-hand calibration: the camera's mount on the flange, X_EC, from
+/// pairs of the flange's pose in the arm's base, X_BE (the robot's
 /// forward kinematics), and a fixed target's pose in the camera, X_CT (a
 /// detected AprilTag or chessboard). Each pair gives the target in the
-/// base as X_BT = X_BF X_FC X_CT; the target does not move, so the right
+/// base as X_BT = X_BE X_EC X_CT; the target does not move, so the right
 /// mount makes every pair give the same X_BT. ViSP's
 /// vpHandEyeCalibration solves AX = XB (Tsai and Lenz's rotation, then a
 /// least-squares translation, refined by virtual visual servoing); at the
-/// ViSP boundary its rMe is X_BF, cMo is X_CT and eMc is X_FC.
+/// ViSP boundary its rMe is X_BE, cMo is X_CT and eMc is X_EC.
 ///
 /// The residuals judge a mount, the solved one or one read from a file:
 /// how far each pair's X_BT lies from their mean (its translation and
@@ -22,7 +22,7 @@
 namespace unveil {
 
 struct HandEyePair {
-  Eigen::Isometry3d X_BF;  ///< the flange in the arm's base
+  Eigen::Isometry3d X_BE;  ///< the flange in the arm's base
   Eigen::Isometry3d X_CT;  ///< the target in the camera
 };
 
@@ -35,11 +35,11 @@ struct HandEyeResiduals {
   double rotation_max{0.0};
 };
 
-/// The residuals of mount X_FC over `pairs` (at least one).
-HandEyeResiduals MountResiduals(const std::vector<HandEyePair>& pairs, const Eigen::Isometry3d& X_FC);
+/// The residuals of mount X_EC over `pairs` (at least one).
+HandEyeResiduals MountResiduals(const std::vector<HandEyePair>& pairs, const Eigen::Isometry3d& X_EC);
 
 struct HandEyeResult {
-  Eigen::Isometry3d X_FC{Eigen::Isometry3d::Identity()};
+  Eigen::Isometry3d X_EC{Eigen::Isometry3d::Identity()};
   HandEyeResiduals residuals;
 };
 
