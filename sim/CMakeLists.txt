@@ -24,8 +24,9 @@ add_library(unveil_sim
   scene_file.cc
   scene_collision.cc
   triangle_tree.cc
+  handeye_views.cc
 )
-target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_bullet Threads::Threads
+target_link_libraries(unveil_sim PUBLIC unveil unveil_perception unveil_calibration unveil_bullet Threads::Threads
                       PRIVATE yaml-cpp assimp::assimp embree PkgConfig::STB fcl unveil_warnings)
 
 add_subdirectory(study)  # libunveil_study: experiments, studies, the comparison, their files
