@@ -59,6 +59,33 @@ double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
 }
 
+// OpenCV lists a board's corners from either end; seen from above turned
+// by any angle about the camera's axis, the board is found at its pose.
+TEST(HandEyeViews, TheBoardTurnedAnyWayIsFoundAtItsPose) {
+  const Cell cell;
+  SceneGeometry geometry;
+  geometry.meshes.push_back(ChessboardMesh(cell.board, cell.X_WT));
+  RaycastCameraParams params = cell.scene.camera;
+  params.engine = RayEngine::kEmbree;
+  params.stride = 1;
+  params.threads = 1;
+  RaycastCamera camera(geometry, params);
+  const Eigen::Vector3d centre_W = cell.X_WT * Eigen::Vector3d(0.08, 0.05, 0.0);
+  for (const double turn_deg : {0.0, 60.0, 90.0, 150.0, 180.0, 270.0}) {
+    Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+    X_WC.linear() = (Eigen::AngleAxisd(turn_deg * kDeg, Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();  // looking down, turned about the vertical
+    X_WC.translation() = centre_W + Eigen::Vector3d(0.0, 0.0, 0.35);
+    const RenderedFrame frame = camera.Render(X_WC);
+    const std::optional<ChessboardView> view = DetectChessboard(frame.bgr, frame.intrinsics, cell.board);
+    ASSERT_TRUE(view.has_value()) << "turned " << turn_deg << "°";
+    const Eigen::Isometry3d X_CT_true = X_WC.inverse() * cell.X_WT;
+    EXPECT_LT(TranslationError(view->X_CT, X_CT_true), 0.002) << "turned " << turn_deg << "°";
+    EXPECT_LT(RotationError(view->X_CT, X_CT_true), 0.3 * kDeg) << "turned " << turn_deg << "°";
+  }
+}
+
 TEST(HandEyeViews, FifteenPosesRecoverTheSceneMount) {
   const Cell cell;
   const Ur5eModel model = RobotOf(cell.scene);
