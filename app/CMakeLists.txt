@@ -21,3 +21,10 @@ target_link_libraries(unveil-fit-segmentation PRIVATE unveil_segmentation_fit CL
 
 add_executable(unveil-make-plant unveil_make_plant.cc)
 target_link_libraries(unveil-make-plant PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-handeye unveil_handeye.cc)
+target_link_libraries(unveil-handeye PRIVATE unveil_calibration CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-make-handeye-views unveil_make_handeye_views.cc)
+target_link_libraries(unveil-make-handeye-views PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
+target_compile_definitions(unveil-make-handeye-views PRIVATE UNVEIL_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml")

@@ -41,8 +41,8 @@ target_link_libraries(unveil PUBLIC Eigen3::Eigen ${VISP_LIBRARIES} nlohmann_jso
 
 # Calibration of the real cell: the camera's mount on the flange
 # (unveil-handeye).
-add_library(unveil_calibration calibration/hand_eye.cc calibration/chessboard.cc)
-target_link_libraries(unveil_calibration PUBLIC unveil_perception PRIVATE opencv_imgproc opencv_calib3d unveil_warnings)
+add_library(unveil_calibration calibration/hand_eye.cc calibration/chessboard.cc calibration/hand_eye_file.cc)
+target_link_libraries(unveil_calibration PUBLIC unveil_perception PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d unveil_warnings)
 
 # LCM translators: messages <-> library structs (no transport inside).
 add_library(unveil_lcm

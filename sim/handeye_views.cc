@@ -1,8 +1,13 @@
 #include "sim/handeye_views.h"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <random>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "lib/calibration/hand_eye_file.h"
 #include "lib/common/check.h"
 
 namespace unveil {
@@ -103,6 +108,37 @@ std::vector<Joints> HandEyeViews(const Ur5eModel& model, const ChessboardSpec& s
                                    << pose + 1 << " of " << params.poses << " (50 draws): move the board nearer");
   }
   return views;
+}
+
+std::string WriteHandEyeViews(const Ur5eModel& truth, const RaycastCameraParams& camera, const ChessboardSpec& spec,
+                              const Eigen::Isometry3d& X_WT, const std::vector<Joints>& views,
+                              const std::string& out_dir) {
+  SceneGeometry geometry;
+  geometry.meshes.push_back(ChessboardMesh(spec, X_WT));
+  RaycastCameraParams params = camera;
+  params.engine = RayEngine::kEmbree;
+  params.stride = 1;
+  RaycastCamera renderer(geometry, params);
+  std::filesystem::create_directories(out_dir);
+  HandEyePairsFile file;
+  file.board = spec;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const RenderedFrame frame = renderer.Render(CameraPose(truth, views[i]));
+    file.intrinsics = frame.intrinsics;
+    char name[32];
+    std::snprintf(name, sizeof(name), "view_%02zu.png", i + 1);
+    const std::string path = (std::filesystem::path(out_dir) / name).string();
+    UNVEIL_THROW_UNLESS(cv::imwrite(path, frame.bgr), path << ": cannot write the image");
+    HandEyePose pose;
+    pose.joints = views[i];
+    pose.X_BE = FlangePose(truth, views[i]);
+    pose.image = name;
+    pose.image_path = path;
+    file.poses.push_back(pose);
+  }
+  const std::string pairs = (std::filesystem::path(out_dir) / "pairs.yaml").string();
+  SaveHandEyePairs(pairs, file);
+  return pairs;
 }
 
 }  // namespace unveil

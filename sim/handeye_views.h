@@ -14,6 +14,7 @@
 
 #include "lib/calibration/chessboard.h"
 #include "lib/robot/ur5e.h"
+#include "sim/raycast_camera.h"
 #include "sim/triangle_mesh.h"
 
 namespace unveil {
@@ -38,5 +39,14 @@ struct HandEyeViewParams {
 /// Throws InputError when poses cannot be found.
 std::vector<Joints> HandEyeViews(const Ur5eModel& model, const ChessboardSpec& spec, const Eigen::Isometry3d& X_WT,
                                  const Joints& q_start, const HandEyeViewParams& params = {});
+
+/// Renders the views of the board that `truth`'s camera takes (its mount
+/// may differ from the one a file gives: what calibration is for) with
+/// `camera` (the Embree engine, every pixel), writes each as
+/// `out_dir`/view_NN.png and the pairs file `out_dir`/pairs.yaml with the
+/// joints, and returns the file's path.
+std::string WriteHandEyeViews(const Ur5eModel& truth, const RaycastCameraParams& camera, const ChessboardSpec& spec,
+                              const Eigen::Isometry3d& X_WT, const std::vector<Joints>& views,
+                              const std::string& out_dir);
 
 }  // namespace unveil

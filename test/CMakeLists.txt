@@ -167,6 +167,9 @@ set_tests_properties(study_compare PROPERTIES TIMEOUT 300)
 add_test(NAME study_protocols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_protocols_test.sh
          ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/study_protocols)
 set_tests_properties(study_protocols PROPERTIES TIMEOUT 300)
+add_test(NAME handeye_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/handeye_cli_test.sh
+         ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml ${CMAKE_BINARY_DIR}/test/handeye_cli)
+set_tests_properties(handeye_cli PROPERTIES TIMEOUT 300)
 add_test(NAME own_scene_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/own_scene_study_test.sh
          ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test/own_scene_study)
 set_tests_properties(own_scene_study PROPERTIES TIMEOUT 300)

@@ -151,6 +151,8 @@ HandEyeResiduals MountResiduals(const std::vector<HandEyePair>& pairs, const Eig
   for (const Eigen::Isometry3d& X : X_BT) {
     const double dt = (X.translation() - r.X_BT.translation()).norm();
     const double da = Eigen::AngleAxisd(r.X_BT.rotation().transpose() * X.rotation()).angle();
+    r.translation.push_back(dt);
+    r.rotation.push_back(da);
     t2 += dt * dt;
     a2 += da * da;
     r.translation_max = std::max(r.translation_max, dt);

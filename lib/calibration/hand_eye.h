@@ -33,6 +33,7 @@ struct HandEyeResiduals {
   double translation_max{0.0};
   double rotation_rms{0.0};     ///< of the angle of R_BTᵀ R_BT,i
   double rotation_max{0.0};
+  std::vector<double> translation, rotation;  ///< each pair's, in order
 };
 
 /// The residuals of mount X_EC over `pairs` (at least one).

@@ -1,5 +1,6 @@
 #include "lib/common/yaml_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -62,6 +63,21 @@ Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {
           Eigen::AngleAxisd(rpy_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rpy_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+Eigen::Vector3d RpyDegreesFromRotation(const Eigen::Matrix3d& R) {
+  constexpr double kDeg = M_PI / 180.0;
+  // R = Rz(y) Ry(p) Rx(r): R(2,0) = −sin p, R(2,1) = cos p sin r, R(2,2) = cos p cos r,
+  // R(1,0) = sin y cos p, R(0,0) = cos y cos p.
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  double roll = 0.0, yaw = 0.0;
+  if (std::abs(R(2, 0)) < 1.0 - 1e-12) {
+    roll = std::atan2(R(2, 1), R(2, 2));
+    yaw = std::atan2(R(1, 0), R(0, 0));
+  } else {  // pitch ±90°: only yaw ∓ roll is defined; roll 0
+    yaw = std::atan2(-R(0, 1), R(1, 1));
+  }
+  return Eigen::Vector3d(roll, pitch, yaw) / kDeg;
 }
 
 }  // namespace unveil

@@ -97,5 +97,7 @@ struct YamlReader {
 
 /// rpy is roll, pitch, yaw about fixed x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
+/// Its inverse: the rpy (degrees) of R, pitch in [−90°, 90°] (at ±90°, roll 0).
+Eigen::Vector3d RpyDegreesFromRotation(const Eigen::Matrix3d& R);
 
 }  // namespace unveil
