@@ -1,10 +1,16 @@
 #include "lib/calibration/hand_eye.h"
 
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "lib/calibration/hand_eye_file.h"
 #include "lib/common/check.h"
 
 namespace unveil {
@@ -135,6 +141,77 @@ TEST(HandEye, RefusesTooFewPairsAndMotionsAboutOneAxis) {
 }
 
 TEST(HandEye, ResidualsNeedAPair) { EXPECT_THROW(MountResiduals({}, TrueMount()), InputError); }
+
+// A pairs file reads back as written (joints through the UR5e's
+// kinematics, flange poses as given) and a bad one gets one line naming
+// the file, the line and the field.
+class PairsFile : public ::testing::Test {
+ protected:
+  std::string path_ = (std::filesystem::temp_directory_path() /
+                       ("hand_eye_pairs_" + std::to_string(::getpid()) + ".yaml")).string();
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::string ErrorOf(const std::string& text) {
+    std::ofstream(path_) << text;
+    try {
+      LoadHandEyePairs(path_);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+};
+
+TEST_F(PairsFile, ReadsBackAsWritten) {
+  HandEyePairsFile file;
+  file.intrinsics.fx = 600.5;
+  file.board = {7, 4, 0.03};
+  for (int i = 0; i < 3; ++i) {
+    HandEyePose pose;
+    pose.image = "view_" + std::to_string(i) + ".png";
+    if (i == 1) {
+      pose.X_BE = Pose({0.3, -0.2, 0.5}, {0.1, 2.0, -0.4});
+    } else {
+      pose.joints = Joints(0.1 * i, -1.2, 1.5, -0.4, -1.6, 0.2);
+      pose.X_BE = FlangePose(Ur5eModel(), *pose.joints);
+    }
+    file.poses.push_back(pose);
+  }
+  SaveHandEyePairs(path_, file);
+  const HandEyePairsFile back = LoadHandEyePairs(path_);
+  EXPECT_EQ(back.intrinsics.fx, 600.5);
+  EXPECT_EQ(back.board.cols, 7);
+  EXPECT_EQ(back.board.rows, 4);
+  EXPECT_EQ(back.board.square, 0.03);
+  ASSERT_EQ(back.poses.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back.poses[i].image, file.poses[i].image);
+    EXPECT_EQ(back.poses[i].image_path,
+              (std::filesystem::path(path_).parent_path() / file.poses[i].image).string());
+    EXPECT_EQ(back.poses[i].joints.has_value(), i != 1);
+    // Joints exactly; a flange pose to its file's micrometre and 1e-4°.
+    EXPECT_LT(TranslationError(back.poses[i].X_BE, file.poses[i].X_BE), i == 1 ? 1e-6 : 1e-12);
+    EXPECT_LT(RotationError(back.poses[i].X_BE, file.poses[i].X_BE), i == 1 ? 1e-4 * kDeg : 1e-12);
+  }
+}
+
+TEST_F(PairsFile, BadFieldsAreNamed) {
+  const std::string head = "intrinsics: {fx: 910, fy: 910, cx: 640, cy: 360}\nboard: {inner_corners: [9, 6], square: 0.02}\n";
+  const std::string three = "poses:\n  - {joints: [0, -90, 90, 0, 90, 0], image: a.png}\n"
+                            "  - {joints: [10, -90, 90, 0, 90, 0], image: b.png}\n"
+                            "  - {joints: [0, -80, 90, 0, 90, 0], image: c.png}\n";
+  EXPECT_NE(ErrorOf(head + "poses:\n  - {joints: [0, -90, 90, 0, 90, 0], image: a.png}\n").find(":4: poses: need at least 3"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(head + three + "  - {image: d.png}\n").find(":7: poses[3]: give joints or flange (one of them), got neither"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(head + three + "  - {joints: [1, 2, 3], image: d.png}\n").find(":7: poses[3]: joints: expected a list of 6 numbers"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("intrinsics: {fx: 910, fy: 910, cx: 640}\n").find(":1: intrinsics: missing field 'cy'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("intrinsics: {fx: 910, fy: 910, cx: 640, cy: 360}\nboard: {inner_corners: [8, 6], square: 0.02}\n" + three)
+                .find(":2: chessboard: inner_corners must be one odd and one even"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(head + three + "extra: 1\n").find(":7: pairs file: unknown field 'extra'"), std::string::npos);
+}
 
 }  // namespace
 }  // namespace unveil

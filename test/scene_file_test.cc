@@ -44,6 +44,21 @@ TEST(SceneFile, RpyIsFixedAxesXYZ) {
   EXPECT_TRUE((RotationFromRpyDegrees({90, 0, 0}) * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ()));
 }
 
+TEST(SceneFile, RpyReadsBackFromItsRotation) {
+  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(10, -20, 30), Eigen::Vector3d(-170, 80, 175),
+                                    Eigen::Vector3d(0.5, -0.6, 0.3), Eigen::Vector3d(179, -89, -179)}) {
+    const Eigen::Vector3d back = RpyDegreesFromRotation(RotationFromRpyDegrees(rpy));
+    EXPECT_LT((back - rpy).norm(), 1e-9) << rpy.transpose() << " read back as " << back.transpose();
+  }
+  // At pitch ±90° only the rotation is kept (roll 0).
+  for (const double pitch : {90.0, -90.0}) {
+    const Eigen::Matrix3d R = RotationFromRpyDegrees({30, pitch, 50});
+    const Eigen::Vector3d back = RpyDegreesFromRotation(R);
+    EXPECT_DOUBLE_EQ(back.x(), 0.0);
+    EXPECT_TRUE(RotationFromRpyDegrees(back).isApprox(R, 1e-9)) << back.transpose();
+  }
+}
+
 class BadScene : public ::testing::Test {
  protected:
   std::string ErrorOf(const std::string& text) {

@@ -69,9 +69,11 @@ Eigen::Vector3d RpyDegreesFromRotation(const Eigen::Matrix3d& R) {
   constexpr double kDeg = M_PI / 180.0;
   // R = Rz(y) Ry(p) Rx(r): R(2,0) = −sin p, R(2,1) = cos p sin r, R(2,2) = cos p cos r,
   // R(1,0) = sin y cos p, R(0,0) = cos y cos p.
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  // (atan2 rather than asin: exact to rounding near ±90° too.)
+  const double cos_pitch = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), cos_pitch);
   double roll = 0.0, yaw = 0.0;
-  if (std::abs(R(2, 0)) < 1.0 - 1e-12) {
+  if (cos_pitch > 1e-12) {
     roll = std::atan2(R(2, 1), R(2, 2));
     yaw = std::atan2(R(1, 0), R(0, 0));
   } else {  // pitch ±90°: only yaw ∓ roll is defined; roll 0
