@@ -1,6 +1,5 @@
 #include "lib/common/yaml_reader.h"
 
-#include <algorithm>
 #include <cmath>
 #include <map>
 
