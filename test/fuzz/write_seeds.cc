@@ -16,6 +16,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include "lib/calibration/hand_eye_file.h"
+#include "lib/common/yaml_reader.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/log_event.h"
@@ -118,6 +120,25 @@ int main(int argc, char** argv) {
   Copy(data / "scenes" / "vine.yaml", corpus / "scene_yaml" / "seed_vine.yaml");
   Copy(data / "scenes" / "vine.yaml", corpus / "roi_yaml" / "seed_vine.yaml");
   Copy(data / "params" / "paper_experiment.yaml", corpus / "roi_yaml" / "seed_experiment.yaml");
+
+  // A hand-eye pairs file: joints, a flange pose, the board.
+  {
+    HandEyePairsFile pairs;
+    pairs.board = {9, 6, 0.02};
+    for (int i = 0; i < 3; ++i) {
+      HandEyePose pose;
+      pose.image = "view_" + std::to_string(i) + ".png";
+      if (i == 2) {
+        pose.X_BE.translation() = Eigen::Vector3d(0.3, 0.2, 0.4);
+        pose.X_BE.linear() = RotationFromRpyDegrees({178, 12.5, -31});
+      } else {
+        pose.joints = Joints(-3.2 + 0.1 * i, -1.9, 2.4, -2.3, -1.0, -0.9);
+      }
+      pairs.poses.push_back(pose);
+    }
+    SaveHandEyePairs((tmp / "pairs.yaml").string(), pairs);
+    Copy(tmp / "pairs.yaml", corpus / "handeye_pairs" / "seed_pairs.yaml");
+  }
 
   // Mesh files (fuzz_mesh_file.cc): the format byte, the mesh, its
   // material library and a 4x4 leaf texture whose left half is transparent.
