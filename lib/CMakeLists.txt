@@ -60,6 +60,7 @@ add_library(unveil_perception
   perception/rgbd_to_cloud.cc
   perception/pcd_file.cc
   perception/rgbd_frame_file.cc
+  perception/rgbd_frame_stream.cc
   perception/replay_inputs.cc
 )
 target_include_directories(unveil_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

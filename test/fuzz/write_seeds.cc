@@ -26,6 +26,7 @@
 #include "lib/perception/pcd_file.h"
 #include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_frame_file.h"
+#include "lib/perception/rgbd_frame_stream.h"
 #include "test/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;
@@ -106,6 +107,9 @@ int main(int argc, char** argv) {
   Write(corpus / "rgbd_frame" / "seed_frame",
         Read(paths.color) + fuzz::kSeparator + Read(paths.depth) + fuzz::kSeparator + Read(paths.intrinsics));
   Copy(paths.intrinsics, corpus / "intrinsics_yaml" / "seed_intrinsics.yaml");
+  // The same frame twice on the camera pipe (lib/perception/rgbd_frame_stream.h).
+  const StampedRgbdFrame stamped{frame, 1700000000000000, 1};
+  Write(corpus / "rgbd_frame_stream" / "seed_two_frames", EncodeRgbdFrame(stamped) + EncodeRgbdFrame(stamped));
   Copy(data / "samples" / "frames" / "vine_000_intrinsics.yaml", corpus / "intrinsics_yaml" / "seed_vine.yaml");
 
   // Parameter files: the shipped ones and the writers' own.
