@@ -120,7 +120,13 @@ TEST(HandEye, APerturbedMountIsTold) {
 
 TEST(HandEye, RefusesTooFewPairsAndMotionsAboutOneAxis) {
   const Bench s = Draw(2, 25 * kDeg, 0.0, 0.0, 1);
-  EXPECT_THROW(CalibrateHandEye(s.pairs), InputError);
+  try {
+    CalibrateHandEye(s.pairs);
+    ADD_FAILURE() << "2 pairs were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("need at least 3 pairs (flange pose, target pose), got 2"), std::string::npos)
+        << e.what();
+  }
   // Every pose the first one turned about the base's z: the mount's offset
   // along that axis cannot be told.
   Bench one_axis = Draw(1, 0.0, 0.0, 0.0, 1);
@@ -170,6 +176,7 @@ TEST_F(PairsFile, ReadsBackAsWritten) {
     pose.image = "view_" + std::to_string(i) + ".png";
     if (i == 1) {
       pose.X_BE = Pose({0.3, -0.2, 0.5}, {0.1, 2.0, -0.4});
+      pose.image = "view 1, at: #2 {x}.png";  // read back as itself
     } else {
       pose.joints = Joints(0.1 * i, -1.2, 1.5, -0.4, -1.6, 0.2);
       pose.X_BE = FlangePose(Ur5eModel(), *pose.joints);
@@ -194,6 +201,24 @@ TEST_F(PairsFile, ReadsBackAsWritten) {
   }
 }
 
+// UR's controller reports the TCP as [x, y, z, rx, ry, rz]: a rotation
+// vector, read as such.
+TEST_F(PairsFile, ReadsUrTcpPoses) {
+  std::ofstream(path_) << "intrinsics: {fx: 910, fy: 910, cx: 640, cy: 360}\n"
+                          "board: {inner_corners: [9, 6], square: 0.02}\n"
+                          "poses:\n"
+                          "  - {tcp_pose: [0.3, -0.2, 0.5, 0, 3.14159, 0], image: a.png}\n"
+                          "  - {tcp_pose: [0.3, -0.2, 0.5, 0.1, 2.0, -0.4], image: b.png}\n"
+                          "  - {tcp_pose: [0.1, 0.2, 0.3, 0, 0, 0], image: c.png}\n";
+  const HandEyePairsFile file = LoadHandEyePairs(path_);
+  ASSERT_EQ(file.poses.size(), 3u);
+  EXPECT_LT(TranslationError(file.poses[1].X_BE, Pose({0.3, -0.2, 0.5}, {0.1, 2.0, -0.4})), 1e-15);
+  EXPECT_LT(RotationError(file.poses[1].X_BE, Pose({0.3, -0.2, 0.5}, {0.1, 2.0, -0.4})), 1e-12);
+  EXPECT_NEAR(file.poses[0].X_BE.rotation()(2, 2), -1.0, 1e-9);  // turned half round about y
+  EXPECT_TRUE(file.poses[2].X_BE.rotation().isIdentity());
+  EXPECT_FALSE(file.poses[2].joints.has_value());
+}
+
 TEST_F(PairsFile, BadFieldsAreNamed) {
   const std::string head = "intrinsics: {fx: 910, fy: 910, cx: 640, cy: 360}\nboard: {inner_corners: [9, 6], square: 0.02}\n";
   const std::string three = "poses:\n  - {joints: [0, -90, 90, 0, 90, 0], image: a.png}\n"
@@ -201,7 +226,7 @@ TEST_F(PairsFile, BadFieldsAreNamed) {
                             "  - {joints: [0, -80, 90, 0, 90, 0], image: c.png}\n";
   EXPECT_NE(ErrorOf(head + "poses:\n  - {joints: [0, -90, 90, 0, 90, 0], image: a.png}\n").find(":4: poses: need at least 3"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(head + three + "  - {image: d.png}\n").find(":7: poses[3]: give joints or flange (one of them), got neither"),
+  EXPECT_NE(ErrorOf(head + three + "  - {image: d.png}\n").find(":7: poses[3]: give one of joints, flange or tcp_pose, got 0"),
             std::string::npos);
   EXPECT_NE(ErrorOf(head + three + "  - {joints: [1, 2, 3], image: d.png}\n").find(":7: poses[3]: joints: expected a list of 6 numbers"),
             std::string::npos);
@@ -209,6 +234,9 @@ TEST_F(PairsFile, BadFieldsAreNamed) {
             std::string::npos);
   EXPECT_NE(ErrorOf("intrinsics: {fx: 910, fy: 910, cx: 640, cy: 360}\nboard: {inner_corners: [8, 6], square: 0.02}\n" + three)
                 .find(":2: chessboard: inner_corners must be one odd and one even"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(head + three + "  - {joints: [0, -90, 90, 0, 90, 0], tcp_pose: [0, 0, 0, 0, 0, 0], image: d.png}\n")
+                .find(":7: poses[3]: give one of joints, flange or tcp_pose, got 2"),
             std::string::npos);
   EXPECT_NE(ErrorOf(head + three + "extra: 1\n").find(":7: pairs file: unknown field 'extra'"), std::string::npos);
 }

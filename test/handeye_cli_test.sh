@@ -47,8 +47,9 @@ mv "$work/ok/view_03.png" "$work/ok/moved.png"
 status=0
 "$bin/unveil-handeye" --pairs "$work/ok/pairs.yaml" > /dev/null 2> "$work/missing.err" || status=$?
 [ "$status" -eq 2 ] || fail "a missing image gave exit $status"
-grep -q "view_03.png: cannot read the image (poses\[2\] of .*pairs.yaml)" "$work/missing.err" ||
+grep -q "view_03.png: cannot read the image: no such file (poses\[2\] of .*pairs.yaml)" "$work/missing.err" ||
   { cat "$work/missing.err"; fail "the missing image is not named"; }
+[ "$(wc -l < "$work/missing.err")" -eq 1 ] || { cat "$work/missing.err"; fail "the error is not one line"; }
 sed 's/square: 0.02/square: -1/' "$work/off/pairs.yaml" > "$work/bad.yaml"
 status=0
 "$bin/unveil-handeye" --pairs "$work/bad.yaml" > /dev/null 2> "$work/bad.err" || status=$?

@@ -1,6 +1,8 @@
 #include "lib/calibration/chessboard.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -10,6 +12,13 @@
 #include "lib/common/check.h"
 
 namespace unveil {
+namespace {
+
+// Grey levels between the board's black and white end squares below which
+// the view's corner order is not trusted.
+constexpr double kMinEndContrast = 40.0;
+
+}  // namespace
 
 void ChessboardSpec::Validate() const {
   UNVEIL_THROW_UNLESS(cols >= 3 && rows >= 3 && cols <= 100 && rows <= 100,
@@ -54,9 +63,11 @@ std::optional<ChessboardView> DetectChessboard(const cv::Mat& image, const Camer
     return std::nullopt;
   }
   const auto at = [&](int i, int j) -> cv::Point2f& { return corners[static_cast<std::size_t>(j * spec.cols + i)]; };
-  // The order: right-handed first (seen from the front, x to the right
-  // of y's direction turned by +90° in the image, whose y is down), then
-  // the first square black.
+  // The order. First right-handed: with the image's y down, dx × dy > 0
+  // when the board's z (x along a row, y down the columns) points away
+  // from the camera; else each row is reversed. Then the first square
+  // black: the two end squares (0, 0) and (cols, rows) differ in colour,
+  // and the list is reversed when the first is the lighter.
   const cv::Point2f dx = at(1, 0) - at(0, 0), dy = at(0, 1) - at(0, 0);
   if (dx.x * dy.y - dx.y * dy.x < 0.0f) {
     for (int j = 0; j < spec.rows; ++j) std::reverse(&at(0, j), &at(0, j) + spec.cols);
@@ -67,15 +78,28 @@ std::optional<ChessboardView> DetectChessboard(const cv::Mat& image, const Camer
   }
   const cv::Mat H = cv::findHomography(grid, corners);
   if (H.empty()) return std::nullopt;
+  // A square's mean grey over its middle third (a 5 x 5 sampling), or −1
+  // when part of it lies outside the image.
   const auto shade = [&](double i, double j) {
-    std::vector<cv::Point2f> in{cv::Point2f(static_cast<float>(i), static_cast<float>(j))}, out;
+    std::vector<cv::Point2f> in, out;
+    for (int a = -2; a <= 2; ++a) {
+      for (int b = -2; b <= 2; ++b) {
+        in.emplace_back(static_cast<float>(i + a / 12.0), static_cast<float>(j + b / 12.0));
+      }
+    }
     cv::perspectiveTransform(in, out, H);
-    const int x = static_cast<int>(std::lround(out[0].x)), y = static_cast<int>(std::lround(out[0].y));
-    if (x < 0 || y < 0 || x >= grey.cols || y >= grey.rows) return -1;
-    return static_cast<int>(grey.at<std::uint8_t>(y, x));
+    double sum = 0.0;
+    for (const cv::Point2f& p : out) {
+      const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
+      if (x < 0 || y < 0 || x >= grey.cols || y >= grey.rows) return -1.0;
+      sum += grey.at<std::uint8_t>(y, x);
+    }
+    return sum / static_cast<double>(out.size());
   };
-  const int first = shade(-0.5, -0.5), last = shade(spec.cols - 0.5, spec.rows - 0.5);
-  if (first < 0 || last < 0) return std::nullopt;  // the end squares out of the image
+  const double first = shade(-0.5, -0.5), last = shade(spec.cols - 0.5, spec.rows - 0.5);
+  // Either end square outside the image, or the two too alike to tell
+  // (glare, shadow): the order is not known, and the view is not used.
+  if (first < 0.0 || last < 0.0 || std::abs(first - last) < kMinEndContrast) return std::nullopt;
   if (first > last) std::reverse(corners.begin(), corners.end());
   std::vector<cv::Point3f> board;
   for (int j = 0; j < spec.rows; ++j) {

@@ -1,17 +1,20 @@
 #pragma once
 /// @file
 /// A chessboard calibration target: its pose in the camera from one colour
-/// image (OpenCV's corner finder, refined to sub-pixel, then the board's
-/// pose by solvePnP on the camera's intrinsics; the image is taken as
+/// image (OpenCV's sector-based corner finder, to sub-pixel, then the
+/// board's pose by solvePnP on the camera's intrinsics; the image is taken as
 /// undistorted, as a RealSense colour stream's is to within its model).
 ///
-/// The board's frame T: origin at the inner corner nearest the board's
-/// first square (row 0, column 0: black), x along the rows of corners, y
-/// along the columns, z into the board (x right, y down, seen from the
-/// front). OpenCV may list the corners from either end; a board whose
-/// squares per side are one odd and one even looks different turned half
-/// round, so the first square's colour in the image settles which end is
-/// first. Such a board is required.
+/// The board's frame T: x along the rows of `cols` corners, y along the
+/// columns of `rows` corners, z into the board, the origin at an inner
+/// corner next to a black corner square; of the two such, the one from
+/// which x, y and z into the board are right-handed: looking at the
+/// board's face with that black square at the top left, x runs to the right
+/// and y down (as ChessboardSpec::Image draws it). OpenCV may list the corners from either
+/// end; a board whose squares per side are one odd and one even looks
+/// different turned half round, so the colour of the first square in the
+/// image settles which end is first (the view is not used when the two end
+/// squares are too alike to tell). Such a board is required.
 
 #include <optional>
 #include <string>

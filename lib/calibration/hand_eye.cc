@@ -9,32 +9,13 @@
 
 #include <Eigen/Dense>
 
-#include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/vision/vpHandEyeCalibration.h>
 
 #include "lib/common/check.h"
+#include "lib/robot/visp_pose.h"
 
 namespace unveil {
 namespace {
-
-vpHomogeneousMatrix ToVisp(const Eigen::Isometry3d& X) {
-  vpHomogeneousMatrix M;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) M[r][c] = X.matrix()(r, c);
-  }
-  return M;
-}
-
-Eigen::Isometry3d FromVisp(const vpHomogeneousMatrix& M) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m(r, c) = M[r][c];
-  }
-  Eigen::Isometry3d X(m);
-  // Re-orthonormalise what ViSP's refinement left (to rounding).
-  X.linear() = Eigen::Quaterniond(X.rotation()).normalized().toRotationMatrix();
-  return X;
-}
 
 // Exp of a twist ξ = [ρ; φ] (a small motion, first order in ρ).
 Eigen::Isometry3d Exp(const Eigen::Matrix<double, 6, 1>& xi) {
@@ -81,13 +62,24 @@ void Refine(const std::vector<HandEyePair>& pairs, Eigen::Isometry3d* X_EC, Eige
                                         : Residuals(pairs, *X_EC, *X_BT * Exp(xi), lever);
       J.col(k) = (r_k - r) / h;
     }
-    const Eigen::Matrix<double, 12, 1> step = J.colPivHouseholderQr().solve(-r);
+    Eigen::Matrix<double, 12, 1> step = J.colPivHouseholderQr().solve(-r);
     if (!step.allFinite()) return;
-    const Eigen::Isometry3d X_EC_next = *X_EC * Exp(step.head<6>()), X_BT_next = *X_BT * Exp(step.tail<6>());
-    if (Residuals(pairs, X_EC_next, X_BT_next, lever).squaredNorm() > r.squaredNorm()) return;
-    *X_EC = X_EC_next;
-    *X_BT = X_BT_next;
-    if (step.norm() < 1e-12) return;
+    // The step, halved until it lowers the cost (at most 10 times).
+    bool lowered = false;
+    for (int halving = 0; halving < 10 && !lowered; ++halving, step *= 0.5) {
+      const Eigen::Isometry3d X_EC_next = *X_EC * Exp(step.head<6>()), X_BT_next = *X_BT * Exp(step.tail<6>());
+      if (Residuals(pairs, X_EC_next, X_BT_next, lever).squaredNorm() < r.squaredNorm()) {
+        *X_EC = X_EC_next;
+        *X_BT = X_BT_next;
+        lowered = true;
+      }
+    }
+    // Done when no step lowers it, or the step is below a nanometre (its
+    // rotations scaled to metres by the lever, as in the residuals).
+    Eigen::Matrix<double, 12, 1> scaled = step * 2.0;  // the last step tried
+    scaled.segment<3>(3) *= lever;
+    scaled.segment<3>(9) *= lever;
+    if (!lowered || scaled.norm() < 1e-9) return;
   }
 }
 
@@ -166,42 +158,46 @@ HandEyeResiduals MountResiduals(const std::vector<HandEyePair>& pairs, const Eig
 HandEyeResult CalibrateHandEye(const std::vector<HandEyePair>& pairs) {
   UNVEIL_THROW_UNLESS(pairs.size() >= 3, "hand-eye: need at least 3 pairs (flange pose, target pose), got "
                                              << pairs.size());
+  std::vector<vpHomogeneousMatrix> cMo, rMe;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    UNVEIL_THROW_UNLESS(pairs[i].X_BE.matrix().allFinite() && pairs[i].X_CT.matrix().allFinite(),
+                        "hand-eye: pair " << i + 1 << " holds a non-finite pose");
+    cMo.push_back(ToVisp(pairs[i].X_CT));
+    rMe.push_back(ToVisp(pairs[i].X_BE));
+  }
   // AX = XB determines X only if the flange's motions turn about two axes
-  // at least: find the widest angle between the axes of the motions from
-  // each pose to each other one that turns by more than a degree.
+  // at least: look for two motions (from one pose to another, each turning
+  // by more than a degree) whose axes are 5° or more apart.
   const double min_turn = 1.0 * M_PI / 180.0, min_axes_angle = 5.0 * M_PI / 180.0;
   std::vector<Eigen::Vector3d> axes;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    for (std::size_t j = i + 1; j < pairs.size(); ++j) {
-      const Eigen::AngleAxisd motion(pairs[i].X_BE.rotation().transpose() * pairs[j].X_BE.rotation());
-      if (motion.angle() > min_turn) axes.push_back(motion.axis());
-    }
-  }
   double widest = 0.0;
-  for (std::size_t i = 0; i < axes.size(); ++i) {
-    for (std::size_t j = i + 1; j < axes.size(); ++j) widest = std::max(widest, AxisAngleBetween(axes[i], axes[j]));
+  for (std::size_t i = 0; i < pairs.size() && widest < min_axes_angle; ++i) {
+    for (std::size_t j = i + 1; j < pairs.size() && widest < min_axes_angle; ++j) {
+      const Eigen::AngleAxisd motion(pairs[i].X_BE.rotation().transpose() * pairs[j].X_BE.rotation());
+      if (!(motion.angle() > min_turn)) continue;
+      for (const Eigen::Vector3d& axis : axes) widest = std::max(widest, AxisAngleBetween(axis, motion.axis()));
+      axes.push_back(motion.axis());
+    }
   }
   UNVEIL_THROW_UNLESS(widest >= min_axes_angle,
                       "hand-eye: the flange's motions between the "
                           << pairs.size() << " poses turn about one axis (the widest angle between their axes is "
                           << widest * 180.0 / M_PI
                           << "°, at least 5° needed): tilt the flange about two different axes");
-  std::vector<vpHomogeneousMatrix> cMo, rMe;
-  for (const HandEyePair& p : pairs) {
-    UNVEIL_THROW_UNLESS(p.X_BE.matrix().allFinite() && p.X_CT.matrix().allFinite(),
-                        "hand-eye: a pair holds a non-finite pose");
-    cMo.push_back(ToVisp(p.X_CT));
-    rMe.push_back(ToVisp(p.X_BE));
-  }
   vpHomogeneousMatrix eMc;
+  // ViSP: 0 solved, 1 its refinement did not converge in its iterations
+  // (the estimate stands: the refinement below takes it from there), −1
+  // a rank failure.
   int status = -1;
-  {
+  try {
     const QuietStdout quiet;
     status = vpHandEyeCalibration::calibrate(cMo, rMe, eMc);
+  } catch (const std::exception& e) {
+    UNVEIL_THROW_UNLESS(false, "hand-eye: ViSP's vpHandEyeCalibration failed on " << pairs.size()
+                                                                                   << " pairs: " << e.what());
   }
-  UNVEIL_THROW_UNLESS(status == 0, "hand-eye: ViSP's vpHandEyeCalibration failed (status " << status << ") on "
-                                                                                          << pairs.size()
-                                                                                          << " pairs");
+  UNVEIL_THROW_UNLESS(status == 0 || status == 1, "hand-eye: ViSP's vpHandEyeCalibration failed (status "
+                                                      << status << ") on " << pairs.size() << " pairs");
   HandEyeResult result;
   result.X_EC = FromVisp(eMc);
   UNVEIL_THROW_UNLESS(result.X_EC.matrix().allFinite(), "hand-eye: the solved mount is not finite");

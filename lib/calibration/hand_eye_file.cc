@@ -29,6 +29,13 @@ std::string PoseMap(const Eigen::Isometry3d& X) {
          ", rpy: " + List(RpyDegreesFromRotation(X.rotation()), "[%.4f, %.4f, %.4f]") + "}";
 }
 
+// A name as a YAML scalar that reads back as itself, whatever it holds.
+std::string Quoted(const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << text;
+  return e.c_str();
+}
+
 }  // namespace
 
 HandEyePairsFile LoadHandEyePairs(const std::string& path) {
@@ -43,9 +50,11 @@ HandEyePairsFile LoadHandEyePairs(const std::string& path) {
   file.intrinsics.fy = reader.Number(intrinsics["fy"], "intrinsics: fy");
   file.intrinsics.cx = reader.Number(intrinsics["cx"], "intrinsics: cx");
   file.intrinsics.cy = reader.Number(intrinsics["cy"], "intrinsics: cy");
-  UNVEIL_THROW_UNLESS(file.intrinsics.fx > 0.0 && file.intrinsics.fy > 0.0,
-                      reader.At(intrinsics) << ": intrinsics: fx and fy must be > 0, got " << file.intrinsics.fx
-                                            << ", " << file.intrinsics.fy);
+  try {
+    file.intrinsics.Validate();
+  } catch (const InputError& e) {
+    RethrowWithContext(e, reader.At(intrinsics) + ": ");
+  }
   const YAML::Node board = reader.Required(root, "board", "pairs file");
   reader.OnlyKeys(board, {"inner_corners", "square"}, "board");
   const YAML::Node corners = reader.Required(board, "inner_corners", "board");
@@ -64,7 +73,7 @@ HandEyePairsFile LoadHandEyePairs(const std::string& path) {
   try {
     file.board.Validate();
   } catch (const InputError& e) {
-    UNVEIL_THROW_UNLESS(false, reader.At(board) << ": " << e.what());
+    RethrowWithContext(e, reader.At(board) + ": ");
   }
   const YAML::Node poses = reader.Required(root, "poses", "pairs file");
   UNVEIL_THROW_UNLESS(poses.IsSequence(), reader.At(poses) << ": poses: expected a list");
@@ -73,20 +82,28 @@ HandEyePairsFile LoadHandEyePairs(const std::string& path) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const YAML::Node entry = poses[i];
     const std::string where = "poses[" + std::to_string(i) + "]";
-    reader.OnlyKeys(entry, {"joints", "flange", "image"}, where);
+    reader.OnlyKeys(entry, {"joints", "flange", "tcp_pose", "image"}, where);
     HandEyePose pose;
     pose.image = reader.Text(reader.Required(entry, "image", where), where + ": image");
     pose.image_path = (folder / pose.image).string();
-    const bool has_joints = entry["joints"].IsDefined(), has_flange = entry["flange"].IsDefined();
-    UNVEIL_THROW_UNLESS(has_joints != has_flange,
-                        reader.At(entry) << ": " << where << ": give joints or flange (one of them), got "
-                                         << (has_joints ? "both" : "neither"));
-    if (has_joints) {
+    const int given = static_cast<int>(entry["joints"].IsDefined()) + static_cast<int>(entry["flange"].IsDefined()) +
+                      static_cast<int>(entry["tcp_pose"].IsDefined());
+    UNVEIL_THROW_UNLESS(given == 1, reader.At(entry) << ": " << where
+                                                     << ": give one of joints, flange or tcp_pose, got " << given);
+    if (entry["joints"].IsDefined()) {
       const Eigen::Matrix<double, 6, 1> degrees = reader.Vector<6>(entry["joints"], where + ": joints");
       pose.joints = degrees * kDeg;
       pose.X_BE = FlangePose(arm, *pose.joints);
-    } else {
+    } else if (entry["flange"].IsDefined()) {
       pose.X_BE = reader.Pose(entry["flange"], where + ": flange");
+    } else {
+      // UR's [x, y, z, rx, ry, rz]: m, and a rotation vector in rad.
+      const Eigen::Matrix<double, 6, 1> tcp = reader.Vector<6>(entry["tcp_pose"], where + ": tcp_pose");
+      UNVEIL_THROW_UNLESS(tcp.head<3>().cwiseAbs().maxCoeff() <= 1000.0,
+                          reader.At(entry["tcp_pose"]) << ": " << where << ": tcp_pose: the position must be within 1 km");
+      const Eigen::Vector3d rotation = tcp.tail<3>();
+      pose.X_BE.translation() = tcp.head<3>();
+      if (rotation.norm() > 0.0) pose.X_BE.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
     }
     file.poses.push_back(pose);
   }
@@ -100,6 +117,10 @@ HandEyeFileResult CalibrateFromPairs(const HandEyePairsFile& file, const std::st
   std::vector<HandEyePair> pairs;
   for (std::size_t i = 0; i < file.poses.size(); ++i) {
     const HandEyePose& pose = file.poses[i];
+    // (Checked before imread, which would print a warning of its own.)
+    UNVEIL_THROW_UNLESS(std::filesystem::is_regular_file(pose.image_path),
+                        pose.image_path << ": cannot read the image: no such file (poses[" << i << "] of " << path
+                                        << ")");
     const cv::Mat image = cv::imread(pose.image_path, cv::IMREAD_COLOR);
     UNVEIL_THROW_UNLESS(!image.empty(), pose.image_path << ": cannot read the image (poses[" << i << "] of " << path
                                                         << ")");
@@ -127,9 +148,9 @@ void SaveHandEyePairs(const std::string& path, const HandEyePairsFile& pairs) {
       const Joints degrees = *pose.joints / kDeg;
       out << "  - {joints: [";
       for (int k = 0; k < 6; ++k) out << (k > 0 ? ", " : "") << YamlNumber(degrees[k]);
-      out << "], image: " << pose.image << "}\n";
+      out << "], image: " << Quoted(pose.image) << "}\n";
     } else {
-      out << "  - {flange: " << PoseMap(pose.X_BE) << ", image: " << pose.image << "}\n";
+      out << "  - {flange: " << PoseMap(pose.X_BE) << ", image: " << Quoted(pose.image) << "}\n";
     }
   }
   internal::WriteTextFile(path, out.str());  // (the tables' own writer: the same errors)
@@ -141,7 +162,7 @@ void SaveMountFile(const std::string& path, const Eigen::Isometry3d& X_EC, const
   out << "# the camera's mount on the flange (unveil-handeye): copy `camera` into a scene or experiment file\n";
   out << "camera:\n  mount: " << PoseMap(X_EC) << "   # m, degrees, in the flange frame\n";
   out << "calibration:\n";
-  out << "  pairs: " << pairs_path << "\n";
+  out << "  pairs: " << Quoted(pairs_path) << "\n";
   out << "  poses: " << poses << "\n";
   out << "  boards_found: " << boards_found << "\n";
   out << "  translation_rms_mm: " << FormatNumber(1e3 * residuals.translation_rms, 4) << "\n";

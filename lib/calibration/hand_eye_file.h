@@ -9,6 +9,9 @@
 ///     - {joints: [q1, ..., q6], image: view_01.png}    # degrees, as a scene's start_joints
 ///     - {flange: {position: [x, y, z], rpy: [r, p, y]}, image: view_02.png}
 ///                                    # or the flange in the arm's base: m, degrees
+///     - {tcp_pose: [x, y, z, rx, ry, rz], image: view_03.png}
+///                                    # or as UR's controller reports it (zero TCP offset):
+///                                    # m, a rotation vector in rad
 /// (image paths relative to the file). The result: the mount in the form a
 /// scene or experiment file takes it (lib/robot/robot_cell.h), and how well
 /// it fits,

@@ -7,6 +7,8 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 
+#include "lib/robot/visp_pose.h"
+
 namespace unveil {
 namespace {
 
@@ -17,14 +19,6 @@ Eigen::Isometry3d DhTransform(double theta, double d, double a, double alpha) {
   T.linear() << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca;
   T.translation() << a * ct, a * st, d;
   return T;
-}
-
-vpHomogeneousMatrix ToVisp(const Eigen::Isometry3d& X) {
-  vpHomogeneousMatrix M;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) M[r][c] = X.matrix()(r, c);
-  }
-  return M;
 }
 
 }  // namespace
