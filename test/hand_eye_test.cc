@@ -12,11 +12,14 @@
 
 #include "lib/calibration/hand_eye_file.h"
 #include "lib/common/check.h"
+#include "test/pose_errors.h"
 
 namespace unveil {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+using test::RotationError;
+using test::TranslationError;
 
 Eigen::Isometry3d Pose(const Eigen::Vector3d& t, const Eigen::Vector3d& rotation_vector) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -66,12 +69,6 @@ Bench Draw(int n, double tilt, double noise_m, double noise_rad, unsigned seed,
   return s;
 }
 
-double TranslationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return (a.translation() - b.translation()).norm();
-}
-double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
-}
 
 TEST(HandEye, RecoversAnExactMount) {
   const Bench s = Draw(8, 25 * kDeg, 0.0, 0.0, 1);

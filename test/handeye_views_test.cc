@@ -3,16 +3,21 @@
 // and the mount solved from the pairs (flange pose, board pose).
 #include "sim/handeye_views.h"
 
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "lib/calibration/hand_eye.h"
 #include "sim/raycast_camera.h"
 #include "sim/scene_file.h"
+#include "test/pose_errors.h"
 
 namespace unveil {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+using test::RotationError;
+using test::TranslationError;
 
 struct Cell {
   SceneDescription scene = LoadSceneFile(UNVEIL_DATA_DIR "/scenes/vine.yaml");
@@ -26,23 +31,28 @@ struct Cell {
   }();
 };
 
-// The pairs the arm `truth` takes: images rendered from its camera, its
-// flange pose from the joints (the mount plays no part in it).
-std::vector<HandEyePair> TakePairs(const Cell& cell, const Ur5eModel& truth, int poses, int* found) {
+// The scene's camera, every pixel, seeing the board alone.
+std::unique_ptr<RaycastCamera> BoardCamera(const Cell& cell) {
   SceneGeometry geometry;
   geometry.meshes.push_back(ChessboardMesh(cell.board, cell.X_WT));
   RaycastCameraParams params = cell.scene.camera;
   params.engine = RayEngine::kEmbree;
   params.stride = 1;
   params.threads = 1;
-  RaycastCamera camera(geometry, params);
+  return std::make_unique<RaycastCamera>(geometry, params);
+}
+
+// The pairs the arm `truth` takes: images rendered from its camera, its
+// flange pose from the joints (the mount plays no part in it).
+std::vector<HandEyePair> TakePairs(const Cell& cell, const Ur5eModel& truth, int poses, int* found) {
+  const std::unique_ptr<RaycastCamera> camera = BoardCamera(cell);
   HandEyeViewParams view_params;
   view_params.poses = poses;
   const std::vector<Joints> views = HandEyeViews(truth, cell.board, cell.X_WT, cell.scene.start_joints, view_params);
   std::vector<HandEyePair> pairs;
   *found = 0;
   for (const Joints& q : views) {
-    const RenderedFrame frame = camera.Render(CameraPose(truth, q));
+    const RenderedFrame frame = camera->Render(CameraPose(truth, q));
     const std::optional<ChessboardView> view = DetectChessboard(frame.bgr, frame.intrinsics, cell.board);
     if (!view) continue;
     ++*found;
@@ -52,24 +62,11 @@ std::vector<HandEyePair> TakePairs(const Cell& cell, const Ur5eModel& truth, int
   return pairs;
 }
 
-double TranslationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return (a.translation() - b.translation()).norm();
-}
-double RotationError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
-}
-
 // OpenCV lists a board's corners from either end; seen from above turned
 // by any angle about the camera's axis, the board is found at its pose.
 TEST(HandEyeViews, TheBoardTurnedAnyWayIsFoundAtItsPose) {
   const Cell cell;
-  SceneGeometry geometry;
-  geometry.meshes.push_back(ChessboardMesh(cell.board, cell.X_WT));
-  RaycastCameraParams params = cell.scene.camera;
-  params.engine = RayEngine::kEmbree;
-  params.stride = 1;
-  params.threads = 1;
-  RaycastCamera camera(geometry, params);
+  const std::unique_ptr<RaycastCamera> camera = BoardCamera(cell);
   const Eigen::Vector3d centre_W = cell.X_WT * Eigen::Vector3d(0.08, 0.05, 0.0);
   for (const double turn_deg : {0.0, 60.0, 90.0, 150.0, 180.0, 270.0}) {
     Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
@@ -77,7 +74,7 @@ TEST(HandEyeViews, TheBoardTurnedAnyWayIsFoundAtItsPose) {
                      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
                         .toRotationMatrix();  // looking down, turned about the vertical
     X_WC.translation() = centre_W + Eigen::Vector3d(0.0, 0.0, 0.35);
-    const RenderedFrame frame = camera.Render(X_WC);
+    const RenderedFrame frame = camera->Render(X_WC);
     const std::optional<ChessboardView> view = DetectChessboard(frame.bgr, frame.intrinsics, cell.board);
     ASSERT_TRUE(view.has_value()) << "turned " << turn_deg << "°";
     const Eigen::Isometry3d X_CT_true = X_WC.inverse() * cell.X_WT;
