@@ -48,7 +48,8 @@ int Run(const Flags& flags) {
   std::printf("mount: position [%.5f, %.5f, %.5f] m, rpy [%.4f, %.4f, %.4f] deg (flange frame)\n", t.x(), t.y(),
               t.z(), rpy.x(), rpy.y(), rpy.z());
   const HandEyeResiduals& r = result.residuals;
-  std::printf("the board in the base from each of %zu poses: within %.3f mm rms (max %.3f, %s), %.4f deg rms (max %.4f)\n",
+  std::printf("the board in the base from each of %zu poses: within %.3f mm rms (max %.3f, %s), "
+              "%.4f deg rms (max %.4f)\n",
               calibrated.used.size(), 1e3 * r.translation_rms, 1e3 * r.translation_max,
               file.poses[calibrated.used[static_cast<std::size_t>(
                              std::max_element(r.translation.begin(), r.translation.end()) - r.translation.begin())]]

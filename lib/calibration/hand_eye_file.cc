@@ -100,10 +100,13 @@ HandEyePairsFile LoadHandEyePairs(const std::string& path) {
       // UR's [x, y, z, rx, ry, rz]: m, and a rotation vector in rad.
       const Eigen::Matrix<double, 6, 1> tcp = reader.Vector<6>(entry["tcp_pose"], where + ": tcp_pose");
       UNVEIL_THROW_UNLESS(tcp.head<3>().cwiseAbs().maxCoeff() <= 1000.0,
-                          reader.At(entry["tcp_pose"]) << ": " << where << ": tcp_pose: the position must be within 1 km");
+                          reader.At(entry["tcp_pose"])
+                              << ": " << where << ": tcp_pose: the position must be within 1 km");
       const Eigen::Vector3d rotation = tcp.tail<3>();
       pose.X_BE.translation() = tcp.head<3>();
-      if (rotation.norm() > 0.0) pose.X_BE.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+      if (rotation.norm() > 0.0) {
+        pose.X_BE.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+      }
     }
     file.poses.push_back(pose);
   }
