@@ -101,11 +101,18 @@ whole_run() {
   replay run || return 1
   subset() { python3 "$(dirname "${BASH_SOURCE[0]}")/lcm_log_subset.py" "$work/$1.lcm" "$work/$2.lcm" \
                UNVEIL_CLOUD UNVEIL_ROBOT_STATE > /dev/null; }
-  if subset run servo && subset servo run; then  # the logger holds exactly the servo's input
+  # The same messages in the same order (a second receiver may interleave
+  # clouds and robot states otherwise under load, and a replay follows its
+  # log's order).
+  same_order() { python3 -c 'import sys; sys.path.insert(0, sys.argv[1]); from lcm_log_subset import read_log
+keep = ("UNVEIL_CLOUD", "UNVEIL_ROBOT_STATE")
+a, b = ([e for e in read_log(p) if e[0] in keep] for p in sys.argv[2:4])
+sys.exit(0 if a == b else 1)' "$(dirname "${BASH_SOURCE[0]}")" "$work/run.lcm" "$work/servo.lcm"; }
+  if subset run servo && subset servo run && same_order; then  # the logger holds exactly the servo's input, in order
     [ "$differing" -eq 0 ] ||
       { echo "FAIL: run.lcm holds the servo's whole input and replays to $differing differing twists"; return 1; }
   else
-    loss="$loss; lcm-logger: clouds and robot states ${got/ /, } of ${seen/ /, } the servo handled"
+    loss="$loss; lcm-logger: clouds and robot states ${got/ /, } of ${seen/ /, } the servo handled (or in another order)"
   fi
   logged=$(sed -n 's/^UNVEIL_TWIST: \([0-9]*\) of.*/\1/p' "$work/subset.out")
   echo "loss on the bus (reported, not judged): $loss; lcm-logger: twists $logged of $handled; the replay of its log: $compared compared, $differing differing"
