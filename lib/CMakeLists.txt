@@ -29,6 +29,7 @@ add_library(unveil
   robot/convex_distance.cc
   robot/ur5e_bodies.cc
   robot/robot_cell.cc
+  robot/ur_driver.cc
   safety/projection_qp.cc
   safety/voxel_map.cc
   safety/safety_filter.cc

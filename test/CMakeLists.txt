@@ -67,6 +67,7 @@ target_compile_definitions(replay_test PRIVATE UNVEIL_DATA_DIR="${PROJECT_SOURCE
 unveil_test(se3_test unveil_sim)
 unveil_test(ur5e_test unveil_sim)
 unveil_test(ur5e_bodies_test unveil)
+unveil_test(ur_driver_test unveil)
 unveil_test(convex_distance_test unveil)
 unveil_test(hand_eye_test unveil_calibration)
 unveil_test(rgbd_frame_stream_test unveil_perception)

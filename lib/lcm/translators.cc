@@ -1,5 +1,7 @@
 #include "lib/lcm/translators.h"
 
+#include "lib/lcm/twist_translator.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -118,6 +120,13 @@ template bool DecodeMessage(const void*, std::size_t, robot_state_t*, std::strin
 template bool DecodeMessage(const void*, std::size_t, servo_params_t*, std::string*);
 template bool DecodeMessage(const void*, std::size_t, servo_status_t*, std::string*);
 template bool DecodeMessage(const void*, std::size_t, twist_t*, std::string*);
+
+TwistVerdict ReceiveTwist(const void* data, std::size_t size, std::int64_t now_us, CommandWatchdog* watchdog,
+                          std::string* why) {
+  twist_t message;
+  if (!DecodeMessage(data, size, &message, why)) return TwistVerdict::kInvalid;
+  return watchdog->Offer(FromTwistMessage(message), message.utime, now_us, why);
+}
 
 labelled_cloud_t ToCloudMessage(const StampedCloud& c) {
   labelled_cloud_t m;

@@ -23,6 +23,7 @@
 #include "lib/perception/intrinsics.h"
 #include "lib/controller/types.h"
 #include "lib/perception/labelled_cloud.h"
+#include "lib/robot/command_watchdog.h"
 
 namespace unveil {
 
@@ -65,6 +66,14 @@ struct RobotState {
 };
 robot_state_t ToRobotStateMessage(const RobotState& state);
 std::optional<RobotState> FromRobotStateMessage(const robot_state_t& message, std::string* why);
+
+/// An UNVEIL_TWIST message as a robot receives it: decoded from `data` and
+/// offered to `watchdog` at the robot's clock `now_us`
+/// (lib/robot/command_watchdog.h). kInvalid, with `why`, for bytes that do
+/// not decode or a field that is not finite; kStale, with `why`, for a
+/// twist of a state older than the timeout.
+TwistVerdict ReceiveTwist(const void* data, std::size_t size, std::int64_t now_us, CommandWatchdog* watchdog,
+                          std::string* why);
 
 enum class ServoState { kWaiting, kReaching, kUnveiling, kSettled, kStopped };
 

@@ -18,7 +18,7 @@ SimNode::SimNode(lcm::LCM* bus, const SimNodeConfig& config)
                                              config.faults, config.depth_cleaning)),
       fault_rng_(config.fault_seed) {
   config.Validate();
-  timeout_steps_ = WholePeriods(config.command_timeout, 1.0 / config.control_rate);
+  watchdog_ = CommandWatchdog(UtimeOf(WholePeriods(config.command_timeout, 1.0 / config.control_rate)));
   delay_steps_ = PeriodsToCover(config.cloud_delay, 1.0 / config.control_rate);
   if (config.account_collisions) {
     arm_.MonitorCollisions(std::make_shared<const SceneCollision>(config.scene.geometry), config.scene.bodies);
@@ -141,34 +141,21 @@ void SimNode::FinishFrame() {
 }
 
 void SimNode::OnTwist(const lcm::ReceiveBuffer* buffer, const std::string&) {
-  twist_t message;
-  std::string why;
-  const bool decoded = DecodeMessage(buffer->data, buffer->data_size, &message, &why);
-  const auto twist = decoded ? FromTwistMessage(message) : std::nullopt;
-  if (!twist) {
-    ++counters_.bad_twists;
-    counters_.last_error = "UNVEIL_TWIST: " + (decoded ? std::string("a field is not finite") : why);
-    return;
-  }
-  // The twist's utime is the robot state it was computed from. A command for
-  // a state older than the timeout would move the arm as it was then.
   // Both clocks count whole microseconds (LCM's utime) of whole steps.
-  const std::int64_t age_us = utime() - message.utime;
-  if (!(age_us >= 0 && age_us <= UtimeOf(timeout_steps_))) {
-    ++counters_.stale_twists;
-    counters_.last_error = "UNVEIL_TWIST: computed for the state at utime " + std::to_string(message.utime) +
-                           ", " + std::to_string(static_cast<double>(age_us) * 1e-6) + " s ago: stale, not executed";
+  std::string why;
+  const TwistVerdict verdict = ReceiveTwist(buffer->data, buffer->data_size, utime(), &watchdog_, &why);
+  if (verdict == TwistVerdict::kAccepted) {
+    ++counters_.twists;
     return;
   }
-  ++counters_.twists;
-  command_ = *twist;
-  command_step_ = step_;
+  ++(verdict == TwistVerdict::kStale ? counters_.stale_twists : counters_.bad_twists);
+  counters_.last_error = std::string(kTwistChannel) + ": " + why;
 }
 
 void SimNode::Advance() {
   const double dt = 1.0 / config_.control_rate;
-  stopped_ = command_step_ < 0 || step_ - command_step_ > timeout_steps_;
-  executed_ = stopped_ ? Twist::Zero() : command_;
+  stopped_ = watchdog_.Stopped(utime());
+  executed_ = watchdog_.Command(utime());
   if (stopped_) ++counters_.stopped_steps;
   arm_.SetVelocity(executed_);
   qdot_ = arm_.command().qdot;

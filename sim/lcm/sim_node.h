@@ -33,6 +33,7 @@
 #include <unveil/labelled_cloud_t.hpp>
 
 #include "lib/loop/servo_loop.h"
+#include "lib/robot/command_watchdog.h"
 #include "sim/camera_sensor.h"
 #include "sim/scene_file.h"
 #include "sim/ur5e_robot.h"
@@ -161,11 +162,9 @@ class SimNode {
   std::unique_ptr<CameraSensor> camera_;  // the same camera and perception as the experiment's
   Joints qdot_{Joints::Zero()};
   long long step_{0};
-  Twist command_{Twist::Zero()};
   Twist executed_{Twist::Zero()};
   bool published_frame_{false};
-  long long command_step_{-1};  // the step of the last valid command, < 0: none
-  long long timeout_steps_{0};  // command_timeout in steps
+  CommandWatchdog watchdog_{0};  // command_timeout in whole steps, as µs
   long long delay_steps_{0};    // cloud_delay in steps
   bool stopped_{true};
   ObservedFrame first_, last_;
