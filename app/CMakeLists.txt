@@ -28,3 +28,6 @@ target_link_libraries(unveil-handeye PRIVATE unveil_calibration CLI11::CLI11 unv
 add_executable(unveil-make-handeye-views unveil_make_handeye_views.cc)
 target_link_libraries(unveil-make-handeye-views PRIVATE unveil_sim CLI11::CLI11 unveil_warnings)
 target_compile_definitions(unveil-make-handeye-views PRIVATE UNVEIL_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/data/scenes/vine.yaml")
+
+add_executable(unveil-ur-node unveil_ur_node.cc)
+target_link_libraries(unveil-ur-node PRIVATE unveil_ur CLI11::CLI11 unveil_warnings)

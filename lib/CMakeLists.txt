@@ -18,6 +18,7 @@ add_library(unveil
   common/yaml_reader.cc
   common/field_table.cc
   common/ticks.cc
+  common/byte_source.cc
   loop/settle_detector.cc
   loop/run_metrics.cc
   loop/step_record.cc
@@ -83,6 +84,10 @@ target_link_libraries(unveil_replay PUBLIC unveil_perception PRIVATE unveil_warn
 # The servo as an LCM node (unveil-servo): clouds and robot state in, twists and status out.
 add_library(unveil_servo servo/servo_node.cc servo/lcm_cloud_sensor.cc)
 target_link_libraries(unveil_servo PUBLIC unveil_lcm PRIVATE unveil_warnings)
+
+# unveil-ur's node: the UR5e driver between the bus and the bridge on ur_rtde.
+add_library(unveil_ur ur/ur_node.cc ur/bridge_records.cc)
+target_link_libraries(unveil_ur PUBLIC unveil_lcm PRIVATE unveil_warnings)
 
 # Offline replay of an LCM log of a run through the servo node.
 add_library(unveil_log_replay replay/lcm_log_replay.cc)

@@ -102,6 +102,9 @@ target_compile_definitions(vine_study_search_test PRIVATE UNVEIL_DATA_DIR="${PRO
 # The fault tests' bad messages, for the in-process loop and the two processes.
 add_library(unveil_bad_messages STATIC bad_messages.cc)
 target_link_libraries(unveil_bad_messages PUBLIC unveil_lcm PRIVATE unveil_warnings)
+add_executable(ur_twist_source ur_twist_source.cc)
+target_link_libraries(ur_twist_source PRIVATE unveil_lcm unveil_warnings)
+set_target_properties(ur_twist_source PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
 add_executable(lcm_bad_messages lcm_bad_messages.cc)
 target_link_libraries(lcm_bad_messages PRIVATE unveil_bad_messages unveil_warnings)
 set_target_properties(lcm_bad_messages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
@@ -221,6 +224,12 @@ add_test(NAME lcm_processes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_process
          $<TARGET_FILE:lcm_bad_messages>
          "${Java_JAVA_EXECUTABLE} -Djava.net.preferIPv4Stack=true -cp ${LCM_JAR}:${UNVEIL_TYPES_JAR}:${UNVEIL_DECODE_JAR}")
 set_tests_properties(lcm_processes PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+# unveil-ur against the ur_rtde stand-in: the stale-twist stop, the limits,
+# a protective stop, the dry run (docs/real-cell.md).
+add_test(NAME ur_driver_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ur_driver_process_test.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test ${CMAKE_BINARY_DIR}/test/ur_driver_process)
+set_tests_properties(ur_driver_process PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
 # build/test/lcm_soak --minutes 30; docs/robustness.md).

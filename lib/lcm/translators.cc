@@ -117,6 +117,7 @@ bool DecodeMessage(const void* data, std::size_t size, Message* message, std::st
 }
 template bool DecodeMessage(const void*, std::size_t, labelled_cloud_t*, std::string*);
 template bool DecodeMessage(const void*, std::size_t, robot_state_t*, std::string*);
+template bool DecodeMessage(const void*, std::size_t, robot_status_t*, std::string*);
 template bool DecodeMessage(const void*, std::size_t, servo_params_t*, std::string*);
 template bool DecodeMessage(const void*, std::size_t, servo_status_t*, std::string*);
 template bool DecodeMessage(const void*, std::size_t, twist_t*, std::string*);

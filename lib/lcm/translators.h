@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <unveil/labelled_cloud_t.hpp>
 #include <unveil/robot_state_t.hpp>
+#include <unveil/robot_status_t.hpp>
 #include <unveil/servo_params_t.hpp>
 #include <unveil/servo_status_t.hpp>
 #include <unveil/twist_t.hpp>
@@ -36,7 +37,7 @@ std::vector<char> Encode(const Message& message) {
 }
 
 /// Decodes `size` received bytes as one `Message` (labelled_cloud_t,
-/// robot_state_t, servo_params_t, servo_status_t or twist_t). False, with
+/// robot_state_t, robot_status_t, servo_params_t, servo_status_t or twist_t). False, with
 /// why, for bytes that are not exactly one: another type, too few or too many
 /// bytes, or a count the bytes cannot hold. The counts (a cloud's num_points,
 /// the lengths of a parameters message's strings) are checked before the

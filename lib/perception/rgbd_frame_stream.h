@@ -13,10 +13,10 @@
 /// where there is no return). A 848x480 frame is 2.0 MB.
 
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 
+#include "lib/common/byte_source.h"
 #include "lib/perception/rgbd_frame_file.h"
 
 namespace unveil {
@@ -33,11 +33,13 @@ struct StampedRgbdFrame {
 /// gave (at most n), 0 at the end.
 class RgbdFrameStreamReader {
  public:
-  using Read = std::function<std::size_t(char* buffer, std::size_t n)>;
+  using Read = ByteSource::Read;
   /// `name` is the stream's name in every error ("camera pipe").
-  RgbdFrameStreamReader(Read read, std::string name);
+  RgbdFrameStreamReader(Read read, std::string name) : source_(std::move(read), std::move(name)) {}
   /// A reader of a file descriptor (a pipe), retrying on EINTR.
-  static RgbdFrameStreamReader FromDescriptor(int fd, std::string name);
+  static RgbdFrameStreamReader FromDescriptor(int fd, std::string name) {
+    return RgbdFrameStreamReader(ByteSource::FromDescriptor(fd, std::move(name)));
+  }
   /// The next frame, or nothing when the stream ends between frames;
   /// InputError "NAME: frame N: ..." for a bad header or a stream that ends
   /// inside a frame.
@@ -45,11 +47,11 @@ class RgbdFrameStreamReader {
   std::int64_t frames_read() const { return frames_; }
 
  private:
+  explicit RgbdFrameStreamReader(ByteSource source) : source_(std::move(source)) {}
   // Fills n bytes; false when the stream ended before the first (if
   // `may_end`), InputError when it ended after it.
   bool Fill(char* buffer, std::size_t n, bool may_end, const char* what);
-  Read read_;
-  std::string name_;
+  ByteSource source_;
   std::int64_t frames_{0};
 };
 

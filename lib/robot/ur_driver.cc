@@ -64,6 +64,18 @@ UrCommand UrDriver::Step(const UrState& state) {
     ++counters_.stopped_steps;
     return command;
   };
+  if (!state.q.allFinite() || !state.qdot.allFinite() || (have_state_ && state.utime <= now_us_)) {
+    ++counters_.bad_states;
+    if (mode_ == UrDriverMode::kHalted) return stop(UrDriverMode::kHalted, "");
+    char why[160];
+    std::snprintf(why, sizeof(why), "a state that cannot be a measurement (utime %lld after %lld, %s)",
+                  static_cast<long long>(state.utime), static_cast<long long>(now_us_),
+                  state.q.allFinite() && state.qdot.allFinite() ? "finite" : "a value not finite");
+    return stop(UrDriverMode::kStopped, why);
+  }
+  // The robot's clock, which twists are judged by, runs on while halted.
+  now_us_ = state.utime;
+  have_state_ = true;
   if (mode_ == UrDriverMode::kHalted) return stop(UrDriverMode::kHalted, "");
   if (state.safety_mode != kUrSafetyNormal && state.safety_mode != kUrSafetyReduced) {
     return stop(UrDriverMode::kHalted, "halted by the arm's " + UrSafetyModeName(state.safety_mode) + " (safety mode " +
@@ -75,16 +87,6 @@ UrCommand UrDriver::Step(const UrState& state) {
                                            std::to_string(state.robot_mode) + ", running is " +
                                            std::to_string(kUrRobotModeRunning) + "): restart unveil-ur");
   }
-  if (!state.q.allFinite() || !state.qdot.allFinite() || (have_state_ && state.utime <= now_us_)) {
-    ++counters_.bad_states;
-    char why[160];
-    std::snprintf(why, sizeof(why), "a state that cannot be a measurement (utime %lld after %lld, %s)",
-                  static_cast<long long>(state.utime), static_cast<long long>(now_us_),
-                  state.q.allFinite() && state.qdot.allFinite() ? "finite" : "a value not finite");
-    return stop(UrDriverMode::kStopped, why);
-  }
-  now_us_ = state.utime;
-  have_state_ = true;
   if (watchdog_.Stopped(now_us_)) {
     return stop(UrDriverMode::kStopped, watchdog_.accepted_us() ? "no valid twist within the command timeout"
                                                                 : "no twist yet");
