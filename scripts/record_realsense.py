@@ -21,7 +21,7 @@ Then, with a camera on USB 3:
 
 The same recording code is tested without a camera through the SDK's software device
 (test/record_realsense_test.py, ctest record_realsense), which injects frames into the real
-SDK: scripts/realsense_venv.sh makes the test's virtual environment.
+SDK: scripts/python_venv.sh realsense DIR makes the test's virtual environment.
 """
 import argparse
 import os

@@ -22,7 +22,7 @@ nothing to the arm: the commands are computed and counted.
 
 Setup, once (ur_rtde is a PyPI wheel; Debian 12 packages neither it nor Python LCM bindings):
 
-  scripts/ur_venv.sh ~/.venvs/unveil-ur          # prints the venv's python
+  bash scripts/python_venv.sh ur ~/.venvs/unveil-ur     # prints the venv's python
   ~/.venvs/unveil-ur/bin/python scripts/unveil_ur.py --robot-ip ... --cell ...
 
 This bridge has not been run on an arm: it is tested against a stand-in for ur_rtde's two
@@ -38,6 +38,7 @@ import signal
 import struct
 import subprocess
 import sys
+import tempfile
 import time
 
 # lib/ur/bridge_records.h
@@ -66,7 +67,7 @@ def load_interfaces(stand_in):
         import rtde_control
         import rtde_receive
     except ImportError as e:
-        fail(f"{e.name} is not installed here: make the virtual environment with scripts/ur_venv.sh")
+        fail(f"{e.name} is not installed here: make the virtual environment with scripts/python_venv.sh ur DIR")
     return rtde_control.RTDEControlInterface, rtde_receive.RTDEReceiveInterface
 
 
@@ -148,11 +149,35 @@ def main():
     period = 1.0 / args.frequency
 
     control_class, receive_class = load_interfaces(args.stand_in)
-    node = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0)
-    receive = receive_class(args.robot_ip, args.frequency)
     control = None
-    if not args.dry_run:
-        control = control_class(args.robot_ip, args.frequency)
+    # ur_rtde prints its own line on a failed connection: it goes into ours.
+    said = tempfile.TemporaryFile()
+    saved_stderr = os.dup(2)
+    os.dup2(said.fileno(), 2)
+    try:
+        receive = receive_class(args.robot_ip, args.frequency)
+        if not args.dry_run:
+            control = control_class(args.robot_ip, args.frequency)
+        connect_error = None
+    except RuntimeError as e:
+        connect_error = str(e)
+    finally:
+        os.dup2(saved_stderr, 2)
+        os.close(saved_stderr)
+        said.seek(0)
+        printed = said.read().decode(errors="replace").strip()
+    if connect_error is not None:
+        fail(f"--robot-ip {args.robot_ip}: cannot connect to the arm: {connect_error}"
+             + (f" ({'; '.join(printed.splitlines())})" if printed else ""))
+    if printed:
+        print(printed, file=sys.stderr)
+    try:
+        node = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0)
+    except OSError as e:
+        if control is not None:
+            control.stopScript()
+        fail(f"cannot start {command[0]}: {e}")
+    if control is not None:
         # The robot stops its control script when not kicked at this rate.
         control.setWatchdog(max(1.0 / max(timeout, period), 1.0))
 
@@ -169,7 +194,10 @@ def main():
     def stop_arm():
         nonlocal arm_stopped
         if control is not None and not arm_stopped:
-            control.speedStop(args.deceleration)
+            try:
+                control.speedStop(args.deceleration)
+            except RuntimeError as e:  # the control script already stopped (a protective stop)
+                print(f"unveil-ur: speedStop: {e}", file=sys.stderr)
             counts["speedStop"] += 1
         arm_stopped = True
 

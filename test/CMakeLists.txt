@@ -231,6 +231,12 @@ add_test(NAME ur_driver_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ur_driv
          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/test ${CMAKE_BINARY_DIR}/test/ur_driver_process)
 set_tests_properties(ur_driver_process PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
+# The bridge's calls against the installed ur_rtde (PyPI; skipped with the
+# reason where it cannot be installed).
+add_test(NAME ur_rtde_api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ur_rtde_api_test.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ur-venv ${CMAKE_BINARY_DIR}/test/ur_rtde_api ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(ur_rtde_api PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
 # build/test/lcm_soak --minutes 30; docs/robustness.md).
 add_executable(lcm_soak lcm_soak.cc)

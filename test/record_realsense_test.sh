@@ -5,7 +5,7 @@
 # Usage: record_realsense_test.sh SOURCE_DIR VENV_DIR OUT_DIR UNVEIL_REPLAY
 set -uo pipefail
 src="$1" venv="$2" out="$3" replay="$4"
-if ! python=$(bash "$src/scripts/realsense_venv.sh" "$venv" 2>"$out.venv.err"); then
+if ! python=$(bash "$src/scripts/python_venv.sh" realsense "$venv" 2>"$out.venv.err"); then
   echo "SKIPPED: $(cat "$out.venv.err")"
   exit 77
 fi

@@ -56,8 +56,6 @@ def check_run(rows, calls, statuses, max_speed, timeout_us):
     for c in speeds:
         if not all(math.isfinite(v) and abs(v) <= max_speed * (1 + 1e-9) for v in c["qd"]):
             fail(f"speedJ over the limit {max_speed} rad/s or not finite at utime {c['utime']}: {c['qd']}")
-        if c["refused"]:
-            fail(f"speedJ sent while the arm was protective-stopped, at utime {c['utime']}")
     # The rule, on every row: moving exactly while the last twist was accepted within the timeout,
     # before the first state that was not normal.
     halted_from = next((i for i, r in enumerate(rows) if r["safety_mode"] not in (1, 2)), None)
@@ -96,12 +94,17 @@ def check_run(rows, calls, statuses, max_speed, timeout_us):
         fail("no speedStop after the protective stop")
     if between(calls, "speedJ", first, math.inf):
         fail(f"speedJ after the protective stop at utime {first}")
+    # The arm may stop between the state the bridge read and the command it sends (as a real one
+    # may): that speedJ is refused by the arm, and must answer a state from before the stop.
+    refused = [c for c in speeds if c["refused"]]
+    if len(refused) > 1:
+        fail(f"{len(refused)} speedJ refused by the protective-stopped arm; at most the one in flight may be")
     cleared = next((r for r in rows[halted_from:] if r["safety_mode"] == 1), None)
     if cleared is None:
         fail("the protective stop was never cleared on the stand-in: 'never resumed' was not tried")
     after = sum(1 for r in rows if r["utime"] >= cleared["utime"])
     print(f"protective stop at utime {first}: halted for the {len(rows) - halted_from} periods left, "
-          f"{after} of them after it was cleared")
+          f"{after} of them after it was cleared; {len(refused)} speedJ in flight refused by the arm")
     halted_statuses = [s for s in statuses if s["mode"] == 2 and "protective stop" in s["reason"]]
     if not halted_statuses:
         fail(f"no UNVEIL_ROBOT_STATUS saying halted by the protective stop among {len(statuses)} received")
