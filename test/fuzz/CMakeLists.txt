@@ -32,9 +32,10 @@ unveil_fuzz_target(mesh_file unveil_sim)
 unveil_fuzz_target(lcm_messages unveil_lcm)
 unveil_fuzz_target(lcm_log unveil_log_replay)
 unveil_fuzz_target(handeye_pairs unveil_calibration)
+unveil_fuzz_target(ur_states unveil_ur)
 
 # The seeds' writer (not run by ctest: its output is in corpus/, committed).
 add_executable(write_seeds write_seeds.cc)
-target_link_libraries(write_seeds PRIVATE unveil_perception unveil_calibration unveil_lcm pcl_common pcl_io unveil_warnings)
+target_link_libraries(write_seeds PRIVATE unveil_perception unveil_calibration unveil_lcm unveil_ur pcl_common pcl_io unveil_warnings)
 target_include_directories(write_seeds SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 set_target_properties(write_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)

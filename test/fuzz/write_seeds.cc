@@ -27,6 +27,7 @@
 #include "lib/perception/segmentation.h"
 #include "lib/perception/rgbd_frame_file.h"
 #include "lib/perception/rgbd_frame_stream.h"
+#include "lib/ur/bridge_records.h"
 #include "test/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;
@@ -111,6 +112,20 @@ int main(int argc, char** argv) {
   const StampedRgbdFrame stamped{frame, 1700000000000000, 1};
   Write(corpus / "rgbd_frame_stream" / "seed_two_frames", EncodeRgbdFrame(stamped) + EncodeRgbdFrame(stamped));
   Copy(data / "samples" / "frames" / "vine_000_intrinsics.yaml", corpus / "intrinsics_yaml" / "seed_vine.yaml");
+  // Three arm states on unveil-ur's pipe, the last one protective-stopped.
+  {
+    UrState state;
+    state.utime = 1700000000000000;
+    state.q << -1.8, -1.66, 1.68, -0.44, -2.71, 2.75;
+    state.qdot << 0.01, -0.02, 0.0, 0.05, 0.0, 0.1;
+    std::string pipe = EncodeUrState(state);
+    state.utime += 2000;
+    pipe += EncodeUrState(state);
+    state.utime += 2000;
+    state.safety_mode = kUrSafetyProtectiveStop;
+    pipe += EncodeUrState(state);
+    Write(corpus / "ur_states" / "seed_three_states", pipe);
+  }
 
   // Parameter files: the shipped ones and the writers' own.
   for (const char* name : {"paper_experiment.yaml", "paper_simulation.yaml"}) {

@@ -22,6 +22,12 @@ nbv_speed: 0.1
 nbv_gain: 2
 nbv_reached: 0.005
 nbv_min_improvement: 1
+nbv_map_radius: 0.12
+nbv_map_ooi_radius: 0.05
+nbv_map_ooi_weight: 30
+nbv_map_min_improvement: 30
+nbv_map_rays: 32
+nbv_oracle: false
 plus_memory: true
 plus_memory_voxel: 0.005
 plus_memory_sightings: 3
