@@ -117,9 +117,10 @@ void UrNode::PublishStatus(const UrState& state) {
   const UrDriverCounters& c = driver_.counters();
   robot_status_t m;
   m.utime = state.utime;
-  m.mode = static_cast<std::int8_t>(driver_.mode() == UrDriverMode::kMoving    ? robot_status_t::MOVING
-                                    : driver_.mode() == UrDriverMode::kStopped ? robot_status_t::STOPPED
-                                                                               : robot_status_t::HALTED);
+  // (+: the generated constants are declared, not defined: read their values.)
+  m.mode = driver_.mode() == UrDriverMode::kMoving    ? +robot_status_t::MOVING
+           : driver_.mode() == UrDriverMode::kStopped ? +robot_status_t::STOPPED
+                                                      : +robot_status_t::HALTED;
   m.dry_run = config_.dry_run ? 1 : 0;
   m.safety_mode = state.safety_mode;
   m.robot_mode = state.robot_mode;
