@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.h"
+#include "app/perception_flags.h"
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
@@ -37,9 +38,9 @@ namespace {
 struct Flags {
   std::string input, out;
   std::optional<std::string> roi, scene;
-  std::optional<double> roi_radius, voxel, depth_edge, min_depth, max_depth, frame_rate;
-  std::optional<int> stride;
-  std::optional<std::string> params, segmentation, write_clouds, controller, safety, safety_unknown;
+  std::optional<double> roi_radius, frame_rate;
+  unveil::PerceptionFlags perception;
+  std::optional<std::string> params, write_clouds, controller, safety, safety_unknown;
   bool skip_bad{false};
   bool quiet{false};
   bool realtime{false};
@@ -75,14 +76,7 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::RequireScoredViews(config.task, "unveil-replay");
   if (flags.roi_radius) config.task.reaching.roi_radius = *flags.roi_radius;
-  if (flags.segmentation) {
-    config.segmentation = unveil::LoadSegmentationParams(*flags.segmentation, config.segmentation, &config.cloud.cleaning);
-  }
-  if (flags.stride) config.cloud.stride = *flags.stride;
-  if (flags.voxel) config.cloud.voxel_leaf = *flags.voxel;
-  if (flags.depth_edge) config.cloud.cleaning.edge_ratio = *flags.depth_edge;
-  if (flags.min_depth) config.cloud.min_depth = *flags.min_depth;
-  if (flags.max_depth) config.cloud.max_depth = *flags.max_depth;
+  unveil::ApplyPerceptionFlags(flags.perception, &config.segmentation, &config.cloud);
   if (flags.frame_rate) config.frame_rate = *flags.frame_rate;
   if (flags.write_clouds) config.write_clouds_dir = *flags.write_clouds;
   config.skip_bad = flags.skip_bad;
@@ -91,12 +85,6 @@ unveil::ReplayConfig MakeConfig(const Flags& flags) {
   UNVEIL_THROW_UNLESS(std::isfinite(config.task.reaching.roi_radius) &&
                           config.task.reaching.roi_radius > 0.0,
                       "--roi-radius must be > 0, got " << config.task.reaching.roi_radius);
-  UNVEIL_THROW_UNLESS(config.cloud.stride >= 1, "--stride must be >= 1, got " << config.cloud.stride);
-  UNVEIL_THROW_UNLESS(config.cloud.voxel_leaf >= 0.0,
-                      "--voxel must be >= 0 m, got " << config.cloud.voxel_leaf);
-  UNVEIL_THROW_UNLESS(std::isfinite(config.cloud.cleaning.edge_ratio) && config.cloud.cleaning.edge_ratio >= 0.0 &&
-                          config.cloud.cleaning.edge_ratio < 1.0,
-                      "--depth-edge must be in [0, 1), got " << config.cloud.cleaning.edge_ratio);
   config.Validate();
   return config;
 }
@@ -171,15 +159,7 @@ int main(int argc, char** argv) {
   app.add_option("--params", flags.params,
                  "servo task parameters (YAML; default the paper's experiment, "
                  "data/params/paper_experiment.yaml)");
-  app.add_option("--segmentation", flags.segmentation,
-                 "red segmentation thresholds (YAML; default data/params/red_segmentation.yaml's)");
-  app.add_option("--stride", flags.stride, "RGB-D frames: keep every N-th pixel (default " + number(d.cloud.stride) + ", as the paper)");
-  app.add_option("--voxel", flags.voxel, "RGB-D frames: voxel-grid leaf (m; 0 = none)");
-  app.add_option("--depth-edge", flags.depth_edge,
-                 "RGB-D frames: drop the pixels at depth edges, where a 4-neighbour differs by more than this "
-                 "fraction of the depth (a real camera's flying pixels; 0 = off, the default)");
-  app.add_option("--min-depth", flags.min_depth, "RGB-D frames: nearest depth kept (m, " + number(d.cloud.min_depth) + ")");
-  app.add_option("--max-depth", flags.max_depth, "RGB-D frames: farthest depth kept (m, " + number(d.cloud.max_depth) + ")");
+  unveil::AddPerceptionFlags(app, &flags.perception, d.cloud, ", as the paper");
   app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, " + number(d.frame_rate) + ")");
   app.add_option("--write-clouds", flags.write_clouds,
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
