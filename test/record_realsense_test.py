@@ -7,55 +7,21 @@ import subprocess
 import sys
 
 import numpy as np
-import pyrealsense2 as rs
 from PIL import Image
 
 scripts, out, replay = sys.argv[1:4]
 sys.path.insert(0, scripts)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import record_realsense  # noqa: E402
+from realsense_software_device import SoftwareCamera  # noqa: E402
 
 W, H = 64, 48
 FX, FY, PPX, PPY = 50.0, 51.0, 31.5, 23.5
 DEPTH_SCALE = 0.001
 
 
-def video_stream(kind, uid, bpp, fmt, intrinsics):
-    s = rs.video_stream()
-    s.type, s.index, s.uid = kind, 0, uid
-    s.width, s.height, s.fps, s.bpp, s.fmt = W, H, 30, bpp, fmt
-    s.intrinsics = intrinsics
-    return s
-
-
-def frame(profile, pixels, bpp, number):
-    f = rs.software_video_frame()
-    f.pixels = pixels.tobytes()
-    f.bpp, f.stride = bpp, W * bpp
-    f.timestamp, f.domain, f.frame_number = number * 33.3, rs.timestamp_domain.hardware_clock, number
-    f.profile = profile.as_video_stream_profile()
-    return f
-
-
 def main():
-    intrinsics = rs.intrinsics()
-    intrinsics.width, intrinsics.height = W, H
-    intrinsics.fx, intrinsics.fy, intrinsics.ppx, intrinsics.ppy = FX, FY, PPX, PPY
-    intrinsics.model, intrinsics.coeffs = rs.distortion.none, [0.0] * 5
-    device = rs.software_device()
-    depth_sensor, color_sensor = device.add_sensor("Depth"), device.add_sensor("Color")
-    depth_profile = depth_sensor.add_video_stream(video_stream(rs.stream.depth, 0, 2, rs.format.z16, intrinsics))
-    color_profile = color_sensor.add_video_stream(video_stream(rs.stream.color, 1, 3, rs.format.bgr8, intrinsics))
-    depth_sensor.add_read_only_option(rs.option.depth_units, DEPTH_SCALE)
-    identity = rs.extrinsics()
-    identity.rotation, identity.translation = [1, 0, 0, 0, 1, 0, 0, 0, 1], [0, 0, 0]
-    depth_profile.register_extrinsics_to(color_profile, identity)
-    device.create_matcher(rs.matchers.default)
-    syncer = rs.syncer()
-    depth_sensor.open(depth_profile)
-    color_sensor.open(color_profile)
-    depth_sensor.start(syncer)
-    color_sensor.start(syncer)
-
+    camera = SoftwareCamera(W, H, 30, FX, FY, PPX, PPY, DEPTH_SCALE)
     recorder = record_realsense.Recorder(out, DEPTH_SCALE)
     rng = np.random.RandomState(7)
     injected = []
@@ -64,9 +30,8 @@ def main():
         depth = (800 + (np.arange(W)[None, :] * 3 + np.arange(H)[:, None])).astype(np.uint16)
         depth[10:20, 20 + number:30 + number] = 600
         bgr = rng.randint(0, 256, (H, W, 3)).astype(np.uint8)
-        depth_sensor.on_video_frame(frame(depth_profile, depth, 2, number))
-        color_sensor.on_video_frame(frame(color_profile, bgr, 3, number))
-        frameset = syncer.wait_for_frames(5000)
+        camera.inject(number, depth, bgr, number * 33.3)
+        frameset = camera.syncer.wait_for_frames(5000)
         if recorder.write(frameset) is not None:
             injected.append((depth, bgr))
     assert recorder.count >= 3, f"only {recorder.count} of 6 framesets had colour and depth"
