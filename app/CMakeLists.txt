@@ -31,3 +31,6 @@ target_compile_definitions(unveil-make-handeye-views PRIVATE UNVEIL_DEFAULT_SCEN
 
 add_executable(unveil-ur-node unveil_ur_node.cc)
 target_link_libraries(unveil-ur-node PRIVATE unveil_ur CLI11::CLI11 unveil_warnings)
+
+add_executable(unveil-camera-node unveil_camera_node.cc)
+target_link_libraries(unveil-camera-node PRIVATE unveil_camera_node CLI11::CLI11 unveil_warnings)

@@ -30,12 +30,7 @@ int Run(const Flags& flags) {
   using namespace unveil;
   const SceneDescription scene = LoadSceneFile(flags.scene);
   Ur5eModel truth = RobotOf(scene);
-  if (flags.true_mount) {
-    const std::vector<double>& m = *flags.true_mount;
-    truth.X_EC = Eigen::Isometry3d::Identity();
-    truth.X_EC.translation() << m[0], m[1], m[2];
-    truth.X_EC.linear() = RotationFromRpyDegrees({m[3], m[4], m[5]});
-  }
+  if (flags.true_mount) truth.X_EC = PoseFromXyzRpyDegrees(*flags.true_mount, "--true-mount");
   ChessboardSpec board;
   board.cols = flags.inner_corners[0];
   board.rows = flags.inner_corners[1];

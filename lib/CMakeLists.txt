@@ -89,6 +89,10 @@ target_link_libraries(unveil_servo PUBLIC unveil_lcm PRIVATE unveil_warnings)
 add_library(unveil_ur ur/ur_node.cc ur/bridge_records.cc)
 target_link_libraries(unveil_ur PUBLIC unveil_lcm PRIVATE unveil_warnings)
 
+# unveil-camera-node: a camera's frames through perception onto the bus.
+add_library(unveil_camera_node camera/camera_node.cc)
+target_link_libraries(unveil_camera_node PUBLIC unveil_perception unveil_lcm PRIVATE unveil_warnings)
+
 # Offline replay of an LCM log of a run through the servo node.
 add_library(unveil_log_replay replay/lcm_log_replay.cc)
 target_link_libraries(unveil_log_replay PUBLIC unveil_servo PRIVATE unveil_warnings)

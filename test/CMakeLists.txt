@@ -238,6 +238,12 @@ add_test(NAME ur_rtde_api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ur_rtde_api_t
          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ur-venv ${CMAKE_BINARY_DIR}/test/ur_rtde_api ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(ur_rtde_api PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# unveil-camera through the RealSense SDK's software device: live at 30 and
+# 15 Hz (latency, loss) and a recording played back (each point at its pixel).
+add_test(NAME unveil_camera COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unveil_camera_test.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/realsense-venv ${CMAKE_BINARY_DIR}/test/unveil_camera ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(unveil_camera PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
 # build/test/lcm_soak --minutes 30; docs/robustness.md).
 add_executable(lcm_soak lcm_soak.cc)

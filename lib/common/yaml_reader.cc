@@ -81,4 +81,15 @@ Eigen::Vector3d RpyDegreesFromRotation(const Eigen::Matrix3d& R) {
   return Eigen::Vector3d(roll, pitch, yaw) / kDeg;
 }
 
+Eigen::Isometry3d PoseFromXyzRpyDegrees(const std::vector<double>& values, const std::string& flag) {
+  bool finite = values.size() == 6;
+  for (const double v : values) finite = finite && std::isfinite(v);
+  UNVEIL_THROW_UNLESS(finite, flag << " must be six finite numbers, x y z (m) roll pitch yaw (degrees), got "
+                                   << values.size() << " values");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << values[0], values[1], values[2];
+  X.linear() = RotationFromRpyDegrees({values[3], values[4], values[5]});
+  return X;
+}
+
 }  // namespace unveil

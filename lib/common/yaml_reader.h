@@ -99,5 +99,9 @@ struct YamlReader {
 Eigen::Matrix3d RotationFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
 /// Its inverse: the rpy (degrees) of R, pitch in [−90°, 90°] (at ±90°, roll 0).
 Eigen::Vector3d RpyDegreesFromRotation(const Eigen::Matrix3d& R);
+/// The pose of six numbers x, y, z (m), roll, pitch, yaw (degrees), as a
+/// command line gives them; InputError naming `flag` unless there are six,
+/// all finite.
+Eigen::Isometry3d PoseFromXyzRpyDegrees(const std::vector<double>& values, const std::string& flag);
 
 }  // namespace unveil

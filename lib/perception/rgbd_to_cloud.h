@@ -11,6 +11,9 @@
 
 namespace unveil {
 
+/// The paper's cloud: every 5th pixel of the image in u and v.
+inline constexpr int kPaperStride = 5;
+
 struct CloudOptions {
   double min_depth{0.1};  ///< m; nearer pixels are dropped
   double max_depth{3.0};  ///< m; farther pixels are dropped

@@ -33,9 +33,9 @@ struct ReplayConfig {
   Eigen::Vector3d roi_center_C{0.0, 0.0, 0.5};  ///< p_r, camera frame (m)
   UnveilTaskParams task{UnveilTaskParams::PaperExperiment()};
   SegmentationParams segmentation;
-  CloudOptions cloud = [] {  ///< for RGB-D frames; stride 5 as the paper
+  CloudOptions cloud = [] {  ///< for RGB-D frames; the paper's stride
     CloudOptions c;
-    c.stride = 5;
+    c.stride = kPaperStride;
     return c;
   }();
   double frame_rate{kCameraRate};    ///< Hz: clouds per second of control loop
