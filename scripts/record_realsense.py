@@ -12,16 +12,21 @@ order is time order.
 
 Setup, once (pyrealsense2 is the SDK's own wheel on PyPI; Debian 12 packages no librealsense):
 
-  python3 -m venv ~/.venvs/unveil-realsense        # Debian: apt install python3-venv
-  ~/.venvs/unveil-realsense/bin/pip install pyrealsense2 numpy pillow
+  bash scripts/python_venv.sh realsense ~/.venvs/unveil-realsense
 
 Then, with a camera on USB 3:
 
   ~/.venvs/unveil-realsense/bin/python scripts/record_realsense.py --out out/rec --frames 100
 
+or, to convert a recording of the RealSense Viewer or the SDK's recorder (.bag, or .db3 of SDK 2.56
+and later) to frame files, every frameset of it:
+
+  ~/.venvs/unveil-realsense/bin/python scripts/record_realsense.py --bag rec.db3 --out out/rec
+
 The same recording code is tested without a camera through the SDK's software device
 (test/record_realsense_test.py, ctest record_realsense), which injects frames into the real
-SDK: scripts/python_venv.sh realsense DIR makes the test's virtual environment.
+SDK and records them with its recorder: scripts/python_venv.sh realsense DIR makes the test's
+virtual environment.
 """
 import argparse
 import os
@@ -35,8 +40,8 @@ def fail(message):
 
 try:
     import numpy as np
-    import pyrealsense2 as rs
     from PIL import Image
+    from realsense_frames import Aligner, RealSenseError, open_pipeline
 except ImportError as e:  # pragma: no cover - depends on the environment
     fail(f"{e.name} is not installed here; see this script's docstring for its virtual environment")
 
@@ -54,29 +59,20 @@ class Recorder:
     def __init__(self, out_dir, depth_scale):
         self.out_dir = out_dir
         self.depth_scale = float(depth_scale)
-        self.align = rs.align(rs.stream.color)
+        self.aligned = Aligner()
         self.count = 0
         os.makedirs(out_dir, exist_ok=True)
 
     def write(self, frameset):
         """Writes one frameset; returns the frame's name, or None when it lacks colour or depth."""
-        aligned = self.align.process(frameset)
-        color, depth = aligned.get_color_frame(), aligned.get_depth_frame()
-        if not color or not depth:
+        try:
+            frame = self.aligned(frameset)
+        except RealSenseError as e:
+            fail(str(e))
+        if frame is None:
             return None
-        fmt = color.get_profile().format()
-        pixels = np.asanyarray(color.get_data())
-        if fmt == rs.format.bgr8:
-            rgb = pixels[:, :, ::-1]
-        elif fmt == rs.format.rgb8:
-            rgb = pixels
-        else:
-            fail(f"the colour stream is {fmt}; record it as rgb8 or bgr8")
-        depth_units = np.asanyarray(depth.get_data()).astype(np.uint16)
-        if depth_units.shape != rgb.shape[:2]:
-            fail(f"the aligned depth is {depth_units.shape[1]}x{depth_units.shape[0]} but the colour is "
-                 f"{rgb.shape[1]}x{rgb.shape[0]}")
-        intrinsics = color.get_profile().as_video_stream_profile().get_intrinsics()
+        bgr, depth_units, intrinsics, _ = frame
+        rgb = bgr[:, :, ::-1]
         name = f"frame_{self.count:06d}"
         base = os.path.join(self.out_dir, name)
         try:
@@ -90,24 +86,24 @@ class Recorder:
         return name
 
 
-def record_camera(args):
-    pipeline = rs.pipeline()
-    config = rs.config()
-    if args.serial:
-        config.enable_device(args.serial)
-    config.enable_stream(rs.stream.color, args.width, args.height, rs.format.bgr8, args.fps)
-    config.enable_stream(rs.stream.depth, args.depth_width, args.depth_height, rs.format.z16, args.fps)
+def record(args):
     try:
-        profile = pipeline.start(config)
-    except RuntimeError as e:
-        fail(f"cannot start the camera: {e}")
+        pipeline, depth_scale = open_pipeline(args.bag, args.serial, (args.width, args.height),
+                                              (args.depth_width, args.depth_height), args.fps)
+    except RealSenseError as e:
+        fail(str(e))
     try:
-        depth_scale = profile.get_device().first_depth_sensor().get_depth_scale()
         recorder = Recorder(args.out, depth_scale)
-        for _ in range(args.skip):  # auto-exposure settles
+        for _ in range(0 if args.bag else args.skip):  # auto-exposure settles
             pipeline.wait_for_frames()
-        while recorder.count < args.frames:
-            recorder.write(pipeline.wait_for_frames())
+        while args.frames is None or recorder.count < args.frames:
+            try:
+                frameset = pipeline.wait_for_frames(5000)
+            except RuntimeError:
+                if args.bag:
+                    break  # the end of the recording
+                fail("no frames from the camera for 5 s")
+            recorder.write(frameset)
     finally:
         pipeline.stop()
     print(f"record_realsense: wrote {recorder.count} frames to {args.out} (depth_scale {depth_scale} m)")
@@ -116,7 +112,8 @@ def record_camera(args):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", required=True, help="the folder of the frames")
-    parser.add_argument("--frames", type=int, default=30, help="framesets to write (default 30)")
+    parser.add_argument("--frames", type=int, help="framesets to write (default 30 from a camera, all of a --bag)")
+    parser.add_argument("--bag", help="convert this recording (.bag or .db3) instead of recording a camera")
     parser.add_argument("--width", type=int, default=1280, help="colour width (default 1280)")
     parser.add_argument("--height", type=int, default=720, help="colour height (default 720)")
     parser.add_argument("--depth-width", type=int, default=848, help="depth width (default 848)")
@@ -125,9 +122,11 @@ def main():
     parser.add_argument("--skip", type=int, default=30, help="framesets dropped first, for auto-exposure")
     parser.add_argument("--serial", help="the camera's serial number, when several are connected")
     args = parser.parse_args()
-    if args.frames < 1:
+    if args.frames is None and not args.bag:
+        args.frames = 30
+    if args.frames is not None and args.frames < 1:
         fail(f"--frames must be >= 1, got {args.frames}")
-    record_camera(args)
+    record(args)
 
 
 if __name__ == "__main__":

@@ -41,8 +41,8 @@ import sys
 import time
 
 try:
-    import numpy as np
     import pyrealsense2 as rs
+    from realsense_frames import Aligner, RealSenseError, open_pipeline
 except ImportError as e:  # pragma: no cover - depends on the environment
     print(f"unveil-camera: {e.name} is not installed here: make the virtual environment with "
           "scripts/python_venv.sh realsense DIR", file=sys.stderr)
@@ -69,8 +69,7 @@ class Streamer:
     def __init__(self, pipe, depth_scale, filters=(), restamp=False):
         self.pipe = pipe
         self.depth_scale = float(depth_scale)
-        self.align = rs.align(rs.stream.color)
-        self.filters = [self._filter(name) for name in filters]
+        self.aligned = Aligner(self._filter(name) for name in filters)
         self.restamp = restamp
         self.sent = 0
         self.said_domain = False
@@ -94,26 +93,17 @@ class Streamer:
 
     def send(self, frameset):
         """Writes one frameset; False when it lacks colour or depth (the SDK's syncer may give one alone)."""
-        aligned = self.align.process(frameset)
-        color, depth = aligned.get_color_frame(), aligned.get_depth_frame()
-        if not color or not depth:
+        try:
+            frame = self.aligned(frameset)
+        except RealSenseError as e:
+            fail(str(e))
+        if frame is None:
             return False
-        for f in self.filters:
-            depth = f.process(depth)
-        k = color.profile.as_video_stream_profile().intrinsics
-        fmt = color.profile.format()
-        pixels = np.asanyarray(color.get_data())
-        if fmt == rs.format.rgb8:
-            pixels = pixels[:, :, ::-1]
-        elif fmt != rs.format.bgr8:
-            fail(f"the colour stream is {fmt}; unveil takes bgr8 or rgb8")
-        depth_pixels = np.asanyarray(depth.get_data())
-        h, w = pixels.shape[:2]
-        if depth_pixels.shape != (h, w) or depth_pixels.dtype != np.uint16:
-            fail(f"the aligned depth is {depth_pixels.shape} {depth_pixels.dtype}, the colour {w}x{h}")
+        bgr, depth, k, color = frame
+        h, w = depth.shape
         header = HEADER.pack(b"UVRF", 1, self.utime_of(color), color.get_frame_number(), w, h, k.fx, k.fy, k.ppx,
                              k.ppy, self.depth_scale, 0, 0)
-        self.pipe.write(header + np.ascontiguousarray(pixels).tobytes() + np.ascontiguousarray(depth_pixels).tobytes())
+        self.pipe.write(header + bgr.tobytes() + depth.tobytes())
         self.sent += 1
         return True
 
@@ -162,25 +152,11 @@ def main():
             fail(f"--filters: '{f}' is not one of {', '.join(FILTERS)}")
     filters.sort(key=FILTERS.index)
 
-    config = rs.config()
-    if args.bag:
-        if not os.path.isfile(args.bag):
-            fail(f"--bag {args.bag}: no such file")
-        config.enable_device_from_file(args.bag, repeat_playback=False)
-    else:
-        if args.serial:
-            config.enable_device(args.serial)
-        config.enable_stream(rs.stream.depth, args.width, args.height, rs.format.z16, args.fps)
-        config.enable_stream(rs.stream.color, args.width, args.height, rs.format.bgr8, args.fps)
-    pipeline = rs.pipeline()
     try:
-        profile = pipeline.start(config)
-    except RuntimeError as e:
-        fail(f"{'--bag ' + args.bag if args.bag else 'the camera'}: {e}")
-    device = profile.get_device()
-    if args.bag:
-        device.as_playback().set_real_time(args.real_time)
-    depth_scale = device.first_depth_sensor().get_depth_scale()
+        pipeline, depth_scale = open_pipeline(args.bag, args.serial, (args.width, args.height),
+                                              (args.width, args.height), args.fps, args.real_time)
+    except RealSenseError as e:
+        fail(str(e))
     node = start_node(find_node(args.node), node_flags)
     streamer = Streamer(node.stdin, depth_scale, filters, restamp=bool(args.bag) and not args.keep_time)
     stopping = []

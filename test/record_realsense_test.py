@@ -73,6 +73,35 @@ def main():
     assert len(set(zip(u, v))) == len(u), "two points on one pixel"
     print(f"record_realsense: ok, {recorder.count} framesets recorded through the software device, "
           f"{len(u)} points of frame 0 read back by unveil-replay at their pixels")
+    convert_recording()
+
+
+def convert_recording():
+    """A recording of the SDK's recorder (.db3) converted to frame files by record_realsense.py --bag:
+    every recorded frameset, the colour exactly as injected."""
+    path = out + "_recording.db3"
+    camera = SoftwareCamera(W, H, 30, FX, FY, PPX, PPY, DEPTH_SCALE, record=path)
+    rng = np.random.RandomState(8)
+    injected = []
+    for number in range(8):
+        depth = np.full((H, W), 700 + number, np.uint16)
+        bgr = rng.randint(0, 256, (H, W, 3)).astype(np.uint8)
+        camera.inject(number, depth, bgr, number * 33.3)
+        camera.syncer.try_wait_for_frames(0)
+        injected.append(bgr)
+    camera.close()
+    del camera
+    converted = out + "_converted"
+    r = subprocess.run([sys.executable, os.path.join(scripts, "record_realsense.py"), "--bag", path, "--out",
+                        converted], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    names = sorted(n for n in os.listdir(converted) if n.endswith("_color.png"))
+    assert len(names) == len(injected), f"{len(names)} of the {len(injected)} recorded framesets converted"
+    for name, bgr in zip(names, injected):
+        rgb = np.asarray(Image.open(os.path.join(converted, name)))
+        assert (rgb == bgr[:, :, ::-1]).all(), f"{name} differs from the injected colour"
+    print(f"record_realsense --bag: {len(names)} of {len(injected)} recorded framesets converted, "
+          f"the colour exactly as injected")
 
 
 def read_pcd(path):
