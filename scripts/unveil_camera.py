@@ -38,6 +38,7 @@ import signal
 import struct
 import subprocess
 import sys
+import threading
 import time
 
 try:
@@ -122,10 +123,30 @@ def find_node(given):
 
 
 def start_node(node, node_flags):
+    """The node, once it says it is ready (its start would otherwise delay the first frames, and a
+    camera drops those that come meanwhile); its messages are passed on to stderr."""
     try:
-        return subprocess.Popen([node, *node_flags], stdin=subprocess.PIPE, bufsize=0)
+        proc = subprocess.Popen([node, *node_flags], stdin=subprocess.PIPE, stderr=subprocess.PIPE, bufsize=0)
     except OSError as e:
         fail(f"cannot start {node}: {e}")
+    ready = threading.Event()
+
+    def forward():
+        for line in iter(proc.stderr.readline, b""):
+            text = line.decode(errors="replace")
+            sys.stderr.write(text)
+            sys.stderr.flush()
+            if "unveil-camera-node: ready" in text:
+                ready.set()
+        ready.set()  # ended before it was ready: the wait below returns, the exit status tells
+
+    forwarder = threading.Thread(target=forward, daemon=True)
+    forwarder.start()
+    ready.wait(60)
+    if proc.poll() is not None:
+        forwarder.join(5)
+        fail(f"{node} ended before it was ready (exit status {proc.returncode})")
+    return proc, forwarder
 
 
 def main():
@@ -152,12 +173,14 @@ def main():
             fail(f"--filters: '{f}' is not one of {', '.join(FILTERS)}")
     filters.sort(key=FILTERS.index)
 
+    node, forwarder = start_node(find_node(args.node), node_flags)
     try:
         pipeline, depth_scale = open_pipeline(args.bag, args.serial, (args.width, args.height),
                                               (args.width, args.height), args.fps, args.real_time)
     except RealSenseError as e:
+        node.stdin.close()
+        node.wait()
         fail(str(e))
-    node = start_node(find_node(args.node), node_flags)
     streamer = Streamer(node.stdin, depth_scale, filters, restamp=bool(args.bag) and not args.keep_time)
     stopping = []
     signal.signal(signal.SIGINT, lambda *_: stopping.append(1))
@@ -181,6 +204,7 @@ def main():
         except BrokenPipeError:
             pass
         node.wait()
+        forwarder.join(5)
     print(f"unveil-camera: {streamer.sent} frames sent; the node exited with {node.returncode}", file=sys.stderr)
     return 0 if node.returncode == 0 else 1
 

@@ -245,6 +245,12 @@ add_test(NAME unveil_camera COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unveil_came
          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/realsense-venv ${CMAKE_BINARY_DIR}/test/unveil_camera ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(unveil_camera PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 
+# scripts/run_cell.sh with its stand-ins: a recording for the camera, the
+# ur_rtde stand-in for the arm, the servo between them.
+add_test(NAME cell_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cell_script_test.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/realsense-venv ${CMAKE_BINARY_DIR}/test/cell_script ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cell_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
 # build/test/lcm_soak --minutes 30; docs/robustness.md).
 add_executable(lcm_soak lcm_soak.cc)

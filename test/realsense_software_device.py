@@ -1,6 +1,9 @@
 """A RealSense camera made of the SDK's software device, for the tests of the camera scripts: a depth
 and a colour sensor with the same intrinsics and identity extrinsics, into whose streams a test injects
 frames, which the SDK's syncer pairs (and, with `record`, the SDK's recorder writes to a file)."""
+import time
+
+import numpy as np
 import pyrealsense2 as rs
 
 
@@ -54,3 +57,30 @@ class SoftwareCamera:
             s.stop()
             s.close()
         self.recorder = None
+
+
+def wall_scene(number, width=848, height=480):
+    """(depth, bgr) of frame `number`: a wall at 0.9 m, a nearer square at 0.6 m, no depth on the right;
+    a red patch that moves 2 px a frame (its corner pixels, which the segmentation's opening removes,
+    off a stride-5 grid: rows 102 and 217)."""
+    depth = np.full((height, width), 900, np.uint16)
+    depth[150:300, 100:250] = 600
+    depth[:, width - 88:] = 0
+    bgr = np.zeros((height, width, 3), np.uint8)
+    bgr[:, :, 1] = 140
+    bgr[102:218, 300 + 2 * number:420 + 2 * number] = (20, 20, 220)
+    return depth, bgr
+
+
+def record_wall(path, frames, fps=30, width=848, height=480, fx=611.0, fy=612.0, depth_scale=0.001):
+    """`frames` frames of wall_scene written by the SDK's recorder to `path` (.db3), injected at the
+    stream's rate (the SDK's matcher pairs by time stamp) and stamped with the host's clock."""
+    camera = SoftwareCamera(width, height, fps, fx, fy, (width - 1) / 2.0, (height - 1) / 2.0, depth_scale,
+                            record=path, domain=rs.timestamp_domain.global_time)
+    start = time.monotonic()
+    for n in range(frames):
+        time.sleep(max(0.0, start + n / fps - time.monotonic()))
+        depth, bgr = wall_scene(n, width, height)
+        camera.inject(n, depth, bgr, time.time_ns() / 1e6)
+        camera.syncer.try_wait_for_frames(0)
+    camera.close()

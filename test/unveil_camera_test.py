@@ -32,26 +32,14 @@ scripts, out, node, logger, url = sys.argv[1:6]
 sys.path.insert(0, scripts)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import unveil_camera  # noqa: E402
-from realsense_software_device import SoftwareCamera  # noqa: E402
+from realsense_software_device import SoftwareCamera, record_wall, wall_scene  # noqa: E402
 from lcm_log_subset import read_log  # noqa: E402
 
 W, H = 848, 480
-FX, FY, PPX, PPY = 611.0, 612.0, 423.5, 239.5
+FX, FY, PPX, PPY = 611.0, 612.0, 423.5, 239.5  # record_wall's
 DEPTH_SCALE = 0.001
 STRIDE = 5
 POSE = [0.1, 0.2, 0.3, 10.0, 20.0, 30.0]
-
-
-def scene(number):
-    """A wall at 0.9 m, a nearer square at 0.6 m, no depth on the right; a red patch that moves (its
-    corner pixels, which the segmentation's opening removes, off the stride's grid: rows 102 and 217)."""
-    depth = np.full((H, W), 900, np.uint16)
-    depth[150:300, 100:250] = 600
-    depth[:, 760:] = 0
-    bgr = np.zeros((H, W, 3), np.uint8)
-    bgr[:, :, 1] = 140
-    bgr[102:218, 300 + 2 * number:420 + 2 * number] = (20, 20, 220)
-    return depth, bgr
 
 
 def start_node(log):
@@ -80,7 +68,7 @@ def live(rate, seconds):
     proc = start_node(log)
     streamer = unveil_camera.Streamer(proc.stdin, DEPTH_SCALE)
     frames = int(rate * seconds)
-    frames_ready = [scene(n) for n in range(frames)]
+    frames_ready = [wall_scene(n) for n in range(frames)]
 
     def inject():
         start = time.monotonic()
@@ -139,17 +127,8 @@ def decode_cloud(data):
 
 def recording():
     path = os.path.join(out, "recording.db3")
-    camera = SoftwareCamera(W, H, 30, FX, FY, PPX, PPY, DEPTH_SCALE, record=path,
-                            domain=rs.timestamp_domain.global_time)
     frames = 20
-    start = time.monotonic()
-    for n in range(frames):  # at the stream's rate: the SDK's matcher pairs by time stamp
-        time.sleep(max(0.0, start + n / 30.0 - time.monotonic()))
-        depth, bgr = scene(n)
-        camera.inject(n, depth, bgr, time.time_ns() / 1e6)
-        camera.syncer.try_wait_for_frames(0)
-    camera.close()
-    del camera
+    record_wall(path, frames)
     log = os.path.join(out, "bag.csv")
     lcm_log = os.path.join(out, "bag.lcm")
     rec = subprocess.Popen([logger, f"--lcm-url={url}", "--channel=UNVEIL_CLOUD", "-f", lcm_log],
@@ -173,7 +152,7 @@ def recording():
     R_expected = rotation_from_rpy_degrees(POSE[3:])
     exact = points_total = 0
     for c in clouds:
-        depth, bgr = scene(c["frame"])
+        depth, bgr = wall_scene(c["frame"])
         assert c["size"] == (W, H) and c["k"] == (FX, FY, PPX, PPY), (c["size"], c["k"])
         assert np.allclose(c["p_WC"], POSE[:3], atol=1e-12), c["p_WC"]
         assert np.allclose(quaternion_to_matrix(c["q_WC"]), R_expected, atol=1e-9), c["q_WC"]
