@@ -3,16 +3,18 @@
 # from PyPI, for the scripts on the vendors' SDKs:
 #   scripts/python_venv.sh realsense DIR   pyrealsense2, numpy, pillow (record_realsense.py)
 #   scripts/python_venv.sh ur DIR          ur_rtde (unveil_ur.py)
+#   scripts/python_venv.sh cell DIR        both (record_handeye_pairs.py)
 # Prints DIR/bin/python on success. Exit 0: ready; 77: it cannot be made
 # here (no venv module, no wheel for this platform, no PyPI), with the
 # reason on stderr; 1: DIR is a folder that is not a virtual environment.
 set -uo pipefail
-usage="usage: scripts/python_venv.sh realsense|ur DIR"
+usage="usage: scripts/python_venv.sh realsense|ur|cell DIR"
 kind="${1:?$usage}" dir="${2:?$usage}"
 case "$kind" in
   realsense) packages=(pyrealsense2 numpy pillow) check="import pyrealsense2, numpy, PIL; pyrealsense2.software_device" ;;
   ur) packages=(ur_rtde) check="import rtde_control, rtde_receive" ;;
-  *) echo "python_venv: '$kind' is not realsense or ur; $usage" >&2; exit 1 ;;
+  cell) packages=(pyrealsense2 numpy pillow ur_rtde) check="import pyrealsense2, numpy, PIL, rtde_receive" ;;
+  *) echo "python_venv: '$kind' is not realsense, ur or cell; $usage" >&2; exit 1 ;;
 esac
 python=/usr/bin/python3
 [ -x "$python" ] || python=python3

@@ -251,6 +251,12 @@ add_test(NAME cell_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cell_script_t
          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/realsense-venv ${CMAKE_BINARY_DIR}/test/cell_script ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cell_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 
+# The hand-eye pairs recorder on the simulator's board images through the
+# RealSense software device, then unveil-handeye on what it wrote.
+add_test(NAME record_handeye_pairs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_handeye_pairs_test.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/realsense-venv ${CMAKE_BINARY_DIR}/test/record_handeye_pairs ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(record_handeye_pairs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # The soak: simulator and servo nodes for simulated minutes (the full 30:
 # build/test/lcm_soak --minutes 30; docs/robustness.md).
 add_executable(lcm_soak lcm_soak.cc)

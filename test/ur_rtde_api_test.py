@@ -58,6 +58,12 @@ def main():
                     raise SystemExit(f"FAIL: {real.__name__}.{name} needs {their_name}, which the bridge does not give")
             print(f"{real.__name__}.{name}({', '.join(mine)}): ur_rtde's takes {[n for n, _ in theirs]}")
             checked += 1
+    # What scripts/record_handeye_pairs.py reads besides (no stand-in takes it: the test feeds the poses).
+    for name in ("getActualTCPPose", "getActualQ"):
+        if [n for n, has_default in parameters(getattr(rtde_receive.RTDEReceiveInterface, name).__doc__, name)
+                if not has_default]:
+            raise SystemExit(f"FAIL: RTDEReceiveInterface.{name} needs parameters record_handeye_pairs.py does not give")
+        checked += 1
     print(f"{checked} calls checked against ur_rtde")
 
 
