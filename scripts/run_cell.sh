@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # The real cell's processes together on this host (docs/real-cell.md): the
-# bus recorder, the arm (scripts/unveil_ur.py with unveil-ur-node), the camera
-# (scripts/unveil_camera.py with unveil-camera-node), then the servo
-# (unveil-servo); stopped in the reverse order on Ctrl-C (or after --t-max):
-# the servo first, so the arm stops on its stale-twist timeout before its
-# driver ends.
+# bus recorder, the arm (scripts/unveil_ur.py with unveil-ur-node), the servo
+# (unveil-servo), then the camera (scripts/unveil_camera.py with
+# unveil-camera-node); stopped on Ctrl-C (or after --t-max) servo first, so
+# that the arm stops on its stale-twist timeout before its driver ends.
 #
 #   scripts/run_cell.sh --cell CELL.yaml --robot-ip IP [--segmentation FILE] [--out DIR]
 #                       [--dry-run] [--t-max S] [--max-joint-speed RAD_S]
@@ -41,7 +40,7 @@ while [ $# -gt 0 ]; do
     --stand-in) stand_in=1; shift ;;
     --realsense-python) realsense_python="${2:?}"; shift 2 ;;
     --ur-python) ur_python="${2:?}"; shift 2 ;;
-    -h | --help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) fail "unknown flag '$1' (--help lists them)" ;;
   esac
 done
@@ -77,6 +76,10 @@ arm_flags=(--robot-ip "$robot_ip" --cell "$cell" --node "$bin/unveil-ur-node" --
 unveil_start arm sh -c 'exec "$0" "$@" 2> "'"$out"'/arm.err"' "$ur_python" "$here/scripts/unveil_ur.py" "${arm_flags[@]}"
 # The arm's first state is on the bus before the camera needs its poses.
 unveil_until_line "$out/arm.err" "unveil-ur-node: " 0 30 || { cat "$out/arm.err" >&2; fail "the arm did not start"; }
+# The servo before the camera, so that it takes the first cloud: until then it commands zero.
+unveil_start servo sh -c 'exec "$0" "$@" > "'"$out"'/servo.out" 2> "'"$out"'/servo.err"' "$bin/unveil-servo" \
+  --scene "$cell" --lcm-url "$url" --log "$out/servo.lcm"
+unveil_until_line "$out/servo.err" "unveil-servo: " 0 30 || { cat "$out/servo.err" >&2; fail "the servo did not start"; }
 camera_flags=(--node "$bin/unveil-camera-node")
 [ -z "$bag" ] || camera_flags+=(--bag "$bag" --real-time)
 node_flags=(--lcm-url "$url" --log "$out/camera.csv")
@@ -84,8 +87,6 @@ node_flags=(--lcm-url "$url" --log "$out/camera.csv")
 unveil_start camera sh -c 'exec "$0" "$@" 2> "'"$out"'/camera.err"' "$realsense_python" "$here/scripts/unveil_camera.py" \
   "${camera_flags[@]}" -- "${node_flags[@]}"
 unveil_until_line "$out/camera.err" "ready" 0 30 || { cat "$out/camera.err" >&2; fail "the camera did not start"; }
-unveil_start servo sh -c 'exec "$0" "$@" > "'"$out"'/servo.out" 2> "'"$out"'/servo.err"' "$bin/unveil-servo" \
-  --scene "$cell" --lcm-url "$url" --log "$out/servo.lcm"
 echo "run_cell: arm, camera and servo running on $url; their logs in $out (Ctrl-C stops them)"
 start=$SECONDS
 while [ -z "$stopping" ]; do

@@ -15,7 +15,8 @@ foreach(expected
     "robot q1=0.250 q6=-1.500 stopped=1"
     "status state=2 reason=0 n=12 active_pairs=34 theta=0.0125 quiet_since=3500"
     "params controller=paper json={\"d_0\": 0.01}"
-    "decoded 5 messages")
+    "robot status mode=2 safety_mode=3 states=42 reason=halted by the arm's protective stop"
+    "decoded 6 messages")
   string(FIND "${out}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "DecodeLog output lacks '${expected}':\n${out}")

@@ -49,5 +49,14 @@ int main(int argc, char** argv) {
   params.utime = 4500;
   params.parameters_json = R"({"d_0": 0.01})";
   Write(&log, unveil::kServoParamsChannel, unveil::ToParamsMessage(params), 5000);
+  unveil::robot_status_t robot;
+  robot.utime = 6000;
+  robot.mode = +unveil::robot_status_t::HALTED;
+  robot.safety_mode = 3;
+  robot.robot_mode = 7;
+  robot.states = 42;
+  robot.max_joint_speed = 1.0;
+  robot.reason = "halted by the arm's protective stop";
+  Write(&log, unveil::kRobotStatusChannel, robot, 6000);
   return 0;
 }

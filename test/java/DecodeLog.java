@@ -48,6 +48,12 @@ public class DecodeLog {
           line = String.format("params controller=%s json=%s", m.controller, m.parameters_json);
           break;
         }
+        case "UNVEIL_ROBOT_STATUS": {
+          unveil.robot_status_t m = new unveil.robot_status_t(event.data);
+          line = String.format("robot status mode=%d safety_mode=%d states=%d reason=%s", m.mode, m.safety_mode,
+                               m.states, m.reason);
+          break;
+        }
         default:
           line = "unknown channel " + event.channel;
       }
