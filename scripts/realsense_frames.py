@@ -43,14 +43,18 @@ class Aligner:
     def __init__(self, filters=()):
         self.align = rs.align(rs.stream.color)
         self.filters = list(filters)
+        self.last_number = None
 
     def __call__(self, frameset):
         """(bgr HxWx3 uint8, depth HxW uint16, the colour stream's intrinsics, the colour frame), or
-        None when the frameset lacks colour or depth (the SDK's syncer may give one alone)."""
+        None when the frameset lacks colour or depth (the SDK's syncer may give one alone), or holds
+        the colour frame of the last one again (its syncer pairs each new frame of either stream
+        with the other's newest: a recording played faster than real time gives such pairs)."""
         aligned = self.align.process(frameset)
         color, depth = aligned.get_color_frame(), aligned.get_depth_frame()
-        if not color or not depth:
+        if not color or not depth or color.get_frame_number() == self.last_number:
             return None
+        self.last_number = color.get_frame_number()
         for f in self.filters:
             depth = f.process(depth)
         fmt = color.get_profile().format()

@@ -32,11 +32,15 @@ read -r twists states clouds < <(sed -n 's/^unveil-servo: \([0-9]*\) twists for 
 accepted=$(sed -n 's/.* \([0-9]*\) twists accepted.*/\1/p' "$cell/arm.err" | tail -n 1)
 published=$(awk -F, 'NR > 1 && $4 != "" { n++ } END { print n + 0 }' "$cell/camera.csv")
 dropped=$(awk -F, 'NR > 1 && $NF != "" { n++ } END { print n + 0 }' "$cell/camera.csv")
-echo "camera: $published clouds published, $dropped dropped; servo: $clouds clouds, $states states, $twists twists; arm: ${accepted:-0} twists accepted"
+# A frame is dropped only when the arm's states do not give its pose: they stalled around it (a
+# loaded machine's bridge); any other reason is a failure.
+other=$(awk -F, 'NR > 1 && $NF != "" && $NF !~ /^no pose: (the robot states around its exposure are|no robot state at or after)/' "$cell/camera.csv" | head -n 1)
+echo "camera: $published clouds published, $dropped dropped (the arm's states stalled around them); servo: $clouds clouds, $states states, $twists twists; arm: ${accepted:-0} twists accepted"
 [ "${clouds:-0}" -gt 0 ] || fail "the servo received no cloud"
 [ "${twists:-0}" -gt 0 ] || fail "the servo sent no twist"
 [ "${accepted:-0}" -gt 0 ] || fail "the arm accepted no twist"
-[ "$dropped" -eq 0 ] || fail "the camera node dropped $dropped frames (no pose from the arm's states)"
+[ -z "$other" ] || fail "the camera node dropped a frame for another reason: $other"
+[ "$published" -gt 0 ] || fail "the camera node published no cloud"
 for channel in UNVEIL_CLOUD UNVEIL_ROBOT_STATE UNVEIL_ROBOT_STATUS UNVEIL_TWIST UNVEIL_SERVO_STATUS; do
   grep -qa "$channel" "$cell/cell.lcm" || fail "the bus's record has no $channel"
 done

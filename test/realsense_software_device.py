@@ -1,6 +1,7 @@
 """A RealSense camera made of the SDK's software device, for the tests of the camera scripts: a depth
 and a colour sensor with the same intrinsics and identity extrinsics, into whose streams a test injects
 frames, which the SDK's syncer pairs (and, with `record`, the SDK's recorder writes to a file)."""
+import sqlite3
 import time
 
 import numpy as np
@@ -84,3 +85,15 @@ def record_wall(path, frames, fps=30, width=848, height=480, fx=611.0, fy=612.0,
         camera.inject(n, depth, bgr, time.time_ns() / 1e6)
         camera.syncer.try_wait_for_frames(0)
     camera.close()
+
+
+def recorded_frames(path):
+    """How many framesets a recording of the SDK's recorder (.db3: rosbag2's SQLite) holds: the fewer
+    of its colour and its depth images. A playback may leave its first frame unpaired (the SDK's
+    matcher starting), so a player of it gives this many framesets, or one fewer."""
+    with sqlite3.connect(path) as db:
+        counts = dict(db.execute("SELECT t.name, COUNT(*) FROM messages m JOIN topics t ON m.topic_id = t.id "
+                                 "GROUP BY t.name").fetchall())
+    color = sum(n for name, n in counts.items() if "/Color_0/image/data" in name)
+    depth = sum(n for name, n in counts.items() if "/Depth_0/image/data" in name)
+    return min(color, depth)

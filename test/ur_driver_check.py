@@ -75,8 +75,11 @@ def check_run(rows, calls, statuses, max_speed, timeout_us):
             late = rows[i]["utime"] - rows[i]["accepted"] - timeout_us
             nxt = rows[i + 1]["utime"] if i + 1 < len(rows) else math.inf
             resumed = next((r["utime"] for r in rows[i:] if r["mode"] != "stopped"), math.inf)
-            if not between(calls, "speedStop", rows[i]["utime"], nxt):
-                fail(f"no speedStop in the period of the stop at utime {rows[i]['utime']}")
+            # Stopped by the end of that period: a speedStop in it, or one before it with no speedJ
+            # since (a late reply of the node's had already stopped the arm).
+            last = [c for c in calls if c["call"] in ("speedJ", "speedStop") and c["utime"] < nxt]
+            if not last or last[-1]["call"] != "speedStop":
+                fail(f"the arm not stopped by the end of the period of the stop at utime {rows[i]['utime']}")
             if between(calls, "speedJ", rows[i]["utime"], resumed):
                 fail(f"speedJ between the stop at utime {rows[i]['utime']} and the next move")
             print(f"stale stop at utime {rows[i]['utime']}: {late / 1000:.3f} ms past the timeout; "
