@@ -1,6 +1,6 @@
-"""What the scripts on the RealSense SDK (record_realsense.py, unveil_camera.py) share: a camera or a
-recording opened as the SDK's pipeline, and a frameset's colour and depth, the depth aligned to the
-colour stream."""
+"""What the scripts on the RealSense SDK (record_realsense.py, unveil_camera.py, record_handeye_pairs.py)
+share: a camera or a recording opened, its framesets, and a frameset's colour and depth, the depth
+aligned to the colour stream."""
 import os
 
 import numpy as np
@@ -12,28 +12,75 @@ class RealSenseError(Exception):
 
 
 def open_pipeline(bag=None, serial=None, color=(848, 480), depth=(848, 480), fps=30, real_time=False):
-    """The started pipeline of the camera (`serial`, or the first), or of the recording `bag` (a .bag
-    of SDK 2.55 and before, the RealSense Viewer's; a .db3 of SDK 2.56 and later: played once, at its
-    recorded pace with `real_time`, else as fast as the frames are taken), and its depth scale (m)."""
-    config = rs.config()
+    """The started pipeline of the camera (`serial`, or the first), or a Recording of `bag`, and its
+    depth scale (m)."""
     if bag:
-        if not os.path.isfile(bag):
-            raise RealSenseError(f"--bag {bag}: no such file")
-        config.enable_device_from_file(bag, repeat_playback=False)
-    else:
-        if serial:
-            config.enable_device(serial)
-        config.enable_stream(rs.stream.color, color[0], color[1], rs.format.bgr8, fps)
-        config.enable_stream(rs.stream.depth, depth[0], depth[1], rs.format.z16, fps)
+        recording = Recording(bag, real_time)
+        return recording, recording.depth_scale
+    config = rs.config()
+    if serial:
+        config.enable_device(serial)
+    config.enable_stream(rs.stream.color, color[0], color[1], rs.format.bgr8, fps)
+    config.enable_stream(rs.stream.depth, depth[0], depth[1], rs.format.z16, fps)
     pipeline = rs.pipeline()
     try:
         profile = pipeline.start(config)
     except RuntimeError as e:
-        raise RealSenseError(f"{'--bag ' + bag if bag else 'the camera'}: {e}") from None
-    device = profile.get_device()
-    if bag:
-        device.as_playback().set_real_time(real_time)
-    return pipeline, device.first_depth_sensor().get_depth_scale()
+        raise RealSenseError(f"the camera: {e}") from None
+    return pipeline, profile.get_device().first_depth_sensor().get_depth_scale()
+
+
+def framesets(pipeline, from_file):
+    """The pipeline's (or Recording's) framesets until a recording (`from_file`) ends; RealSenseError
+    when a camera gives none for 5 s."""
+    while True:
+        try:
+            yield pipeline.wait_for_frames(5000)
+        except RuntimeError:
+            if from_file:
+                return  # the end of the recording
+            raise RealSenseError("no frames from the camera for 5 s") from None
+
+
+class Recording:
+    """A recording (a .bag of SDK 2.55 and before, the RealSense Viewer's; a .db3 of SDK 2.56 and
+    later) played once, like a pipeline: at its recorded pace with `real_time`, else as fast as its
+    framesets are taken, none dropped. Its sensors feed a syncer directly: the SDK's pipeline starts
+    playing before its first wait_for_frames and drops the first frames of a recording (0 to 2 of
+    8 in a test), where this drops none. The syncer's matcher leaves the first frame of each stream
+    unpaired: a recording of N framesets gives N - 1."""
+
+    def __init__(self, path, real_time=False):
+        if not os.path.isfile(path):
+            raise RealSenseError(f"--bag {path}: no such file")
+        try:
+            self.device = rs.context().load_device(path)
+        except RuntimeError as e:
+            raise RealSenseError(f"--bag {path}: {e}") from None
+        self.playback = self.device.as_playback()
+        self.playback.set_real_time(real_time)
+        self.depth_scale = self.device.first_depth_sensor().get_depth_scale()
+        self.syncer = rs.syncer(4)
+        self.sensors = self.device.query_sensors()
+        for sensor in self.sensors:
+            sensor.open(sensor.get_stream_profiles())
+            sensor.start(self.syncer)
+
+    def wait_for_frames(self, timeout_ms=5000):
+        """The next frameset; RuntimeError at the end of the recording (as a pipeline's on a timeout)."""
+        waited = 0
+        while True:
+            ok, frameset = self.syncer.try_wait_for_frames(100)
+            if ok:
+                return frameset
+            waited += 100
+            if self.playback.current_status() == rs.playback_status.stopped or waited >= timeout_ms:
+                raise RuntimeError("the end of the recording")
+
+    def stop(self):
+        for sensor in self.sensors:
+            sensor.stop()
+            sensor.close()
 
 
 class Aligner:

@@ -41,7 +41,7 @@ def fail(message):
 try:
     import numpy as np
     from PIL import Image
-    from realsense_frames import Aligner, RealSenseError, open_pipeline
+    from realsense_frames import Aligner, RealSenseError, framesets, open_pipeline
 except ImportError as e:  # pragma: no cover - depends on the environment
     fail(f"{e.name} is not installed here; see this script's docstring for its virtual environment")
 
@@ -96,14 +96,12 @@ def record(args):
         recorder = Recorder(args.out, depth_scale)
         for _ in range(0 if args.bag else args.skip):  # auto-exposure settles
             pipeline.wait_for_frames()
-        while args.frames is None or recorder.count < args.frames:
-            try:
-                frameset = pipeline.wait_for_frames(5000)
-            except RuntimeError:
-                if args.bag:
-                    break  # the end of the recording
-                fail("no frames from the camera for 5 s")
+        for frameset in framesets(pipeline, from_file=bool(args.bag)):
+            if args.frames is not None and recorder.count >= args.frames:
+                break
             recorder.write(frameset)
+    except RealSenseError as e:
+        fail(str(e))
     finally:
         pipeline.stop()
     print(f"record_realsense: wrote {recorder.count} frames to {args.out} (depth_scale {depth_scale} m)")

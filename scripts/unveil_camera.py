@@ -33,7 +33,6 @@ and played back.
 """
 import argparse
 import os
-import shutil
 import signal
 import struct
 import subprocess
@@ -43,7 +42,8 @@ import time
 
 try:
     import pyrealsense2 as rs
-    from realsense_frames import Aligner, RealSenseError, open_pipeline
+    from realsense_frames import Aligner, RealSenseError, framesets, open_pipeline
+    from unveil_nodes import find_node
 except ImportError as e:  # pragma: no cover - depends on the environment
     print(f"unveil-camera: {e.name} is not installed here: make the virtual environment with "
           "scripts/python_venv.sh realsense DIR", file=sys.stderr)
@@ -109,19 +109,6 @@ class Streamer:
         return True
 
 
-def find_node(given):
-    if given:
-        return given
-    here = os.path.dirname(os.path.abspath(__file__))
-    built = os.path.join(here, "..", "build", "bin", "unveil-camera-node")
-    if os.access(built, os.X_OK):
-        return os.path.normpath(built)
-    found = shutil.which("unveil-camera-node")
-    if not found:
-        fail("unveil-camera-node not found: build the project (build/bin) or give --node")
-    return found
-
-
 def start_node(node, node_flags):
     """The node, once it says it is ready (its start would otherwise delay the first frames, and a
     camera drops those that come meanwhile); its messages are passed on to stderr."""
@@ -173,7 +160,10 @@ def main():
             fail(f"--filters: '{f}' is not one of {', '.join(FILTERS)}")
     filters.sort(key=FILTERS.index)
 
-    node, forwarder = start_node(find_node(args.node), node_flags)
+    try:
+        node, forwarder = start_node(find_node("unveil-camera-node", args.node), node_flags)
+    except LookupError as e:
+        fail(str(e))
     try:
         pipeline, depth_scale = open_pipeline(args.bag, args.serial, (args.width, args.height),
                                               (args.width, args.height), args.fps, args.real_time)
@@ -186,17 +176,15 @@ def main():
     signal.signal(signal.SIGINT, lambda *_: stopping.append(1))
     signal.signal(signal.SIGTERM, lambda *_: stopping.append(1))
     try:
-        while not stopping and (args.frames is None or streamer.sent < args.frames):
-            try:
-                frameset = pipeline.wait_for_frames(5000)
-            except RuntimeError:
-                if args.bag:
-                    break  # the end of the recording
-                fail("no frames from the camera for 5 s")
+        for frameset in framesets(pipeline, from_file=bool(args.bag)):
+            if stopping or (args.frames is not None and streamer.sent >= args.frames):
+                break
             try:
                 streamer.send(frameset)
             except BrokenPipeError:
                 fail("the node has ended")
+    except RealSenseError as e:
+        fail(str(e))
     finally:
         pipeline.stop()
         try:

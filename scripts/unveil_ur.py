@@ -33,13 +33,14 @@ import argparse
 import importlib.util
 import os
 import select
-import shutil
 import signal
 import struct
 import subprocess
 import sys
 import tempfile
 import time
+
+from unveil_nodes import find_node
 
 # lib/ur/bridge_records.h
 STATE = struct.Struct("<4sIq6d6diiII")
@@ -69,19 +70,6 @@ def load_interfaces(stand_in):
     except ImportError as e:
         fail(f"{e.name} is not installed here: make the virtual environment with scripts/python_venv.sh ur DIR")
     return rtde_control.RTDEControlInterface, rtde_receive.RTDEReceiveInterface
-
-
-def find_node(given):
-    if given:
-        return given
-    here = os.path.dirname(os.path.abspath(__file__))
-    built = os.path.join(here, "..", "build", "bin", "unveil-ur-node")
-    if os.access(built, os.X_OK):
-        return os.path.normpath(built)
-    found = shutil.which("unveil-ur-node")
-    if not found:
-        fail("unveil-ur-node not found: build the project (build/bin) or give --node")
-    return found
 
 
 class Replies:
@@ -138,7 +126,10 @@ def main():
     if not (1.0 <= args.frequency <= 500.0):
         fail(f"--frequency must be in [1, 500] Hz, got {args.frequency}")
 
-    command = [find_node(args.node), "--cell", args.cell]
+    try:
+        command = [find_node("unveil-ur-node", args.node), "--cell", args.cell]
+    except LookupError as e:
+        fail(str(e))
     for flag, value in (("--lcm-url", args.lcm_url), ("--log", args.log), ("--command-timeout", args.command_timeout),
                         ("--max-joint-speed", args.max_joint_speed)):
         if value is not None:

@@ -7,11 +7,9 @@
 # Usage: cell_script_test.sh SOURCE_DIR VENV_DIR OUT_DIR BIN_DIR
 set -uo pipefail
 src="$1" venv="$2" out="$3" bin="$4"
-mkdir -p "$(dirname "$out")"
-if ! python=$(bash "$src/scripts/python_venv.sh" realsense "$venv" 2>"$out.venv.err"); then
-  echo "SKIPPED: $(cat "$out.venv.err")"
-  exit 77
-fi
+# shellcheck source=python_venv_or_skip.sh
+source "$src/test/python_venv_or_skip.sh"
+unveil_venv_or_skip "$src" realsense "$venv" "$out"
 # shellcheck source=../scripts/lcm_processes.sh
 source "$src/scripts/lcm_processes.sh"
 rm -rf "$out"

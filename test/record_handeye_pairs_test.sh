@@ -4,10 +4,8 @@
 # Usage: record_handeye_pairs_test.sh SOURCE_DIR VENV_DIR OUT_DIR BIN_DIR
 set -uo pipefail
 src="$1" venv="$2" out="$3" bin="$4"
-mkdir -p "$(dirname "$out")"
-if ! python=$(bash "$src/scripts/python_venv.sh" realsense "$venv" 2>"$out.venv.err"); then
-  echo "SKIPPED: $(cat "$out.venv.err")"
-  exit 77
-fi
+# shellcheck source=python_venv_or_skip.sh
+source "$src/test/python_venv_or_skip.sh"
+unveil_venv_or_skip "$src" realsense "$venv" "$out"
 rm -rf "$out"
 exec "$python" "$src/test/record_handeye_pairs_test.py" "$src/scripts" "$out" "$bin" "$src/data/scenes/vine.yaml"

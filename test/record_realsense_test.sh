@@ -5,9 +5,8 @@
 # Usage: record_realsense_test.sh SOURCE_DIR VENV_DIR OUT_DIR UNVEIL_REPLAY
 set -uo pipefail
 src="$1" venv="$2" out="$3" replay="$4"
-if ! python=$(bash "$src/scripts/python_venv.sh" realsense "$venv" 2>"$out.venv.err"); then
-  echo "SKIPPED: $(cat "$out.venv.err")"
-  exit 77
-fi
+# shellcheck source=python_venv_or_skip.sh
+source "$src/test/python_venv_or_skip.sh"
+unveil_venv_or_skip "$src" realsense "$venv" "$out"
 rm -rf "$out"
 exec "$python" "$src/test/record_realsense_test.py" "$src/scripts" "$out" "$replay"

@@ -6,11 +6,9 @@
 # Usage: ur_rtde_api_test.sh SOURCE_DIR VENV_DIR OUT_DIR BIN_DIR
 set -uo pipefail
 src="$1" venv="$2" out="$3" bin="$4"
-mkdir -p "$(dirname "$out")"
-if ! python=$(bash "$src/scripts/python_venv.sh" ur "$venv" 2>"$out.venv.err"); then
-  echo "SKIPPED: $(cat "$out.venv.err")"
-  exit 77
-fi
+# shellcheck source=python_venv_or_skip.sh
+source "$src/test/python_venv_or_skip.sh"
+unveil_venv_or_skip "$src" ur "$venv" "$out"
 "$python" "$src/test/ur_rtde_api_test.py" "$src/test" || exit 1
 # No RTDE server on this port of loopback (a real arm's is 30004).
 message=$("$python" "$src/scripts/unveil_ur.py" --robot-ip 127.0.0.1 --cell "$src/data/scenes/vine.yaml" \
