@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace unveil {
@@ -82,6 +84,15 @@ TEST(Ticks, FramesComeAtTheCameraRateForEver) {
   // At or above the control rate: every step.
   EXPECT_TRUE(IsFrameStep(7, 500.0, 500.0));
   EXPECT_TRUE(IsFrameStep(7, INFINITY, 500.0));
+}
+
+TEST(OncePerSecond, AtTheFirstTimeThenASecondAfterTheLast) {
+  OncePerSecond second;
+  std::vector<std::int64_t> due;
+  for (std::int64_t t = 500'000; t <= 3'700'000; t += 300'000) {
+    if (second.Due(t)) due.push_back(t);
+  }
+  EXPECT_EQ(due, (std::vector<std::int64_t>{500'000, 1'700'000, 2'900'000}));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lib/common/check.h"
+#include "lib/common/ticks.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
 #include "lib/perception/labelled_cloud.h"
@@ -182,14 +183,11 @@ CameraFrameRecord CameraNode::Handle(const StampedRgbdFrame& frame) {
 
 long long RunCameraNode(RgbdFrameStreamReader* frames, CameraNode* node, CsvTableWriter<CameraFrameRecord>* log,
                         const std::function<void()>& each_second) {
-  std::optional<std::int64_t> second_utime;
+  OncePerSecond second;
   while (const std::optional<StampedRgbdFrame> frame = frames->Next()) {
     const CameraFrameRecord record = node->Handle(*frame);
     if (log) log->Write(record);
-    if (each_second && (!second_utime || frame->utime - *second_utime >= 1'000'000)) {
-      second_utime = frame->utime;
-      each_second();
-    }
+    if (second.Due(frame->utime) && each_second) each_second();
   }
   return frames->frames_read();
 }

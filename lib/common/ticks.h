@@ -11,6 +11,7 @@
 /// 349.99999999999994 in floating point, and a 15 Hz camera at 500 Hz takes
 /// frame k at step ⌈100·k/3⌉ exactly, for ever.
 
+#include <cstdint>
 #include <optional>
 
 namespace unveil {
@@ -43,5 +44,20 @@ long long NearestPeriods(double seconds, double period);
 /// rate on average (15 Hz at 500 Hz: every 33 or 34 steps); every step when
 /// camera_rate >= control_rate.
 bool IsFrameStep(long long step, double camera_rate, double control_rate);
+
+/// A process's once-a-second line, on its input's clock: Due() is true at
+/// the first time it is asked and then at the first time a second (µs) or
+/// more after the last true one.
+class OncePerSecond {
+ public:
+  bool Due(std::int64_t utime) {
+    if (last_ && utime - *last_ < 1'000'000) return false;
+    last_ = utime;
+    return true;
+  }
+
+ private:
+  std::optional<std::int64_t> last_;
+};
 
 }  // namespace unveil

@@ -8,6 +8,7 @@
 #include <unveil/robot_status_t.hpp>
 
 #include "lib/common/check.h"
+#include "lib/common/ticks.h"
 #include "lib/lcm/channels.h"
 #include "lib/lcm/translators.h"
 
@@ -137,16 +138,13 @@ void UrNode::PublishStatus(const UrState& state) {
 
 long long RunUrNode(UrStateReader* states, int out_fd, UrNode* node, CsvTableWriter<UrNodeStep>* log,
                     const std::function<void()>& each_second) {
-  std::optional<std::int64_t> second_utime;
+  OncePerSecond second;
   while (const std::optional<UrState> state = states->Next()) {
     UrNodeStep row;
     const UrCommand command = node->Handle(*state, log ? &row : nullptr);
     WriteAll(out_fd, EncodeUrCommand(command));
     if (log) log->Write(row);
-    if (each_second && (!second_utime || state->utime - *second_utime >= 1'000'000)) {
-      second_utime = state->utime;
-      each_second();
-    }
+    if (second.Due(state->utime) && each_second) each_second();
   }
   return states->states_read();
 }
