@@ -14,8 +14,8 @@ come within the command timeout, halts it for good on a protective or emergency 
 publishes UNVEIL_ROBOT_STATE and UNVEIL_ROBOT_STATUS (lib/ur/ur_node.h). The flags after
 --frequency are the node's; their defaults are its own (unveil-ur-node --help).
 
-Safety, besides the node's rules: ur_rtde's watchdog is set to 1 / command timeout, so the robot's
-control script stops the arm if this bridge stops kicking it (a hang, a crash); a reply that has
+Safety, besides the node's rules: ur_rtde's watchdog is set (--watchdog, 10 Hz), so the robot's
+control script stops the arm if this bridge stops kicking it for 0.1 s (a hang, a crash); a reply that has
 not come by the end of its period stops the arm (speedStop) until the next one does; the node
 gone ends the bridge, with the arm stopped. --dry-run opens the receive interface alone and sends
 nothing to the arm: the commands are computed and counted.
@@ -114,6 +114,9 @@ def main():
     parser.add_argument("--deceleration", type=float, default=10.0,
                         help="speedStop's joint deceleration (rad/s^2, default 10.0, ur_rtde's)")
     parser.add_argument("--frequency", type=float, default=500.0, help="RTDE's rate (Hz, default 500, the e-Series')")
+    parser.add_argument("--watchdog", type=float, default=10.0,
+                        help="ur_rtde's watchdog: the controller stops the arm when the bridge kicks it less often "
+                             "(Hz, default 10, ur_rtde's)")
     parser.add_argument("--lcm-url")
     parser.add_argument("--log", help="the node's log of each period (CSV)")
     parser.add_argument("--command-timeout", type=float)
@@ -125,6 +128,8 @@ def main():
         fail(f"--acceleration and --deceleration must be in (0, 40] rad/s^2, got {args.acceleration}, {args.deceleration}")
     if not (1.0 <= args.frequency <= 500.0):
         fail(f"--frequency must be in [1, 500] Hz, got {args.frequency}")
+    if not (1.0 <= args.watchdog <= args.frequency):
+        fail(f"--watchdog must be in [1, --frequency] Hz, got {args.watchdog}")
 
     try:
         command = [find_node("unveil-ur-node", args.node), "--cell", args.cell]
@@ -136,7 +141,6 @@ def main():
             command += [flag, str(value)]
     if args.dry_run:
         command.append("--dry-run")
-    timeout = args.command_timeout if args.command_timeout is not None else 0.1
     period = 1.0 / args.frequency
 
     control_class, receive_class = load_interfaces(args.stand_in)
@@ -169,8 +173,8 @@ def main():
             control.stopScript()
         fail(f"cannot start {command[0]}: {e}")
     if control is not None:
-        # The robot stops its control script when not kicked at this rate.
-        control.setWatchdog(max(1.0 / max(timeout, period), 1.0))
+        # The robot stops its control script when this bridge does not kick it at this rate.
+        control.setWatchdog(args.watchdog)
 
     stopping = []
     signal.signal(signal.SIGINT, lambda *_: stopping.append(1))

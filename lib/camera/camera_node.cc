@@ -95,10 +95,16 @@ const FieldTable<CameraFrameRecord>& CameraFrameFields() {
   return table;
 }
 
-CameraNode::CameraNode(lcm::LCM* bus, const CameraNodeConfig& config, std::function<std::int64_t()> now_us)
-    : bus_(bus), config_(config), now_us_(std::move(now_us)),
-      history_(std::llround(config.state_history * 1e6)) {
+namespace {
+// The span of robot states kept, once the settings are checked.
+std::int64_t HistorySpanUs(const CameraNodeConfig& config) {
   config.Validate();
+  return std::llround(config.state_history * 1e6);
+}
+}  // namespace
+
+CameraNode::CameraNode(lcm::LCM* bus, const CameraNodeConfig& config, std::function<std::int64_t()> now_us)
+    : bus_(bus), config_(config), now_us_(std::move(now_us)), history_(HistorySpanUs(config)) {
   // The first segmentation and cloud build their tables and thread pools
   // (200 ms measured here): done before the first frame is due, not on it.
   const cv::Mat bgr(48, 64, CV_8UC3, cv::Scalar(0, 0, 200)), depth(48, 64, CV_16UC1, cv::Scalar(500));

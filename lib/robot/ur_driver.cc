@@ -32,18 +32,17 @@ void UrDriverConfig::Validate() const {
 
 namespace {
 
-Ur5eModel WithSpeedLimit(Ur5eModel model, double max_joint_speed) {
-  model.max_joint_speed = std::min(model.max_joint_speed, max_joint_speed);
+// The model with the driver's speed limit, once the settings are checked.
+Ur5eModel WithSpeedLimit(Ur5eModel model, const UrDriverConfig& config) {
+  config.Validate();
+  model.max_joint_speed = std::min(model.max_joint_speed, config.max_joint_speed);
   return model;
 }
 
 }  // namespace
 
 UrDriver::UrDriver(const Ur5eModel& model, const UrDriverConfig& config)
-    : model_(WithSpeedLimit(model, config.max_joint_speed)),
-      watchdog_(std::llround(config.command_timeout * 1e6)) {
-  config.Validate();
-}
+    : model_(WithSpeedLimit(model, config)), watchdog_(std::llround(config.command_timeout * 1e6)) {}
 
 void UrDriver::Count(TwistVerdict verdict) {
   switch (verdict) {
