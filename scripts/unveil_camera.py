@@ -104,7 +104,10 @@ class Streamer:
         h, w = depth.shape
         header = HEADER.pack(b"UVRF", 1, self.utime_of(color), color.get_frame_number(), w, h, k.fx, k.fy, k.ppx,
                              k.ppy, self.depth_scale, 0, 0)
-        self.pipe.write(header + bgr.tobytes() + depth.tobytes())
+        # A raw pipe may take part of 2 MB at a time (a signal in between): write until all is in.
+        data = memoryview(header + bgr.tobytes() + depth.tobytes())
+        while data:
+            data = data[self.pipe.write(data):]
         self.sent += 1
         return True
 

@@ -30,9 +30,12 @@ run() {  # NAME SOURCE_ARGS STAND_IN_JSON BRIDGE_ARGS...
   cat "$out/$name-bridge.txt" "$out/$name-source.txt"
 }
 
-# 7 s: the twists silent from 2.0 s for 0.6 s; a protective stop at 4.5 s, cleared 1 s later.
-run run "7 2.0 0.6 1" "{\"log\": \"$out/run-calls.jsonl\", \"protective_stop_at\": 4.5, \"protective_stop_for\": 1.0}" \
-  --t-max 7
+# 7 s (UNVEIL_UR_RUN_SECONDS: longer, for a soak): the twists silent from 2.0 s for 0.6 s; a
+# protective stop 2.5 s before the end, cleared 1 s later.
+seconds="${UNVEIL_UR_RUN_SECONDS:-7}"
+stop_at=$(awk -v s="$seconds" 'BEGIN { print s - 2.5 }')
+run run "$seconds 2.0 0.6 1" "{\"log\": \"$out/run-calls.jsonl\", \"protective_stop_at\": $stop_at, \"protective_stop_for\": 1.0}" \
+  --t-max "$seconds"
 "$python" "$src/test/ur_driver_check.py" run "$out/run-node.csv" "$out/run-calls.jsonl" "$out/run-status.txt" \
   "$max_speed" 100000
 run dry "2 9 0 2" "{\"log\": \"$out/dry-calls.jsonl\"}" --t-max 2 --dry-run
