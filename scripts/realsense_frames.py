@@ -45,10 +45,11 @@ def framesets(pipeline, from_file):
 class Recording:
     """A recording (a .bag of SDK 2.55 and before, the RealSense Viewer's; a .db3 of SDK 2.56 and
     later) played once, like a pipeline: at its recorded pace with `real_time`, else as fast as its
-    framesets are taken, none dropped. Its sensors feed a syncer directly: the SDK's pipeline starts
-    playing before its first wait_for_frames and drops the first frames of a recording (0 to 2 of
-    8 in a test), where this drops none. The syncer's matcher leaves the first frame of each stream
-    unpaired: a recording of N framesets gives N - 1."""
+    framesets are taken. Its sensors feed a syncer directly: the SDK's pipeline starts playing
+    before its first wait_for_frames and drops the first frames of a recording (0 to 2 of 8 in a
+    test). The syncer's matcher leaves the first frame of each stream unpaired, so a recording of N
+    framesets gives N - 1 on a quiet machine; on a loaded one it has left more unpaired (3 of 8
+    pairs made in one run)."""
 
     def __init__(self, path, real_time=False):
         if not os.path.isfile(path):
