@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -84,6 +85,14 @@ TEST(Ticks, FramesComeAtTheCameraRateForEver) {
   // At or above the control rate: every step.
   EXPECT_TRUE(IsFrameStep(7, 500.0, 500.0));
   EXPECT_TRUE(IsFrameStep(7, INFINITY, 500.0));
+}
+
+TEST(SaturatingDifference, SaturatesAtTheRange) {
+  const std::int64_t lo = std::numeric_limits<std::int64_t>::min(), hi = std::numeric_limits<std::int64_t>::max();
+  EXPECT_EQ(SaturatingDifference(5, 7), -2);
+  EXPECT_EQ(SaturatingDifference(hi, lo), hi);
+  EXPECT_EQ(SaturatingDifference(lo, hi), lo);
+  EXPECT_EQ(SaturatingDifference(lo, 1), lo);
 }
 
 TEST(OncePerSecond, AtTheFirstTimeThenASecondAfterTheLast) {

@@ -142,6 +142,18 @@ TEST(UrDriver, AStateThatCannotBeAMeasurementStopsThatPeriod) {
   EXPECT_TRUE(driver.Step(StateAt(14'000, q)).speed) << "not latched";
 }
 
+TEST(UrDriver, TimesAtTheEndsOfTheRangeDoNotOverflow) {
+  // A pipe's utimes are outside data: differences of any two saturate.
+  UrDriver driver(Ur5eModel{}, UrDriverConfig{});
+  const Joints q = StartJoints();
+  const std::int64_t lowest = std::numeric_limits<std::int64_t>::min();
+  driver.Step(StateAt(lowest, q));
+  EXPECT_EQ(driver.watchdog()->Offer(SomeTwist(), lowest, driver.now_us()), TwistVerdict::kAccepted);
+  EXPECT_TRUE(driver.Step(StateAt(lowest + 2000, q)).speed);
+  EXPECT_FALSE(driver.Step(StateAt(std::numeric_limits<std::int64_t>::max(), q)).speed) << "long past the timeout";
+  EXPECT_EQ(driver.watchdog()->Offer(SomeTwist(), lowest, driver.now_us()), TwistVerdict::kStale);
+}
+
 TEST(UrDriver, RefusesBadSettings) {
   UrDriverConfig config;
   config.max_joint_speed = 4.0;

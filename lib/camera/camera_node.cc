@@ -1,6 +1,7 @@
 #include "lib/camera/camera_node.h"
 
 #include <chrono>
+#include <climits>
 #include <cmath>
 
 #include "lib/common/check.h"
@@ -29,7 +30,9 @@ std::int64_t HostUtime() {
 bool PoseHistory::Add(std::int64_t utime, const Eigen::Isometry3d& X_WC) {
   if (!states_.empty() && utime <= states_.back().first) return false;
   states_.emplace_back(utime, X_WC);
-  while (states_.size() > 2 && states_.back().first - states_[1].first >= span_us_) states_.pop_front();
+  while (states_.size() > 2 && SaturatingDifference(states_.back().first, states_[1].first) >= span_us_) {
+    states_.pop_front();
+  }
   return true;
 }
 
@@ -51,12 +54,13 @@ std::optional<Eigen::Isometry3d> PoseHistory::At(std::int64_t utime, std::int64_
   if (states_[b].first == utime) return states_[b].second;
   const auto& [t_a, X_a] = states_[b - 1];
   const auto& [t_b, X_b] = states_[b];
-  if (t_b - t_a > max_gap_us) {
-    *why = "the robot states around its exposure are " + std::to_string(static_cast<double>(t_b - t_a) * 1e-3) +
+  const std::int64_t gap_us = SaturatingDifference(t_b, t_a);
+  if (gap_us > max_gap_us) {
+    *why = "the robot states around its exposure are " + std::to_string(static_cast<double>(gap_us) * 1e-3) +
            " ms apart";
     return std::nullopt;
   }
-  const double s = static_cast<double>(utime - t_a) / static_cast<double>(t_b - t_a);
+  const double s = static_cast<double>(utime - t_a) / static_cast<double>(gap_us);  // both within max_gap_us
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = (1.0 - s) * X_a.translation() + s * X_b.translation();
   X.linear() = Eigen::Quaterniond(X_a.linear()).slerp(s, Eigen::Quaterniond(X_b.linear())).toRotationMatrix();
@@ -77,7 +81,7 @@ FieldTable<CameraFrameRecord> MakeFields() {
                }});
   t.push_back({"latency", "ms", 4, [](const R& r) -> FieldValue {
                  if (!r.published_utime) return kMissing;
-                 return static_cast<double>(*r.published_utime - r.utime) * 1e-3;
+                 return static_cast<double>(SaturatingDifference(*r.published_utime, r.utime)) * 1e-3;
                }});
   t.push_back({"perception", "ms", 4, [](const R& r) -> FieldValue { return r.perception_ms; }});
   t.push_back({"ooi_points", "", 0, [](const R& r) -> FieldValue { return static_cast<long long>(r.ooi_points); }});
@@ -139,7 +143,7 @@ std::optional<Eigen::Isometry3d> CameraNode::PoseAt(std::int64_t utime, std::int
   for (;;) {
     const std::optional<std::int64_t> newest = history_.newest();
     if (newest && *newest >= utime) break;
-    const std::int64_t left_us = deadline - now_us_();
+    const std::int64_t left_us = SaturatingDifference(deadline, now_us_());
     if (left_us <= 0) break;
     bus_->handleTimeout(static_cast<int>(std::max<std::int64_t>(1, (left_us + 999) / 1000)));
   }
@@ -152,8 +156,10 @@ CameraFrameRecord CameraNode::Handle(const StampedRgbdFrame& frame) {
   record.utime = frame.utime;
   record.read_utime = now_us_();
   ++counters_.frames;
-  if (last_frame_ && frame.number > *last_frame_ + 1) record.lost = frame.number - *last_frame_ - 1;
-  counters_.lost += record.lost;
+  if (last_frame_ && frame.number > *last_frame_) {
+    record.lost = SaturatingDifference(frame.number, *last_frame_) - 1;
+  }
+  counters_.lost = record.lost > LLONG_MAX - counters_.lost ? LLONG_MAX : counters_.lost + record.lost;
   last_frame_ = frame.number;
 
   const auto start = std::chrono::steady_clock::now();

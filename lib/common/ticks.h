@@ -45,13 +45,21 @@ long long NearestPeriods(double seconds, double period);
 /// camera_rate >= control_rate.
 bool IsFrameStep(long long step, double camera_rate, double control_rate);
 
+/// a − b for times (µs) or counters that come from outside (a pipe, the
+/// bus), saturated at the int64 range instead of overflowing.
+inline std::int64_t SaturatingDifference(std::int64_t a, std::int64_t b) {
+  std::int64_t d;
+  if (__builtin_sub_overflow(a, b, &d)) return a > b ? INT64_MAX : INT64_MIN;
+  return d;
+}
+
 /// A process's once-a-second line, on its input's clock: Due() is true at
 /// the first time it is asked and then at the first time a second (µs) or
 /// more after the last true one.
 class OncePerSecond {
  public:
   bool Due(std::int64_t utime) {
-    if (last_ && utime - *last_ < 1'000'000) return false;
+    if (last_ && SaturatingDifference(utime, *last_) < 1'000'000) return false;
     last_ = utime;
     return true;
   }

@@ -9,12 +9,14 @@
 ///   clock (another clock), is stale;
 /// neither is executed. The arm holds still (zero velocity) when no twist has
 /// been accepted within the last timeout, and moves again as soon as one is.
-/// Times are the robot's clock in whole microseconds.
+/// Times are the robot's clock in whole microseconds; any int64 is taken
+/// (their differences saturate).
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include "lib/common/ticks.h"
 #include "lib/controller/types.h"
 
 namespace unveil {
@@ -34,7 +36,7 @@ class CommandWatchdog {
       if (why) *why = "a field is not finite";
       return TwistVerdict::kInvalid;
     }
-    const std::int64_t age_us = now_us - state_utime;
+    const std::int64_t age_us = SaturatingDifference(now_us, state_utime);
     if (!(age_us >= 0 && age_us <= timeout_us_)) {
       if (why) {
         *why = "computed for the state at utime " + std::to_string(state_utime) + ", " +
@@ -48,7 +50,9 @@ class CommandWatchdog {
   }
 
   /// True when no twist has been accepted in the timeout up to `now_us`.
-  bool Stopped(std::int64_t now_us) const { return !accepted_us_ || now_us - *accepted_us_ > timeout_us_; }
+  bool Stopped(std::int64_t now_us) const {
+    return !accepted_us_ || SaturatingDifference(now_us, *accepted_us_) > timeout_us_;
+  }
   /// What the arm executes at `now_us`: the last accepted twist, or zero when Stopped().
   Twist Command(std::int64_t now_us) const { return Stopped(now_us) ? Twist::Zero() : twist_; }
 

@@ -110,7 +110,8 @@ UrCommand UrNode::Handle(const UrState& state, UrNodeStep* row) {
 
 void UrNode::PublishStatus(const UrState& state) {
   const bool due = !status_utime_ || driver_.mode() != status_mode_ ||
-                   static_cast<double>(state.utime - *status_utime_) >= config_.status_period * 1e6 - 0.5 ||
+                   static_cast<double>(SaturatingDifference(state.utime, *status_utime_)) >=
+                       config_.status_period * 1e6 - 0.5 ||
                    state.utime < *status_utime_;
   if (!due) return;
   status_utime_ = state.utime;
