@@ -32,7 +32,6 @@ unveil_camera): frames injected at 848x480 and 30 Hz, and recorded to a .bag by 
 and played back.
 """
 import argparse
-import os
 import signal
 import struct
 import subprocess
