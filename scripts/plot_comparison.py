@@ -8,28 +8,22 @@ controller's success rate, mean time to unveil, mean camera path, largest
 roll change, and the share of its runs with a collision (the arm's
 protocols; docs/collisions.md).
 """
-import csv
 import math
 import sys
-from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import plot_input  # noqa: E402  (beside this script)
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: plot_comparison.py DIR", file=sys.stderr)
-        return 2
-    out = Path(argv[1])
-    try:
-        with open(out / "comparison.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        print(f"plot_comparison.py: error: {e}", file=sys.stderr)
-        return 1
+    return plot_input.run("plot_comparison.py", argv, plot)
+
+
+def plot(out):
+    rows = plot_input.read_rows(out / "comparison.csv")
     protocols = list(dict.fromkeys(r["protocol"] for r in rows))
     controllers = list(dict.fromkeys(r["controller"] for r in rows))
     panels = [("success_rate", "success rate (%)", 100.0),

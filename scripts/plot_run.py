@@ -11,32 +11,22 @@ each object class over time, with the safety filter's map clearance and
 margin) and DIR/robot.png (the arm's collision bodies at the start).
 DIR/initial.png and DIR/final.png are written by unveil-experiment itself.
 """
-import csv
-import json
 import sys
-from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import plot_input  # noqa: E402  (beside this script)
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: plot_run.py DIR", file=sys.stderr)
-        return 2
-    out = Path(argv[1])
-    try:
-        with open(out / "run.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
-        run = json.loads((out / "run.json").read_text())
-    except (OSError, ValueError) as e:
-        print(f"plot_run.py: error: {e}", file=sys.stderr)
-        return 1
-    if not rows:
-        print(f"plot_run.py: error: {out / 'run.csv'} has no rows", file=sys.stderr)
-        return 1
+    return plot_input.run("plot_run.py", argv, plot)
+
+
+def plot(out):
+    rows = plot_input.read_rows(out / "run.csv")
+    run = plot_input.read_json(out / "run.json")
     col = lambda name: [float(r[name]) for r in rows]  # noqa: E731
     t = col("t")
     frames = [r for r in rows if r["new_frame"] == "1"]

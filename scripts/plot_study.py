@@ -6,32 +6,22 @@
 reads DIR/scenes.csv and DIR/summary.json and writes DIR/initial_visible.png,
 DIR/final_visible.png and DIR/duration.png. Any old run can be re-plotted.
 """
-import csv
-import json
 import sys
-from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import plot_input  # noqa: E402  (beside this script)
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: plot_study.py DIR", file=sys.stderr)
-        return 2
-    out = Path(argv[1])
-    try:
-        with open(out / "scenes.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
-        summary = json.loads((out / "summary.json").read_text())
-    except (OSError, ValueError) as e:
-        print(f"plot_study.py: error: {e}", file=sys.stderr)
-        return 1
-    if not rows:
-        print(f"plot_study.py: error: {out / 'scenes.csv'} has no rows", file=sys.stderr)
-        return 1
+    return plot_input.run("plot_study.py", argv, plot)
+
+
+def plot(out):
+    rows = plot_input.read_rows(out / "scenes.csv")
+    summary = plot_input.read_json(out / "summary.json")
     params = summary["parameters"]
     if "start" in params:
         start = params["start"]

@@ -140,6 +140,8 @@ add_test(NAME unveil_fit_segmentation_cli COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/unveil_fit_segmentation_cli_test.cmake)
 add_test(NAME box_masks_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/box_masks_test.py
          ${PROJECT_SOURCE_DIR}/scripts/box_masks.py)
+add_test(NAME plot_scripts COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts_test.py
+         ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 # The RealSense recorder through the SDK's software device (pyrealsense2 from
 # PyPI in a virtual environment of the build); skipped where it cannot be installed.
 add_test(NAME record_realsense COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_realsense_test.sh
