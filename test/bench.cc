@@ -47,7 +47,10 @@
 //     scene); safety/map_update_octomap_256x144, the same cloud into an
 //     OctoMap (1 cm, insertPointCloud with its ray casts), for comparison.
 //   safety/filter: one filtered twist at the mid-run pose's joints, the map
-//     holding the start and mid-run clouds; its baseline safety/arm_step,
+//     holding the start and mid-run clouds (the default blind policy);
+//     safety/filter_unseen, the same with the unseen policy (the start's
+//     neighbourhood swept, then each iteration's own sweep at the mid-run
+//     joints: the links' nearest unseen voxels); its baseline safety/arm_step,
 //     the arm's own per-cycle work (ComputeJointVelocity) at the same joints.
 //   collision/plant_clearance: one step of the collision accounting (every
 //     moving body's signed clearance to each class, sim/scene_collision.h)
@@ -351,16 +354,22 @@ void MapUpdateOctomap(benchmark::State& state, int stride) {
   state.counters["points"] = static_cast<double>(points.size());
 }
 
-unveil::MapSafetyFilter& MidRunFilter() {
-  static unveil::MapSafetyFilter filter = [] {
-    const unveil::Ur5eModel model = unveil::RobotOf(Experiment().scene);
-    unveil::MapSafetyFilter f(model, unveil::Ur5eBodies(model, Experiment().scene.bodies), unveil::SafetyParams());
-    f.AddCloud(StartCloud(5));
-    const Cloud& mid = VineClouds(5).back();
-    f.AddCloud(unveil::ClassifiedCloud(0.0, MidRunPose(), mid.ooi, mid.obstacles));
-    return f;
-  }();
-  return filter;
+unveil::MapSafetyFilter MakeMidRunFilter(unveil::UnknownSpace unknown) {
+  const unveil::Ur5eModel model = unveil::RobotOf(Experiment().scene);
+  unveil::SafetyParams params;
+  params.unknown = unknown;
+  unveil::MapSafetyFilter f(model, unveil::Ur5eBodies(model, Experiment().scene.bodies), params);
+  f.Sweep(Experiment().scene.start_joints);  // (unseen: the start's neighbourhood)
+  f.AddCloud(StartCloud(5));
+  const Cloud& mid = VineClouds(5).back();
+  f.AddCloud(unveil::ClassifiedCloud(0.0, MidRunPose(), mid.ooi, mid.obstacles));
+  return f;
+}
+
+unveil::MapSafetyFilter& MidRunFilter(unveil::UnknownSpace unknown) {
+  static unveil::MapSafetyFilter blind = MakeMidRunFilter(unveil::UnknownSpace::kBlindZoneOccupied);
+  static unveil::MapSafetyFilter unseen = MakeMidRunFilter(unveil::UnknownSpace::kUnseenOccupied);
+  return unknown == unveil::UnknownSpace::kUnseenOccupied ? unseen : blind;
 }
 
 unveil::Twist TowardTheRoi() {
@@ -370,8 +379,8 @@ unveil::Twist TowardTheRoi() {
   return V;
 }
 
-void SafetyFilterStep(benchmark::State& state) {
-  unveil::MapSafetyFilter& filter = MidRunFilter();
+void SafetyFilterStep(benchmark::State& state, unveil::UnknownSpace unknown) {
+  unveil::MapSafetyFilter& filter = MidRunFilter(unknown);
   const unveil::Twist V = TowardTheRoi();
   for (auto _ : state) benchmark::DoNotOptimize(filter.FilterAt(V, MidRunJoints()).data());
   state.counters["constraints"] = filter.last().constraints;
@@ -415,7 +424,12 @@ BENCHMARK_CAPTURE(MapUpdate, map_update_1280x720, 1)->Name("safety/map_update_12
 BENCHMARK_CAPTURE(MapUpdateOctomap, map_update_octomap_256x144, 5)
     ->Name("safety/map_update_octomap_256x144")
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(SafetyFilterStep)->Name("safety/filter")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(SafetyFilterStep, blind, unveil::UnknownSpace::kBlindZoneOccupied)
+    ->Name("safety/filter")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(SafetyFilterStep, unseen, unveil::UnknownSpace::kUnseenOccupied)
+    ->Name("safety/filter_unseen")
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(ArmStep)->Name("safety/arm_step")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Clearance, vine, false)->Name("collision/vine_clearance")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Clearance, plant, true)->Name("collision/plant_clearance")->Unit(benchmark::kMicrosecond);

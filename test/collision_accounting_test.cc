@@ -137,7 +137,8 @@ TEST(CollisionAccounting, NoContactWithTheSafetyFilter) {
   target.color_rgb = Eigen::Vector3d(0.8, 0.05, 0.05);
   target.ooi = true;
   geometry.primitives.push_back(target);
-  for (const UnknownSpace unknown : {UnknownSpace::kFree, UnknownSpace::kBlindZoneOccupied}) {
+  for (const UnknownSpace unknown :
+       {UnknownSpace::kFree, UnknownSpace::kBlindZoneOccupied, UnknownSpace::kUnseenOccupied}) {
     SafetyParams params;
     params.unknown = unknown;
     MapSafetyFilter filter(model, Ur5eBodies(model, scene.bodies), params);
@@ -165,8 +166,11 @@ TEST(CollisionAccounting, NoContactWithTheSafetyFilter) {
     EXPECT_GT(metrics.Clearance(ObjectClass::kLeaf), 0.5 * params.margin);
     // The damper keeps the map's margin to within what a 2 ms step and a
     // switching nearest voxel (and, in the blind zone, unknown voxels that
-    // enter the margin as it moves) let through.
-    EXPECT_GT(least_map, 0.5 * params.margin);
+    // enter the margin as it moves) let through. With unseen the links keep
+    // the arm near its start (the camera goes 2.5 cm in the 4 s), and a new
+    // capture's blind zone can land within the tool's and the camera's
+    // margin (0.8 cm from them at the least).
+    EXPECT_GT(least_map, (unknown == UnknownSpace::kUnseenOccupied ? 0.25 : 0.5) * params.margin);
     if (unknown == UnknownSpace::kFree) {
       // It went most of the way: within the influence distance of the leaf.
       EXPECT_LT(metrics.Clearance(ObjectClass::kLeaf), params.influence);

@@ -82,6 +82,66 @@ TEST(SafetyFilter, TheBlindZoneIsTheLastCapturesOwn) {
   EXPECT_EQ(clearance_after(UnknownSpace::kFree, X_WC), std::numeric_limits<double>::infinity());
 }
 
+// The unseen policy with nothing seen: the first step takes the space
+// within start_clearance of the bodies as swept, so a twist that carries
+// the camera sideways moves the links only until they near the margin of
+// that neighbourhood (the camera goes on as far as turning the wrists
+// takes it); with blind (nothing seen, no capture) it goes the whole way.
+// The links keep the margin (to within what a 5 ms step lets through) from
+// every unseen voxel at every step.
+TEST(SafetyFilter, TheUnseenPolicyKeepsTheLinksInTheSweptSpace) {
+  const Ur5eModel model = ModelWithVineMount();
+  const Ur5eBodyParams body_params;
+  const std::vector<RobotBody> bodies = Ur5eBodies(model, body_params);
+  const SafetyParams defaults;
+  struct Travel {
+    double camera{0.0};  // m: how far the camera went
+    double links{0.0};   // m: how far the links' capsules' ends went
+    double least{std::numeric_limits<double>::infinity()};  // the map clearance after the first step
+  };
+  const auto travel = [&](UnknownSpace unknown) {
+    SafetyParams params;
+    params.unknown = unknown;
+    MapSafetyFilter filter(model, bodies, params);
+    Joints q = Looking();
+    Twist V = Twist::Zero();
+    V[0] = 0.1;
+    Travel t;
+    const double dt = 0.005;
+    for (int k = 0; k < 300; ++k) {  // 1.5 s: 15 cm unfiltered
+      const Twist filtered = filter.FilterAt(V, q);
+      if (k > 0) t.least = std::min(t.least, filter.last().map_clearance);
+      q += JointVelocityMap(model, q) * filtered * dt;
+    }
+    const std::vector<PlacedBody> before = PlaceBodies(model, bodies, Looking()), after = PlaceBodies(model, bodies, q);
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (bodies[b].frame < 1 || bodies[b].frame > 5) continue;
+      t.links = std::max({t.links, (after[b].capsule.a_W - before[b].capsule.a_W).norm(),
+                          (after[b].capsule.b_W - before[b].capsule.b_W).norm()});
+    }
+    t.camera = (CameraPose(model, q).translation() - CameraPose(model, Looking()).translation()).norm();
+    if (unknown == UnknownSpace::kUnseenOccupied) {
+      const Capsule& forearm = before[4].capsule;  // base, shoulder, upper arm, elbow, forearm
+      const Eigen::Vector3d middle = 0.5 * (forearm.a_W + forearm.b_W);
+      const Eigen::Vector3d out = (middle - forearm.a_W).unitOrthogonal();
+      EXPECT_TRUE(filter.map().Swept(middle + out * (forearm.radius + 0.04)));
+      EXPECT_FALSE(filter.map().Swept(middle + out * (forearm.radius + 0.06)));
+    }
+    return t;
+  };
+  const Travel blind = travel(UnknownSpace::kBlindZoneOccupied);
+  EXPECT_NEAR(blind.camera, 0.15, 0.005);
+  EXPECT_GT(blind.links, 0.1);
+  EXPECT_EQ(blind.least, std::numeric_limits<double>::infinity());
+  const Travel unseen = travel(UnknownSpace::kUnseenOccupied);
+  EXPECT_LT(unseen.camera, 0.12);
+  // (to within a voxel: the neighbourhood is the voxels whose centre lies in it)
+  EXPECT_LT(unseen.links, defaults.start_clearance - defaults.margin + defaults.map.voxel_size);
+  EXPECT_GT(unseen.links, 0.02);
+  EXPECT_GT(unseen.least, defaults.margin - 0.003);
+  EXPECT_LT(unseen.least, defaults.margin + 0.005);
+}
+
 // Obstacles beyond the influence distance of every body: the twist comes
 // out exactly as it went in, no constraint binding.
 TEST(SafetyFilter, LeavesTheTwistAloneFarFromObstacles) {

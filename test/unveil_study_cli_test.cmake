@@ -23,7 +23,7 @@ expect_study_error("--fov is not used by --protocol vine" --protocol vine --fov 
 expect_study_error("--threads is not used by --protocol plant-capsicum" --protocol plant-capsicum --threads 1)
 expect_study_error("--dt must be in" --dt 0)
 expect_study_error("--safety must be on or off, got 'yes'" --protocol vine --safety yes)
-expect_study_error("--safety-unknown must be free or blind, got 'dark'" --protocol vine --safety on --safety-unknown dark)
+expect_study_error("--safety-unknown must be free, blind or unseen, got 'dark'" --protocol vine --safety on --safety-unknown dark)
 expect_study_error("--safety-unknown needs --safety on" --protocol vine --safety-unknown blind)
 expect_study_error("--safety is for the closed-loop protocols [(]vine, plant, scene[)]: --protocol paper has a free camera and no arm" --safety on)
 expect_study_error("--t-max" --t-max -1)

@@ -1,5 +1,6 @@
 #include "lib/safety/voxel_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -102,6 +103,63 @@ TEST(VoxelMap, TraverseVisitsTheCellsOfASegment) {
     }
     EXPECT_EQ(at, sampled.size()) << trial;
     EXPECT_LE(walked.size(), sampled.size() + 3) << trial;
+  }
+}
+
+// The unseen voxels (neither observed nor swept), against a brute force
+// over the whole grid: the count after a cloud and a sweep that overlap, and
+// the nearest to random spheres (distance |c − p| − r, the blocks' bound the
+// distance to their centre less their half diagonal).
+TEST(VoxelMap, NearestUnseenIsTheBruteForcesNearest) {
+  VoxelMapParams params = SmallMap();
+  params.max_W = Eigen::Vector3d(0.5, 0.37, 0.23);  // partial blocks at the far faces
+  VoxelMap map(params);
+  const long long all = map.unseen();
+  EXPECT_EQ(all, 100LL * 87 * 73);
+  Points3 points(3, 50), none(3, 0);
+  for (int k = 0; k < 50; ++k) points.col(k) = Eigen::Vector3d(-0.1 + 0.004 * k, 0.05, 0.2);
+  map.InsertWorld(Eigen::Vector3d(0, 0, -0.2), none, points);
+  const Eigen::Vector3d centre(0.0, 0.0, 0.0);
+  const double radius = 0.12;
+  const long long swept = map.Sweep(Eigen::Vector3d::Constant(-radius), Eigen::Vector3d::Constant(radius),
+                                    [&](const Eigen::Vector3d& c) { return (c - centre).norm() <= radius; });
+  EXPECT_GT(swept, 6000);
+  EXPECT_EQ(map.Sweep(Eigen::Vector3d::Constant(-radius), Eigen::Vector3d::Constant(radius),
+                      [&](const Eigen::Vector3d&) { return true; }) > 0,
+            true);  // the box's corners were left
+  map.InsertWorld(Eigen::Vector3d(0, 0, -0.2), none, points);  // observes swept voxels again: counted once
+  long long brute = 0;
+  std::vector<long long> unseen;
+  for (long long i = 0; i < 100LL * 87 * 73; ++i) {
+    const Eigen::Vector3d c = map.Center(i);
+    if (map.State(c) == VoxelState::kUnknown && !map.Swept(c)) {
+      ++brute;
+      unseen.push_back(i);
+    }
+  }
+  EXPECT_EQ(map.unseen(), brute);
+  EXPECT_LT(brute, all - swept);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uni(-0.3, 0.3);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Vector3d p(uni(rng), uni(rng), uni(rng));
+    const double r = 0.03;
+    const Eigen::Vector3d lo = p - Eigen::Vector3d::Constant(0.15), hi = p + Eigen::Vector3d::Constant(0.15);
+    const auto distance = [&](const Eigen::Vector3d& c) { return (c - p).norm() - r; };
+    const VoxelMap::NearestVoxel found = map.NearestUnseen(
+        lo, hi, 0.1,
+        [&](const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) {
+          return distance(0.5 * (c0 + c1)) - 0.5 * (c1 - c0).norm();
+        },
+        distance);
+    double best = 0.1;
+    for (const long long i : unseen) {
+      const Eigen::Vector3d c = map.Center(i);
+      if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) best = std::min(best, distance(c));
+    }
+    EXPECT_EQ(found.distance, best) << trial;
+    EXPECT_EQ(found.index >= 0, best < 0.1) << trial;
+    if (found.index >= 0) EXPECT_EQ(distance(map.Center(found.index)), best);
   }
 }
 

@@ -58,13 +58,39 @@ void BoundsOf(const PlacedBody& body, double grow, Eigen::Vector3d* lo, Eigen::V
   *hi = body.box.X_WB.translation() + extent + Eigen::Vector3d::Constant(grow);
 }
 
+// The arm's links: the bodies between the base and the flange.
+bool IsLink(const RobotBody& body) { return body.frame >= 1 && body.frame <= 5; }
+
+// A lower bound of NearestOnBody(body, c).d over the points c of the box
+// [c0, c1]: the distance to its centre less its half diagonal, and the
+// largest gap between the body's and the box's extents along a world axis.
+double LowerBound(const PlacedBody& body, const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) {
+  const Eigen::Vector3d centre = 0.5 * (c0 + c1);
+  const double by_centre = NearestOnBody(body, centre).d - 0.5 * (c1 - c0).norm();
+  Eigen::Vector3d lo, hi;
+  BoundsOf(body, 0.0, &lo, &hi);
+  const double gap = (c0 - hi).cwiseMax(lo - c1).maxCoeff();
+  return std::max(by_centre, gap);
+}
+
 }  // namespace
 
-const char* ToString(UnknownSpace unknown) { return unknown == UnknownSpace::kFree ? "free" : "blind"; }
+const char* ToString(UnknownSpace unknown) {
+  switch (unknown) {
+    case UnknownSpace::kFree:
+      return "free";
+    case UnknownSpace::kBlindZoneOccupied:
+      return "blind";
+    case UnknownSpace::kUnseenOccupied:
+      return "unseen";
+  }
+  return "?";
+}
 
 std::optional<UnknownSpace> ParseUnknownSpace(const std::string& name) {
-  if (name == "free") return UnknownSpace::kFree;
-  if (name == "blind") return UnknownSpace::kBlindZoneOccupied;
+  for (const UnknownSpace u : {UnknownSpace::kFree, UnknownSpace::kBlindZoneOccupied, UnknownSpace::kUnseenOccupied}) {
+    if (name == ToString(u)) return u;
+  }
   return std::nullopt;
 }
 
@@ -78,6 +104,8 @@ void SafetyParams::Validate() const {
                       "safety: rotation_length must be > 0 m, got " << rotation_length);
   UNVEIL_THROW_UNLESS(std::isfinite(blind_depth) && blind_depth >= 0.0,
                       "safety: blind_depth must be >= 0 m, got " << blind_depth);
+  UNVEIL_THROW_UNLESS(std::isfinite(start_clearance) && start_clearance >= 0.0,
+                      "safety: start_clearance must be >= 0 m, got " << start_clearance);
   UNVEIL_THROW_UNLESS(blind_half_fov_x > 0.0 && blind_half_fov_x < M_PI / 2 && blind_half_fov_y > 0.0 &&
                           blind_half_fov_y < M_PI / 2,
                       "safety: the blind zone's half angles must be in (0, 90°), got " << blind_half_fov_x << ", "
@@ -112,7 +140,7 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
   const double half_voxel = 0.5 * map_.params().voxel_size;
   // The unknown voxels in the last capture's blind zone, if they count.
   std::vector<Eigen::Vector3d> blind;
-  if (p.unknown == UnknownSpace::kBlindZoneOccupied && p.blind_depth > 0.0 && capture_X_WC_) {
+  if (p.unknown != UnknownSpace::kFree && p.blind_depth > 0.0 && capture_X_WC_) {
     const Eigen::Isometry3d& X_WC = *capture_X_WC_;
     const double tx = std::tan(p.blind_half_fov_x), ty = std::tan(p.blind_half_fov_y), z = p.blind_depth;
     Eigen::Vector3d lo = X_WC.translation(), hi = lo;
@@ -144,6 +172,13 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
     BoundsOf(placed[b], p.influence + half_voxel, &lo, &hi);
     map_.ForEachOccupied(lo, hi, [&](const Eigen::Vector3d& o, bool) { consider(o); });
     for (const Eigen::Vector3d& o : blind) consider(o);
+    if (p.unknown == UnknownSpace::kUnseenOccupied && IsLink(bodies_[b])) {
+      const VoxelMap::NearestVoxel unseen = map_.NearestUnseen(
+          lo, hi, std::min(nearest.d, p.influence) + half_voxel,
+          [&](const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) { return LowerBound(placed[b], c0, c1); },
+          [&](const Eigen::Vector3d& c) { return NearestOnBody(placed[b], c).d; });
+      if (unseen.index >= 0) consider(map_.Center(unseen.index));
+    }
     if (!(nearest.d < p.influence)) continue;
     least = std::min(least, nearest.d);
     LinearConstraint c;
@@ -190,7 +225,35 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
   return constraints;
 }
 
+void MapSafetyFilter::Sweep(const Joints& q) {
+  if (params_.unknown != UnknownSpace::kUnseenOccupied) return;
+  // The first step takes the start's neighbourhood; later ones the voxels
+  // each body overlaps, once it has moved a quarter voxel since its last
+  // sweep (any point of it: a capsule's ends; a box's centre and its
+  // corners' turn).
+  const double voxel = map_.params().voxel_size;
+  const bool start = swept_.empty();
+  const double grow = start ? params_.start_clearance : 0.5 * std::sqrt(3.0) * voxel;
+  const std::vector<PlacedBody> placed = PlaceBodies(model_, bodies_, q);
+  if (start) swept_ = placed;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_[b].fixed()) continue;
+    const PlacedBody &now = placed[b], &then = swept_[b];
+    const double moved =
+        now.shape == BodyShape::kCapsule
+            ? std::max((now.capsule.a_W - then.capsule.a_W).norm(), (now.capsule.b_W - then.capsule.b_W).norm())
+            : (now.box.X_WB.translation() - then.box.X_WB.translation()).norm() +
+                  (now.box.X_WB.linear() - then.box.X_WB.linear()).norm() * now.box.half_extents.norm();
+    if (!start && moved < 0.25 * voxel) continue;
+    swept_[b] = now;
+    Eigen::Vector3d lo, hi;
+    BoundsOf(now, grow, &lo, &hi);
+    map_.Sweep(lo, hi, [&](const Eigen::Vector3d& c) { return NearestOnBody(now, c).d <= grow; });
+  }
+}
+
 Twist MapSafetyFilter::FilterAt(const Twist& V_C, const Joints& q) {
+  Sweep(q);
   SafetyStep step;
   std::vector<LinearConstraint> constraints = Constraints(q, &step.map_clearance);
   step.constraints = static_cast<int>(constraints.size());

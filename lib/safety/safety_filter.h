@@ -29,6 +29,18 @@
 /// unknown space beside the old rays at the lens: with the current pose
 /// unveil+ succeeded on 90 % of the held-out vine-noisy scenes, with the
 /// capture's on 100 %; docs/collisions.md.)
+///
+/// UnknownSpace::kUnseenOccupied adds, for the arm's links (the bodies on
+/// frames 1-5: what the camera on the flange rarely sees), every voxel the
+/// map holds as unseen: never observed by a cloud and never filled by the
+/// arm's own bodies (VoxelMap::Sweep). The space within start_clearance of
+/// every body at the first filtered step is taken as swept (the cell's
+/// operator vouches for it), and each step sweeps the voxels each body
+/// overlaps (centres within √3/2 of a voxel of it) once it has moved a
+/// quarter voxel. The links then move
+/// only through space the camera has seen free or the arm has filled. The
+/// bodies on the flange keep the blind-zone rule: they move where the
+/// camera looks.
 
 #include <limits>
 #include <optional>
@@ -42,8 +54,8 @@
 
 namespace unveil {
 
-enum class UnknownSpace { kFree, kBlindZoneOccupied };
-/// "free", "blind" (the flags' and files' spelling).
+enum class UnknownSpace { kFree, kBlindZoneOccupied, kUnseenOccupied };
+/// "free", "blind", "unseen" (the flags' and files' spelling).
 const char* ToString(UnknownSpace unknown);
 std::optional<UnknownSpace> ParseUnknownSpace(const std::string& name);
 
@@ -59,6 +71,7 @@ struct SafetyParams {
   double blind_depth{0.1};       ///< m: the camera's minimum depth
   double blind_half_fov_x{0.61};  ///< rad: half the field of view (a D435's colour: 70 x 43°)
   double blind_half_fov_y{0.375};
+  double start_clearance{0.05};  ///< m: `unseen`: the space around the start's bodies taken as swept
   /// The arm against itself (the pairs of SelfCollisionPairs()): the same
   /// damper on the distance of each pair, with its own margin and reach.
   double self_margin{0.005};      ///< m
@@ -86,6 +99,8 @@ class MapSafetyFilter final : public SafetyFilter {
   Twist Filter(const Twist& V_C, const Robot& robot) override;
   void Record(StepRecord* record) const override;
 
+  /// Sweeps the map at q (the `unseen` policy; nothing otherwise), then
+  /// filters V_C there.
   Twist FilterAt(const Twist& V_C, const Joints& q);
   /// The program's constraints at q, on V (not scaled): the bodies' to the
   /// map, the self-collision pairs', the bodies' to the planes, then the
@@ -94,6 +109,8 @@ class MapSafetyFilter final : public SafetyFilter {
 
   const VoxelMap& map() const { return map_; }
   VoxelMap* mutable_map() { return &map_; }
+  /// The `unseen` policy's sweep at q (FilterAt's first part).
+  void Sweep(const Joints& q);
   const SafetyStep& last() const { return last_; }
   const SafetyParams& params() const { return params_; }
 
@@ -105,6 +122,7 @@ class MapSafetyFilter final : public SafetyFilter {
   SafetyParams params_;
   VoxelMap map_;
   std::optional<Eigen::Isometry3d> capture_X_WC_;  // the last cloud's camera pose
+  std::vector<PlacedBody> swept_;                  // `unseen`: where each body was last swept
   SafetyStep last_;
 };
 

@@ -16,7 +16,7 @@ std::optional<SafetyParams> SafetyFromFlags(const std::optional<std::string>& sa
   if (unknown) {
     UNVEIL_THROW_UNLESS(on, "--safety-unknown needs --safety on");
     UNVEIL_THROW_UNLESS(ParseUnknownSpace(*unknown),
-                        "--safety-unknown must be free or blind, got '" << *unknown << "'");
+                        "--safety-unknown must be free, blind or unseen, got '" << *unknown << "'");
   }
   if (!on) return std::nullopt;
   SafetyParams params;
@@ -31,8 +31,9 @@ std::string SafetyFlagHelp(bool on_by_default, const std::string& qualifier) {
 }
 
 std::string SafetyUnknownFlagHelp() {
-  return std::string("free|blind: the safety filter's unseen space, free or occupied in the camera's blind zone "
-                     "(default ") +
+  return std::string("free|blind|unseen: the safety filter's unseen space: free; occupied in the camera's blind "
+                     "zone; or that and, for the arm's links, occupied wherever the camera has not seen nor the arm "
+                     "been (default ") +
          ToString(SafetyParams().unknown) + ")";
 }
 
@@ -54,6 +55,7 @@ FieldTable<SafetyParams> SafetyParameterFields() {
   t.push_back(MemberField("influence", "m", &P::influence));
   t.push_back(MemberField("approach_speed", "m/s", &P::approach_speed));
   t.push_back(MemberField("rotation_length", "m", &P::rotation_length));
+  t.push_back(MemberField("start_clearance", "m", &P::start_clearance));
   t.push_back({"voxel_size", "m", 0, [](const P& p) -> FieldValue { return p.map.voxel_size; }});
   return t;
 }

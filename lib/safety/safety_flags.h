@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The safety filter as the programs offer it: the flags --safety on|off
-/// (each program's default below) and --safety-unknown free|blind
+/// (each program's default below) and --safety-unknown free|blind|unseen
 /// (SafetyParams' default), their help text, and the filter's parameters as
 /// a run's record writes them. unveil-experiment, unveil-study, unveil-servo
 /// and unveil-replay all read them from here.

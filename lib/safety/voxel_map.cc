@@ -32,8 +32,21 @@ VoxelMap::VoxelMap(const VoxelMapParams& params) : params_(params) {
 void VoxelMap::Clear() {
   voxels_.assign(static_cast<std::size_t>(dims_.cast<long long>().prod()), Voxel{0, 0, 0});
   block_occupied_.assign(static_cast<std::size_t>(blocks_.cast<long long>().prod()), 0);
+  // Every voxel unseen: a block holds kBlock³ of them, fewer at the grid's far faces.
+  block_unseen_.assign(block_occupied_.size(), 0);
+  for (int bz = 0; bz < blocks_.z(); ++bz) {
+    for (int by = 0; by < blocks_.y(); ++by) {
+      for (int bx = 0; bx < blocks_.x(); ++bx) {
+        const Eigen::Vector3i b(bx, by, bz);
+        const Eigen::Vector3i n = (dims_ - b * kBlock).cwiseMin(kBlock);
+        block_unseen_[static_cast<std::size_t>((static_cast<long long>(bz) * blocks_.y() + by) * blocks_.x() + bx)] =
+            static_cast<std::uint16_t>(n.prod());
+      }
+    }
+  }
   insertion_ = 0;
   occupied_ = observed_ = 0;
+  unseen_ = static_cast<long long>(voxels_.size());
 }
 
 Eigen::Vector3i VoxelMap::Cell(const Eigen::Vector3d& p_W) const {
@@ -62,6 +75,11 @@ VoxelState VoxelMap::State(const Eigen::Vector3d& p_W) const {
   return InGrid(c) ? StateAt(Index(c)) : VoxelState::kUnknown;
 }
 
+bool VoxelMap::Swept(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3i c = Cell(p_W);
+  return InGrid(c) && (voxels_[static_cast<std::size_t>(Index(c))].flags & kSweptFlag) != 0;
+}
+
 bool VoxelMap::Ooi(const Eigen::Vector3d& p_W) const {
   const Eigen::Vector3i c = Cell(p_W);
   if (!InGrid(c)) return false;
@@ -71,6 +89,10 @@ bool VoxelMap::Ooi(const Eigen::Vector3d& p_W) const {
 void VoxelMap::Update(long long index, int delta) {
   Voxel& v = voxels_[static_cast<std::size_t>(index)];
   if ((v.flags & kObservedFlag) == 0) {
+    if ((v.flags & kSweptFlag) == 0) {
+      --block_unseen_[static_cast<std::size_t>(BlockOf(index))];
+      --unseen_;
+    }
     v.flags |= kObservedFlag;
     ++observed_;
   }

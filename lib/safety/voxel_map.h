@@ -22,7 +22,14 @@
 /// together. (Stored in bricks of 8 x 8 x 8 voxels, or with a ray's reads
 /// in bit planes that fit the L2 cache, the update was no faster: it is
 /// bound by the walk's own steps, not by memory.)
+///
+/// Apart from what the clouds show, a voxel can be marked swept: the arm's
+/// own bodies have filled it, so it held nothing there (the safety filter's
+/// `unseen` policy, lib/safety/safety_filter.h). A voxel neither observed
+/// nor swept is unseen; each block counts its unseen voxels, so that the
+/// nearest unseen voxel to a body is found from a few blocks.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -55,7 +62,7 @@ class VoxelMap {
   static constexpr int kMiss = 1;     ///< (OctoMap's 0.4 miss)
   static constexpr int kMin = -8, kMax = 12;  ///< the clamp
   static constexpr int kBlockBits = 3;
-  static constexpr int kBlock = 1 << kBlockBits;  ///< voxels per side of the blocks that count occupied voxels
+  static constexpr int kBlock = 1 << kBlockBits;  ///< voxels per side of the blocks that count occupied and unseen voxels
   static constexpr int kMergedSteps = 4;  ///< a ray stops after this many voxels freed by others
 
   explicit VoxelMap(const VoxelMapParams& params = {});
@@ -79,6 +86,27 @@ class VoxelMap {
   /// Calls f(centre_W) for each unknown voxel whose centre lies in [lo, hi].
   template <typename F>
   void ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& f) const;
+
+  /// Marks swept each voxel, neither observed nor swept yet, whose centre
+  /// lies in the box [lo, hi] and satisfies inside(centre_W); returns how
+  /// many it marked.
+  template <typename F>
+  long long Sweep(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& inside);
+  bool Swept(const Eigen::Vector3d& p_W) const;
+  /// The unseen voxel nearest by distance(centre_W) among those whose
+  /// centre lies in [lo, hi] and nearer than `limit`: its index and
+  /// distance, or {-1, limit}. Blocks are visited in the order of
+  /// bound(lo_W, hi_W), a lower bound of distance() over a block's voxel
+  /// centres (the box they span), and those whose bound is not below the
+  /// best found are skipped.
+  struct NearestVoxel {
+    long long index{-1};
+    double distance{std::numeric_limits<double>::infinity()};
+  };
+  template <typename Bound, typename Distance>
+  NearestVoxel NearestUnseen(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, double limit, Bound&& bound,
+                             Distance&& distance) const;
+  long long unseen() const { return unseen_; }
 
   /// Walks the voxels a segment crosses, in order, calling f(index, state)
   /// until it returns false or the segment leaves the grid (nbv's rays).
@@ -105,10 +133,10 @@ class VoxelMap {
   }
 
  private:
-  static constexpr std::uint8_t kObservedFlag = 1, kOoiFlag = 2;
+  static constexpr std::uint8_t kObservedFlag = 1, kOoiFlag = 2, kSweptFlag = 4;
   struct Voxel {
     std::int8_t log_odds;
-    std::uint8_t flags;  // kObservedFlag, kOoiFlag
+    std::uint8_t flags;  // kObservedFlag, kOoiFlag, kSweptFlag
     std::uint8_t stamp;  // the insertion that last hit (or, top bit set, crossed) the voxel, mod 128
   };
 
@@ -132,8 +160,9 @@ class VoxelMap {
   Eigen::Vector3i dims_, blocks_;
   std::vector<Voxel> voxels_;
   std::vector<std::uint16_t> block_occupied_;
+  std::vector<std::uint16_t> block_unseen_;
   std::uint8_t insertion_{0};
-  long long occupied_{0}, observed_{0};
+  long long occupied_{0}, observed_{0}, unseen_{0};
 };
 
 // --- templates -------------------------------------------------------------
@@ -174,6 +203,91 @@ void VoxelMap::ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d
       }
     }
   }
+}
+
+template <typename F>
+long long VoxelMap::Sweep(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, F&& inside) {
+  const Eigen::Vector3i lo = Cell(lo_W).cwiseMax(0), hi = Cell(hi_W).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  long long marked = 0;
+  for (int z = lo.z(); z <= hi.z(); ++z) {
+    for (int y = lo.y(); y <= hi.y(); ++y) {
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const long long i = Index({x, y, z});
+        Voxel& v = voxels_[static_cast<std::size_t>(i)];
+        if ((v.flags & (kObservedFlag | kSweptFlag)) != 0 || !inside(Center(i))) continue;
+        v.flags |= kSweptFlag;
+        --block_unseen_[static_cast<std::size_t>(BlockOf(i))];
+        --unseen_;
+        ++marked;
+      }
+    }
+  }
+  return marked;
+}
+
+template <typename Bound, typename Distance>
+VoxelMap::NearestVoxel VoxelMap::NearestUnseen(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W, double limit,
+                                               Bound&& bound, Distance&& distance) const {
+  NearestVoxel best{-1, limit};
+  const Eigen::Vector3i lo = Cell(lo_W).cwiseMax(0), hi = Cell(hi_W).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  if ((hi.array() < lo.array()).any()) return best;
+  // Branch and bound: the blocks with unseen voxels, nearest bound first,
+  // each split into octants (4, 2, then single voxels) visited the same way.
+  struct Cube {
+    double bound;
+    Eigen::Vector3i c0, c1;  // its cells, clipped to [lo, hi]
+    int size;
+  };
+  const auto cube = [&](const Eigen::Vector3i& origin, int size) {
+    Cube c{0.0, origin.cwiseMax(lo), (origin + Eigen::Vector3i::Constant(size - 1)).cwiseMin(hi), size};
+    if ((c.c1.array() < c.c0.array()).any()) {
+      c.bound = std::numeric_limits<double>::infinity();
+    } else {
+      c.bound = bound(Center(Index(c.c0)), Center(Index(c.c1)));
+    }
+    return c;
+  };
+  const auto by_bound = [](const Cube& a, const Cube& b) { return a.bound < b.bound; };
+  const auto visit = [&](const Cube& top, const auto& self) -> void {
+    if (!(top.bound < best.distance)) return;
+    if (top.size == 2) {
+      for (int z = top.c0.z(); z <= top.c1.z(); ++z) {
+        for (int y = top.c0.y(); y <= top.c1.y(); ++y) {
+          for (int x = top.c0.x(); x <= top.c1.x(); ++x) {
+            const long long i = Index({x, y, z});
+            if ((voxels_[static_cast<std::size_t>(i)].flags & (kObservedFlag | kSweptFlag)) != 0) continue;
+            const double d = distance(Center(i));
+            if (d < best.distance) best = {i, d};
+          }
+        }
+      }
+      return;
+    }
+    const int half = top.size / 2;
+    const Eigen::Vector3i origin = top.c0 - top.c0.unaryExpr([&](int v) { return v % top.size; });
+    Cube octants[8];
+    int n = 0;
+    for (int k = 0; k < 8; ++k) {
+      const Cube c = cube(origin + half * Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1), half);
+      if (c.bound < best.distance) octants[n++] = c;
+    }
+    std::sort(octants, octants + n, by_bound);
+    for (int k = 0; k < n; ++k) self(octants[k], self);
+  };
+  const Eigen::Vector3i blo = lo / kBlock, bhi = hi / kBlock;
+  std::vector<Cube> blocks;
+  for (int bz = blo.z(); bz <= bhi.z(); ++bz) {
+    for (int by = blo.y(); by <= bhi.y(); ++by) {
+      for (int bx = blo.x(); bx <= bhi.x(); ++bx) {
+        if (block_unseen_[static_cast<std::size_t>((static_cast<long long>(bz) * blocks_.y() + by) * blocks_.x() + bx)] == 0) continue;
+        const Cube c = cube(Eigen::Vector3i(bx, by, bz) * kBlock, kBlock);
+        if (c.bound < best.distance) blocks.push_back(c);
+      }
+    }
+  }
+  std::sort(blocks.begin(), blocks.end(), by_bound);
+  for (const Cube& block : blocks) visit(block, visit);
+  return best;
 }
 
 template <typename F>
