@@ -17,6 +17,16 @@ struct Nearest {
   Eigen::Vector3d n{Eigen::Vector3d::Zero()};        ///< unit, from o toward the body
 };
 
+// o's signed distance to a placed body (NearestOnBody's d, computed alike).
+double DistanceToBody(const PlacedBody& body, const Eigen::Vector3d& o) {
+  if (body.shape == BodyShape::kCapsule) {
+    const Capsule& c = body.capsule;
+    const double t = ClosestParameterOnSegment(c.a_W, c.b_W, o);
+    return (c.a_W + t * (c.b_W - c.a_W) - o).norm() - c.radius;
+  }
+  return SignedDistanceToBox(body.box, o);
+}
+
 Nearest NearestOnBody(const PlacedBody& body, const Eigen::Vector3d& o) {
   Nearest r;
   if (body.shape == BodyShape::kCapsule) {
@@ -64,11 +74,10 @@ bool IsLink(const RobotBody& body) { return body.frame >= 1 && body.frame <= 5; 
 // A lower bound of NearestOnBody(body, c).d over the points c of the box
 // [c0, c1]: the distance to its centre less its half diagonal, and the
 // largest gap between the body's and the box's extents along a world axis.
-double LowerBound(const PlacedBody& body, const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) {
-  const Eigen::Vector3d centre = 0.5 * (c0 + c1);
-  const double by_centre = NearestOnBody(body, centre).d - 0.5 * (c1 - c0).norm();
-  Eigen::Vector3d lo, hi;
-  BoundsOf(body, 0.0, &lo, &hi);
+// (lo, hi: the body's own box.)
+double LowerBound(const PlacedBody& body, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                  const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) {
+  const double by_centre = DistanceToBody(body, 0.5 * (c0 + c1)) - 0.5 * (c1 - c0).norm();
   const double gap = (c0 - hi).cwiseMax(lo - c1).maxCoeff();
   return std::max(by_centre, gap);
 }
@@ -173,10 +182,14 @@ std::vector<LinearConstraint> MapSafetyFilter::Constraints(const Joints& q, doub
     map_.ForEachOccupied(lo, hi, [&](const Eigen::Vector3d& o, bool) { consider(o); });
     for (const Eigen::Vector3d& o : blind) consider(o);
     if (p.unknown == UnknownSpace::kUnseenOccupied && IsLink(bodies_[b])) {
+      Eigen::Vector3d body_lo, body_hi;
+      BoundsOf(placed[b], 0.0, &body_lo, &body_hi);
       const VoxelMap::NearestVoxel unseen = map_.NearestUnseen(
           lo, hi, std::min(nearest.d, p.influence) + half_voxel,
-          [&](const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) { return LowerBound(placed[b], c0, c1); },
-          [&](const Eigen::Vector3d& c) { return NearestOnBody(placed[b], c).d; });
+          [&](const Eigen::Vector3d& c0, const Eigen::Vector3d& c1) {
+            return LowerBound(placed[b], body_lo, body_hi, c0, c1);
+          },
+          [&](const Eigen::Vector3d& c) { return DistanceToBody(placed[b], c); });
       if (unseen.index >= 0) consider(map_.Center(unseen.index));
     }
     if (!(nearest.d < p.influence)) continue;
@@ -248,7 +261,7 @@ void MapSafetyFilter::Sweep(const Joints& q) {
     swept_[b] = now;
     Eigen::Vector3d lo, hi;
     BoundsOf(now, grow, &lo, &hi);
-    map_.Sweep(lo, hi, [&](const Eigen::Vector3d& c) { return NearestOnBody(now, c).d <= grow; });
+    map_.Sweep(lo, hi, [&](const Eigen::Vector3d& c) { return DistanceToBody(now, c) <= grow; });
   }
 }
 
