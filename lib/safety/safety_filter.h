@@ -66,6 +66,8 @@ struct SafetyParams {
   double rotation_length{0.1};  ///< ρ: weighs a change of ω against one of v (m)
   /// The unseen space: blind (the default: no collision run of unveil+ on
   /// the held-out vine and vine-dense scenes, against 7 and 9 with free;
+  /// unseen has none on the plant families either, where blind has 4 and
+  /// 12, but succeeds on 3 and 21 % of them against 14 and 33 %;
   /// docs/collisions.md).
   UnknownSpace unknown{UnknownSpace::kBlindZoneOccupied};
   double blind_depth{0.1};       ///< m: the camera's minimum depth
