@@ -159,7 +159,9 @@ TEST(VoxelMap, NearestUnseenIsTheBruteForcesNearest) {
     }
     EXPECT_EQ(found.distance, best) << trial;
     EXPECT_EQ(found.index >= 0, best < 0.1) << trial;
-    if (found.index >= 0) EXPECT_EQ(distance(map.Center(found.index)), best);
+    if (found.index >= 0) {
+      EXPECT_EQ(distance(map.Center(found.index)), best);
+    }
   }
 }
 

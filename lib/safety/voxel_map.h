@@ -271,7 +271,12 @@ VoxelMap::NearestVoxel VoxelMap::NearestUnseen(const Eigen::Vector3d& lo_W, cons
       const Cube c = cube(origin + half * Eigen::Vector3i(k & 1, (k >> 1) & 1, (k >> 2) & 1), half);
       if (c.bound < best.distance) octants[n++] = c;
     }
-    std::sort(octants, octants + n, by_bound);
+    for (int k = 1; k < n; ++k) {  // by bound, stably (std::sort's for so few)
+      const Cube c = octants[k];
+      int j = k;
+      for (; j > 0 && c.bound < octants[j - 1].bound; --j) octants[j] = octants[j - 1];
+      octants[j] = c;
+    }
     for (int k = 0; k < n; ++k) self(octants[k], self);
   };
   const Eigen::Vector3i blo = lo / kBlock, bhi = hi / kBlock;
