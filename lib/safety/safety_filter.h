@@ -37,10 +37,9 @@
 /// every body at the first filtered step is taken as swept (the cell's
 /// operator vouches for it), and each step sweeps the voxels each body
 /// overlaps (centres within √3/2 of a voxel of it) once it has moved a
-/// quarter voxel. The links then move
-/// only through space the camera has seen free or the arm has filled. The
-/// bodies on the flange keep the blind-zone rule: they move where the
-/// camera looks.
+/// quarter voxel. The links then move only through space the camera has
+/// seen free or the arm has filled. The bodies on the flange keep the
+/// blind-zone rule: they move where the camera looks.
 
 #include <limits>
 #include <optional>
