@@ -16,6 +16,7 @@
 
 #include "app/camera_flags.h"
 #include "app/cli.h"
+#include "app/safety_cli.h"
 #include "lib/common/check.h"
 #include "lib/controller/task_params_file.h"
 #include "sim/study/closed_loop.h"
@@ -29,7 +30,7 @@ struct Flags {
   std::optional<double> t_max, camera_rate, settle_threshold;
   std::optional<int> camera_stride;
   std::optional<std::string> camera_engine;
-  std::optional<std::string> safety, safety_unknown;
+  unveil::SafetyFlags safety;
   unveil::CameraFlags camera;
   bool no_plots{false};
 };
@@ -53,7 +54,7 @@ int Run(const Flags& flags, const std::string& exe_dir) {
     UNVEIL_THROW_UNLESS(engine, "--camera-engine must be " << unveil::RayEngineChoices() << ", got '" << *flags.camera_engine << "'");
     config.scene.camera.engine = *engine;
   }
-  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, unveil::kSimulationSafetyByDefault);
+  config.safety = unveil::SafetyFromFlags(flags.safety, unveil::kSimulationSafetyByDefault);
   config.scene.camera.Validate();
   config.Validate();
 
@@ -105,8 +106,7 @@ int main(int argc, char** argv) {
                      " (sim/raycast_camera.h); overrides the scene's");
   app.add_option("--settle-threshold", flags.settle_threshold,
                  "settled when |twist| stays below (default " + unveil::FormatNumber(defaults.settle_threshold, 0) + ")");
-  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp(unveil::kSimulationSafetyByDefault));
-  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
+  unveil::AddSafetyFlags(app, &flags.safety, unveil::SafetyFlagHelp(unveil::kSimulationSafetyByDefault));
   app.add_flag("--no-plots", flags.no_plots, "do not write the PNG figures");
   return unveil::RunCli("unveil-experiment", app, argc, argv, [&flags]() {
     return Run(flags, unveil::ExecutableDir());

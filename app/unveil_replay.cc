@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.h"
+#include "app/safety_cli.h"
 #include "app/perception_flags.h"
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
@@ -31,7 +32,6 @@
 #include "lib/replay/lcm_log_replay.h"
 #include "lib/replay/replay.h"
 #include "lib/loop/roi_file.h"
-#include "lib/safety/safety_flags.h"
 
 namespace {
 
@@ -40,7 +40,8 @@ struct Flags {
   std::optional<std::string> roi, scene;
   std::optional<double> roi_radius, frame_rate;
   unveil::PerceptionFlags perception;
-  std::optional<std::string> params, write_clouds, controller, safety, safety_unknown;
+  std::optional<std::string> params, write_clouds, controller;
+  unveil::SafetyFlags safety;
   bool skip_bad{false};
   bool quiet{false};
   bool realtime{false};
@@ -66,7 +67,7 @@ Eigen::Vector3d ParseVector(const std::string& flag, const std::string& text) {
 
 unveil::ReplayConfig MakeConfig(const Flags& flags) {
   // The filter places the arm at each robot state's joints: only a log has them.
-  UNVEIL_THROW_UNLESS(!unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, false),
+  UNVEIL_THROW_UNLESS(!unveil::SafetyFromFlags(flags.safety, false),
                       "--safety on needs an LCM log (.lcm): the filter places the arm at its robot states' joints");
   unveil::ReplayConfig config;
   config.input = flags.input;
@@ -100,7 +101,7 @@ int RunLog(const Flags& flags) {
   unveil::RequireScoredViews(config.task, "unveil-replay");
   roi.radius = flags.roi_radius.value_or(roi.radius);
   config.SetRoi(roi);
-  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, unveil::kServoSafetyByDefault);
+  config.safety = unveil::SafetyFromFlags(flags.safety, unveil::kServoSafetyByDefault);
   if (config.safety) config.cell = unveil::LoadSafetyCell(*flags.scene);
   std::ofstream csv(flags.out);
   UNVEIL_THROW_UNLESS(csv.good(), flags.out << ": cannot open for writing");
@@ -163,12 +164,11 @@ int main(int argc, char** argv) {
   app.add_option("--frame-rate", flags.frame_rate, "clouds per second of control loop (Hz, " + number(d.frame_rate) + ")");
   app.add_option("--write-clouds", flags.write_clouds,
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
-  app.add_option("--safety", flags.safety,
-                 unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault,
+  unveil::AddSafetyFlags(app, &flags.safety,
+                         unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault,
                                         " for an LCM log, as unveil-servo's; off for files, which hold no joints") +
                      "; its map from the log's clouds, the arm (--scene's robot and camera maps) at its robot "
                      "states' joints");
-  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
   app.add_flag("--realtime", flags.realtime,
                "at the pace of the recording: an LCM log's timestamps, files at --frame-rate "

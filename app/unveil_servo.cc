@@ -21,19 +21,20 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.h"
+#include "app/safety_cli.h"
 #include "app/lcm_process.h"
 #include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/log_event.h"
 #include "lib/servo/servo_node.h"
 #include "lib/loop/roi_file.h"
-#include "lib/safety/safety_flags.h"
 
 namespace {
 
 struct Flags {
   std::string scene, lcm_url{unveil::kDefaultLcmUrl};
-  std::optional<std::string> params, log, controller, safety, safety_unknown;
+  std::optional<std::string> params, log, controller;
+  unveil::SafetyFlags safety;
   double t_max{0.0};
   double status_rate{1.0 / unveil::ServoNodeConfig().status_period};
 };
@@ -56,7 +57,7 @@ int Run(const Flags& flags) {
   unveil::ApplyControllerFlag(flags.controller, &config.task);
   unveil::RequireScoredViews(config.task, "unveil-servo");
   config.SetRoi(roi);
-  config.safety = unveil::SafetyFromFlags(flags.safety, flags.safety_unknown, unveil::kServoSafetyByDefault);
+  config.safety = unveil::SafetyFromFlags(flags.safety, unveil::kServoSafetyByDefault);
   if (config.safety) config.cell = unveil::LoadSafetyCell(flags.scene);
   UNVEIL_THROW_UNLESS(flags.status_rate >= 10.0 && flags.status_rate <= 1000.0,
                       "--status-rate must be in [10, 1000] Hz, got " << flags.status_rate);
@@ -118,8 +119,8 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--params", flags.params, "servo task parameters (YAML; default the paper's experiment)");
   unveil::AddControllerFlag(app, &flags.controller);
-  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault) + "; its map from the clouds the servo takes");
-  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
+  unveil::AddSafetyFlags(app, &flags.safety,
+                         unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault) + "; its map from the clouds the servo takes");
   app.add_option("--lcm-url", flags.lcm_url, "LCM URL (default on this host, 4 MB receive buffer)");
   app.add_option("--log", flags.log,
                  "record every message the servo handled and published to this LCM log (complete, in "

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.h"
+#include "app/safety_cli.h"
 #include "lib/common/check.h"
 #include "sim/study/study_config.h"
 #include "sim/study/closed_loop.h"
@@ -99,8 +100,8 @@ int main(int argc, char** argv) {
   app.add_option("--obstacle-points", flags.obstacle_points,
                  "what the controller sees of the occluders: centers (the paper) or surface "
                  "(points on their visible surfaces, as a depth camera)");
-  app.add_option("--safety", flags.safety, unveil::SafetyFlagHelp(unveil::kSimulationSafetyByDefault) + "; closed-loop protocols");
-  app.add_option("--safety-unknown", flags.safety_unknown, unveil::SafetyUnknownFlagHelp());
+  unveil::AddSafetyFlags(app, &flags.safety,
+                         unveil::SafetyFlagHelp(unveil::kSimulationSafetyByDefault) + "; closed-loop protocols");
   app.add_option("--surface-spacing", flags.surface_spacing,
                  "spacing of the surface points (m, default " + FormatNumber(paper.surface_spacing, 0) + ")");
   app.add_option("--dt", flags.dt, "control and integration period (s, default " + FormatNumber(paper.dt, 0) + ")");

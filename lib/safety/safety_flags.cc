@@ -1,26 +1,39 @@
 #include "lib/safety/safety_flags.h"
 
+#include <cmath>
+
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
 #include "lib/common/yaml_reader.h"
 
 namespace unveil {
 
-std::optional<SafetyParams> SafetyFromFlags(const std::optional<std::string>& safety,
-                                            const std::optional<std::string>& unknown, bool on_by_default) {
+std::optional<SafetyParams> SafetyFromFlags(const SafetyFlags& flags, bool on_by_default) {
   bool on = on_by_default;
-  if (safety) {
-    UNVEIL_THROW_UNLESS(*safety == "on" || *safety == "off", "--safety must be on or off, got '" << *safety << "'");
-    on = *safety == "on";
+  if (flags.safety) {
+    UNVEIL_THROW_UNLESS(*flags.safety == "on" || *flags.safety == "off",
+                        "--safety must be on or off, got '" << *flags.safety << "'");
+    on = *flags.safety == "on";
   }
-  if (unknown) {
+  if (flags.unknown) {
     UNVEIL_THROW_UNLESS(on, "--safety-unknown needs --safety on");
-    UNVEIL_THROW_UNLESS(ParseUnknownSpace(*unknown),
-                        "--safety-unknown must be free, blind or unseen, got '" << *unknown << "'");
+    UNVEIL_THROW_UNLESS(ParseUnknownSpace(*flags.unknown),
+                        "--safety-unknown must be free, blind or unseen, got '" << *flags.unknown << "'");
   }
-  if (!on) return std::nullopt;
+  if (!on) {
+    UNVEIL_THROW_UNLESS(!flags.start_clearance, "--safety-start-clearance needs --safety on");
+    return std::nullopt;
+  }
   SafetyParams params;
-  if (unknown) params.unknown = *ParseUnknownSpace(*unknown);
+  if (flags.unknown) params.unknown = *ParseUnknownSpace(*flags.unknown);
+  if (flags.start_clearance) {
+    UNVEIL_THROW_UNLESS(params.unknown == UnknownSpace::kUnseenOccupied,
+                        "--safety-start-clearance is for --safety-unknown unseen, got "
+                            << ToString(params.unknown));
+    UNVEIL_THROW_UNLESS(std::isfinite(*flags.start_clearance) && *flags.start_clearance >= 0.0,
+                        "--safety-start-clearance must be >= 0 m, got " << *flags.start_clearance);
+    params.start_clearance = *flags.start_clearance;
+  }
   return params;
 }
 
@@ -35,6 +48,12 @@ std::string SafetyUnknownFlagHelp() {
                      "zone; or that and, for the arm's links, occupied wherever the camera has not seen nor the arm "
                      "been (default ") +
          ToString(SafetyParams().unknown) + ")";
+}
+
+std::string SafetyStartClearanceFlagHelp() {
+  return "m: with --safety-unknown unseen, the space within this distance of the arm's bodies at the first "
+         "filtered step is taken as swept, free of obstacles: the operator vouches for it (default " +
+         FormatNumber(SafetyParams().start_clearance, 0) + ")";
 }
 
 RobotCell LoadSafetyCell(const std::string& path) {

@@ -1,10 +1,11 @@
 #pragma once
 /// @file
 /// The safety filter as the programs offer it: the flags --safety on|off
-/// (each program's default below) and --safety-unknown free|blind|unseen
-/// (SafetyParams' default), their help text, and the filter's parameters as
-/// a run's record writes them. unveil-experiment, unveil-study, unveil-servo
-/// and unveil-replay all read them from here.
+/// (each program's default below), --safety-unknown free|blind|unseen and
+/// --safety-start-clearance (SafetyParams' defaults), their help text, and
+/// the filter's parameters as a run's record writes them. unveil-experiment,
+/// unveil-study, unveil-servo and unveil-replay all read them from here
+/// (app/safety_cli.h registers them).
 
 #include <optional>
 #include <string>
@@ -24,13 +25,21 @@ namespace unveil {
 inline constexpr bool kServoSafetyByDefault = true;
 inline constexpr bool kSimulationSafetyByDefault = false;
 
+/// The safety flags as given (none given: each is empty).
+struct SafetyFlags {
+  std::optional<std::string> safety;       ///< --safety
+  std::optional<std::string> unknown;      ///< --safety-unknown
+  std::optional<double> start_clearance;   ///< --safety-start-clearance
+  bool any() const { return safety || unknown || start_clearance; }
+};
+
 /// The filter's parameters the flags ask for, or none with it off (on_by_default
 /// where --safety is not given); throws InputError naming the flag.
-std::optional<SafetyParams> SafetyFromFlags(const std::optional<std::string>& safety,
-                                            const std::optional<std::string>& unknown, bool on_by_default);
+std::optional<SafetyParams> SafetyFromFlags(const SafetyFlags& flags, bool on_by_default);
 /// "on|off: ... (default on|off<qualifier>)".
 std::string SafetyFlagHelp(bool on_by_default, const std::string& qualifier = "");
 std::string SafetyUnknownFlagHelp();
+std::string SafetyStartClearanceFlagHelp();
 
 /// The arm the filter guards, from a scene or cell file (LoadRobotCellFile);
 /// a file without a robot map (an ROI file) gets an InputError that says

@@ -254,7 +254,7 @@ StudySummary RunVine(const StudyRequest& flags) {
   RequirePositive("--max-angular-speed", flags.max_angular_speed);
   if (flags.max_linear_speed) config.loop.task.max_linear_speed = *flags.max_linear_speed;
   if (flags.max_angular_speed) config.loop.task.max_angular_speed = *flags.max_angular_speed;
-  config.loop.safety = SafetyFromFlags(flags.safety, flags.safety_unknown, kSimulationSafetyByDefault);
+  config.loop.safety = SafetyFromFlags(flags.safety, kSimulationSafetyByDefault);
   // The base scene (each run jitters its leaves; the task's ROI radius is its).
   config.loop.scene = LoadSceneFile(config.scene_path, flags.quiet ? LoadProgress() : StderrProgress("unveil-study"));
   config.Validate();
@@ -300,7 +300,7 @@ StudySummary RunMerge(const StudyRequest& flags) {
 
 StudySummary RunProtocol(const StudyRequest& flags) {
   if (IsVineProtocol(flags.protocol)) return RunVine(flags);
-  UNVEIL_THROW_UNLESS(!flags.safety && !flags.safety_unknown,
+  UNVEIL_THROW_UNLESS(!flags.safety.any(),
                       "--safety is for the closed-loop protocols (vine, plant, scene): --protocol "
                           << flags.protocol << " has a free camera and no arm");
   RefuseStartFlagsUnless(false, flags, flags.protocol);
@@ -370,8 +370,7 @@ void RunCompare(const StudyRequest& flags) {
       cell.controller = controller;
       cell.perception = IsVineProtocol(protocol) ? "camera" : "direct";
       if (!IsVineProtocol(protocol)) {  // a free camera, no arm: no filter
-        cell.safety.reset();
-        cell.safety_unknown.reset();
+        cell.safety = {};
       }
       cell.out = flags.out + "/" + protocol + "_" + controller;
       cell.quiet = true;

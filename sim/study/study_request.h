@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/safety/safety_flags.h"
 #include "sim/study/scene_result.h"
 
 namespace unveil {
@@ -58,7 +59,7 @@ struct StudyRequest {
   std::optional<std::string> start_distance, start_direction;
   std::optional<double> start_angle, start_visible_max;
   std::optional<double> surface_spacing;
-  std::optional<std::string> safety, safety_unknown;  ///< the closed-loop protocols' safety filter
+  SafetyFlags safety;  ///< the closed-loop protocols' safety filter
   bool trajectories{false};
   bool quiet{false};  ///< no progress display
   std::optional<std::string> shard;
