@@ -41,13 +41,6 @@ void ClosestPointsOfSegments(const Eigen::Vector3d& p0, const Eigen::Vector3d& p
   }
 }
 
-double ClosestParameterOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d ab = b - a;
-  const double length2 = ab.squaredNorm();
-  if (length2 <= 1e-18) return 0.0;
-  return std::clamp((p - a).dot(ab) / length2, 0.0, 1.0);
-}
-
 double PointSegmentDistance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) {
   const double t = ClosestParameterOnSegment(a_W, b_W, p_W);
   return (p_W - (a_W + t * (b_W - a_W))).norm();

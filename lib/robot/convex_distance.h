@@ -11,6 +11,8 @@
 /// that of its axis segment's nearest point (exact for a sphere, and for a
 /// capsule whose axis stays outside the other shape).
 
+#include <algorithm>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -44,7 +46,13 @@ void ClosestPointsOfSegments(const Eigen::Vector3d& p0, const Eigen::Vector3d& p
                              const Eigen::Vector3d& q1, double* s, double* t);
 
 /// The parameter in [0, 1] of the point of segment a–b nearest to p.
-double ClosestParameterOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p);
+/// (Inline: the safety filter's nearest-voxel search calls it per voxel.)
+inline double ClosestParameterOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  if (length2 <= 1e-18) return 0.0;
+  return std::clamp((p - a).dot(ab) / length2, 0.0, 1.0);
+}
 
 /// |p − nearest point of segment a–b|.
 double PointSegmentDistance(const Eigen::Vector3d& p_W, const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W);

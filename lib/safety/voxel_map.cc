@@ -57,9 +57,7 @@ Eigen::Vector3i VoxelMap::Cell(const Eigen::Vector3d& p_W) const {
 Eigen::Vector3d VoxelMap::Center(long long index) const {
   const long long x = index % dims_.x(), yz = index / dims_.x();
   const long long y = yz % dims_.y(), z = yz / dims_.y();
-  return params_.min_W + params_.voxel_size * (Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
-                                                                static_cast<double>(z)) +
-                                               Eigen::Vector3d::Constant(0.5));
+  return CellCenter(Eigen::Vector3i(static_cast<int>(x), static_cast<int>(y), static_cast<int>(z)));
 }
 
 VoxelState VoxelMap::StateAt(long long index) const {

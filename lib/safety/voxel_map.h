@@ -117,6 +117,10 @@ class VoxelMap {
   long long observed() const { return observed_; }
   const VoxelMapParams& params() const { return params_; }
   Eigen::Vector3d Center(long long index) const;
+  /// The same for a cell's grid coordinates (no division).
+  Eigen::Vector3d CellCenter(const Eigen::Vector3i& cell) const {
+    return params_.min_W + params_.voxel_size * (cell.cast<double>() + Eigen::Vector3d::Constant(0.5));
+  }
   long long Index(const Eigen::Vector3i& cell) const {
     return (static_cast<long long>(cell.z()) * dims_.y() + cell.y()) * dims_.x() + cell.x();
   }
@@ -183,7 +187,7 @@ void VoxelMap::ForEachOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3
             for (int x = c0.x(); x <= c1.x(); ++x) {
               const long long i = Index({x, y, z});
               const Voxel& v = voxels_[static_cast<std::size_t>(i)];
-              if (v.log_odds > 0) f(Center(i), (v.flags & kOoiFlag) != 0);
+              if (v.log_odds > 0) f(CellCenter({x, y, z}), (v.flags & kOoiFlag) != 0);
             }
           }
         }
@@ -199,7 +203,7 @@ void VoxelMap::ForEachUnknown(const Eigen::Vector3d& lo_W, const Eigen::Vector3d
     for (int y = lo.y(); y <= hi.y(); ++y) {
       for (int x = lo.x(); x <= hi.x(); ++x) {
         const long long i = Index({x, y, z});
-        if ((voxels_[static_cast<std::size_t>(i)].flags & kObservedFlag) == 0) f(Center(i));
+        if ((voxels_[static_cast<std::size_t>(i)].flags & kObservedFlag) == 0) f(CellCenter({x, y, z}));
       }
     }
   }
@@ -214,7 +218,7 @@ long long VoxelMap::Sweep(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi
       for (int x = lo.x(); x <= hi.x(); ++x) {
         const long long i = Index({x, y, z});
         Voxel& v = voxels_[static_cast<std::size_t>(i)];
-        if ((v.flags & (kObservedFlag | kSweptFlag)) != 0 || !inside(Center(i))) continue;
+        if ((v.flags & (kObservedFlag | kSweptFlag)) != 0 || !inside(CellCenter({x, y, z}))) continue;
         v.flags |= kSweptFlag;
         --block_unseen_[static_cast<std::size_t>(BlockOf(i))];
         --unseen_;
@@ -243,7 +247,7 @@ VoxelMap::NearestVoxel VoxelMap::NearestUnseen(const Eigen::Vector3d& lo_W, cons
     if ((c.c1.array() < c.c0.array()).any()) {
       c.bound = std::numeric_limits<double>::infinity();
     } else {
-      c.bound = bound(Center(Index(c.c0)), Center(Index(c.c1)));
+      c.bound = bound(CellCenter(c.c0), CellCenter(c.c1));
     }
     return c;
   };
@@ -256,7 +260,7 @@ VoxelMap::NearestVoxel VoxelMap::NearestUnseen(const Eigen::Vector3d& lo_W, cons
           for (int x = top.c0.x(); x <= top.c1.x(); ++x) {
             const long long i = Index({x, y, z});
             if ((voxels_[static_cast<std::size_t>(i)].flags & (kObservedFlag | kSweptFlag)) != 0) continue;
-            const double d = distance(Center(i));
+            const double d = distance(CellCenter({x, y, z}));
             if (d < best.distance) best = {i, d};
           }
         }
