@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The safety filter's flags (lib/safety/safety_flags.h) on a program's
-/// command line: --safety, --safety-unknown and --safety-start-clearance,
-/// their help from the one place that owns each default.
+/// command line: --safety, --safety-unknown, --safety-start-clearance,
+/// --safety-margin and --safety-influence, their help from the one place
+/// that owns each default.
 
 #include <string>
 
@@ -18,6 +19,8 @@ inline void AddSafetyFlags(CLI::App& app, SafetyFlags* flags, const std::string&
   app.add_option("--safety", flags->safety, safety_help);
   app.add_option("--safety-unknown", flags->unknown, SafetyUnknownFlagHelp());
   app.add_option("--safety-start-clearance", flags->start_clearance, SafetyStartClearanceFlagHelp());
+  app.add_option("--safety-margin", flags->margin, SafetyMarginFlagHelp());
+  app.add_option("--safety-influence", flags->influence, SafetyInfluenceFlagHelp());
 }
 
 }  // namespace unveil

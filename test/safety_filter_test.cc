@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lib/safety/safety_flags.h"
 #include "test/brute_force_qp.h"
 #include "test/geometry_fixtures.h"
 
@@ -283,6 +284,55 @@ TEST(SafetyFilter, ConstraintIsTheDistanceRate) {
   double d1 = 0.0;
   filter.Constraints(q1, &d1);
   EXPECT_NEAR((d1 - d0) / dt, nearest->g.dot(V), 1e-4);
+}
+
+// One voxel on the optical axis 7 cm from the camera's front face: within
+// the default influence (10 cm) the camera's constraint is there, with its
+// damper's bound −ξ(d − d_s)/(d_i − d_s); with the influence at 5 cm no
+// body has a constraint from the map.
+TEST(SafetyFilter, TheInfluenceIsWhereTheConstraintsStart) {
+  const Ur5eModel model = ModelWithVineMount();
+  const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
+  const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0, 0, 0.07 + 0.5 * SafetyParams().map.voxel_size);
+  SafetyParams params = ParamsWithVoxelAt(voxel);
+  Ur5eBodyParams no_tool;
+  no_tool.tool_length = 0.0;
+  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  MapSafetyFilter wide(model, bodies, params);
+  Occupy(&wide, voxel);
+  double clearance = 0.0;
+  const std::vector<LinearConstraint> with = wide.Constraints(Looking(), &clearance);
+  EXPECT_NEAR(clearance, 0.07, 1e-12);
+  const double bound = -params.approach_speed * (0.07 - params.margin) / (params.influence - params.margin);
+  EXPECT_TRUE(std::any_of(with.begin(), with.end(), [&](const LinearConstraint& c) { return std::abs(c.h - bound) < 1e-12; }));
+  params.influence = 0.05;
+  MapSafetyFilter narrow(model, bodies, params);
+  Occupy(&narrow, voxel);
+  const std::vector<LinearConstraint> without = narrow.Constraints(Looking(), &clearance);
+  EXPECT_EQ(clearance, std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(std::any_of(without.begin(), without.end(), [&](const LinearConstraint& c) { return std::abs(c.h - bound) < 1e-12; }));
+}
+
+// --safety-margin and --safety-influence reach the filter's parameters and
+// the run record; without them the parameters are SafetyParams' defaults.
+TEST(SafetyFromFlags, TheMarginAndInfluenceReachTheParametersAndTheRecord) {
+  SafetyFlags flags;
+  flags.safety = "on";
+  const SafetyParams defaults;
+  const std::optional<SafetyParams> plain = SafetyFromFlags(flags, false);
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->margin, defaults.margin);
+  EXPECT_EQ(plain->influence, defaults.influence);
+  flags.margin = 0.01;
+  flags.influence = 0.05;
+  const std::optional<SafetyParams> tuned = SafetyFromFlags(flags, false);
+  ASSERT_TRUE(tuned);
+  EXPECT_EQ(tuned->margin, 0.01);
+  EXPECT_EQ(tuned->influence, 0.05);
+  EXPECT_NO_THROW(tuned->Validate());
+  const nlohmann::ordered_json record = SafetyParamsJson(tuned);
+  EXPECT_EQ(record.at("margin").get<double>(), 0.01);
+  EXPECT_EQ(record.at("influence").get<double>(), 0.05);
 }
 
 }  // namespace

@@ -22,6 +22,8 @@ std::optional<SafetyParams> SafetyFromFlags(const SafetyFlags& flags, bool on_by
   }
   if (!on) {
     UNVEIL_THROW_UNLESS(!flags.start_clearance, "--safety-start-clearance needs --safety on");
+    UNVEIL_THROW_UNLESS(!flags.margin, "--safety-margin needs --safety on");
+    UNVEIL_THROW_UNLESS(!flags.influence, "--safety-influence needs --safety on");
     return std::nullopt;
   }
   SafetyParams params;
@@ -34,6 +36,15 @@ std::optional<SafetyParams> SafetyFromFlags(const SafetyFlags& flags, bool on_by
                         "--safety-start-clearance must be >= 0 m, got " << *flags.start_clearance);
     params.start_clearance = *flags.start_clearance;
   }
+  if (flags.margin) {
+    UNVEIL_THROW_UNLESS(std::isfinite(*flags.margin) && *flags.margin >= 0.0,
+                        "--safety-margin must be >= 0 m, got " << *flags.margin);
+    params.margin = *flags.margin;
+  }
+  if (flags.influence) params.influence = *flags.influence;
+  UNVEIL_THROW_UNLESS(std::isfinite(params.influence) && params.influence > params.margin,
+                      "--safety-influence must be > the margin (" << FormatNumber(params.margin, 0) << " m), got "
+                                                                 << FormatNumber(params.influence, 0));
   return params;
 }
 
@@ -54,6 +65,18 @@ std::string SafetyStartClearanceFlagHelp() {
   return "m: with --safety-unknown unseen, the space within this distance of the arm's bodies at the first "
          "filtered step is taken as swept, free of obstacles: the operator vouches for it (default " +
          FormatNumber(SafetyParams().start_clearance, 0) + ")";
+}
+
+std::string SafetyMarginFlagHelp() {
+  return "m: the clearance the safety filter keeps between every body of the arm and what the camera has seen "
+         "(default " +
+         FormatNumber(SafetyParams().margin, 0) + ")";
+}
+
+std::string SafetyInfluenceFlagHelp() {
+  return "m: the clearance below which the safety filter slows a body's approach, to zero at --safety-margin "
+         "(default " +
+         FormatNumber(SafetyParams().influence, 0) + ")";
 }
 
 RobotCell LoadSafetyCell(const std::string& path) {

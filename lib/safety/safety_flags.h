@@ -2,7 +2,8 @@
 /// @file
 /// The safety filter as the programs offer it: the flags --safety on|off
 /// (each program's default below), --safety-unknown free|blind|unseen and
-/// --safety-start-clearance (SafetyParams' defaults), their help text, and
+/// --safety-start-clearance, --safety-margin and --safety-influence
+/// (SafetyParams' defaults), their help text, and
 /// the filter's parameters as a run's record writes them. unveil-experiment,
 /// unveil-study, unveil-servo and unveil-replay all read them from here
 /// (app/safety_cli.h registers them).
@@ -30,7 +31,9 @@ struct SafetyFlags {
   std::optional<std::string> safety;       ///< --safety
   std::optional<std::string> unknown;      ///< --safety-unknown
   std::optional<double> start_clearance;   ///< --safety-start-clearance
-  bool any() const { return safety || unknown || start_clearance; }
+  std::optional<double> margin;            ///< --safety-margin
+  std::optional<double> influence;         ///< --safety-influence
+  bool any() const { return safety || unknown || start_clearance || margin || influence; }
 };
 
 /// The filter's parameters the flags ask for, or none with it off (on_by_default
@@ -40,6 +43,8 @@ std::optional<SafetyParams> SafetyFromFlags(const SafetyFlags& flags, bool on_by
 std::string SafetyFlagHelp(bool on_by_default, const std::string& qualifier = "");
 std::string SafetyUnknownFlagHelp();
 std::string SafetyStartClearanceFlagHelp();
+std::string SafetyMarginFlagHelp();
+std::string SafetyInfluenceFlagHelp();
 
 /// The arm the filter guards, from a scene or cell file (LoadRobotCellFile);
 /// a file without a robot map (an ROI file) gets an InputError that says
