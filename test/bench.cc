@@ -46,6 +46,7 @@
 //     already holding it: the steady state of a servo that sees the same
 //     scene); safety/map_update_octomap_256x144, the same cloud into an
 //     OctoMap (1 cm, insertPointCloud with its ray casts), for comparison.
+//     Counters: rays cast, voxel steps, voxels freed first by this cloud.
 //   safety/filter: one filtered twist at the mid-run pose's joints, the map
 //     holding the start and mid-run clouds (the default blind policy);
 //     safety/filter_unseen, the same with the unseen policy (the start's
@@ -335,6 +336,9 @@ void MapUpdate(benchmark::State& state, int stride) {
   for (auto _ : state) map.Insert(cloud);
   state.counters["points"] = static_cast<double>(cloud.ooi_C.cols() + cloud.obstacle_C.cols());
   state.counters["occupied"] = static_cast<double>(map.occupied());
+  state.counters["rays"] = static_cast<double>(map.last_rays().rays);
+  state.counters["steps"] = static_cast<double>(map.last_rays().steps);
+  state.counters["freed"] = static_cast<double>(map.last_rays().freed);
 }
 
 void MapUpdateOctomap(benchmark::State& state, int stride) {

@@ -76,6 +76,27 @@ TEST(VoxelMap, RaysFreeWhatIsNoLongerThere) {
   EXPECT_EQ(map.occupied(), 1);  // the far point
 }
 
+// Two points on one line of voxels from a camera at a voxel's centre, 30
+// and 40 voxels ahead (and a third in the near one's voxel: one ray per
+// end voxel). The far one's ray steps through the 40 voxels up to the
+// camera's, freeing all but the near point's; the near one's stops after
+// kMergedSteps voxels the other had freed.
+TEST(VoxelMap, CountsWhatTheRaysDo) {
+  VoxelMap map(SmallMap());
+  Points3 points(3, 3), none(3, 0);
+  points.col(0) << 0.005, 0.005, 0.405;
+  points.col(1) << 0.005, 0.005, 0.305;
+  points.col(2) << 0.006, 0.004, 0.306;
+  map.InsertWorld(Eigen::Vector3d::Constant(0.005), none, points);
+  EXPECT_EQ(map.last_rays().rays, 2);
+  EXPECT_EQ(map.last_rays().steps, 40 + VoxelMap::kMergedSteps);
+  EXPECT_EQ(map.last_rays().freed, 39);
+  map.InsertWorld(Eigen::Vector3d::Constant(0.005), none, points.leftCols(1));
+  EXPECT_EQ(map.last_rays().rays, 1);
+  EXPECT_EQ(map.last_rays().steps, 40);
+  EXPECT_EQ(map.last_rays().freed, 40);  // the near point's voxel too, now that nothing hits it
+}
+
 // Traverse visits exactly the voxels a segment passes through (dense
 // samples of random segments), in order along it.
 TEST(VoxelMap, TraverseVisitsTheCellsOfASegment) {

@@ -150,18 +150,22 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   // OctoMap's update), but not this insertion's hits. A voxel at the lower
   // clamp stays there: the common case, one byte read.
   const std::uint8_t missed = static_cast<std::uint8_t>(insertion_ | 0x80);  // (hits' stamps are < 0x80)
+  long long steps = 0, freed = 0;
   for (const auto& [index, end_g] : ends) {
     int merged = 0;
     Walk(end_g, origin_g, index >= 0, [&](long long i) {
+      ++steps;
       Voxel& v = voxels_[static_cast<std::size_t>(i)];
       if (v.stamp == missed) return ++merged < kMergedSteps;  // another ray's path from here on
       merged = 0;
       if (v.stamp == insertion_) return true;
       v.stamp = missed;
+      ++freed;
       if (v.log_odds != kMin) Update(i, -kMiss);
       return true;
     });
   }
+  last_rays_ = {static_cast<long long>(ends.size()), steps, freed};
   for (const auto& [index, end_g] : ends) {
     if (index >= 0) Update(index, kHit);
   }

@@ -115,6 +115,13 @@ class VoxelMap {
 
   long long occupied() const { return occupied_; }
   long long observed() const { return observed_; }
+  /// What the last insertion's rays did: how many were cast, the voxels
+  /// they stepped through, those they freed first in this insertion (the
+  /// rest: voxels another ray had freed, or this insertion's hits).
+  struct RayWork {
+    long long rays{0}, steps{0}, freed{0};
+  };
+  const RayWork& last_rays() const { return last_rays_; }
   const VoxelMapParams& params() const { return params_; }
   Eigen::Vector3d Center(long long index) const;
   /// The same for a cell's grid coordinates (no division).
@@ -167,6 +174,7 @@ class VoxelMap {
   std::vector<std::uint16_t> block_unseen_;
   std::uint8_t insertion_{0};
   long long occupied_{0}, observed_{0}, unseen_{0};
+  RayWork last_rays_;
 };
 
 // --- templates -------------------------------------------------------------
