@@ -1,11 +1,11 @@
 #pragma once
 /// @file
 /// The safety filter as the programs offer it: the flags --safety on|off
-/// (each program's default below), --safety-unknown free|blind|unseen and
+/// (each program's default below), --safety-unknown free|blind|unseen,
 /// --safety-start-clearance, --safety-margin and --safety-influence
-/// (SafetyParams' defaults), their help text, and
-/// the filter's parameters as a run's record writes them. unveil-experiment,
-/// unveil-study, unveil-servo and unveil-replay all read them from here
+/// (SafetyParams' defaults), their help text, and the filter's parameters
+/// as a run's record writes them. unveil-experiment, unveil-study,
+/// unveil-servo and unveil-replay all read them from here
 /// (app/safety_cli.h registers them).
 
 #include <optional>
