@@ -21,7 +21,8 @@
 /// it with OctoMap (safety/map_update_256x144). A voxel's three bytes lie
 /// together. (Stored in bricks of 8 x 8 x 8 voxels, or with a ray's reads
 /// in bit planes that fit the L2 cache, the update was no faster: it is
-/// bound by the walk's own steps, not by memory.)
+/// bound by the walk's steps, about half their arithmetic and half the
+/// map's reads; docs/collisions.md.)
 ///
 /// Apart from what the clouds show, a voxel can be marked swept: the arm's
 /// own bodies have filled it, so it held nothing there (the safety filter's
