@@ -28,6 +28,13 @@ SafetyParams ParamsWithVoxelAt(const Eigen::Vector3d& p_W) {
   return params;
 }
 
+// The arm's bodies, the camera's front face their end (no tool).
+std::vector<RobotBody> BodiesWithoutTool(const Ur5eModel& model) {
+  Ur5eBodyParams no_tool;
+  no_tool.tool_length = 0.0;
+  return Ur5eBodies(model, no_tool);
+}
+
 void Occupy(MapSafetyFilter* filter, const Eigen::Vector3d& p_W) {
   Points3 points(3, 1), none(3, 0);
   points.col(0) = p_W;
@@ -171,9 +178,7 @@ TEST(SafetyFilter, RemovesExactlyTheApproachAtTheMargin) {
   const double half_voxel = 0.5 * probe.map.voxel_size;
   const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0, 0, probe.margin + half_voxel);
   const SafetyParams params = ParamsWithVoxelAt(voxel);
-  Ur5eBodyParams no_tool;
-  no_tool.tool_length = 0.0;
-  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  const std::vector<RobotBody> bodies = BodiesWithoutTool(model);
   MapSafetyFilter filter(model, bodies, params);
   Occupy(&filter, voxel);
   double clearance = 0.0;
@@ -213,9 +218,7 @@ TEST(SafetyFilter, KeepsTheMarginToASafetyPlane) {
   const Ur5eModel model = ModelWithVineMount();
   const Joints q = Looking();
   const Eigen::Isometry3d X_WC = CameraPose(model, q);
-  Ur5eBodyParams no_tool;
-  no_tool.tool_length = 0.0;
-  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  const std::vector<RobotBody> bodies = BodiesWithoutTool(model);
   const SafetyParams params;
   SafetyPlane wall;
   wall.normal_W = -Eigen::Vector3d(X_WC.translation().x(), X_WC.translation().y(), 0.0).normalized();
@@ -267,9 +270,7 @@ TEST(SafetyFilter, ConstraintIsTheDistanceRate) {
   const Joints q = Looking();
   const Eigen::Isometry3d X_WC = CameraPose(model, q);
   const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0.01, 0.02, 0.06);
-  Ur5eBodyParams no_tool;
-  no_tool.tool_length = 0.0;
-  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  const std::vector<RobotBody> bodies = BodiesWithoutTool(model);
   MapSafetyFilter filter(model, bodies, ParamsWithVoxelAt(voxel));
   Occupy(&filter, voxel);
   double d0 = 0.0;
@@ -295,9 +296,7 @@ TEST(SafetyFilter, TheInfluenceIsWhereTheConstraintsStart) {
   const Eigen::Isometry3d X_WC = CameraPose(model, Looking());
   const Eigen::Vector3d voxel = X_WC * Eigen::Vector3d(0, 0, 0.07 + 0.5 * SafetyParams().map.voxel_size);
   SafetyParams params = ParamsWithVoxelAt(voxel);
-  Ur5eBodyParams no_tool;
-  no_tool.tool_length = 0.0;
-  const std::vector<RobotBody> bodies = Ur5eBodies(model, no_tool);
+  const std::vector<RobotBody> bodies = BodiesWithoutTool(model);
   MapSafetyFilter wide(model, bodies, params);
   Occupy(&wide, voxel);
   double clearance = 0.0;
