@@ -46,7 +46,8 @@
 //     already holding it: the steady state of a servo that sees the same
 //     scene); safety/map_update_octomap_256x144, the same cloud into an
 //     OctoMap (1 cm, insertPointCloud with its ray casts), for comparison.
-//     Counters: rays cast, voxel steps, voxels freed first by this cloud.
+//     Counters: rays cast, voxel steps, voxels freed first by this cloud,
+//     points left out (outside the map's box).
 //   safety/filter: one filtered twist at the mid-run pose's joints, the map
 //     holding the start and mid-run clouds (the default blind policy);
 //     safety/filter_unseen, the same with the unseen policy (the start's
@@ -339,6 +340,7 @@ void MapUpdate(benchmark::State& state, int stride) {
   state.counters["rays"] = static_cast<double>(map.last_rays().rays);
   state.counters["steps"] = static_cast<double>(map.last_rays().steps);
   state.counters["freed"] = static_cast<double>(map.last_rays().freed);
+  state.counters["outside"] = static_cast<double>(map.last_rays().outside);
 }
 
 void MapUpdateOctomap(benchmark::State& state, int stride) {

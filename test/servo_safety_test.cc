@@ -52,7 +52,9 @@ class ServoSafety : public ::testing::Test {
     config_.roi_center_W = X_WC_ * Eigen::Vector3d(0.0, 0.0, 0.5);
     config_.task.reaching.roi_radius = 0.1;
     config_.task.filter_pole = -std::numeric_limits<double>::infinity();  // the twist is v_c1 at once
-    config_.safety = SafetyFromFlags(SafetyFlags{std::string("on"), std::nullopt, std::nullopt}, /*on_by_default=*/false);
+    SafetyFlags on;
+    on.safety = "on";
+    config_.safety = SafetyFromFlags(on, /*on_by_default=*/false);
     sub_ = bus_.subscribe(kTwistChannel, &TwistSink::Take, &sink_);
   }
   void TearDown() override { bus_.unsubscribe(sub_); }

@@ -91,10 +91,43 @@ TEST(VoxelMap, CountsWhatTheRaysDo) {
   EXPECT_EQ(map.last_rays().rays, 2);
   EXPECT_EQ(map.last_rays().steps, 40 + VoxelMap::kMergedSteps);
   EXPECT_EQ(map.last_rays().freed, 39);
+  EXPECT_EQ(map.last_rays().outside, 0);
   map.InsertWorld(Eigen::Vector3d::Constant(0.005), none, points.leftCols(1));
   EXPECT_EQ(map.last_rays().rays, 1);
   EXPECT_EQ(map.last_rays().steps, 40);
   EXPECT_EQ(map.last_rays().freed, 40);  // the near point's voxel too, now that nothing hits it
+}
+
+// Points outside the grid's box are left out with their rays, and so is a
+// point beyond max_range whose ray's end (cut there) lies outside it; one
+// whose cut end lies inside frees up to there and hits nothing.
+TEST(VoxelMap, LeavesOutWhatLiesBeyondTheBox) {
+  const Eigen::Vector3d origin = Eigen::Vector3d::Constant(0.005);
+  Points3 far(3, 1), none(3, 0);
+  far << 0.005, 0.005, 0.6;  // 0.595 m away, inside the box (0.5 m each way)
+  VoxelMapParams params = SmallMap();
+  params.max_range = 0.3;
+  VoxelMap cut(params);
+  cut.InsertWorld(origin, none, far);  // its ray cut at 0.3 m, inside
+  EXPECT_EQ(cut.last_rays().rays, 1);
+  EXPECT_EQ(cut.last_rays().outside, 0);
+  EXPECT_EQ(cut.occupied(), 0);
+  EXPECT_EQ(cut.State({0.005, 0.005, 0.25}), VoxelState::kFree);
+  EXPECT_EQ(cut.State({0.005, 0.005, 0.35}), VoxelState::kUnknown);
+
+  Points3 beyond(3, 1);
+  beyond << 0.9, 0.005, 0.005;  // outside the box
+  params.max_range = 0.8;
+  VoxelMap cut_outside(params);
+  cut_outside.InsertWorld(origin, none, beyond);  // its ray cut at 0.8 m, outside
+  VoxelMap in_range(SmallMap());                  // 2 m: in range, outside
+  in_range.InsertWorld(origin, none, beyond);
+  for (const VoxelMap* map : {&cut_outside, &in_range}) {
+    EXPECT_EQ(map->last_rays().rays, 0);
+    EXPECT_EQ(map->last_rays().outside, 1);
+    EXPECT_EQ(map->observed(), 0);
+    EXPECT_EQ(map->State({0.2, 0.005, 0.005}), VoxelState::kUnknown);  // on the left-out ray
+  }
 }
 
 // Traverse visits exactly the voxels a segment passes through (dense

@@ -122,6 +122,7 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   // The end voxels: each hit once per insertion, its ray cast once.
   std::vector<std::pair<long long, Eigen::Vector3d>> ends;  // (voxel, the first point's grid coordinates)
   std::vector<long long> ooi_cells;
+  long long outside = 0;
   const auto collect = [&](const Points3& points, bool ooi) {
     for (Eigen::Index k = 0; k < points.cols(); ++k) {
       const Eigen::Vector3d p = points.col(k);
@@ -131,11 +132,18 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
       if (r2 > range2) {
         // Beyond range: the ray frees up to max_range, nothing is hit.
         const Eigen::Vector3d end = origin_W + ray * (params_.max_range / std::sqrt(r2));
-        ends.emplace_back(-1, (end - params_.min_W) / params_.voxel_size);
+        if (Inside(end)) {
+          ends.emplace_back(-1, (end - params_.min_W) / params_.voxel_size);
+        } else {
+          ++outside;
+        }
         continue;
       }
       const Eigen::Vector3i c = Cell(p);
-      if (!InGrid(c)) continue;
+      if (!InGrid(c)) {
+        ++outside;
+        continue;
+      }
       const long long i = Index(c);
       if (ooi) ooi_cells.push_back(i);
       std::uint8_t& stamp = voxels_[static_cast<std::size_t>(i)].stamp;
@@ -165,7 +173,7 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
       return true;
     });
   }
-  last_rays_ = {static_cast<long long>(ends.size()), steps, freed};
+  last_rays_ = {static_cast<long long>(ends.size()), steps, freed, outside};
   for (const auto& [index, end_g] : ends) {
     if (index >= 0) Update(index, kHit);
   }

@@ -16,6 +16,13 @@
 /// (Stopping at the first such voxel left 41 % of a test's voxels on the
 /// rays unfreed, after 2 voxels 19 %, after 3 7 %, after 4 none.)
 ///
+/// The box bounds what is mapped: a point outside it is left out with its
+/// ray, and so is a point beyond max_range whose ray, cut there, ends
+/// outside it. (Casting those rays from where they enter the box freed
+/// 2.8x the voxels of unveil-bench's view of the vine in twice the time,
+/// and the filter then let unveil+ strike the vine in 3 of 20 held-out
+/// scenes, against none; docs/collisions.md.)
+///
 /// Dense rather than an octree: the workspace of a UR5e at 1 cm is 5·10^6
 /// voxels (17 MB), and a voxel is one array access; unveil-bench compares
 /// it with OctoMap (safety/map_update_256x144). A voxel's three bytes lie
@@ -118,9 +125,11 @@ class VoxelMap {
   long long observed() const { return observed_; }
   /// What the last insertion's rays did: how many were cast, the voxels
   /// they stepped through, those they freed first in this insertion (the
-  /// rest: voxels another ray had freed, or this insertion's hits).
+  /// rest: voxels another ray had freed, or this insertion's hits), and
+  /// the points left out: outside the grid's box, or beyond max_range with
+  /// the ray's end outside it (no ray is cast for them).
   struct RayWork {
-    long long rays{0}, steps{0}, freed{0};
+    long long rays{0}, steps{0}, freed{0}, outside{0};
   };
   const RayWork& last_rays() const { return last_rays_; }
   const VoxelMapParams& params() const { return params_; }
