@@ -20,8 +20,8 @@
 /// ray, and so is a point beyond max_range whose ray, cut there, ends
 /// outside it. (Casting those rays from where they enter the box freed
 /// 2.8x the voxels of unveil-bench's view of the vine in twice the time,
-/// and the filter then let unveil+ strike the vine in 3 of 20 held-out
-/// scenes, against none; docs/collisions.md.)
+/// and the filter then let unveil+ strike a rigid part in 3 of 20
+/// held-out vine-dense scenes, against none; docs/collisions.md.)
 ///
 /// Dense rather than an octree: the workspace of a UR5e at 1 cm is 5·10^6
 /// voxels (17 MB), and a voxel is one array access; unveil-bench compares
