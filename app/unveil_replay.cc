@@ -24,8 +24,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.h"
-#include "app/safety_cli.h"
 #include "app/perception_flags.h"
+#include "app/safety_cli.h"
 #include "lib/common/check.h"
 #include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
@@ -166,9 +166,9 @@ int main(int argc, char** argv) {
                  "write each frame's labelled cloud to DIR/NAME.pcd (pcl_viewer opens them)");
   unveil::AddSafetyFlags(app, &flags.safety,
                          unveil::SafetyFlagHelp(unveil::kServoSafetyByDefault,
-                                        " for an LCM log, as unveil-servo's; off for files, which hold no joints") +
-                     "; its map from the log's clouds, the arm (--scene's robot and camera maps) at its robot "
-                     "states' joints");
+                                                " for an LCM log, as unveil-servo's; off for files, which hold no joints") +
+                             "; its map from the log's clouds, the arm (--scene's robot and camera maps) at its robot "
+                             "states' joints");
   app.add_flag("--skip-bad", flags.skip_bad, "skip bad frames (counted) instead of stopping");
   app.add_flag("--realtime", flags.realtime,
                "at the pace of the recording: an LCM log's timestamps, files at --frame-rate "

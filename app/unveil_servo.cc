@@ -21,8 +21,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.h"
-#include "app/safety_cli.h"
 #include "app/lcm_process.h"
+#include "app/safety_cli.h"
 #include "lib/common/field_table.h"
 #include "lib/controller/task_params_file.h"
 #include "lib/lcm/log_event.h"

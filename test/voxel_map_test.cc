@@ -130,6 +130,47 @@ TEST(VoxelMap, LeavesOutWhatLiesBeyondTheBox) {
   }
 }
 
+// With rays_beyond_box a point outside the box casts its ray from where
+// the segment enters the box: it frees the voxels up to the camera and
+// hits nothing; two points whose rays enter through one voxel cast one
+// ray; a camera outside the box frees what the segment crosses inside it;
+// a segment that misses the box is left out.
+TEST(VoxelMap, CastsTheRaysBeyondTheBoxWhenAsked) {
+  VoxelMapParams params = SmallMap();
+  params.rays_beyond_box = true;
+  const Eigen::Vector3d origin = Eigen::Vector3d::Constant(0.005);
+  Points3 beyond(3, 2), none(3, 0);
+  beyond.col(0) << 0.9, 0.005, 0.005;
+  beyond.col(1) << 0.9, 0.006, 0.004;  // through the same voxel of the box's face
+  VoxelMap map(params);
+  map.InsertWorld(origin, none, beyond);
+  EXPECT_EQ(map.last_rays().rays, 1);
+  EXPECT_EQ(map.last_rays().outside, 0);
+  EXPECT_EQ(map.last_rays().steps, 50);  // the voxels x = 0.495 .. 0.005
+  EXPECT_EQ(map.last_rays().freed, 50);
+  EXPECT_EQ(map.occupied(), 0);
+  for (const double x : {0.005, 0.2, 0.495}) EXPECT_EQ(map.State({x, 0.005, 0.005}), VoxelState::kFree) << x;
+  EXPECT_EQ(map.State({0.005, 0.2, 0.005}), VoxelState::kUnknown);  // off the ray
+
+  // Again: the start voxel's mark is cleared after each insertion.
+  map.InsertWorld(origin, none, beyond);
+  EXPECT_EQ(map.last_rays().rays, 1);
+
+  // A camera outside the box, the segment across it; then one beside it.
+  VoxelMap across(params);
+  Points3 far_side(3, 1);
+  far_side << -0.9, 0.005, 0.005;
+  across.InsertWorld(Eigen::Vector3d(0.9, 0.005, 0.005), none, far_side);
+  EXPECT_EQ(across.last_rays().rays, 1);
+  EXPECT_EQ(across.last_rays().steps, 100);
+  for (const double x : {-0.495, 0.0, 0.495}) EXPECT_EQ(across.State({x, 0.005, 0.005}), VoxelState::kFree) << x;
+  Points3 beside(3, 1);
+  beside << 0.9, -0.9, 0.005;
+  across.InsertWorld(Eigen::Vector3d(0.9, 0.9, 0.005), none, beside);  // along the box, outside it
+  EXPECT_EQ(across.last_rays().rays, 0);
+  EXPECT_EQ(across.last_rays().outside, 1);
+}
+
 // Traverse visits exactly the voxels a segment passes through (dense
 // samples of random segments), in order along it.
 TEST(VoxelMap, TraverseVisitsTheCellsOfASegment) {

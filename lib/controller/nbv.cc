@@ -27,6 +27,7 @@ std::vector<YamlField> NbvParams::Fields() {
           {"nbv_map_ooi_weight", &map_ooi_weight},
           {"nbv_map_min_improvement", &map_min_improvement},
           {"nbv_map_rays", &map_rays},
+          {"nbv_map_beyond_box", &map_beyond_box},
           {"nbv_oracle", &oracle}};
 }
 
@@ -85,7 +86,11 @@ namespace {
 class Nbv final : public Controller {
  public:
   explicit Nbv(const NbvParams& params) : params_(params) {
-    if (!params_.oracle) map_ = std::make_unique<VoxelMap>();
+    if (!params_.oracle) {
+      VoxelMapParams map;
+      map.rays_beyond_box = params_.map_beyond_box;
+      map_ = std::make_unique<VoxelMap>(map);
+    }
   }
 
   void Reset() override {

@@ -52,6 +52,7 @@ struct NbvParams {
   double map_ooi_weight{30.0};   ///< an OOI voxel's worth in a view's score on the map, in unknown voxels
   double map_min_improvement{30.0};  ///< the score on the map a candidate must beat the current view by
   int map_rays{32};              ///< rays across the region, each way, for a view scored on the map
+  bool map_beyond_box{false};    ///< the map casts the rays that end beyond its box (VoxelMapParams::rays_beyond_box)
   bool oracle{false};            ///< score on renderings of the true scene (nbv-oracle), not on the map
 
   /// The task file's fields (nbv_candidates, nbv_cone, ...).

@@ -106,6 +106,43 @@ void VoxelMap::Update(long long index, int delta) {
   }
 }
 
+bool VoxelMap::CastsFreeRay(const Eigen::Vector3d& origin_g, const Eigen::Vector3d& end_g,
+                            std::vector<RayEnd>* ends) {
+  if (InGrid({GridCoord(end_g.x(), dims_.x()), GridCoord(end_g.y(), dims_.y()), GridCoord(end_g.z(), dims_.z())})) {
+    ends->push_back({-1, end_g, false});  // cut at max_range inside the box
+    return true;
+  }
+  if (!params_.rays_beyond_box) return false;
+  // From where the segment origin→end last lies in the box: the parameters
+  // inside each axis's slab [0, n], intersected; one ray per voxel it starts from.
+  double t0 = 0.0, t1 = 1.0;
+  const Eigen::Vector3d d = end_g - origin_g;
+  for (int k = 0; k < 3; ++k) {
+    const double n = dims_[k];
+    if (d[k] == 0.0) {
+      if (!(origin_g[k] >= 0.0 && origin_g[k] <= n)) return false;
+      continue;
+    }
+    double lo = -origin_g[k] / d[k], hi = (n - origin_g[k]) / d[k];
+    if (lo > hi) std::swap(lo, hi);
+    t0 = std::max(t0, lo);
+    t1 = std::min(t1, hi);
+  }
+  if (!(t0 <= t1)) return false;
+  Eigen::Vector3d start_g = origin_g + t1 * d;
+  for (int k = 0; k < 3; ++k) {  // on the box's face: in its last cell (floor(n) is outside)
+    start_g[k] = std::clamp(start_g[k], 0.0, std::nextafter(static_cast<double>(dims_[k]), 0.0));
+  }
+  const long long i = Index({GridCoord(start_g.x(), dims_.x()), GridCoord(start_g.y(), dims_.y()),
+                             GridCoord(start_g.z(), dims_.z())});
+  std::uint8_t& flags = voxels_[static_cast<std::size_t>(i)].flags;
+  if ((flags & kRayFlag) == 0) {
+    flags |= kRayFlag;
+    ends->push_back({i, start_g, false});
+  }
+  return true;
+}
+
 void VoxelMap::Insert(const ClassifiedCloud& cloud) {
   InsertWorld(cloud.X_WC.translation(), cloud.X_WC * cloud.ooi_C, cloud.X_WC * cloud.obstacle_C);
 }
@@ -120,7 +157,7 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   const double range2 = params_.max_range * params_.max_range;
   const Eigen::Vector3d origin_g = (origin_W - params_.min_W) / params_.voxel_size;
   // The end voxels: each hit once per insertion, its ray cast once.
-  std::vector<std::pair<long long, Eigen::Vector3d>> ends;  // (voxel, the first point's grid coordinates)
+  std::vector<RayEnd> ends;
   std::vector<long long> ooi_cells;
   long long outside = 0;
   const auto collect = [&](const Points3& points, bool ooi) {
@@ -129,19 +166,12 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
       if (!p.allFinite()) continue;
       const Eigen::Vector3d ray = p - origin_W;
       const double r2 = ray.squaredNorm();
-      if (r2 > range2) {
-        // Beyond range: the ray frees up to max_range, nothing is hit.
-        const Eigen::Vector3d end = origin_W + ray * (params_.max_range / std::sqrt(r2));
-        if (Inside(end)) {
-          ends.emplace_back(-1, (end - params_.min_W) / params_.voxel_size);
-        } else {
-          ++outside;
-        }
-        continue;
-      }
       const Eigen::Vector3i c = Cell(p);
-      if (!InGrid(c)) {
-        ++outside;
+      if (r2 > range2 || !InGrid(c)) {
+        // Beyond range (the ray cut at max_range) or outside the box: nothing is hit.
+        const Eigen::Vector3d end_W =
+            r2 > range2 ? Eigen::Vector3d(origin_W + ray * (params_.max_range / std::sqrt(r2))) : p;
+        if (!CastsFreeRay(origin_g, (end_W - params_.min_W) / params_.voxel_size, &ends)) ++outside;
         continue;
       }
       const long long i = Index(c);
@@ -149,7 +179,7 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
       std::uint8_t& stamp = voxels_[static_cast<std::size_t>(i)].stamp;
       if (stamp == insertion_) continue;
       stamp = insertion_;
-      ends.emplace_back(i, (p - params_.min_W) / params_.voxel_size);
+      ends.push_back({i, (p - params_.min_W) / params_.voxel_size, true});
     }
   };
   collect(ooi_W, true);
@@ -159,9 +189,9 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
   // clamp stays there: the common case, one byte read.
   const std::uint8_t missed = static_cast<std::uint8_t>(insertion_ | 0x80);  // (hits' stamps are < 0x80)
   long long steps = 0, freed = 0;
-  for (const auto& [index, end_g] : ends) {
+  for (const RayEnd& end : ends) {
     int merged = 0;
-    Walk(end_g, origin_g, index >= 0, [&](long long i) {
+    Walk(end.g, origin_g, end.hit, [&](long long i) {
       ++steps;
       Voxel& v = voxels_[static_cast<std::size_t>(i)];
       if (v.stamp == missed) return ++merged < kMergedSteps;  // another ray's path from here on
@@ -174,8 +204,12 @@ void VoxelMap::InsertWorld(const Eigen::Vector3d& origin_W, const Points3& ooi_W
     });
   }
   last_rays_ = {static_cast<long long>(ends.size()), steps, freed, outside};
-  for (const auto& [index, end_g] : ends) {
-    if (index >= 0) Update(index, kHit);
+  for (const RayEnd& end : ends) {
+    if (end.hit) {
+      Update(end.index, kHit);
+    } else if (end.index >= 0) {
+      voxels_[static_cast<std::size_t>(end.index)].flags &= static_cast<std::uint8_t>(~kRayFlag);
+    }
   }
   for (const long long i : ooi_cells) {
     Voxel& v = voxels_[static_cast<std::size_t>(i)];

@@ -16,12 +16,14 @@
 /// (Stopping at the first such voxel left 41 % of a test's voxels on the
 /// rays unfreed, after 2 voxels 19 %, after 3 7 %, after 4 none.)
 ///
-/// The box bounds what is mapped: a point outside it is left out with its
-/// ray, and so is a point beyond max_range whose ray, cut there, ends
-/// outside it. (Casting those rays from where they enter the box freed
-/// 2.8x the voxels of unveil-bench's view of the vine in twice the time,
-/// and the filter then let unveil+ strike a rigid part in 3 of 20
-/// held-out vine-dense scenes, against none; docs/collisions.md.)
+/// The box bounds what is mapped. By default a point outside it is left
+/// out with its ray, and so is a point beyond max_range whose ray, cut
+/// there, ends outside it. With rays_beyond_box those rays are cast from
+/// where they enter the box, one per voxel they start from, and hit
+/// nothing: in unveil-bench's view of the vine they free 2.8x the voxels
+/// in twice the time. nbv's map can take them (nbv_map_beyond_box); the
+/// safety filter's does not: with them it let unveil+ strike a rigid part
+/// in 3 of 20 held-out vine-dense scenes, against none (docs/collisions.md).
 ///
 /// Dense rather than an octree: the workspace of a UR5e at 1 cm is 5·10^6
 /// voxels (17 MB), and a voxel is one array access; unveil-bench compares
@@ -58,6 +60,10 @@ struct VoxelMapParams {
   Eigen::Vector3d min_W{-1.0, -1.0, -0.2};
   Eigen::Vector3d max_W{1.0, 1.0, 1.2};
   double max_range{2.0};  ///< m: farther points are not inserted, their rays cut there
+  /// Rays that end beyond the box (a point outside it, or a ray cut at
+  /// max_range outside it) are cast from where they enter it, instead of
+  /// left out (see the file's comment).
+  bool rays_beyond_box{false};
   /// Throws InputError naming the field.
   void Validate() const;
 };
@@ -127,7 +133,8 @@ class VoxelMap {
   /// they stepped through, those they freed first in this insertion (the
   /// rest: voxels another ray had freed, or this insertion's hits), and
   /// the points left out: outside the grid's box, or beyond max_range with
-  /// the ray's end outside it (no ray is cast for them).
+  /// the ray's end outside it (no ray is cast for them; with
+  /// rays_beyond_box, those whose ray misses the box).
   struct RayWork {
     long long rays{0}, steps{0}, freed{0}, outside{0};
   };
@@ -154,10 +161,11 @@ class VoxelMap {
   }
 
  private:
-  static constexpr std::uint8_t kObservedFlag = 1, kOoiFlag = 2, kSweptFlag = 4;
+  // kRayFlag: a ray that hits nothing starts here in this insertion (cleared at its end).
+  static constexpr std::uint8_t kObservedFlag = 1, kOoiFlag = 2, kSweptFlag = 4, kRayFlag = 8;
   struct Voxel {
     std::int8_t log_odds;
-    std::uint8_t flags;  // kObservedFlag, kOoiFlag, kSweptFlag
+    std::uint8_t flags;  // kObservedFlag, kOoiFlag, kSweptFlag, kRayFlag
     std::uint8_t stamp;  // the insertion that last hit (or, top bit set, crossed) the voxel, mod 128
   };
 
@@ -172,6 +180,18 @@ class VoxelMap {
     return (c.array() >= 0).all() && (c.array() < dims_.array()).all();
   }
   void Update(long long index, int delta);
+  // A ray to be cast toward the camera: from voxel `index` (-1: not
+  // flagged), at grid coordinates g (the first point's, or where the ray
+  // enters the box or is cut at max_range); hit: a point lies there.
+  struct RayEnd {
+    long long index;
+    Eigen::Vector3d g;
+    bool hit;
+  };
+  // Adds the ray origin→end (grid coordinates) that hits nothing: end in
+  // the box, or with rays_beyond_box from where the segment enters it
+  // (once per start voxel); false when no ray is cast for it.
+  bool CastsFreeRay(const Eigen::Vector3d& origin_g, const Eigen::Vector3d& end_g, std::vector<RayEnd>* ends);
   // Visits the cells of the segment a→b (grid coordinates), the first one
   // excluded when `skip_first`; f(index) returns false to stop.
   template <typename F>

@@ -27,6 +27,7 @@ nbv_map_ooi_radius: 0.05
 nbv_map_ooi_weight: 30
 nbv_map_min_improvement: 30
 nbv_map_rays: 32
+nbv_map_beyond_box: false
 nbv_oracle: false
 plus_memory: true
 plus_memory_voxel: 0.005
