@@ -169,6 +169,11 @@ TEST(VoxelMap, CastsTheRaysBeyondTheBoxWhenAsked) {
   across.InsertWorld(Eigen::Vector3d(0.9, 0.9, 0.005), none, beside);  // along the box, outside it
   EXPECT_EQ(across.last_rays().rays, 0);
   EXPECT_EQ(across.last_rays().outside, 1);
+  const long long observed = across.observed();
+  across.InsertWorld(Eigen::Vector3d::Constant(std::nan("")), none, beyond);  // a camera at NaN
+  EXPECT_EQ(across.last_rays().rays, 0);
+  EXPECT_EQ(across.last_rays().outside, 2);
+  EXPECT_EQ(across.observed(), observed);
 }
 
 // Traverse visits exactly the voxels a segment passes through (dense

@@ -133,8 +133,10 @@ bool VoxelMap::CastsFreeRay(const Eigen::Vector3d& origin_g, const Eigen::Vector
   for (int k = 0; k < 3; ++k) {  // on the box's face: in its last cell (floor(n) is outside)
     start_g[k] = std::clamp(start_g[k], 0.0, std::nextafter(static_cast<double>(dims_[k]), 0.0));
   }
-  const long long i = Index({GridCoord(start_g.x(), dims_.x()), GridCoord(start_g.y(), dims_.y()),
-                             GridCoord(start_g.z(), dims_.z())});
+  const Eigen::Vector3i cell(GridCoord(start_g.x(), dims_.x()), GridCoord(start_g.y(), dims_.y()),
+                             GridCoord(start_g.z(), dims_.z()));
+  if (!InGrid(cell)) return false;  // (a non-finite camera position)
+  const long long i = Index(cell);
   std::uint8_t& flags = voxels_[static_cast<std::size_t>(i)].flags;
   if ((flags & kRayFlag) == 0) {
     flags |= kRayFlag;
